@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.20)
+project(baryon VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BARYON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BARYON_BUILD_TESTS "Build the doctest suite" ON)
+option(BARYON_BUILD_EXAMPLES "Build the example programs" ON)
+
+find_package(glm REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(Threads REQUIRED)
+
+# Every target of the project: warnings on, and no FMA contraction, so that Debug, Release and
+# every machine produce the same bits (goldens depend on it).
+add_library(baryon_flags INTERFACE)
+target_compile_options(baryon_flags INTERFACE -Wall -Wextra -ffp-contract=off)
+target_include_directories(baryon_flags INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(baryon_flags INTERFACE GLM_FORCE_XYZW_ONLY)
+if(BARYON_SANITIZE)
+  target_compile_options(baryon_flags INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(baryon_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_library(baryon_raster STATIC
+  raster/camera.cpp
+  raster/clip.cpp
+  raster/image.cpp
+  raster/lighting.cpp
+  raster/parallel.cpp
+  raster/rasterizer.cpp
+  raster/render_options.cpp
+  raster/setup.cpp
+  raster/triangle_soup.cpp
+)
+add_library(baryon::raster ALIAS baryon_raster)
+target_link_libraries(baryon_raster PUBLIC baryon_flags glm::glm Threads::Threads
+                      PRIVATE PkgConfig::STB)
+
+add_library(baryon_scenegraph STATIC
+  scenegraph/default_scene.cpp
+  scenegraph/flatten.cpp
+  scenegraph/io/load.cpp
+  scenegraph/io/obj.cpp
+  scenegraph/mesh.cpp
+  scenegraph/primitives.cpp
+  scenegraph/scene.cpp
+  scenegraph/transform.cpp
+)
+add_library(baryon::scenegraph ALIAS baryon_scenegraph)
+target_link_libraries(baryon_scenegraph PUBLIC baryon_raster PRIVATE tinyobjloader::tinyobjloader)
+
+add_executable(baryon
+  cli/args.cpp
+  cli/main.cpp
+  cli/render_command.cpp
+)
+target_link_libraries(baryon PRIVATE baryon_scenegraph)
+target_compile_definitions(baryon PRIVATE BARYON_VERSION="${PROJECT_VERSION}")
+
+if(BARYON_BUILD_EXAMPLES)
+  foreach(example robot_arm instancing)
+    add_executable(example_${example} examples/${example}.cpp)
+    target_link_libraries(example_${example} PRIVATE baryon_scenegraph)
+  endforeach()
+endif()
+
+if(BARYON_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,25 @@
+# The two commands a fresh clone needs:
+#   make demo   install what is missing, build (Release), render the default scene to out/demo.png
+#   make test   install what is missing, build, run every test through CTest
+BUILD ?= build
+JOBS ?= 2
+
+.PHONY: demo test build deps clean
+
+demo: build
+	@mkdir -p out
+	$(BUILD)/baryon render -o out/demo.png
+	@echo "wrote out/demo.png"
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
+
+build: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD) -j$(JOBS)
+
+deps:
+	@tools/install-deps
+
+clean:
+	rm -rf $(BUILD) out

@@ -1,0 +1,62 @@
+// baryon: the command-line front end. It only parses flags into the library's option structs
+// and reports errors: "baryon: error: ..." with exit 1 for bad input, 2 for bad usage.
+#include <iostream>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "raster/error.h"
+
+namespace {
+
+const char* const kHelp = R"(usage: baryon <command> [options]
+
+Baryon renders scene graphs with a CPU rasterizer that decides coverage and interpolation by
+barycentric coordinates.
+
+commands:
+  render [SCENE]    render SCENE (.obj) or the built-in robot arm scene to a PNG
+  help              show this text
+
+options:
+  --help            show this text; 'baryon render --help' for the render options
+  --version         print the version
+
+Exit status: 0 on success, 1 on bad input, 2 on bad usage.
+)";
+
+int run(const std::vector<std::string>& args) {
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+        std::cout << kHelp;
+        return args.empty() ? 2 : 0;
+    }
+    if (args[0] == "--version") {
+        std::cout << "baryon " << BARYON_VERSION << '\n';
+        return 0;
+    }
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (args[0] == "render") return baryon::cli::render_command(rest);
+    throw baryon::cli::UsageError("unknown command '" + args[0] + "' (see baryon --help)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run(std::vector<std::string>(argv + 1, argv + argc));
+    } catch (const baryon::cli::UsageError& e) {
+        std::cerr << "baryon: " << e.what() << '\n';
+        return 2;
+    } catch (const baryon::Error& e) {
+        std::cerr << "baryon: error: " << e.what() << '\n';
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "baryon: error: out of memory\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "baryon: error: " << e.what() << '\n';
+        return 1;
+    }
+}

@@ -1,0 +1,179 @@
+#include <filesystem>
+#include <iostream>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "raster/error.h"
+#include "raster/rasterizer.h"
+#include "scenegraph/default_scene.h"
+#include "scenegraph/flatten.h"
+#include "scenegraph/io/load.h"
+
+namespace baryon::cli {
+
+const char* const kRenderHelp = R"(usage: baryon render [SCENE] [options]
+
+Renders SCENE (a Wavefront .obj file) to a PNG. Without SCENE, renders the built-in robot arm
+scene. Colours are linear components in 0..1.
+
+  -o, --output FILE       PNG to write (default: render.png); written whole or not at all
+  --size WxH              image size in pixels (default: 800x600)
+  --shading MODE          flat | gouraud | phong | unlit (default: phong)
+  --eye X,Y,Z             camera position (default: the scene's camera, or one that frames it)
+  --target X,Y,Z          point the camera looks at
+  --up X,Y,Z              camera up direction (default: 0,1,0)
+  --fov DEG               vertical field of view in degrees (default: 45)
+  --near N, --far F       clipping distances (default: fitted around the scene)
+  --orthographic          orthographic instead of perspective projection
+  --light X,Y,Z           a white directional light, given as the direction towards it in
+                          world space; repeat for more lights (default: the scene's lights, or
+                          one light towards 0.4,0.8,0.45)
+  --ambient A             ambient light intensity (default: 0.15, or the scene's)
+  --color R,G,B           base colour for every material
+  --specular S            specular strength for every material
+  --shininess N           Blinn-Phong exponent for every material
+  --background R,G,B      background colour (default: 0.08,0.09,0.11)
+  --cull-backfaces        skip triangles seen from behind (off by default)
+  --arm YAW,SHOULDER,ELBOW  joint angles in degrees for the built-in robot arm
+  --threads N             worker threads (default: all cores); the image is the same for any N
+
+Exit status: 0 on success, 1 on bad input (unreadable or invalid scene, unwritable output),
+2 on bad usage.
+)";
+
+namespace {
+
+struct RenderRequest {
+    std::optional<std::filesystem::path> scene_path;
+    std::filesystem::path output = "render.png";
+    raster::RenderOptions options;
+    raster::CameraOverrides camera;
+    raster::MaterialOverrides materials;
+    std::vector<raster::DirectionalLight> lights;
+    std::optional<float> ambient;
+    std::optional<scene::RobotArmPose> pose;
+    bool help = false;
+};
+
+float non_negative(const std::string& flag, float v) {
+    if (v < 0.0f) throw UsageError(flag + " must not be negative");
+    return v;
+}
+
+RenderRequest parse_render_args(const std::vector<std::string>& argv) {
+    RenderRequest r;
+    Args args(argv);
+    while (!args.done()) {
+        const std::string flag = args.next();
+        if (flag == "-h" || flag == "--help") {
+            r.help = true;
+        } else if (flag == "-o" || flag == "--output") {
+            r.output = args.value(flag);
+            if (r.output.empty()) throw UsageError(flag + " needs a file name");
+        } else if (flag == "--size") {
+            parse_size(flag, args.value(flag), raster::kMaxImageDimension, r.options.width,
+                       r.options.height);
+        } else if (flag == "--shading") {
+            const std::string mode = args.value(flag);
+            const auto parsed = raster::parse_shading_mode(mode);
+            if (!parsed)
+                throw UsageError("--shading: unknown mode '" + mode +
+                                 "' (flat, gouraud, phong, unlit)");
+            r.options.shading = *parsed;
+        } else if (flag == "--eye") {
+            r.camera.eye = parse_vec3(flag, args.value(flag));
+        } else if (flag == "--target") {
+            r.camera.target = parse_vec3(flag, args.value(flag));
+        } else if (flag == "--up") {
+            r.camera.up = parse_vec3(flag, args.value(flag));
+        } else if (flag == "--fov") {
+            const float fov = parse_float(flag, args.value(flag));
+            if (!(fov > 0.0f && fov < 180.0f))
+                throw UsageError("--fov must be between 0 and 180 degrees");
+            r.camera.fov_y_degrees = fov;
+        } else if (flag == "--near") {
+            r.camera.near = parse_float(flag, args.value(flag));
+        } else if (flag == "--far") {
+            r.camera.far = parse_float(flag, args.value(flag));
+        } else if (flag == "--orthographic") {
+            args.no_value(flag);
+            r.camera.projection = raster::Projection::orthographic;
+        } else if (flag == "--light") {
+            const glm::vec3 d = parse_vec3(flag, args.value(flag));
+            if (d == glm::vec3(0.0f)) throw UsageError("--light: direction must not be 0,0,0");
+            r.lights.push_back({d, glm::vec3(1.0f)});
+        } else if (flag == "--ambient") {
+            r.ambient = non_negative(flag, parse_float(flag, args.value(flag)));
+        } else if (flag == "--color") {
+            r.materials.base_color = parse_vec3(flag, args.value(flag));
+        } else if (flag == "--specular") {
+            r.materials.specular = non_negative(flag, parse_float(flag, args.value(flag)));
+        } else if (flag == "--shininess") {
+            r.materials.shininess = non_negative(flag, parse_float(flag, args.value(flag)));
+        } else if (flag == "--background") {
+            r.options.background = parse_vec3(flag, args.value(flag));
+        } else if (flag == "--cull-backfaces") {
+            args.no_value(flag);
+            r.options.cull_backfaces = true;
+        } else if (flag == "--arm") {
+            const glm::vec3 a = parse_vec3(flag, args.value(flag));
+            r.pose = scene::RobotArmPose{a.x, a.y, a.z};
+        } else if (flag == "--threads") {
+            r.options.threads = parse_int(flag, args.value(flag));
+            if (r.options.threads < 1 || r.options.threads > 256)
+                throw UsageError("--threads must be between 1 and 256");
+        } else if (!flag.empty() && flag[0] == '-') {
+            throw UsageError("render: unknown option '" + flag + "' (see baryon render --help)");
+        } else if (r.scene_path) {
+            throw UsageError("render: more than one scene given ('" + r.scene_path->string() +
+                             "' and '" + flag + "')");
+        } else {
+            r.scene_path = flag;
+        }
+    }
+    if (r.pose && r.scene_path)
+        throw UsageError("--arm applies to the built-in scene only, not to a scene file");
+    return r;
+}
+
+}  // namespace
+
+int render_command(const std::vector<std::string>& argv) {
+    const RenderRequest r = parse_render_args(argv);
+    if (r.help) {
+        std::cout << kRenderHelp;
+        return 0;
+    }
+
+    std::vector<std::string> warnings;
+    scene::Scene scene;
+    if (r.scene_path) {
+        std::error_code ec;
+        if (std::filesystem::exists(r.output, ec) &&
+            std::filesystem::equivalent(*r.scene_path, r.output, ec))
+            throw Error(r.output.string() + ": refusing to write the output over the input");
+        scene = scene::load_scene(*r.scene_path, &warnings);
+    } else {
+        scene = scene::make_default_scene(r.pose.value_or(scene::RobotArmPose{}));
+    }
+    for (const std::string& w : warnings) std::cerr << "baryon: warning: " << w << '\n';
+
+    scene::Flattened flat = scene::flatten(scene);
+    r.materials.apply(flat.soup.materials);
+
+    raster::Lighting lighting = scene.lighting.value_or(raster::Lighting::default_lighting());
+    if (!r.lights.empty()) lighting.lights = r.lights;
+    if (r.ambient) lighting.ambient = glm::vec3(*r.ambient);
+
+    const raster::Bounds box = raster::bounds(flat.soup);
+    const float aspect = float(r.options.width) / float(r.options.height);
+    const raster::Camera camera = raster::choose_camera(scene.camera, box.lo, box.hi, aspect, r.camera);
+
+    raster::Renderer renderer(r.options.threads);
+    raster::Image image;
+    renderer.render(flat.soup, camera, lighting, r.options, image);
+    raster::write_png(image, r.output);
+    return 0;
+}
+
+}  // namespace baryon::cli

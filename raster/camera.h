@@ -1,0 +1,55 @@
+// A look-at camera with OpenGL's conventions: right-handed world, the camera looks down -Z in
+// view space, glm::perspective / glm::ortho projection into clip space.
+#pragma once
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+#include <optional>
+
+namespace baryon::raster {
+
+enum class Projection { perspective, orthographic };
+
+struct Camera {
+    glm::vec3 eye{0.0f, 0.0f, 5.0f};
+    glm::vec3 target{0.0f, 0.0f, 0.0f};
+    glm::vec3 up{0.0f, 1.0f, 0.0f};
+    Projection projection = Projection::perspective;
+    float fov_y_degrees = 45.0f;  // perspective: vertical field of view
+    float ortho_height = 2.0f;    // orthographic: world units visible from bottom to top
+    float near = 0.1f;
+    float far = 100.0f;
+
+    glm::mat4 view_from_world() const;
+    glm::mat4 clip_from_view(float aspect) const;
+    glm::mat4 clip_from_world(float aspect) const { return clip_from_view(aspect) * view_from_world(); }
+};
+
+// Throws baryon::Error when the camera cannot form an image: eye == target, up parallel to the
+// view direction, near <= 0 (perspective), far <= near, fov outside (0, 180), non-finite values.
+void check_camera(const Camera& camera);
+
+// Sets near and far so that the box [lo, hi] lies between them as seen from camera.eye (near is
+// kept > 0 and above a small fraction of far, so depth precision stays usable).
+void fit_near_far(Camera& camera, const glm::vec3& lo, const glm::vec3& hi);
+
+// A camera that looks at the box [lo, hi] from the front-right-above, far enough back that the
+// box's bounding sphere fits the vertical and horizontal field of view, with near/far around it.
+Camera frame_bounds(const glm::vec3& lo, const glm::vec3& hi, float aspect,
+                    float fov_y_degrees = 45.0f);
+
+// What a user asked to change about the camera; unset fields keep the chosen camera's value.
+struct CameraOverrides {
+    std::optional<glm::vec3> eye, target, up;
+    std::optional<float> fov_y_degrees, near, far;
+    std::optional<Projection> projection;
+};
+
+// The camera a render uses: the scene's own camera if it has one, otherwise one that frames the
+// box [lo, hi]; then the overrides. When the eye or target moved and near/far were not given,
+// near/far are refitted around the box from the new eye. An orthographic camera without a
+// scene camera is sized to show the box.
+Camera choose_camera(const std::optional<Camera>& scene_camera, const glm::vec3& lo,
+                     const glm::vec3& hi, float aspect, const CameraOverrides& overrides);
+
+}  // namespace baryon::raster

@@ -1,0 +1,30 @@
+// Homogeneous clipping of one triangle, before the perspective divide (so a triangle that passes
+// behind the eye is cut, never wrapped around). Planes: near (z >= -w), far (z <= w), and a guard
+// band in x and y far outside the viewport, there only so that snapped screen coordinates stay in
+// the fixed-point range; triangles are never clipped to the viewport itself.
+#pragma once
+
+#include <glm/vec4.hpp>
+
+namespace baryon::raster {
+
+// A triangle clipped by 6 planes has at most 3 + 6 vertices.
+constexpr int kMaxClippedVertices = 9;
+
+struct ClipVolume {
+    float guard_x = 1.0f;  // inside when |x| <= guard_x * w
+    float guard_y = 1.0f;  // inside when |y| <= guard_y * w
+};
+
+// Bit i set when `v` is outside plane i; a triangle is wholly outside when the three outcodes
+// share a bit, wholly inside when all are zero.
+unsigned outcode(const glm::vec4& v, const ClipVolume& volume);
+
+// Sutherland-Hodgman against every plane that `codes` (the OR of the vertex outcodes) says is
+// crossed. Writes the convex polygon to `out` and returns its vertex count (0: nothing left).
+// An edge crossing a plane is always interpolated from its inside end, so two triangles that
+// share the edge get bit-identical new vertices and no crack opens between them.
+int clip_triangle(const glm::vec4 in[3], unsigned codes, const ClipVolume& volume,
+                  glm::vec4 out[kMaxClippedVertices]);
+
+}  // namespace baryon::raster

@@ -1,0 +1,41 @@
+// An 8-bit RGB image, row 0 at the top, and its PNG file.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <glm/vec3.hpp>
+#include <vector>
+
+namespace baryon::raster {
+
+struct Image {
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint8_t> pixels;  // width * height * 3, row-major from the top
+
+    Image() = default;
+    Image(int w, int h) : width(w), height(h), pixels(std::size_t(w) * h * 3, 0) {}
+
+    std::uint8_t* at(int x, int y) { return &pixels[(std::size_t(y) * width + x) * 3]; }
+    const std::uint8_t* at(int x, int y) const { return &pixels[(std::size_t(y) * width + x) * 3]; }
+    glm::vec3 color(int x, int y) const {
+        const std::uint8_t* p = at(x, y);
+        return glm::vec3(p[0], p[1], p[2]) / 255.0f;
+    }
+};
+
+// A linear colour component as a byte: value * 255, rounded, clamped (NaN becomes 0).
+inline std::uint8_t to_byte(float v) {
+    if (!(v > 0.0f)) return 0;
+    if (v >= 1.0f) return 255;
+    return static_cast<std::uint8_t>(v * 255.0f + 0.5f);
+}
+
+// Encodes the image as PNG into memory.
+std::vector<std::uint8_t> encode_png(const Image& image);
+
+// Writes the PNG to a temporary file beside `path` and renames it into place, so a failure never
+// leaves a partial or stale file behind. Throws baryon::Error naming the path.
+void write_png(const Image& image, const std::filesystem::path& path);
+
+}  // namespace baryon::raster

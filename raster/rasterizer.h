@@ -1,0 +1,73 @@
+// The rasterizer: world-space triangles in, an image out.
+//
+//   vertex stage   world -> clip space, once per vertex
+//   clip + setup   per triangle: homogeneous clipping, fixed-point edges, binning into tiles
+//   per tile       coverage by integer edge tests + depth test into a visibility buffer
+//                  (depth, triangle id), then each visible pixel is shaded once
+//
+// Setup runs over chunks of triangles in parallel and tiles are rasterized in parallel, each tile
+// owned by one thread and fed its triangles in submission order, so the image is identical for
+// every thread count. Equal depths keep the lower triangle index.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "raster/camera.h"
+#include "raster/image.h"
+#include "raster/lighting.h"
+#include "raster/render_options.h"
+#include "raster/triangle_soup.h"
+
+namespace baryon::raster {
+
+constexpr std::uint32_t kNoTriangle = 0xffffffffu;
+
+// Per pixel: the window depth and the soup index of the visible triangle (kNoTriangle where
+// only background shows).
+struct VisibilityBuffer {
+    int width = 0;
+    int height = 0;
+    std::vector<float> depth;
+    std::vector<std::uint32_t> triangle;
+
+    std::uint32_t triangle_at(int x, int y) const { return triangle[std::size_t(y) * width + x]; }
+    float depth_at(int x, int y) const { return depth[std::size_t(y) * width + x]; }
+};
+
+struct FrameStats {
+    double vertex_ms = 0, setup_ms = 0, raster_shade_ms = 0, total_ms = 0;
+    std::size_t input_triangles = 0;
+    std::size_t raster_triangles = 0;  // after clipping and culling, as set up
+};
+
+// Owns the worker threads and the per-frame buffers, so that rendering many frames allocates
+// nothing after the first.
+class Renderer {
+public:
+    explicit Renderer(int threads = 0);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    // Throws baryon::Error on invalid options, camera or soup; then renders into `out`
+    // (resized to the options' size).
+    void render(const TriangleSoup& soup, const Camera& camera, const Lighting& lighting,
+                const RenderOptions& options, Image& out);
+
+    // The visibility buffer of the last frame.
+    const VisibilityBuffer& visibility() const;
+    const FrameStats& stats() const;
+    int threads() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// One frame with a Renderer of options.threads threads.
+Image render(const TriangleSoup& soup, const Camera& camera, const Lighting& lighting,
+             const RenderOptions& options);
+
+}  // namespace baryon::raster

@@ -1,0 +1,77 @@
+// Triangle setup and coverage: screen coordinates snapped to fixed point (8 sub-pixel bits), edge
+// functions in integers, the top-left fill rule. Integer edge functions are what make coverage
+// exact: an edge shared by two triangles is evaluated identically from both sides, so each pixel
+// centre on it belongs to exactly one of them.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+
+namespace baryon::raster {
+
+constexpr int kSubpixelBits = 8;
+constexpr std::int64_t kSubpixelScale = std::int64_t{1} << kSubpixelBits;
+// Vertices are kept (by the clipper's guard band) within this many pixels of the origin, so
+// snapped coordinates fit in 24 bits and edge values in 64 bits with room to spare.
+constexpr float kMaxScreenCoordinate = 32768.0f;
+
+// E(px, py) = a*px + b*py + c in fixed-point units; >= 0 inside. The fill-rule bias is folded
+// into c (c is one less on edges that are not top or left, turning >= into >).
+struct EdgeFunction {
+    std::int64_t a = 0, b = 0, c = 0;
+    std::int64_t at(std::int64_t px, std::int64_t py) const { return a * px + b * py + c; }
+};
+
+struct ScreenTriangle {
+    EdgeFunction edge[3];     // edge[i] is the edge opposite vertex i (it weighs vertex i)
+    std::int64_t bias[3];     // 1 where the edge is not top-left: E + bias is the true value
+    std::int64_t area2 = 0;   // twice the area in fixed-point units, > 0
+    int min_x = 0, min_y = 0, max_x = -1, max_y = -1;  // covered pixels, inclusive, in viewport
+    float z_origin = 0.0f;    // window depth at the centre of pixel (min_x, min_y)
+    float z_dx = 0.0f, z_dy = 0.0f;  // depth change per pixel step
+    bool back_facing = false; // clockwise on screen, i.e. seen from behind its geometric normal
+};
+
+// The fixed-point coordinate of the centre of pixel `i`.
+inline std::int64_t pixel_centre(int i) {
+    return std::int64_t{i} * kSubpixelScale + kSubpixelScale / 2;
+}
+
+// `screen`: x right and y down in pixels, z window depth in [0, 1]. Returns false (and the
+// triangle is dropped) when it has no area after snapping, covers no pixel centre of the
+// width x height viewport's bounding box, or is back-facing and `cull_backfaces` is set.
+// Vertices are reordered internally so that the edges have positive orientation; the edges still
+// weigh the caller's vertices (edge[i] belongs to screen[i]).
+bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
+                    ScreenTriangle& out);
+
+// Calls visit(x, y, depth) for every pixel of the rectangle [x0, x1) x [y0, y1) whose centre the
+// triangle covers. The same function serves the renderer and the coverage tests.
+template <class Visit>
+inline void for_each_covered_pixel(const ScreenTriangle& t, int x0, int y0, int x1, int y1,
+                                   Visit&& visit) {
+    const int bx0 = x0 > t.min_x ? x0 : t.min_x;
+    const int by0 = y0 > t.min_y ? y0 : t.min_y;
+    const int bx1 = x1 - 1 < t.max_x ? x1 - 1 : t.max_x;
+    const int by1 = y1 - 1 < t.max_y ? y1 - 1 : t.max_y;
+    if (bx0 > bx1 || by0 > by1) return;
+    const std::int64_t step0 = t.edge[0].a * kSubpixelScale;
+    const std::int64_t step1 = t.edge[1].a * kSubpixelScale;
+    const std::int64_t step2 = t.edge[2].a * kSubpixelScale;
+    const std::int64_t px = pixel_centre(bx0);
+    for (int y = by0; y <= by1; ++y) {
+        const std::int64_t py = pixel_centre(y);
+        std::int64_t e0 = t.edge[0].at(px, py);
+        std::int64_t e1 = t.edge[1].at(px, py);
+        std::int64_t e2 = t.edge[2].at(px, py);
+        const float z_row = t.z_origin + t.z_dy * float(y - t.min_y);
+        for (int x = bx0; x <= bx1; ++x) {
+            if ((e0 | e1 | e2) >= 0) visit(x, y, z_row + t.z_dx * float(x - t.min_x));
+            e0 += step0;
+            e1 += step1;
+            e2 += step2;
+        }
+    }
+}
+
+}  // namespace baryon::raster

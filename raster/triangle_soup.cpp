@@ -1,0 +1,49 @@
+#include "raster/triangle_soup.h"
+
+#include <cmath>
+#include <glm/common.hpp>
+#include <string>
+
+#include "raster/error.h"
+
+namespace baryon::raster {
+
+void validate(const TriangleSoup& soup) {
+    const std::size_t n = soup.positions.size();
+    const std::size_t t = soup.triangles.size();
+    if (!soup.normals.empty() && soup.normals.size() != n)
+        throw Error("triangle soup: " + std::to_string(soup.normals.size()) + " normals for " +
+                    std::to_string(n) + " positions");
+    if (!soup.colors.empty() && soup.colors.size() != n)
+        throw Error("triangle soup: " + std::to_string(soup.colors.size()) + " colours for " +
+                    std::to_string(n) + " positions");
+    if (soup.object_ids.size() != t || soup.material_ids.size() != t)
+        throw Error("triangle soup: object and material ids must be given for every triangle");
+    for (std::size_t i = 0; i < n; ++i) {
+        const glm::vec3& p = soup.positions[i];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            throw Error("triangle soup: position " + std::to_string(i) + " is not finite");
+    }
+    for (std::size_t i = 0; i < t; ++i) {
+        for (int k = 0; k < 3; ++k)
+            if (soup.triangles[i][k] >= n)
+                throw Error("triangle soup: triangle " + std::to_string(i) + " uses vertex " +
+                            std::to_string(soup.triangles[i][k]) + " of " + std::to_string(n));
+        if (!soup.materials.empty() && soup.material_ids[i] >= soup.materials.size())
+            throw Error("triangle soup: triangle " + std::to_string(i) + " uses material " +
+                        std::to_string(soup.material_ids[i]) + " of " +
+                        std::to_string(soup.materials.size()));
+    }
+}
+
+Bounds bounds(const TriangleSoup& soup) {
+    if (soup.positions.empty()) return {};
+    Bounds b{soup.positions[0], soup.positions[0]};
+    for (const glm::vec3& p : soup.positions) {
+        b.lo = glm::min(b.lo, p);
+        b.hi = glm::max(b.hi, p);
+    }
+    return b;
+}
+
+}  // namespace baryon::raster

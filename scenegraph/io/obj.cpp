@@ -1,0 +1,542 @@
+// Wavefront OBJ through tinyobjloader. tinyobjloader parses; this file distrusts what it gets
+// back. tinyobjloader resolves relative indices but never range-checks them, silently drops a
+// quad whose position index is out of range, reads "nan" and "inf" as 0, and fills absent vertex
+// colours with white. So every index and every number is checked here, and the few facts that
+// tinyobjloader throws away (which vertices had colours, where a bad face is) are read from the
+// text itself.
+#include "scenegraph/io/obj.h"
+
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <glm/geometric.hpp>
+#include <map>
+#include <optional>
+#include <string_view>
+#include <system_error>
+#include <unordered_map>
+#include <utility>
+
+#include "raster/error.h"
+
+namespace baryon::scene {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------
+// The text, split the way tinyobjloader splits it.
+
+bool is_blank(char c) {
+    return c == ' ' || c == '\t';
+}
+
+std::string_view trim_leading_blanks(std::string_view s) {
+    while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
+    return s;
+}
+
+// True when `line` (leading blanks removed) starts with `keyword` followed by a blank, which is
+// how tinyobjloader recognises "v", "vn" and "f" lines.
+bool has_keyword(std::string_view line, std::string_view keyword) {
+    return line.size() > keyword.size() && line.starts_with(keyword) &&
+           is_blank(line[keyword.size()]);
+}
+
+// Calls `visit(line_number, line)` for each line until it returns false. Lines end at "\n",
+// "\r\n" or a lone "\r", and a line is cut at its first NUL because tinyobjloader reads each line
+// as a C string; so line numbers agree with tinyobjloader's own messages. Returns false when the
+// file cannot be opened.
+template <typename Visit>
+bool for_each_line(const fs::path& path, Visit&& visit) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    std::string chunk;
+    std::size_t line_number = 0;
+    while (std::getline(in, chunk)) {
+        std::string_view rest(chunk);
+        for (;;) {
+            const std::size_t cr = rest.find('\r');
+            std::string_view line = rest.substr(0, cr);
+            line = line.substr(0, line.find('\0'));
+            if (!visit(++line_number, line)) return true;
+            // A "\r" that is the last character of the chunk is the first half of "\r\n".
+            if (cr == std::string_view::npos || cr + 1 == rest.size()) break;
+            rest.remove_prefix(cr + 1);
+        }
+    }
+    return true;
+}
+
+// Calls `visit(word)` for each blank-separated word of `text` until it returns false.
+template <typename Visit>
+void for_each_word(std::string_view text, Visit&& visit) {
+    for (;;) {
+        text = trim_leading_blanks(text);
+        if (text.empty()) return;
+        std::size_t end = 0;
+        while (end < text.size() && !is_blank(text[end])) ++end;
+        if (!visit(text.substr(0, end))) return;
+        text.remove_prefix(end);
+    }
+}
+
+bool starts_with_ignoring_case(std::string_view s, std::string_view prefix) {
+    if (s.size() < prefix.size()) return false;
+    for (std::size_t i = 0; i < prefix.size(); ++i) {
+        const char c = s[i] >= 'A' && s[i] <= 'Z' ? static_cast<char>(s[i] - 'A' + 'a') : s[i];
+        if (c != prefix[i]) return false;
+    }
+    return true;
+}
+
+// The spellings of NaN and infinity that printf-like writers produce: "nan", "-nan(0x1)", "inf",
+// "Infinity", and MSVC's "1.#INF", "-1.#IND", "1.#QNAN". tinyobjloader reads every one of them
+// as 0 (or as 1 for "1.#INF") without a word, so they can only be caught in the text.
+bool spells_non_finite(std::string_view word) {
+    if (!word.empty() && (word.front() == '+' || word.front() == '-')) word.remove_prefix(1);
+    if (starts_with_ignoring_case(word, "nan") || starts_with_ignoring_case(word, "inf"))
+        return word.size() == 3 || word[3] == '(' || starts_with_ignoring_case(word, "infinity");
+    const std::size_t hash = word.find(".#");
+    return hash != std::string_view::npos && hash > 0;
+}
+
+struct TextFacts {
+    // Some "v" line carries six numbers, x y z r g b. tinyobjloader (with vertex colours on)
+    // reports a colour for every vertex, white where the file gave none, so only the text tells
+    // whether the file had colours at all.
+    bool has_vertex_colors = false;
+};
+
+// One cheap pass over the "v" and "vn" lines for what tinyobjloader hides: non-finite spellings
+// and whether vertices carry colours. Throws on the first non-finite spelling.
+TextFacts scan_text(const fs::path& path, const std::string& where) {
+    TextFacts facts;
+    std::size_t vertices = 0;
+    std::size_t normals = 0;
+    const bool opened = for_each_line(path, [&](std::size_t line_number, std::string_view line) {
+        line = trim_leading_blanks(line);
+        const bool vertex = has_keyword(line, "v");
+        if (!vertex && !has_keyword(line, "vn")) return true;
+        const std::size_t number = vertex ? ++vertices : ++normals;
+        int values = 0;
+        for_each_word(line.substr(vertex ? 1 : 2), [&](std::string_view word) {
+            if (word.front() == '#') return false;  // a trailing comment
+            if (spells_non_finite(word))
+                throw Error(where + ": " + (vertex ? "vertex " : "normal ") +
+                            std::to_string(number) + " (line " + std::to_string(line_number) +
+                            "): '" + std::string(word) + "' is not a finite number");
+            ++values;
+            return true;
+        });
+        if (vertex && values >= 6) facts.has_vertex_colors = true;
+        return true;
+    });
+    if (!opened) throw Error(where + ": cannot open");
+    return facts;
+}
+
+// The line of the `number`-th (1-based) line starting with `keyword`. Only for error messages.
+std::optional<std::size_t> line_of(const fs::path& path, std::string_view keyword,
+                                   std::size_t number) {
+    std::optional<std::size_t> found;
+    std::size_t seen = 0;
+    for_each_line(path, [&](std::size_t line_number, std::string_view line) {
+        if (has_keyword(trim_leading_blanks(line), keyword) && ++seen == number)
+            found = line_number;
+        return !found;
+    });
+    return found;
+}
+
+// An OBJ index as tinyobjloader reads it: atoi() (so a number too big for an int wraps), 1-based,
+// negative meaning relative to the count so far.
+int read_index(std::string_view digits) {
+    return static_cast<int>(std::strtol(std::string(digits).c_str(), nullptr, 10));
+}
+
+// Why `index` (as written) is out of range, or nothing when it is in range. Positive indices are
+// checked against the whole file, as tinyobjloader allows forward references; relative ones were
+// resolved against the count so far.
+std::optional<std::string> index_problem(int index, std::size_t so_far, std::size_t total,
+                                         const char* what, const char* plural) {
+    const bool bad = index > 0 ? static_cast<std::size_t>(index) > total
+                               : static_cast<long long>(so_far) + index < 0;
+    if (!bad) return std::nullopt;
+    std::string problem = std::string(what) + " index " + std::to_string(index) + " out of range";
+    if (index > 0) return problem + " (file has " + std::to_string(total) + " " + plural + ")";
+    return problem + " (relative to the " + std::to_string(so_far) + " " + plural + " above it)";
+}
+
+// Only on the error path: reads the file again to find the first face whose vertex or normal index
+// is out of range, and says where it is ("face 3 (line 12): vertex index 9 out of range ..."). The
+// triangles tinyobjloader returns cannot be traced back to lines, and it drops some bad faces.
+std::optional<std::string> locate_bad_face(const fs::path& path, std::size_t num_positions,
+                                           std::size_t num_normals) {
+    std::optional<std::string> found;
+    std::size_t vertices = 0;
+    std::size_t normals = 0;
+    std::size_t faces = 0;
+    for_each_line(path, [&](std::size_t line_number, std::string_view line) {
+        line = trim_leading_blanks(line);
+        if (has_keyword(line, "v")) ++vertices;
+        if (has_keyword(line, "vn")) ++normals;
+        if (!has_keyword(line, "f")) return true;
+        ++faces;
+        for_each_word(line.substr(1), [&](std::string_view corner) {
+            // "v", "v/t", "v//n" or "v/t/n"
+            std::optional<std::string> problem =
+                index_problem(read_index(corner), vertices, num_positions, "vertex", "vertices");
+            const std::size_t slash = corner.find('/');
+            const std::size_t slash2 =
+                slash == std::string_view::npos ? slash : corner.find('/', slash + 1);
+            if (!problem && slash2 != std::string_view::npos)
+                problem = index_problem(read_index(corner.substr(slash2 + 1)), normals, num_normals,
+                                        "normal", "normals");
+            if (problem)
+                found = "face " + std::to_string(faces) + " (line " + std::to_string(line_number) +
+                        "): " + *problem;
+            return !found;
+        });
+        return !found;
+    });
+    return found;
+}
+
+// ---------------------------------------------------------------------------------------------
+// What tinyobjloader says.
+
+std::vector<std::string> message_lines(const std::string& text) {
+    std::vector<std::string> lines;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        std::string_view line(text.data() + start, end - start);
+        // "Degenerated face found\n." puts its full stop at the start of the next message.
+        while (!line.empty() && (line.front() == '.' || is_blank(line.front())))
+            line.remove_prefix(1);
+        while (!line.empty() && (is_blank(line.back()) || line.back() == '\r'))
+            line.remove_suffix(1);
+        if (!line.empty()) lines.emplace_back(line);
+        start = end + 1;
+    }
+    return lines;
+}
+
+struct TinyobjNotes {
+    std::vector<std::pair<std::string, std::size_t>> warnings;  // message, times repeated
+    std::size_t degenerate_faces = 0;  // faces with fewer than 3 vertices, which it skipped
+    bool dropped_bad_face = false;     // it skipped a face whose position index is out of range
+};
+
+TinyobjNotes sort_notes(const std::string& text) {
+    TinyobjNotes notes;
+    for (std::string& line : message_lines(text)) {
+        if (line.starts_with("Degenerated face found")) {
+            ++notes.degenerate_faces;
+        } else if (line.starts_with("Face with invalid vertex index found")) {
+            notes.dropped_bad_face = true;
+        } else if (line.starts_with("Vertex indices out of bounds") ||
+                   line.starts_with("Vertex normal indices out of bounds")) {
+            // Checked here, with a better message.
+        } else {
+            auto same = std::find_if(notes.warnings.begin(), notes.warnings.end(),
+                                     [&](const auto& w) { return w.first == line; });
+            if (same == notes.warnings.end())
+                notes.warnings.emplace_back(std::move(line), 1);
+            else
+                ++same->second;
+        }
+    }
+    return notes;
+}
+
+std::string joined(const std::vector<std::string>& lines, const char* separator) {
+    std::string out;
+    for (const std::string& line : lines) out += (out.empty() ? "" : separator) + line;
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// From tinyobjloader's arrays to meshes.
+
+bool finite(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+glm::vec3 clamp_unit(const glm::vec3& c) {
+    return glm::vec3(std::clamp(c.x, 0.0f, 1.0f), std::clamp(c.y, 0.0f, 1.0f),
+                     std::clamp(c.z, 0.0f, 1.0f));
+}
+
+glm::vec3 vec3_at(const std::vector<tinyobj::real_t>& values, std::size_t i) {
+    return glm::vec3(static_cast<float>(values[3 * i]), static_cast<float>(values[3 * i + 1]),
+                     static_cast<float>(values[3 * i + 2]));
+}
+
+std::string at_line(const fs::path& path, std::string_view keyword, std::size_t number) {
+    const std::optional<std::size_t> line = line_of(path, keyword, number);
+    return line ? " (line " + std::to_string(*line) + ")" : std::string();
+}
+
+// The three floats of a .mtl colour, checked.
+glm::vec3 mtl_color(const tinyobj::real_t (&c)[3], const std::string& where,
+                    const std::string& material, const char* key) {
+    const glm::vec3 v(static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]));
+    if (!finite(v)) throw Error(where + ": material '" + material + "': " + key + " is not finite");
+    return v;
+}
+
+raster::Material to_material(const tinyobj::material_t& m, const std::string& where) {
+    raster::Material material;
+    material.name = m.name;
+    material.base_color = clamp_unit(mtl_color(m.diffuse, where, m.name, "Kd"));
+    const glm::vec3 ks = mtl_color(m.specular, where, m.name, "Ks");
+    const auto ns = static_cast<float>(m.shininess);
+    if (!std::isfinite(ns)) throw Error(where + ": material '" + m.name + "': Ns is not finite");
+    // tinyobjloader does not say which keys a material had; it starts every material at Ks 0 0 0
+    // and Ns 1. So Ns != 1 means Ns was given, and Ks counts as given when it is non-zero or comes
+    // with an Ns (exporters write the two together, and "Ks 0 0 0" there means no highlight). A
+    // material with neither keeps the defaults of raster::Material.
+    const bool has_ns = ns != 1.0f;
+    if (has_ns) material.shininess = std::clamp(ns, 1.0f, 1024.0f);
+    if (has_ns || ks != glm::vec3(0.0f))
+        material.specular = std::clamp(std::max({ks.x, ks.y, ks.z}), 0.0f, 1.0f);
+    return material;
+}
+
+struct Corner {
+    int position;
+    int normal;  // -1: none
+};
+
+// The triangles of one material, gathered from every shape.
+struct Group {
+    int material_id;  // into tinyobjloader's materials, -1 for faces without one
+    std::vector<std::array<Corner, 3>> triangles;
+};
+
+void check_openable(const fs::path& path, const std::string& where) {
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (status.type() == fs::file_type::not_found)
+        throw Error(where + ": cannot open (no such file)");
+    if (ec) throw Error(where + ": cannot open (" + ec.message() + ")");
+    if (fs::is_directory(status)) throw Error(where + ": cannot open (it is a directory)");
+    // The file is read twice (see scan_text), which a pipe or a device would not survive.
+    if (!fs::is_regular_file(status)) throw Error(where + ": cannot open (not a regular file)");
+}
+
+}  // namespace
+
+Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warnings) {
+    const std::string where = path.string();
+    check_openable(path, where);
+    const TextFacts facts = scan_text(path, where);
+
+    tinyobj::ObjReaderConfig config;
+    config.triangulate = true;
+    config.vertex_color = true;
+    // Beware: tinyobjloader splits this at ':' into several folders.
+    config.mtl_search_path = path.parent_path().string();
+    tinyobj::ObjReader reader;
+    if (!reader.ParseFromFile(path.string(), config)) {
+        const std::vector<std::string> errors = message_lines(reader.Error());
+        if (errors.empty() || errors.front().starts_with("Cannot open file"))
+            throw Error(where + ": cannot open");
+        throw Error(where + ": " + joined(errors, "; "));
+    }
+
+    const tinyobj::attrib_t& attrib = reader.GetAttrib();
+    const std::vector<tinyobj::shape_t>& shapes = reader.GetShapes();
+    const std::vector<tinyobj::material_t>& materials = reader.GetMaterials();
+    TinyobjNotes notes = sort_notes(reader.Warning() + "\n" + reader.Error());
+
+    const std::size_t num_positions = attrib.vertices.size() / 3;
+    const std::size_t num_normals = attrib.normals.size() / 3;
+    // Ranges are compared as ints, the type of tinyobjloader's indices; a count beyond INT_MAX
+    // cannot be indexed anyway.
+    const auto int_positions = static_cast<long long>(num_positions);
+    const auto int_normals = static_cast<long long>(num_normals);
+
+    // Every number, in file order.
+    for (std::size_t i = 0; i < num_positions; ++i)
+        if (!finite(vec3_at(attrib.vertices, i)))
+            throw Error(where + ": vertex " + std::to_string(i + 1) + at_line(path, "v", i + 1) +
+                        ": position is not finite");
+    const bool colors_usable = attrib.colors.size() == attrib.vertices.size();
+    bool any_non_white = false;
+    if (colors_usable) {
+        for (std::size_t i = 0; i < num_positions; ++i) {
+            const glm::vec3 c = vec3_at(attrib.colors, i);
+            if (!finite(c))
+                throw Error(where + ": vertex " + std::to_string(i + 1) +
+                            at_line(path, "v", i + 1) + ": colour is not finite");
+            any_non_white = any_non_white || c != glm::vec3(1.0f);
+        }
+    }
+    // Colours are kept when the text had them; a colour other than white also counts, in case the
+    // scan and tinyobjloader ever disagree about what a colour is. (Absent colours are white, which
+    // multiplies the base colour by 1, so a wrong "yes" costs memory, never a wrong picture.)
+    const bool keep_colors = colors_usable && (facts.has_vertex_colors || any_non_white);
+
+    std::vector<glm::vec3> unit_normals(num_normals);
+    std::vector<char> normal_usable(num_normals, 0);  // 0: zero length, so unusable
+    for (std::size_t i = 0; i < num_normals; ++i) {
+        const glm::vec3 n = vec3_at(attrib.normals, i);
+        if (!finite(n))
+            throw Error(where + ": normal " + std::to_string(i + 1) + at_line(path, "vn", i + 1) +
+                        ": not finite");
+        const float length = glm::length(n);
+        if (length > 0.0f && finite(n / length)) {
+            unit_normals[i] = n / length;
+            normal_usable[i] = 1;
+        }
+    }
+
+    // Every index; and the triangles, grouped by material in order of first use.
+    const auto fail_index = [&](const std::string& fallback) {
+        if (const auto located = locate_bad_face(path, num_positions, num_normals))
+            throw Error(where + ": " + *located);
+        throw Error(where + ": " + fallback);
+    };
+    if (notes.dropped_bad_face)
+        fail_index("a face has a vertex index out of range (file has " +
+                   std::to_string(num_positions) + " vertices)");
+    std::vector<Group> groups;
+    std::map<int, std::size_t> group_of_material;
+    std::size_t points = 0;
+    std::size_t lines = 0;
+    for (const tinyobj::shape_t& shape : shapes) {
+        points += shape.points.indices.size();
+        lines += shape.lines.num_line_vertices.size();
+        const tinyobj::mesh_t& mesh = shape.mesh;
+        std::size_t offset = 0;
+        for (std::size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
+            // Only built for a message: this loop runs once per triangle.
+            const auto place = [&] {
+                return "shape '" + shape.name + "', triangle " + std::to_string(f + 1) + ": ";
+            };
+            const std::size_t count = mesh.num_face_vertices[f];
+            if (offset + count > mesh.indices.size())
+                throw Error(where + ": " + place() + "more corners than tinyobjloader stored");
+            const int material_id = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
+            if (material_id < -1 || material_id >= static_cast<long long>(materials.size()))
+                throw Error(where + ": " + place() + "material " + std::to_string(material_id) +
+                            " out of range (" + std::to_string(materials.size()) + " materials)");
+            std::array<Corner, 3> corner{};
+            std::size_t corners = 0;
+            for (std::size_t k = 0; k < count; ++k) {
+                const tinyobj::index_t& index = mesh.indices[offset + k];
+                if (index.vertex_index < 0 || index.vertex_index >= int_positions)
+                    fail_index(place() + "vertex index " +
+                               (index.vertex_index < 0 ? std::string("before the first vertex")
+                                                       : std::to_string(index.vertex_index + 1)) +
+                               " out of range (file has " + std::to_string(num_positions) +
+                               " vertices)");
+                // -1 is "no normal"; a relative index resolving to exactly -1 looks the same, and
+                // then this corner gets a computed normal.
+                if (index.normal_index < -1 || index.normal_index >= int_normals)
+                    fail_index(place() + "normal index " + std::to_string(index.normal_index + 1) +
+                               " out of range (file has " + std::to_string(num_normals) +
+                               " normals)");
+                // tinyobjloader emits triangles only; a longer face would be fanned here.
+                const Corner c{index.vertex_index, index.normal_index};
+                if (corners < 3) {
+                    corner[corners++] = c;
+                } else {
+                    corner[1] = corner[2];
+                    corner[2] = c;
+                }
+                if (corners == 3) {
+                    auto [it, added] = group_of_material.try_emplace(material_id, groups.size());
+                    if (added) groups.push_back(Group{material_id, {}});
+                    groups[it->second].triangles.push_back(corner);
+                }
+            }
+            offset += count;
+        }
+    }
+
+    std::vector<std::string> found;  // warnings, without the file name yet
+    for (const auto& [message, times] : notes.warnings)
+        found.push_back(message + (times > 1 ? " (" + std::to_string(times) + " times)" : ""));
+    if (notes.degenerate_faces > 0 || points > 0 || lines > 0) {
+        std::vector<std::string> parts;
+        if (notes.degenerate_faces > 0)
+            parts.push_back(std::to_string(notes.degenerate_faces) +
+                            " faces with fewer than 3 vertices");
+        if (points > 0) parts.push_back(std::to_string(points) + " points");
+        if (lines > 0) parts.push_back(std::to_string(lines) + " lines");
+        found.push_back("skipped " + joined(parts, ", ") + ": only faces are drawn");
+    }
+
+    Scene scene;
+    const std::string stem = path.stem().string();
+    const NodeId root = scene.add_node(stem);
+    for (const Group& group : groups) {
+        raster::Material material = group.material_id < 0
+                                        ? raster::Material{}
+                                        : to_material(materials[group.material_id], where);
+        Mesh mesh;
+        mesh.name = stem + "/" + material.name;
+
+        // A mesh uses the file's normals only when every corner has a usable one; otherwise all
+        // of its normals are computed, so that a mesh is never half given, half computed.
+        bool given_normals = true;
+        bool some_given = false;
+        for (const auto& triangle : group.triangles)
+            for (const Corner& c : triangle) {
+                const bool usable = c.normal >= 0 && normal_usable[c.normal];
+                given_normals = given_normals && usable;
+                some_given = some_given || c.normal >= 0;
+            }
+        if (!given_normals && some_given)
+            found.push_back("mesh '" + mesh.name +
+                            "': some corners lack a usable normal, so all its normals are "
+                            "computed");
+
+        // One vertex per distinct (position, normal) pair. With computed normals the normal index
+        // is left out of the key, so corners sharing a position share one smooth normal.
+        std::unordered_map<std::uint64_t, std::uint32_t> vertex_of;
+        vertex_of.reserve(group.triangles.size() * 2);
+        mesh.triangles.reserve(group.triangles.size());
+        for (const auto& triangle : group.triangles) {
+            glm::uvec3 t;
+            for (int k = 0; k < 3; ++k) {
+                const Corner& c = triangle[k];
+                const int normal = given_normals ? c.normal : -1;
+                const std::uint64_t key = (static_cast<std::uint64_t>(c.position) << 32) |
+                                          static_cast<std::uint32_t>(normal + 1);
+                const auto next = static_cast<std::uint32_t>(mesh.positions.size());
+                auto [it, added] = vertex_of.try_emplace(key, next);
+                if (added) {
+                    const auto p = static_cast<std::size_t>(c.position);
+                    mesh.positions.push_back(vec3_at(attrib.vertices, p));
+                    if (given_normals) mesh.normals.push_back(unit_normals[c.normal]);
+                    if (keep_colors) mesh.colors.push_back(clamp_unit(vec3_at(attrib.colors, p)));
+                }
+                t[k] = it->second;
+            }
+            mesh.triangles.push_back(t);
+        }
+        if (!given_normals) mesh.normals = area_weighted_normals(mesh);
+
+        check_mesh(mesh, where);
+        mesh.material = scene.add_material(std::move(material));
+        scene.add_instance(root, scene.add_mesh(std::move(mesh)));
+    }
+    if (groups.empty()) found.push_back("contains no faces");
+
+    if (warnings)
+        for (const std::string& message : found) warnings->push_back(where + ": " + message);
+    return scene;
+}
+
+}  // namespace baryon::scene

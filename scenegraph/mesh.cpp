@@ -1,0 +1,78 @@
+#include "scenegraph/mesh.h"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+
+#include "raster/error.h"
+
+namespace baryon::scene {
+
+std::vector<glm::vec3> area_weighted_normals(const Mesh& mesh) {
+    std::vector<glm::vec3> normals(mesh.positions.size(), glm::vec3(0.0f));
+    for (const glm::uvec3& t : mesh.triangles) {
+        const glm::vec3& p1 = mesh.positions[t.x];
+        const glm::vec3& p2 = mesh.positions[t.y];
+        const glm::vec3& p3 = mesh.positions[t.z];
+        const glm::vec3 n = glm::cross(p2 - p1, p3 - p1);  // |n| = 2 * area: the weight
+        normals[t.x] += n;
+        normals[t.y] += n;
+        normals[t.z] += n;
+    }
+    for (glm::vec3& n : normals) {
+        const float length = glm::length(n);
+        n = (length > 0.0f && std::isfinite(length)) ? n / length : glm::vec3(0.0f, 0.0f, 1.0f);
+    }
+    return normals;
+}
+
+Mesh faceted(const Mesh& mesh) {
+    Mesh out;
+    out.name = mesh.name;
+    out.material = mesh.material;
+    const bool has_colors = !mesh.colors.empty();
+    out.positions.reserve(mesh.triangles.size() * 3);
+    out.normals.reserve(mesh.triangles.size() * 3);
+    out.triangles.reserve(mesh.triangles.size());
+    for (const glm::uvec3& t : mesh.triangles) {
+        const glm::vec3 p[3] = {mesh.positions[t.x], mesh.positions[t.y], mesh.positions[t.z]};
+        glm::vec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
+        const float length = glm::length(n);
+        n = length > 0.0f ? n / length : glm::vec3(0.0f, 0.0f, 1.0f);
+        const auto base = static_cast<std::uint32_t>(out.positions.size());
+        for (int k = 0; k < 3; ++k) {
+            out.positions.push_back(p[k]);
+            out.normals.push_back(n);
+            if (has_colors) out.colors.push_back(mesh.colors[t[k]]);
+        }
+        out.triangles.emplace_back(base, base + 1, base + 2);
+    }
+    return out;
+}
+
+namespace {
+bool finite(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+}  // namespace
+
+void check_mesh(const Mesh& mesh, const std::string& where) {
+    const std::size_t n = mesh.positions.size();
+    if (!mesh.normals.empty() && mesh.normals.size() != n)
+        throw Error(where + ": mesh '" + mesh.name + "' has " + std::to_string(mesh.normals.size()) +
+                    " normals for " + std::to_string(n) + " positions");
+    if (!mesh.colors.empty() && mesh.colors.size() != n)
+        throw Error(where + ": mesh '" + mesh.name + "' has " + std::to_string(mesh.colors.size()) +
+                    " colours for " + std::to_string(n) + " positions");
+    for (std::size_t i = 0; i < n; ++i)
+        if (!finite(mesh.positions[i]))
+            throw Error(where + ": mesh '" + mesh.name + "': position " + std::to_string(i) +
+                        " is not finite");
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        for (int k = 0; k < 3; ++k)
+            if (mesh.triangles[t][k] >= n)
+                throw Error(where + ": mesh '" + mesh.name + "': triangle " + std::to_string(t) +
+                            " uses vertex " + std::to_string(mesh.triangles[t][k]) + " of " +
+                            std::to_string(n));
+}
+
+}  // namespace baryon::scene

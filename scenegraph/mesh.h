@@ -1,0 +1,36 @@
+// A mesh in its own model space, stored once and shared by every node that instances it.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <string>
+#include <vector>
+
+namespace baryon::scene {
+
+struct Mesh {
+    std::string name;
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;  // rendering normals: empty, or one unit vector per position
+    std::vector<glm::vec3> colors;   // empty, or one per position; multiplies the base colour
+    std::vector<glm::uvec3> triangles;  // counter-clockwise seen from outside
+    std::uint32_t material = 0;         // index into Scene::materials
+
+    std::size_t vertex_count() const { return positions.size(); }
+    std::size_t triangle_count() const { return triangles.size(); }
+};
+
+// Area-weighted vertex normals: each triangle adds its unnormalised geometric normal
+// (p2-p1)x(p3-p1), whose length is twice its area, to its three vertices. A vertex that only
+// touches degenerate triangles gets +Z rather than a NaN.
+std::vector<glm::vec3> area_weighted_normals(const Mesh& mesh);
+
+// The same surface with no shared vertices: every triangle gets its own three corners, each
+// carrying the triangle's geometric normal, so smooth shading shows the facets.
+Mesh faceted(const Mesh& mesh);
+
+// Throws baryon::Error naming `where` (a file, a mesh) when indices, attribute sizes or
+// positions are invalid.
+void check_mesh(const Mesh& mesh, const std::string& where);
+
+}  // namespace baryon::scene

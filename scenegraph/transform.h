@@ -1,0 +1,60 @@
+// An affine transform that knows what it is applied to (as pbrt's Transform does): positions by
+// the whole matrix M, directions by its linear part M_L, normals by M_L^-T. M^-1 is computed once,
+// when M is built; a singular M is recorded instead of turning into NaNs downstream.
+#pragma once
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+namespace baryon::scene {
+
+class Transform {
+public:
+    Transform();  // identity
+    explicit Transform(const glm::mat4& matrix);
+
+    static Transform translate(const glm::vec3& t);
+    static Transform scale(const glm::vec3& s);
+    static Transform rotate(float radians, const glm::vec3& axis);
+    // M = T * R * S, the order glTF and every DCC tool use.
+    static Transform from_trs(const glm::vec3& t, const glm::quat& r, const glm::vec3& s);
+
+    const glm::mat4& matrix() const { return m_; }
+    // M^-1; only meaningful when !is_singular().
+    const glm::mat4& inverse_matrix() const { return m_inv_; }
+    glm::mat3 linear() const { return glm::mat3(m_); }
+    // M_L^-T as sign(det M_L) * cof(M_L): equal to the inverse transpose up to a positive
+    // factor, and still defined when M_L is singular.
+    const glm::mat3& normal_matrix() const { return normal_; }
+
+    glm::vec3 point(const glm::vec3& p) const { return glm::vec3(m_ * glm::vec4(p, 1.0f)); }
+    glm::vec3 direction(const glm::vec3& v) const { return glm::mat3(m_) * v; }
+    // Not renormalised: callers that need a unit normal normalise (the length carries no
+    // meaning because of the cofactor scaling).
+    glm::vec3 normal(const glm::vec3& n) const { return normal_ * n; }
+
+    float determinant() const { return det_; }
+    bool is_singular() const { return singular_; }
+    // det(M_L) < 0: a mirror. Triangle winding must be flipped to keep faces outward.
+    bool flips_handedness() const { return det_ < 0.0f; }
+
+    // Throws baryon::Error when singular.
+    Transform inverse() const;
+
+    Transform operator*(const Transform& rhs) const { return Transform(m_ * rhs.m_); }
+
+private:
+    glm::mat4 m_;
+    glm::mat4 m_inv_;
+    glm::mat3 normal_;
+    float det_;
+    bool singular_;
+};
+
+// cof(A): the matrix whose columns are a1 x a2, a2 x a0, a0 x a1 for the columns a0, a1, a2 of
+// A; equals det(A) * A^-T whenever A is invertible.
+glm::mat3 cofactor(const glm::mat3& a);
+
+}  // namespace baryon::scene
