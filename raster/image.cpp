@@ -1,5 +1,6 @@
 #include "raster/image.h"
 
+#include <stb_image.h>
 #include <stb_image_write.h>
 
 #include <cerrno>
@@ -27,6 +28,16 @@ std::vector<std::uint8_t> encode_png(const Image& image) {
     return bytes;
 }
 
+Image read_png(const std::filesystem::path& path) {
+    int w = 0, h = 0, channels = 0;
+    unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 3);
+    if (!data) throw Error(path.string() + ": cannot read image: " + stbi_failure_reason());
+    Image image(w, h);
+    std::memcpy(image.pixels.data(), data, image.pixels.size());
+    stbi_image_free(data);
+    return image;
+}
+
 void write_png(const Image& image, const std::filesystem::path& path) {
     const std::vector<std::uint8_t> bytes = encode_png(image);
     std::filesystem::path dir = path.parent_path();
@@ -36,8 +47,11 @@ void write_png(const Image& image, const std::filesystem::path& path) {
         throw Error(path.string() + ": folder " + dir.string() + " does not exist");
 
     std::random_device entropy;
-    const std::filesystem::path temp =
-        dir / ("." + path.filename().string() + "." + std::to_string(entropy()) + ".tmp");
+    // A hidden name beside the target, so the rename stays within one file system.
+    std::string name = path.filename().string();
+    name.insert(name.begin(), '.');
+    name += '.' + std::to_string(entropy()) + ".tmp";
+    const std::filesystem::path temp = dir / name;
     std::FILE* f = std::fopen(temp.c_str(), "wbx");
     if (!f) throw Error(path.string() + ": cannot write: " + std::strerror(errno));
     const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();

@@ -34,6 +34,9 @@ inline std::uint8_t to_byte(float v) {
 // Encodes the image as PNG into memory.
 std::vector<std::uint8_t> encode_png(const Image& image);
 
+// Reads a PNG (or any image stb_image reads) as 8-bit RGB. Throws baryon::Error naming the path.
+Image read_png(const std::filesystem::path& path);
+
 // Writes the PNG to a temporary file beside `path` and renames it into place, so a failure never
 // leaves a partial or stale file behind. Throws baryon::Error naming the path.
 void write_png(const Image& image, const std::filesystem::path& path);

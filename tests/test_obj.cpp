@@ -293,11 +293,16 @@ TEST_CASE("a face index past the last vertex is an error naming the file, face a
         CHECK(contains(message, file.string()));
         CHECK(contains(message, "vertex index 9 out of range"));
     }
+    SUBCASE("with \\r\\n and lone \\r line endings, counted as tinyobjloader counts them") {
+        const fs::path file =
+            dir.write("crlf.obj", "v 0 0 0\r\nv 1 0 0\rv 1 1 0\r\n\r\nf 1 2 3\rf 1 2 7\r\n");
+        CHECK(contains(error_of([&] { load_obj(file); }), "face 2 (line 6)"));
+    }
     SUBCASE("a normal index") {
         const fs::path file = dir.write("normal_past.obj", eight + "vn 0 0 1\nf 1//1 2//1 3//2\n");
         const std::string message = error_of([&] { load_obj(file); });
         CHECK(contains(message, file.string()));
-        CHECK(contains(message, "normal index 2 out of range (file has 1 normals)"));
+        CHECK(contains(message, "normal index 2 out of range (file has 1 normal)"));
     }
 }
 
@@ -352,6 +357,14 @@ TEST_CASE("NaN and infinite numbers are errors naming the file and the vertex") 
     }
 }
 
+TEST_CASE("a trailing comment on a vertex line is neither a colour nor a NaN") {
+    TempDir dir;
+    const Scene scene =
+        load_obj(dir.write("comment.obj", "v 0 0 0 # info: nan inf\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));
+    REQUIRE(scene.meshes.size() == 1);
+    CHECK(scene.meshes[0].colors.empty());
+}
+
 TEST_CASE("a missing file, or a folder, is an error naming it") {
     TempDir dir;
     const fs::path missing = dir.path() / "missing.obj";
@@ -391,9 +404,7 @@ TEST_CASE("points and lines alone give no meshes and one warning with their coun
     for (const std::string& w : warnings)
         if (contains(w, "skipped")) {
             ++skipped;
-            CHECK(contains(w, "1 faces with fewer than 3 vertices"));
-            CHECK(contains(w, "3 points"));
-            CHECK(contains(w, "2 lines"));
+            CHECK(contains(w, "skipped 1 face with fewer than 3 vertices, 3 points and 2 lines"));
         }
     CHECK(skipped == 1);
 }

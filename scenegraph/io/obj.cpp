@@ -160,17 +160,22 @@ int read_index(std::string_view digits) {
     return static_cast<int>(std::strtol(std::string(digits).c_str(), nullptr, 10));
 }
 
+// "1 vertex", "8 vertices".
+std::string counted(std::size_t n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
 // Why `index` (as written) is out of range, or nothing when it is in range. Positive indices are
 // checked against the whole file, as tinyobjloader allows forward references; relative ones were
 // resolved against the count so far.
 std::optional<std::string> index_problem(int index, std::size_t so_far, std::size_t total,
-                                         const char* what, const char* plural) {
+                                         const char* what, const char* many) {
     const bool bad = index > 0 ? static_cast<std::size_t>(index) > total
                                : static_cast<long long>(so_far) + index < 0;
     if (!bad) return std::nullopt;
     std::string problem = std::string(what) + " index " + std::to_string(index) + " out of range";
-    if (index > 0) return problem + " (file has " + std::to_string(total) + " " + plural + ")";
-    return problem + " (relative to the " + std::to_string(so_far) + " " + plural + " above it)";
+    if (index > 0) return problem + " (file has " + counted(total, what, many) + ")";
+    return problem + " (relative to the " + counted(so_far, what, many) + " above it)";
 }
 
 // Only on the error path: reads the file again to find the first face whose vertex or normal index
@@ -356,7 +361,7 @@ Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warn
     const tinyobj::attrib_t& attrib = reader.GetAttrib();
     const std::vector<tinyobj::shape_t>& shapes = reader.GetShapes();
     const std::vector<tinyobj::material_t>& materials = reader.GetMaterials();
-    TinyobjNotes notes = sort_notes(reader.Warning() + "\n" + reader.Error());
+    const TinyobjNotes notes = sort_notes(reader.Warning() + "\n" + reader.Error());
 
     const std::size_t num_positions = attrib.vertices.size() / 3;
     const std::size_t num_normals = attrib.normals.size() / 3;
@@ -408,7 +413,7 @@ Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warn
     };
     if (notes.dropped_bad_face)
         fail_index("a face has a vertex index out of range (file has " +
-                   std::to_string(num_positions) + " vertices)");
+                   counted(num_positions, "vertex", "vertices") + ")");
     std::vector<Group> groups;
     std::map<int, std::size_t> group_of_material;
     std::size_t points = 0;
@@ -435,17 +440,21 @@ Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warn
             for (std::size_t k = 0; k < count; ++k) {
                 const tinyobj::index_t& index = mesh.indices[offset + k];
                 if (index.vertex_index < 0 || index.vertex_index >= int_positions)
-                    fail_index(place() + "vertex index " +
-                               (index.vertex_index < 0 ? std::string("before the first vertex")
-                                                       : std::to_string(index.vertex_index + 1)) +
-                               " out of range (file has " + std::to_string(num_positions) +
-                               " vertices)");
+                    fail_index(place() +
+                               (index.vertex_index < 0
+                                    ? std::string("a relative vertex index reaches before the "
+                                                  "first vertex")
+                                    : "vertex index " + std::to_string(index.vertex_index + 1) +
+                                          " out of range (file has " +
+                                          counted(num_positions, "vertex", "vertices") + ")"));
                 // -1 is "no normal"; a relative index resolving to exactly -1 looks the same, and
                 // then this corner gets a computed normal.
-                if (index.normal_index < -1 || index.normal_index >= int_normals)
+                if (index.normal_index < -1)
+                    fail_index(place() + "a relative normal index reaches before the first normal");
+                if (index.normal_index >= int_normals)
                     fail_index(place() + "normal index " + std::to_string(index.normal_index + 1) +
-                               " out of range (file has " + std::to_string(num_normals) +
-                               " normals)");
+                               " out of range (file has " +
+                               counted(num_normals, "normal", "normals") + ")");
                 // tinyobjloader emits triangles only; a longer face would be fanned here.
                 const Corner c{index.vertex_index, index.normal_index};
                 if (corners < 3) {
@@ -470,11 +479,14 @@ Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warn
     if (notes.degenerate_faces > 0 || points > 0 || lines > 0) {
         std::vector<std::string> parts;
         if (notes.degenerate_faces > 0)
-            parts.push_back(std::to_string(notes.degenerate_faces) +
-                            " faces with fewer than 3 vertices");
-        if (points > 0) parts.push_back(std::to_string(points) + " points");
-        if (lines > 0) parts.push_back(std::to_string(lines) + " lines");
-        found.push_back("skipped " + joined(parts, ", ") + ": only faces are drawn");
+            parts.push_back(counted(notes.degenerate_faces, "face", "faces") +
+                            " with fewer than 3 vertices");
+        if (points > 0) parts.push_back(counted(points, "point", "points"));
+        if (lines > 0) parts.push_back(counted(lines, "line", "lines"));
+        std::string list = parts.back();
+        if (parts.size() > 1)
+            list = joined({parts.begin(), parts.end() - 1}, ", ") + " and " + list;
+        found.push_back("skipped " + list + ": only faces are drawn");
     }
 
     Scene scene;

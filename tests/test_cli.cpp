@@ -1,0 +1,155 @@
+// The command line as a user meets it: the default scene renders, every error exits with the
+// right code and leaves no file behind.
+#include <doctest/doctest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "raster/image.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::path(BARYON_TEST_TMP) / "cli";
+    fs::create_directories(dir);
+    const fs::path p = dir / name;
+    fs::remove_all(p);
+    return p;
+}
+
+struct Result {
+    int code;
+    std::string err;
+};
+
+Result run_baryon(const std::string& args) {
+    const fs::path err = scratch("stderr.txt");
+    const std::string command = std::string(BARYON_EXE) + " " + args + " >/dev/null 2>" + err.string();
+    const int status = std::system(command.c_str());
+    std::ifstream in(err);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, text};
+}
+
+fs::path write_file(const std::string& name, const std::string& content) {
+    const fs::path p = scratch(name);
+    std::ofstream(p) << content;
+    return p;
+}
+
+const char* const kCube = R"(v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0
+v 0 0 1
+v 1 0 1
+v 1 1 1
+v 0 1 1
+f 1 4 3 2
+f 5 6 7 8
+f 1 2 6 5
+f 4 8 7 3
+f 1 5 8 4
+f 2 3 7 6
+)";
+
+}  // namespace
+
+TEST_CASE("the default scene renders a non-trivial PNG") {
+    const fs::path out = scratch("default.png");
+    const Result r = run_baryon("render --size 320x240 -o " + out.string());
+    REQUIRE(r.code == 0);
+    const baryon::raster::Image image = baryon::raster::read_png(out);
+    CHECK(image.width == 320);
+    CHECK(image.height == 240);
+    std::set<int> colours;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const std::uint8_t* p = image.at(x, y);
+            colours.insert(p[0] << 16 | p[1] << 8 | p[2]);
+        }
+    CHECK(colours.size() > 500);  // shaded surfaces, not a flat fill
+}
+
+TEST_CASE("an OBJ file renders in every shading mode") {
+    const fs::path obj = write_file("cube.obj", kCube);
+    for (const char* mode : {"flat", "gouraud", "phong", "unlit"}) {
+        const fs::path out = scratch(std::string("cube_") + mode + ".png");
+        CHECK(run_baryon("render " + obj.string() + " --shading " + mode + " --size 64x48 -o " +
+                     out.string())
+                  .code == 0);
+        CHECK(fs::exists(out));
+    }
+}
+
+TEST_CASE("help and version exit 0") {
+    CHECK(run_baryon("--help").code == 0);
+    CHECK(run_baryon("render --help").code == 0);
+    CHECK(run_baryon("--version").code == 0);
+}
+
+TEST_CASE("bad usage exits 2 and writes nothing") {
+    const fs::path out = scratch("usage.png");
+    for (const std::string args :
+         {"render --frobnicate", "render --fov abc", "render --fov 200", "render --size 0x5",
+          "render --size 12", "render --size 10x10x10", "render --eye 1,2", "render --eye 1,2,nan",
+          "render --threads 0", "render --shading glossy", "render --light 0,0,0",
+          "explode", "render a.obj b.obj", "render --cull-backfaces=yes"}) {
+        CAPTURE(args);
+        const Result r = run_baryon(args + " -o " + out.string());
+        CHECK(r.code == 2);
+        CHECK(r.err.find("baryon:") != std::string::npos);
+        CHECK_FALSE(fs::exists(out));
+    }
+    CHECK(run_baryon("").code == 2);
+    CHECK(run_baryon("render -o").code == 2);
+}
+
+TEST_CASE("bad input exits 1 with a message naming the file, and writes nothing") {
+    const fs::path out = scratch("input.png");
+    const fs::path out_of_range = write_file("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+    const fs::path negative = write_file("negative.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -7\n");
+    const fs::path nan = write_file("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+    const fs::path inf = write_file("inf.obj", "v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n");
+    const fs::path gltf = write_file("scene.gltf", "{}");
+    for (const fs::path& file : {out_of_range, negative, nan, inf, gltf,
+                                 scratch("does-not-exist.obj")}) {
+        CAPTURE(file);
+        const Result r = run_baryon("render " + file.string() + " -o " + out.string());
+        CHECK(r.code == 1);
+        CHECK(r.err.find("baryon: error: ") != std::string::npos);
+        CHECK(r.err.find(file.filename().string()) != std::string::npos);
+        CHECK_FALSE(fs::exists(out));
+    }
+}
+
+TEST_CASE("an unwritable output exits 1 and leaves no temporary file") {
+    const fs::path dir = scratch("missing-folder");
+    const Result r = run_baryon("render --size 16x16 -o " + (dir / "x.png").string());
+    CHECK(r.code == 1);
+    CHECK_FALSE(fs::exists(dir));
+    // A failed write into an existing folder leaves nothing behind either: the target is a
+    // folder, so the rename fails after the temporary file was written.
+    const fs::path folder = scratch("target-is-folder");
+    fs::create_directories(folder / "x.png");
+    CHECK(run_baryon("render --size 16x16 -o " + (folder / "x.png").string()).code == 1);
+    std::size_t entries = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(folder)) ++entries;
+    CHECK(entries == 1);
+}
+
+TEST_CASE("the output never overwrites the input scene") {
+    const fs::path obj = write_file("self.obj", kCube);
+    CHECK(run_baryon("render " + obj.string() + " -o " + obj.string()).code == 1);
+    std::ifstream in(obj);
+    std::string first;
+    std::getline(in, first);
+    CHECK(first == "v 0 0 0");
+}
