@@ -12,7 +12,7 @@
 namespace baryon::cli {
 
 class UsageError : public std::runtime_error {
-public:
+  public:
     explicit UsageError(const std::string& message) : std::runtime_error(message) {}
 };
 
@@ -20,11 +20,10 @@ float parse_float(const std::string& flag, const std::string& text);
 int parse_int(const std::string& flag, const std::string& text);
 glm::vec3 parse_vec3(const std::string& flag, const std::string& text);
 // "WxH", both in 1..max.
-void parse_size(const std::string& flag, const std::string& text, int max, int& width,
-                int& height);
+void parse_size(const std::string& flag, const std::string& text, int max, int& width, int& height);
 
 class Args {
-public:
+  public:
     explicit Args(std::vector<std::string> args) : args_(std::move(args)) {}
 
     bool done() const { return index_ >= args_.size(); }
@@ -35,7 +34,7 @@ public:
     // Throws if the flag just returned came with "=value" but takes none.
     void no_value(const std::string& flag) const;
 
-private:
+  private:
     std::vector<std::string> args_;
     std::size_t index_ = 0;
     std::optional<std::string> inline_value_;

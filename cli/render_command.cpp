@@ -167,7 +167,8 @@ int render_command(const std::vector<std::string>& argv) {
 
     const raster::Bounds box = raster::bounds(flat.soup);
     const float aspect = float(r.options.width) / float(r.options.height);
-    const raster::Camera camera = raster::choose_camera(scene.camera, box.lo, box.hi, aspect, r.camera);
+    const raster::Camera camera =
+        raster::choose_camera(scene.camera, box.lo, box.hi, aspect, r.camera);
 
     raster::Renderer renderer(r.options.threads);
     raster::Image image;

@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
         const scene::MeshId mesh = s.add_mesh(std::move(sphere));
         for (int i = 0; i < 4; ++i)
             for (int j = 0; j < 4; ++j) {
-                const glm::vec3 stretch(1.0f + 0.4f * i, 1.0f + 0.4f * j, (i + j == 3) ? -1.0f : 1.0f);
+                const glm::vec3 stretch(1.0f + 0.4f * i, 1.0f + 0.4f * j,
+                                        (i + j == 3) ? -1.0f : 1.0f);
                 const auto node = s.add_node(
                     "sphere_" + std::to_string(i) + "_" + std::to_string(j),
                     scene::LocalTransform::from_trs({i * 1.5f - 2.25f, j * 1.5f - 2.25f, 0.0f},

@@ -9,7 +9,9 @@
 
 namespace baryon::raster {
 
-glm::mat4 Camera::view_from_world() const { return glm::lookAt(eye, target, up); }
+glm::mat4 Camera::view_from_world() const {
+    return glm::lookAt(eye, target, up);
+}
 
 glm::mat4 Camera::clip_from_view(float aspect) const {
     if (projection == Projection::orthographic) {
@@ -60,12 +62,24 @@ Camera frame_bounds(const glm::vec3& lo, const glm::vec3& hi, float aspect, floa
     Camera camera;
     camera.fov_y_degrees = fov_y_degrees;
     const glm::vec3 centre = 0.5f * (lo + hi);
-    const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
-    // The narrower of the two fields of view decides how far back the sphere fits.
-    const float half_fov_y = glm::radians(fov_y_degrees) * 0.5f;
-    const float half_fov_x = std::atan(std::tan(half_fov_y) * aspect);
-    const float distance = radius / std::sin(std::min(half_fov_y, half_fov_x)) * 1.05f;
     const glm::vec3 direction = glm::normalize(glm::vec3(0.55f, 0.45f, 1.0f));
+    const glm::vec3 forward = -direction;
+    const glm::vec3 right = glm::normalize(glm::cross(forward, camera.up));
+    const glm::vec3 up = glm::cross(right, forward);
+    const float tan_y = std::tan(glm::radians(fov_y_degrees) * 0.5f);
+    const float tan_x = tan_y * aspect;
+    // The smallest distance from the centre at which all eight corners of the box project
+    // inside the field of view: corner c at depth D + c.forward must satisfy
+    // |c.right| <= tan_x * depth and |c.up| <= tan_y * depth.
+    float distance = 1e-3f;
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+        const glm::vec3 c = corner - centre;
+        const float along = glm::dot(c, forward);
+        distance = std::max(distance, std::abs(glm::dot(c, right)) / tan_x - along);
+        distance = std::max(distance, std::abs(glm::dot(c, up)) / tan_y - along);
+    }
+    distance *= 1.08f;  // a margin around the object
     camera.target = centre;
     camera.eye = centre + direction * distance;
     fit_near_far(camera, lo, hi);

@@ -22,7 +22,9 @@ struct Camera {
 
     glm::mat4 view_from_world() const;
     glm::mat4 clip_from_view(float aspect) const;
-    glm::mat4 clip_from_world(float aspect) const { return clip_from_view(aspect) * view_from_world(); }
+    glm::mat4 clip_from_world(float aspect) const {
+        return clip_from_view(aspect) * view_from_world();
+    }
 };
 
 // Throws baryon::Error when the camera cannot form an image: eye == target, up parallel to the
@@ -33,8 +35,8 @@ void check_camera(const Camera& camera);
 // kept > 0 and above a small fraction of far, so depth precision stays usable).
 void fit_near_far(Camera& camera, const glm::vec3& lo, const glm::vec3& hi);
 
-// A camera that looks at the box [lo, hi] from the front-right-above, far enough back that the
-// box's bounding sphere fits the vertical and horizontal field of view, with near/far around it.
+// A camera that looks at the centre of the box [lo, hi] from the front-right-above, just far
+// enough back that all eight corners of the box are in view, with near/far fitted around it.
 Camera frame_bounds(const glm::vec3& lo, const glm::vec3& hi, float aspect,
                     float fov_y_degrees = 45.0f);
 

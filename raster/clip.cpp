@@ -11,12 +11,18 @@ constexpr int kPlaneCount = 6;
 // Signed distance to plane `i`; >= 0 is inside.
 float distance(const glm::vec4& v, int i, const ClipVolume& vol) {
     switch (i) {
-        case 0: return v.z + v.w;  // near
-        case 1: return v.w - v.z;  // far
-        case 2: return vol.guard_x * v.w + v.x;
-        case 3: return vol.guard_x * v.w - v.x;
-        case 4: return vol.guard_y * v.w + v.y;
-        default: return vol.guard_y * v.w - v.y;
+        case 0:
+            return v.z + v.w;  // near
+        case 1:
+            return v.w - v.z;  // far
+        case 2:
+            return vol.guard_x * v.w + v.x;
+        case 3:
+            return vol.guard_x * v.w - v.x;
+        case 4:
+            return vol.guard_y * v.w + v.y;
+        default:
+            return vol.guard_y * v.w - v.y;
     }
 }
 

@@ -14,7 +14,7 @@
 namespace baryon::raster {
 
 class ThreadPool {
-public:
+  public:
     // `threads` <= 0 means one per hardware thread.
     explicit ThreadPool(int threads = 0);
     ~ThreadPool();
@@ -27,7 +27,7 @@ public:
     // Tasks must not throw.
     void parallel_for(std::size_t count, const std::function<void(std::size_t)>& task);
 
-private:
+  private:
     void worker_loop();
     void run_tasks();
 

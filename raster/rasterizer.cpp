@@ -79,7 +79,7 @@ struct Renderer::Impl {
     FrameStats stats;
     std::vector<glm::vec4> clip;
     std::vector<Chunk> chunks;
-    std::vector<glm::vec3> lit;            // flat and gouraud: three lit corners per triangle
+    std::vector<glm::vec3> lit;             // flat and gouraud: three lit corners per triangle
     std::vector<std::uint8_t> back_facing;  // per soup triangle, from its screen orientation
 
     void vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world);
@@ -131,8 +131,7 @@ void Renderer::Impl::light_triangle(std::uint32_t t, const FrameInputs& in, Shad
 }
 
 void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t last,
-                                 const FrameInputs& in, const RenderOptions& options,
-                                 int tiles_x) {
+                                 const FrameInputs& in, const RenderOptions& options, int tiles_x) {
     chunk.triangles.clear();
     chunk.source.clear();
     for (auto& bin : chunk.bins) bin.clear();
@@ -179,7 +178,8 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
             chunk.source.push_back(static_cast<std::uint32_t>(t));
             any = true;
         }
-        if (any && needs_lighting) light_triangle(static_cast<std::uint32_t>(t), in, options.shading);
+        if (any && needs_lighting)
+            light_triangle(static_cast<std::uint32_t>(t), in, options.shading);
     }
 }
 
@@ -213,8 +213,8 @@ void Renderer::Impl::shade_tile(const FrameInputs& in, int x0, int y0, int x1, i
             const Material& m = in.material(t);
             glm::vec3 albedo = m.base_color;
             if (!soup.colors.empty())
-                albedo *= b.x * soup.colors[idx.x] + b.y * soup.colors[idx.y] +
-                          b.z * soup.colors[idx.z];
+                albedo *=
+                    b.x * soup.colors[idx.x] + b.y * soup.colors[idx.y] + b.z * soup.colors[idx.z];
             if constexpr (mode == ShadingMode::unlit) {
                 write_color(px, albedo);
                 continue;
@@ -237,9 +237,15 @@ void Renderer::Impl::shade_tile(const FrameInputs& in, int x0, int y0, int x1, i
 Renderer::Renderer(int threads) : impl_(std::make_unique<Impl>(threads)) {}
 Renderer::~Renderer() = default;
 
-const VisibilityBuffer& Renderer::visibility() const { return impl_->visibility; }
-const FrameStats& Renderer::stats() const { return impl_->stats; }
-int Renderer::threads() const { return impl_->pool.size(); }
+const VisibilityBuffer& Renderer::visibility() const {
+    return impl_->visibility;
+}
+const FrameStats& Renderer::stats() const {
+    return impl_->stats;
+}
+int Renderer::threads() const {
+    return impl_->pool.size();
+}
 
 void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Lighting& lighting,
                       const RenderOptions& options, Image& out) {

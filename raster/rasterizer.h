@@ -45,7 +45,7 @@ struct FrameStats {
 // Owns the worker threads and the per-frame buffers, so that rendering many frames allocates
 // nothing after the first.
 class Renderer {
-public:
+  public:
     explicit Renderer(int threads = 0);
     ~Renderer();
     Renderer(const Renderer&) = delete;
@@ -61,7 +61,7 @@ public:
     const FrameStats& stats() const;
     int threads() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

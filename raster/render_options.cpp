@@ -8,17 +8,21 @@ namespace baryon::raster {
 
 const char* to_string(ShadingMode mode) {
     switch (mode) {
-        case ShadingMode::flat: return "flat";
-        case ShadingMode::gouraud: return "gouraud";
-        case ShadingMode::phong: return "phong";
-        case ShadingMode::unlit: return "unlit";
+        case ShadingMode::flat:
+            return "flat";
+        case ShadingMode::gouraud:
+            return "gouraud";
+        case ShadingMode::phong:
+            return "phong";
+        case ShadingMode::unlit:
+            return "unlit";
     }
     return "?";
 }
 
 std::optional<ShadingMode> parse_shading_mode(const std::string& name) {
-    for (ShadingMode m : {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong,
-                          ShadingMode::unlit})
+    for (ShadingMode m :
+         {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong, ShadingMode::unlit})
         if (name == to_string(m)) return m;
     return std::nullopt;
 }

@@ -16,7 +16,9 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) {
 // With y pointing down and positive orientation, the interior lies to the right of each edge
 // a -> b when walking it. A top edge is horizontal with the interior below: it runs towards +x.
 // A left edge has the interior to its right while going up the screen: it runs towards -y.
-bool is_top_left(std::int64_t dx, std::int64_t dy) { return (dy == 0 && dx > 0) || dy < 0; }
+bool is_top_left(std::int64_t dx, std::int64_t dy) {
+    return (dy == 0 && dx > 0) || dy < 0;
+}
 
 }  // namespace
 
@@ -62,8 +64,10 @@ bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_
     const std::int64_t hi_x = std::max({x[0], x[1], x[2]});
     const std::int64_t lo_y = std::min({y[0], y[1], y[2]});
     const std::int64_t hi_y = std::max({y[0], y[1], y[2]});
-    out.min_x = int(std::max<std::int64_t>(0, floor_div(lo_x - half + kSubpixelScale - 1, kSubpixelScale)));
-    out.min_y = int(std::max<std::int64_t>(0, floor_div(lo_y - half + kSubpixelScale - 1, kSubpixelScale)));
+    out.min_x =
+        int(std::max<std::int64_t>(0, floor_div(lo_x - half + kSubpixelScale - 1, kSubpixelScale)));
+    out.min_y =
+        int(std::max<std::int64_t>(0, floor_div(lo_y - half + kSubpixelScale - 1, kSubpixelScale)));
     out.max_x = int(std::min<std::int64_t>(width - 1, floor_div(hi_x - half, kSubpixelScale)));
     out.max_y = int(std::min<std::int64_t>(height - 1, floor_div(hi_y - half, kSubpixelScale)));
     if (out.min_x > out.max_x || out.min_y > out.max_y) return false;

@@ -23,13 +23,13 @@ struct EdgeFunction {
 };
 
 struct ScreenTriangle {
-    EdgeFunction edge[3];     // edge[i] is the edge opposite vertex i (it weighs vertex i)
-    std::int64_t bias[3];     // 1 where the edge is not top-left: E + bias is the true value
-    std::int64_t area2 = 0;   // twice the area in fixed-point units, > 0
+    EdgeFunction edge[3];    // edge[i] is the edge opposite vertex i (it weighs vertex i)
+    std::int64_t bias[3];    // 1 where the edge is not top-left: E + bias is the true value
+    std::int64_t area2 = 0;  // twice the area in fixed-point units, > 0
     int min_x = 0, min_y = 0, max_x = -1, max_y = -1;  // covered pixels, inclusive, in viewport
-    float z_origin = 0.0f;    // window depth at the centre of pixel (min_x, min_y)
+    float z_origin = 0.0f;           // window depth at the centre of pixel (min_x, min_y)
     float z_dx = 0.0f, z_dy = 0.0f;  // depth change per pixel step
-    bool back_facing = false; // clockwise on screen, i.e. seen from behind its geometric normal
+    bool back_facing = false;  // clockwise on screen, i.e. seen from behind its geometric normal
 };
 
 // The fixed-point coordinate of the centre of pixel `i`.

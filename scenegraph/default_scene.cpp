@@ -53,13 +53,13 @@ Scene make_default_scene(const RobotArmPose& pose) {
     const NodeId robot = s.add_node("robot", LocalTransform::from_trs({-0.8f, 0.0f, -0.4f}));
     const NodeId base =
         s.add_node("base", LocalTransform::from_trs({}, about(pose.base_yaw_degrees, y)), robot);
-    s.add_instance(s.add_node("base_shape",
-                              LocalTransform::from_trs({0, 0.25f, 0}, {1, 0, 0, 0},
-                                                       {0.9f, 0.5f, 0.9f}),
-                              base),
-                   pedestal);
-    const NodeId lower = s.add_node(
-        "lower_arm", LocalTransform::from_trs({0, 0.5f, 0}, about(-pose.shoulder_degrees, z)), base);
+    s.add_instance(
+        s.add_node("base_shape",
+                   LocalTransform::from_trs({0, 0.25f, 0}, {1, 0, 0, 0}, {0.9f, 0.5f, 0.9f}), base),
+        pedestal);
+    const NodeId lower =
+        s.add_node("lower_arm",
+                   LocalTransform::from_trs({0, 0.5f, 0}, about(-pose.shoulder_degrees, z)), base);
     s.add_instance(s.add_node("lower_arm_shape",
                               LocalTransform::from_trs({0, lower_length / 2, 0}, {1, 0, 0, 0},
                                                        {0.36f, lower_length, 0.36f}),
@@ -69,8 +69,8 @@ Scene make_default_scene(const RobotArmPose& pose) {
                               LocalTransform::from_trs({}, {1, 0, 0, 0}, glm::vec3(0.3f)), lower),
                    joint);
     const NodeId upper = s.add_node(
-        "upper_arm",
-        LocalTransform::from_trs({0, lower_length, 0}, about(-pose.elbow_degrees, z)), lower);
+        "upper_arm", LocalTransform::from_trs({0, lower_length, 0}, about(-pose.elbow_degrees, z)),
+        lower);
     s.add_instance(s.add_node("upper_arm_shape",
                               LocalTransform::from_trs({0, upper_length / 2, 0}, {1, 0, 0, 0},
                                                        {0.26f, upper_length, 0.26f}),
@@ -79,22 +79,27 @@ Scene make_default_scene(const RobotArmPose& pose) {
     s.add_instance(s.add_node("elbow_shape",
                               LocalTransform::from_trs({}, {1, 0, 0, 0}, glm::vec3(0.24f)), upper),
                    joint);
-    const NodeId hand =
-        s.add_node("hand", LocalTransform::from_trs({0, upper_length, 0}), upper);
-    s.add_instance(s.add_node("hand_shape",
-                              LocalTransform::from_trs({0, 0.2f, 0}, {1, 0, 0, 0},
-                                                       {0.18f, 0.4f, 0.18f}),
-                              hand),
-                   fingertip);
+    const NodeId hand = s.add_node("hand", LocalTransform::from_trs({0, upper_length, 0}), upper);
+    s.add_instance(
+        s.add_node("hand_shape",
+                   LocalTransform::from_trs({0, 0.2f, 0}, {1, 0, 0, 0}, {0.18f, 0.4f, 0.18f}),
+                   hand),
+        fingertip);
 
     // One torus mesh, five instances: moved, turned, scaled unevenly, and one mirrored
     // (negative scale), whose winding flatten() flips so that it still faces outward.
-    const glm::vec3 spots[5] = {{1.6f, 0.15f, -1.9f}, {2.7f, 0.2f, -0.6f}, {3.0f, 0.62f, 1.0f},
-                                {2.2f, 0.15f, 2.4f}, {0.4f, 0.3f, 2.6f}};
-    const glm::quat turns[5] = {{1, 0, 0, 0}, about(12, z), about(80, x) * about(30, z),
-                                {1, 0, 0, 0}, about(40, y)};
-    const glm::vec3 scales[5] = {glm::vec3(0.5f), {0.55f, 0.6f, 0.55f}, glm::vec3(0.5f),
-                                 {0.6f, 0.5f, -0.6f}, {0.45f, 1.0f, 0.45f}};
+    const glm::vec3 spots[5] = {{1.6f, 0.15f, -1.9f},
+                                {2.7f, 0.2f, -0.6f},
+                                {3.0f, 0.62f, 1.0f},
+                                {2.2f, 0.15f, 2.4f},
+                                {0.4f, 0.3f, 2.6f}};
+    const glm::quat turns[5] = {
+        {1, 0, 0, 0}, about(12, z), about(80, x) * about(30, z), {1, 0, 0, 0}, about(40, y)};
+    const glm::vec3 scales[5] = {glm::vec3(0.5f),
+                                 {0.55f, 0.6f, 0.55f},
+                                 glm::vec3(0.5f),
+                                 {0.6f, 0.5f, -0.6f},
+                                 {0.45f, 1.0f, 0.45f}};
     for (int i = 0; i < 5; ++i)
         s.add_instance(s.add_node("torus_" + std::to_string(i),
                                   LocalTransform::from_trs(spots[i], turns[i], scales[i])),

@@ -9,9 +9,9 @@
 namespace baryon::scene {
 
 struct RobotArmPose {
-    float base_yaw_degrees = 35.0f;   // the base turns about the vertical axis
-    float shoulder_degrees = 30.0f;   // the lower arm tilts from vertical
-    float elbow_degrees = 75.0f;      // the upper arm bends relative to the lower arm
+    float base_yaw_degrees = 35.0f;  // the base turns about the vertical axis
+    float shoulder_degrees = 30.0f;  // the lower arm tilts from vertical
+    float elbow_degrees = 75.0f;     // the upper arm bends relative to the lower arm
 };
 
 // Node names: "robot", "base", "lower_arm", "upper_arm", "hand" (the joints), with the shapes

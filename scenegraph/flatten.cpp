@@ -14,7 +14,12 @@ std::string path_string(const Scene& scene, const std::vector<NodeId>& path) {
     for (const NodeId id : path) {
         if (!out.empty()) out += '/';
         const std::string& name = id < scene.nodes.size() ? scene.nodes[id].name : std::string();
-        out += name.empty() ? "#" + std::to_string(id) : name;
+        if (name.empty()) {
+            out += '#';
+            out += std::to_string(id);
+        } else {
+            out += name;
+        }
     }
     return out;
 }
@@ -103,11 +108,11 @@ Flattened flatten(const Scene& scene) {
                             std::to_string(mesh) + " of " + std::to_string(scene.meshes.size()));
             const auto object = static_cast<std::uint32_t>(out.instances.size());
             const auto first = static_cast<std::uint32_t>(out.soup.triangles.size());
-            append_instance(scene, scene.meshes[mesh], normals_of(mesh), world, with_colors,
-                            object, out);
-            out.instances.push_back(Instance{path, mesh, world, first,
-                                             static_cast<std::uint32_t>(
-                                                 out.soup.triangles.size() - first)});
+            append_instance(scene, scene.meshes[mesh], normals_of(mesh), world, with_colors, object,
+                            out);
+            out.instances.push_back(
+                Instance{path, mesh, world, first,
+                         static_cast<std::uint32_t>(out.soup.triangles.size() - first)});
         }
         stack.push_back(Frame{id, 0, world});
     };

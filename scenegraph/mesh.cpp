@@ -58,8 +58,9 @@ bool finite(const glm::vec3& v) {
 void check_mesh(const Mesh& mesh, const std::string& where) {
     const std::size_t n = mesh.positions.size();
     if (!mesh.normals.empty() && mesh.normals.size() != n)
-        throw Error(where + ": mesh '" + mesh.name + "' has " + std::to_string(mesh.normals.size()) +
-                    " normals for " + std::to_string(n) + " positions");
+        throw Error(where + ": mesh '" + mesh.name + "' has " +
+                    std::to_string(mesh.normals.size()) + " normals for " + std::to_string(n) +
+                    " positions");
     if (!mesh.colors.empty() && mesh.colors.size() != n)
         throw Error(where + ": mesh '" + mesh.name + "' has " + std::to_string(mesh.colors.size()) +
                     " colours for " + std::to_string(n) + " positions");

@@ -11,8 +11,8 @@ namespace baryon::scene {
 struct Mesh {
     std::string name;
     std::vector<glm::vec3> positions;
-    std::vector<glm::vec3> normals;  // rendering normals: empty, or one unit vector per position
-    std::vector<glm::vec3> colors;   // empty, or one per position; multiplies the base colour
+    std::vector<glm::vec3> normals;     // rendering normals: empty, or one unit vector per position
+    std::vector<glm::vec3> colors;      // empty, or one per position; multiplies the base colour
     std::vector<glm::uvec3> triangles;  // counter-clockwise seen from outside
     std::uint32_t material = 0;         // index into Scene::materials
 

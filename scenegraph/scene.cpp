@@ -51,8 +51,10 @@ std::uint32_t Scene::add_material(raster::Material material) {
 }
 
 void Scene::add_instance(NodeId node, MeshId mesh) {
-    if (node >= nodes.size()) throw Error("add_instance: node " + std::to_string(node) + " does not exist");
-    if (mesh >= meshes.size()) throw Error("add_instance: mesh " + std::to_string(mesh) + " does not exist");
+    if (node >= nodes.size())
+        throw Error("add_instance: node " + std::to_string(node) + " does not exist");
+    if (mesh >= meshes.size())
+        throw Error("add_instance: mesh " + std::to_string(mesh) + " does not exist");
     nodes[node].meshes.push_back(mesh);
 }
 

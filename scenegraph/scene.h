@@ -49,7 +49,7 @@ struct Scene {
     std::vector<Node> nodes;
     std::vector<NodeId> roots;
     std::vector<Mesh> meshes;
-    std::vector<raster::Material> materials;  // a mesh's `material` indexes this list
+    std::vector<raster::Material> materials;   // a mesh's `material` indexes this list
     std::optional<raster::Camera> camera;      // the scene's own camera, if it has one
     std::optional<raster::Lighting> lighting;  // the scene's own lights, if it has any
 

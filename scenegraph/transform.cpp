@@ -35,7 +35,9 @@ Transform Transform::translate(const glm::vec3& t) {
     return Transform(glm::translate(glm::mat4(1.0f), t));
 }
 
-Transform Transform::scale(const glm::vec3& s) { return Transform(glm::scale(glm::mat4(1.0f), s)); }
+Transform Transform::scale(const glm::vec3& s) {
+    return Transform(glm::scale(glm::mat4(1.0f), s));
+}
 
 Transform Transform::rotate(float radians, const glm::vec3& axis) {
     return Transform(glm::rotate(glm::mat4(1.0f), radians, axis));

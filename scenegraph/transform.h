@@ -3,15 +3,15 @@
 // when M is built; a singular M is recorded instead of turning into NaNs downstream.
 #pragma once
 
+#include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
-#include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
 namespace baryon::scene {
 
 class Transform {
-public:
+  public:
     Transform();  // identity
     explicit Transform(const glm::mat4& matrix);
 
@@ -45,7 +45,7 @@ public:
 
     Transform operator*(const Transform& rhs) const { return Transform(m_ * rhs.m_); }
 
-private:
+  private:
     glm::mat4 m_;
     glm::mat4 m_inv_;
     glm::mat3 normal_;

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -16,9 +17,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// One folder per test process (CTest runs test cases in parallel), removed at exit.
+struct ScratchFolder {
+    fs::path dir = fs::path(BARYON_TEST_TMP) / ("cli-" + std::to_string(::getpid()));
+    ScratchFolder() { fs::create_directories(dir); }
+    ~ScratchFolder() {
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+    }
+};
+
 fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(BARYON_TEST_TMP) / "cli";
-    fs::create_directories(dir);
+    static const ScratchFolder folder;
+    const fs::path& dir = folder.dir;
     const fs::path p = dir / name;
     fs::remove_all(p);
     return p;
@@ -31,7 +42,8 @@ struct Result {
 
 Result run_baryon(const std::string& args) {
     const fs::path err = scratch("stderr.txt");
-    const std::string command = std::string(BARYON_EXE) + " " + args + " >/dev/null 2>" + err.string();
+    const std::string command =
+        std::string(BARYON_EXE) + " " + args + " >/dev/null 2>" + err.string();
     const int status = std::system(command.c_str());
     std::ifstream in(err);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -83,7 +95,7 @@ TEST_CASE("an OBJ file renders in every shading mode") {
     for (const char* mode : {"flat", "gouraud", "phong", "unlit"}) {
         const fs::path out = scratch(std::string("cube_") + mode + ".png");
         CHECK(run_baryon("render " + obj.string() + " --shading " + mode + " --size 64x48 -o " +
-                     out.string())
+                         out.string())
                   .code == 0);
         CHECK(fs::exists(out));
     }
@@ -100,8 +112,8 @@ TEST_CASE("bad usage exits 2 and writes nothing") {
     for (const std::string args :
          {"render --frobnicate", "render --fov abc", "render --fov 200", "render --size 0x5",
           "render --size 12", "render --size 10x10x10", "render --eye 1,2", "render --eye 1,2,nan",
-          "render --threads 0", "render --shading glossy", "render --light 0,0,0",
-          "explode", "render a.obj b.obj", "render --cull-backfaces=yes"}) {
+          "render --threads 0", "render --shading glossy", "render --light 0,0,0", "explode",
+          "render a.obj b.obj", "render --cull-backfaces=yes"}) {
         CAPTURE(args);
         const Result r = run_baryon(args + " -o " + out.string());
         CHECK(r.code == 2);
@@ -119,8 +131,8 @@ TEST_CASE("bad input exits 1 with a message naming the file, and writes nothing"
     const fs::path nan = write_file("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
     const fs::path inf = write_file("inf.obj", "v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n");
     const fs::path gltf = write_file("scene.gltf", "{}");
-    for (const fs::path& file : {out_of_range, negative, nan, inf, gltf,
-                                 scratch("does-not-exist.obj")}) {
+    for (const fs::path& file :
+         {out_of_range, negative, nan, inf, gltf, scratch("does-not-exist.obj")}) {
         CAPTURE(file);
         const Result r = run_baryon("render " + file.string() + " -o " + out.string());
         CHECK(r.code == 1);

@@ -128,9 +128,9 @@ TEST_CASE("a fan of thin triangles around one vertex covers every pixel exactly 
 
 TEST_CASE("degenerate and off-screen triangles cover nothing") {
     CoverageCount c;
-    c.add({1, 1}, {30, 30}, {60, 60});           // collinear
-    c.add({5, 5}, {5, 5}, {5, 5});               // a point
-    c.add({-50, -50}, {-10, -50}, {-30, -10});   // wholly off-screen
+    c.add({1, 1}, {30, 30}, {60, 60});                      // collinear
+    c.add({5, 5}, {5, 5}, {5, 5});                          // a point
+    c.add({-50, -50}, {-10, -50}, {-30, -10});              // wholly off-screen
     c.add({10.1f, 10.1f}, {10.2f, 10.1f}, {10.1f, 10.2f});  // misses every pixel centre
     for (int v : c.count) CHECK(v == 0);
 }
@@ -143,8 +143,10 @@ TEST_CASE("winding does not change coverage, only the facing flag") {
     REQUIRE(setup_triangle(cw, kSize, kSize, false, b));
     CHECK(a.back_facing != b.back_facing);
     std::vector<int> ca(kSize * kSize, 0), cb(kSize * kSize, 0);
-    for_each_covered_pixel(a, 0, 0, kSize, kSize, [&](int x, int y, float) { ca[y * kSize + x]++; });
-    for_each_covered_pixel(b, 0, 0, kSize, kSize, [&](int x, int y, float) { cb[y * kSize + x]++; });
+    for_each_covered_pixel(a, 0, 0, kSize, kSize,
+                           [&](int x, int y, float) { ca[y * kSize + x]++; });
+    for_each_covered_pixel(b, 0, 0, kSize, kSize,
+                           [&](int x, int y, float) { cb[y * kSize + x]++; });
     CHECK(ca == cb);
     CHECK_FALSE(setup_triangle(a.back_facing ? ccw : cw, kSize, kSize, true, a));
 }

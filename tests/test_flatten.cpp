@@ -90,8 +90,9 @@ TEST_CASE("a node cycle is an error that names the path") {
 
 TEST_CASE("normals stay perpendicular to surfaces under non-uniform scale") {
     Scene s;
-    s.add_instance(s.add_node("ellipsoid", LocalTransform::from_trs({}, {1, 0, 0, 0}, {3, 1, 0.5f})),
-                   s.add_mesh(make_uv_sphere(1.0f, 24, 12)));
+    s.add_instance(
+        s.add_node("ellipsoid", LocalTransform::from_trs({}, {1, 0, 0, 0}, {3, 1, 0.5f})),
+        s.add_mesh(make_uv_sphere(1.0f, 24, 12)));
     const Flattened f = flatten(s);
     for (const glm::uvec3& t : f.soup.triangles) {
         for (int k = 0; k < 3; ++k) {
@@ -121,8 +122,8 @@ TEST_CASE("a mirrored instance flips its winding so faces still point outward") 
         const glm::vec3 a = f.soup.positions[t.x], b = f.soup.positions[t.y],
                         c = f.soup.positions[t.z];
         const glm::vec3 ng = glm::cross(b - a, c - a);
-        CHECK(glm::dot(ng, (a + b + c) / 3.0f) > 0.0f);        // outward
-        CHECK(glm::dot(ng, f.soup.normals[t.x]) > 0.0f);       // agrees with the rendering normal
+        CHECK(glm::dot(ng, (a + b + c) / 3.0f) > 0.0f);   // outward
+        CHECK(glm::dot(ng, f.soup.normals[t.x]) > 0.0f);  // agrees with the rendering normal
     }
 }
 

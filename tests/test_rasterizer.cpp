@@ -83,9 +83,9 @@ TEST_CASE("interpolation is perspective-correct: a receding quad shows its 3-D m
     // A floor y = -1 from z = -1 to z = -21; the attribute (red) runs 0 at the near edge to 1 at
     // the far edge. Along the image's centre column, each pixel must show the value at the 3-D
     // point its ray hits, not the value at the screen-space fraction.
-    const raster::TriangleSoup soup = soup_of(
-        {{-4, -1, -1}, {4, -1, -1}, {4, -1, -21}, {-4, -1, -21}}, {{0, 1, 2}, {0, 2, 3}},
-        {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}, {1, 0, 0}});
+    const raster::TriangleSoup soup =
+        soup_of({{-4, -1, -1}, {4, -1, -1}, {4, -1, -21}, {-4, -1, -21}}, {{0, 1, 2}, {0, 2, 3}},
+                {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}, {1, 0, 0}});
     const int size = 201;
     raster::Renderer renderer(1);
     raster::Image image;
@@ -290,10 +290,10 @@ TEST_CASE("bad options, cameras and soups are refused with baryon::Error") {
     CHECK_THROWS_AS(raster::render(soup, bad, {}, options(10, 10, ShadingMode::flat)), Error);
     raster::TriangleSoup broken = soup;
     broken.triangles[0].z = 7;
-    CHECK_THROWS_AS(raster::render(broken, camera_at_origin(), {}, options(10, 10, ShadingMode::flat)),
-                    Error);
+    CHECK_THROWS_AS(
+        raster::render(broken, camera_at_origin(), {}, options(10, 10, ShadingMode::flat)), Error);
     broken = soup;
     broken.positions[1].x = NAN;
-    CHECK_THROWS_AS(raster::render(broken, camera_at_origin(), {}, options(10, 10, ShadingMode::flat)),
-                    Error);
+    CHECK_THROWS_AS(
+        raster::render(broken, camera_at_origin(), {}, options(10, 10, ShadingMode::flat)), Error);
 }
