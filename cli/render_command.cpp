@@ -1,3 +1,5 @@
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
@@ -36,6 +38,7 @@ scene. Colours are linear components in 0..1.
   --cull-backfaces        skip triangles seen from behind (off by default)
   --arm YAW,SHOULDER,ELBOW  joint angles in degrees for the built-in robot arm
   --threads N             worker threads (default: all cores); the image is the same for any N
+  --stats                 print triangle counts and the time of each stage to stderr
 
 Exit status: 0 on success, 1 on bad input (unreadable or invalid scene, unwritable output),
 2 on bad usage.
@@ -53,6 +56,7 @@ struct RenderRequest {
     std::optional<float> ambient;
     std::optional<scene::RobotArmPose> pose;
     bool help = false;
+    bool stats = false;
 };
 
 float non_negative(const std::string& flag, float v) {
@@ -122,6 +126,9 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
             r.options.threads = parse_int(flag, args.value(flag));
             if (r.options.threads < 1 || r.options.threads > 256)
                 throw UsageError("--threads must be between 1 and 256");
+        } else if (flag == "--stats") {
+            args.no_value(flag);
+            r.stats = true;
         } else if (!flag.empty() && flag[0] == '-') {
             throw UsageError("render: unknown option '" + flag + "' (see baryon render --help)");
         } else if (r.scene_path) {
@@ -145,6 +152,11 @@ int render_command(const std::vector<std::string>& argv) {
         return 0;
     }
 
+    using Clock = std::chrono::steady_clock;
+    const auto since = [](Clock::time_point t) {
+        return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+    };
+    const auto load_start = Clock::now();
     std::vector<std::string> warnings;
     scene::Scene scene;
     if (r.scene_path) {
@@ -158,7 +170,10 @@ int render_command(const std::vector<std::string>& argv) {
     }
     for (const std::string& w : warnings) std::cerr << "baryon: warning: " << w << '\n';
 
+    const double load_ms = since(load_start);
+    const auto flatten_start = Clock::now();
     scene::Flattened flat = scene::flatten(scene);
+    const double flatten_ms = since(flatten_start);
     r.materials.apply(flat.soup.materials);
 
     raster::Lighting lighting = scene.lighting.value_or(raster::Lighting::default_lighting());
@@ -173,7 +188,18 @@ int render_command(const std::vector<std::string>& argv) {
     raster::Renderer renderer(r.options.threads);
     raster::Image image;
     renderer.render(flat.soup, camera, lighting, r.options, image);
+    const auto png_start = Clock::now();
     raster::write_png(image, r.output);
+    if (r.stats) {
+        const raster::FrameStats& f = renderer.stats();
+        std::fprintf(stderr,
+                     "baryon: %zu triangles (%zu set up), %dx%d %s, %d threads: load %.1f ms, "
+                     "flatten %.1f ms, render %.1f ms (vertex %.1f, setup %.1f, raster+shade "
+                     "%.1f), png %.1f ms\n",
+                     f.input_triangles, f.raster_triangles, r.options.width, r.options.height,
+                     raster::to_string(r.options.shading), renderer.threads(), load_ms, flatten_ms,
+                     f.total_ms, f.vertex_ms, f.setup_ms, f.raster_shade_ms, since(png_start));
+    }
     return 0;
 }
 
