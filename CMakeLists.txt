@@ -33,12 +33,15 @@ endif()
 add_library(baryon_raster STATIC
   raster/camera.cpp
   raster/clip.cpp
+  raster/compare.cpp
   raster/image.cpp
   raster/lighting.cpp
+  raster/panels.cpp
   raster/parallel.cpp
   raster/rasterizer.cpp
   raster/render_options.cpp
   raster/setup.cpp
+  raster/shading.cpp
   raster/triangle_soup.cpp
 )
 add_library(baryon::raster ALIAS baryon_raster)
@@ -60,6 +63,7 @@ target_link_libraries(baryon_scenegraph PUBLIC baryon_raster PRIVATE tinyobjload
 
 add_executable(baryon
   cli/args.cpp
+  cli/compare_command.cpp
   cli/main.cpp
   cli/render_command.cpp
 )
@@ -67,7 +71,8 @@ target_link_libraries(baryon PRIVATE baryon_scenegraph)
 target_compile_definitions(baryon PRIVATE BARYON_VERSION="${PROJECT_VERSION}")
 
 if(BARYON_BUILD_EXAMPLES)
-  foreach(example robot_arm instancing)
+  set(BARYON_EXAMPLES robot_arm instancing shading)
+  foreach(example ${BARYON_EXAMPLES})
     add_executable(example_${example} examples/${example}.cpp)
     target_link_libraries(example_${example} PRIVATE baryon_scenegraph)
   endforeach()

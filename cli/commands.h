@@ -10,4 +10,8 @@ namespace baryon::cli {
 int render_command(const std::vector<std::string>& args);
 extern const char* const kRenderHelp;
 
+// Exit 0 when the images agree within tolerance, 1 when they do not, 2 on bad usage or an
+// unreadable image (as cmp and diff do, so that "differ" and "trouble" stay apart).
+int compare_command(const std::vector<std::string>& args);
+
 }  // namespace baryon::cli

@@ -18,6 +18,7 @@ barycentric coordinates.
 
 commands:
   render [SCENE]    render SCENE (.obj) or the built-in robot arm scene to a PNG
+  compare A.png B.png   compare two images: metrics, a diff image, exit 1 when they differ
   help              show this text
 
 options:
@@ -38,6 +39,7 @@ int run(const std::vector<std::string>& args) {
     }
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     if (args[0] == "render") return baryon::cli::render_command(rest);
+    if (args[0] == "compare") return baryon::cli::compare_command(rest);
     throw baryon::cli::UsageError("unknown command '" + args[0] + "' (see baryon --help)");
 }
 

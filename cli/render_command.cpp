@@ -5,7 +5,9 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "raster/compare.h"
 #include "raster/error.h"
+#include "raster/panels.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"
@@ -20,7 +22,17 @@ scene. Colours are linear components in 0..1.
 
   -o, --output FILE       PNG to write (default: render.png); written whole or not at all
   --size WxH              image size in pixels (default: 800x600)
-  --shading MODE          flat | gouraud | phong | unlit (default: phong)
+  --shading MODE          flat | gouraud | phong | unlit (default: phong), or a teaching view:
+                          barycentric (alpha, beta, gamma as R, G, B), normal (world-space
+                          rendering normal as RGB), depth (linear depth as grey, near = white)
+  --wireframe             draw triangle edges over any mode, about one pixel wide
+  --wireframe-color R,G,B colour of the wireframe (default: 0,0,0)
+  --compare-shading M,M.. render the same view in each listed mode, side by side in one
+                          labelled image (each panel --size)
+  --reference GOLDEN.png  compare the render with GOLDEN.png; when they differ, write the
+                          difference image beside the output (OUT.diff.png) and exit 1
+  --reference-threshold T largest channel difference (0..1) a pixel may have and still match
+                          (default: 2/255)
   --eye X,Y,Z             camera position (default: the scene's camera, or one that frames it)
   --target X,Y,Z          point the camera looks at
   --up X,Y,Z              camera up direction (default: 0,1,0)
@@ -55,9 +67,20 @@ struct RenderRequest {
     std::vector<raster::DirectionalLight> lights;
     std::optional<float> ambient;
     std::optional<scene::RobotArmPose> pose;
+    std::vector<raster::ShadingMode> compare_shading;
+    std::optional<std::filesystem::path> reference;
+    float reference_threshold = 2.0f / 255.0f;
     bool help = false;
     bool stats = false;
 };
+
+raster::ShadingMode parse_mode(const std::string& flag, const std::string& name) {
+    const auto parsed = raster::parse_shading_mode(name);
+    if (!parsed)
+        throw UsageError(flag + ": unknown mode '" + name +
+                         "' (flat, gouraud, phong, unlit, barycentric, normal, depth)");
+    return *parsed;
+}
 
 float non_negative(const std::string& flag, float v) {
     if (v < 0.0f) throw UsageError(flag + " must not be negative");
@@ -78,12 +101,29 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
             parse_size(flag, args.value(flag), raster::kMaxImageDimension, r.options.width,
                        r.options.height);
         } else if (flag == "--shading") {
-            const std::string mode = args.value(flag);
-            const auto parsed = raster::parse_shading_mode(mode);
-            if (!parsed)
-                throw UsageError("--shading: unknown mode '" + mode +
-                                 "' (flat, gouraud, phong, unlit)");
-            r.options.shading = *parsed;
+            r.options.shading = parse_mode(flag, args.value(flag));
+        } else if (flag == "--wireframe") {
+            args.no_value(flag);
+            r.options.wireframe = true;
+        } else if (flag == "--wireframe-color") {
+            r.options.wireframe_color = parse_vec3(flag, args.value(flag));
+        } else if (flag == "--compare-shading") {
+            std::string list = args.value(flag);
+            r.compare_shading.clear();
+            for (std::size_t start = 0;;) {
+                const std::size_t comma = list.find(',', start);
+                r.compare_shading.push_back(parse_mode(flag, list.substr(start, comma - start)));
+                if (comma == std::string::npos) break;
+                start = comma + 1;
+            }
+            if (r.compare_shading.size() > 16)
+                throw UsageError(flag + ": at most 16 modes");
+        } else if (flag == "--reference") {
+            r.reference = args.value(flag);
+        } else if (flag == "--reference-threshold") {
+            r.reference_threshold = parse_float(flag, args.value(flag));
+            if (r.reference_threshold < 0.0f || r.reference_threshold > 1.0f)
+                throw UsageError(flag + " must be between 0 and 1");
         } else if (flag == "--eye") {
             r.camera.eye = parse_vec3(flag, args.value(flag));
         } else if (flag == "--target") {
@@ -140,7 +180,33 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
     }
     if (r.pose && r.scene_path)
         throw UsageError("--arm applies to the built-in scene only, not to a scene file");
+    if (!r.compare_shading.empty()) {
+        const std::int64_t width = std::int64_t(r.options.width) * std::int64_t(r.compare_shading.size());
+        if (width > raster::kMaxImageDimension)
+            throw UsageError("--compare-shading: " + std::to_string(r.compare_shading.size()) +
+                             " panels of width " + std::to_string(r.options.width) +
+                             " exceed the image limit of " +
+                             std::to_string(raster::kMaxImageDimension) + " pixels");
+    }
     return r;
+}
+
+// The golden check of `--reference`: 0 when the render matches, 1 (with the difference image
+// written beside the output) when it does not.
+int check_reference(const raster::Image& image, const std::filesystem::path& golden,
+                    float threshold, const std::filesystem::path& output) {
+    const raster::Image expected = raster::read_png(golden);
+    const raster::ImageDifference d = raster::compare(expected, image, threshold);
+    if (raster::within(d, raster::Tolerance{threshold, {}, {}})) return 0;
+    std::filesystem::path diff = output;
+    diff.replace_extension(".diff.png");
+    raster::write_png(raster::difference_image(expected, image, threshold), diff);
+    std::fprintf(stderr,
+                 "baryon: %s differs from %s: %zu pixels (%.3f%%) over %.4f, largest difference "
+                 "%.4f, PSNR %.2f dB; difference image: %s\n",
+                 output.c_str(), golden.c_str(), d.bad_pixels, 100.0 * d.bad_fraction, threshold,
+                 d.max_difference, d.psnr_db, diff.c_str());
+    return 1;
 }
 
 }  // namespace
@@ -187,7 +253,19 @@ int render_command(const std::vector<std::string>& argv) {
 
     raster::Renderer renderer(r.options.threads);
     raster::Image image;
-    renderer.render(flat.soup, camera, lighting, r.options, image);
+    if (r.compare_shading.empty()) {
+        renderer.render(flat.soup, camera, lighting, r.options, image);
+    } else {
+        std::vector<raster::Image> panels(r.compare_shading.size());
+        std::vector<std::string> labels;
+        raster::RenderOptions options = r.options;
+        for (std::size_t i = 0; i < panels.size(); ++i) {
+            options.shading = r.compare_shading[i];
+            renderer.render(flat.soup, camera, lighting, options, panels[i]);
+            labels.push_back(raster::to_string(options.shading));
+        }
+        image = raster::compose_panels(panels, labels, int(panels.size()));
+    }
     const auto png_start = Clock::now();
     raster::write_png(image, r.output);
     if (r.stats) {
@@ -200,6 +278,7 @@ int render_command(const std::vector<std::string>& argv) {
                      raster::to_string(r.options.shading), renderer.threads(), load_ms, flatten_ms,
                      f.total_ms, f.vertex_ms, f.setup_ms, f.raster_shade_ms, since(png_start));
     }
+    if (r.reference) return check_reference(image, *r.reference, r.reference_threshold, r.output);
     return 0;
 }
 

@@ -1,7 +1,9 @@
-// Instancing: one sphere mesh stored once, drawn by a grid of nodes, each with its own
-// transform, some of them stretched (their normals go through M_L^-T) and one mirrored.
+// Instancing: one torus mesh stored once, placed by 400 nodes on a spiral, each with its own
+// rotation and non-uniform scale (the normals go through M_L^-T), every seventh one mirrored.
+// Prints how many triangles are stored and how many are rendered.
 //
 //   example_instancing [OUT.png]       (default: instancing.png)
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -15,30 +17,36 @@ int main(int argc, char** argv) {
     const std::string out = argc > 1 ? argv[1] : "instancing.png";
     try {
         scene::Scene s;
-        raster::Material red;
-        red.base_color = {0.85f, 0.2f, 0.15f};
-        scene::Mesh sphere = scene::make_uv_sphere(0.4f, 24, 12);
-        sphere.material = s.add_material(red);
-        const scene::MeshId mesh = s.add_mesh(std::move(sphere));
-        for (int i = 0; i < 4; ++i)
-            for (int j = 0; j < 4; ++j) {
-                const glm::vec3 stretch(1.0f + 0.4f * i, 1.0f + 0.4f * j,
-                                        (i + j == 3) ? -1.0f : 1.0f);
-                const auto node = s.add_node(
-                    "sphere_" + std::to_string(i) + "_" + std::to_string(j),
-                    scene::LocalTransform::from_trs({i * 1.5f - 2.25f, j * 1.5f - 2.25f, 0.0f},
-                                                    glm::quat(1, 0, 0, 0), stretch * 0.8f));
-                s.add_instance(node, mesh);
-            }
+        raster::Material gold;
+        gold.base_color = {0.9f, 0.65f, 0.2f};
+        gold.specular = 0.6f;
+        scene::Mesh torus = scene::make_torus(1.0f, 0.35f, 32, 16);
+        torus.material = s.add_material(gold);
+        const scene::MeshId mesh = s.add_mesh(std::move(torus));
+        const scene::NodeId spiral = s.add_node("spiral");
+        const int count = 400;
+        for (int i = 0; i < count; ++i) {
+            const float t = float(i) / float(count);
+            const float angle = 40.0f * t, radius = 2.0f + 14.0f * t;
+            const glm::vec3 at(radius * std::cos(angle), 6.0f * t, radius * std::sin(angle));
+            const glm::quat turn = glm::angleAxis(3.0f * angle, glm::normalize(glm::vec3(1, 2, 0.5f)));
+            const float size = 0.3f + 0.5f * t;
+            const glm::vec3 scale(size, size * 0.7f, (i % 7 == 0) ? -size : size);
+            s.add_instance(
+                s.add_node("torus_" + std::to_string(i),
+                           scene::LocalTransform::from_trs(at, turn, scale), spiral),
+                mesh);
+        }
         const scene::Flattened flat = scene::flatten(s);
-        std::printf("%zu meshes stored, %zu instances drawn, %zu triangles\n", s.meshes.size(),
-                    flat.instances.size(), flat.soup.triangle_count());
+        std::printf("meshes stored: %zu (%zu triangles); instances: %zu; triangles rendered: %zu\n",
+                    s.meshes.size(), s.meshes[0].triangle_count(), flat.instances.size(),
+                    flat.soup.triangle_count());
 
         raster::RenderOptions options;
-        options.width = 640;
-        options.height = 640;
+        options.width = 800;
+        options.height = 600;
         const raster::Bounds box = raster::bounds(flat.soup);
-        const raster::Camera camera = raster::frame_bounds(box.lo, box.hi, 1.0f);
+        const raster::Camera camera = raster::frame_bounds(box.lo, box.hi, 800.0f / 600.0f);
         raster::write_png(
             raster::render(flat.soup, camera, raster::Lighting::default_lighting(), options), out);
         std::printf("%s\n", out.c_str());

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
 
 #include "raster/barycentric.h"
 #include "raster/clip.h"
 #include "raster/error.h"
 #include "raster/parallel.h"
 #include "raster/setup.h"
+#include "raster/shading.h"
 
 namespace baryon::raster {
 
@@ -34,34 +36,27 @@ struct Chunk {
     std::vector<std::vector<std::uint32_t>> bins;
 };
 
-// Everything the per-triangle and per-pixel code reads, gathered once per frame.
-struct FrameInputs {
-    const TriangleSoup* soup;
-    const glm::vec4* clip;
-    const Material* materials;
-    bool single_material;
-    Lighting lighting;  // normalised
-    glm::vec3 eye;
-    bool orthographic;
-    glm::vec3 to_eye_ortho;  // orthographic: the constant direction towards the viewer
-    int width, height;
-
-    const Material& material(std::uint32_t t) const {
-        return single_material ? materials[0] : materials[soup->material_ids[t]];
+// The nearest and farthest visible view depth, from the window depths in the visibility buffer
+// (inverting the projection's depth mapping); unchanged when nothing is visible.
+void visible_depth_range(const VisibilityBuffer& vis, const Camera& camera, float& near_out,
+                         float& far_out) {
+    float lo = INFINITY, hi = -INFINITY;
+    for (std::size_t i = 0; i < vis.depth.size(); ++i) {
+        if (vis.triangle[i] == kNoTriangle) continue;
+        lo = std::min(lo, vis.depth[i]);
+        hi = std::max(hi, vis.depth[i]);
     }
-    glm::vec3 to_eye(const glm::vec3& p) const {
-        return orthographic ? to_eye_ortho : glm::normalize(eye - p);
-    }
-    glm::vec3 vertex_color(std::uint32_t v) const {
-        return soup->colors.empty() ? glm::vec3(1.0f) : soup->colors[v];
-    }
-    glm::vec3 geometric_normal(const glm::uvec3& idx) const {
-        const glm::vec3& p1 = soup->positions[idx.x];
-        const glm::vec3 n = glm::cross(soup->positions[idx.y] - p1, soup->positions[idx.z] - p1);
-        const float length = glm::length(n);
-        return length > 0.0f ? n / length : glm::vec3(0.0f, 0.0f, 1.0f);
-    }
-};
+    if (!(lo <= hi)) return;
+    const double n = camera.near, f = camera.far;
+    const auto view_depth = [&](double window) {
+        const double z_ndc = 2.0 * window - 1.0;
+        if (camera.projection == Projection::orthographic)
+            return (z_ndc * (f - n) + f + n) / 2.0;
+        return 2.0 * f * n / ((f + n) - z_ndc * (f - n));
+    };
+    near_out = float(view_depth(lo));
+    far_out = float(view_depth(hi));
+}
 
 void write_color(std::uint8_t* out, const glm::vec3& c) {
     out[0] = to_byte(c.x);
@@ -83,12 +78,12 @@ struct Renderer::Impl {
     std::vector<std::uint8_t> back_facing;  // per soup triangle, from its screen orientation
 
     void vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world);
-    void setup_chunk(Chunk& chunk, std::size_t first, std::size_t last, const FrameInputs& in,
+    void setup_chunk(Chunk& chunk, std::size_t first, std::size_t last, const ShadingInputs& in,
                      const RenderOptions& options, int tiles_x);
-    void light_triangle(std::uint32_t t, const FrameInputs& in, ShadingMode mode);
-    template <ShadingMode mode>
-    void shade_tile(const FrameInputs& in, int x0, int y0, int x1, int y1, const glm::vec3& bg,
-                    Image& out) const;
+    void rasterize_tile(std::size_t tile, std::size_t chunk_count, int x0, int y0, int x1, int y1);
+    template <ShadingMode mode, bool wireframe>
+    void shade_tile(const ShadingInputs& in, const RenderOptions& options, int x0, int y0, int x1,
+                    int y1, Image& out) const;
 };
 
 void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world) {
@@ -102,49 +97,23 @@ void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& cli
     });
 }
 
-// Flat: one colour for the face, from the geometric normal at the centroid. Gouraud: each corner
-// lit with its own rendering normal. Both turn the normal towards the viewer when the triangle
-// is seen from behind: the geometric normal decides facing.
-void Renderer::Impl::light_triangle(std::uint32_t t, const FrameInputs& in, ShadingMode mode) {
-    const TriangleSoup& soup = *in.soup;
-    const glm::uvec3 idx = soup.triangles[t];
-    const Material& m = in.material(t);
-    const float facing = back_facing[t] ? -1.0f : 1.0f;
-    glm::vec3* corners = &lit[std::size_t(t) * 3];
-    if (mode == ShadingMode::flat) {
-        const glm::vec3 centroid =
-            (soup.positions[idx.x] + soup.positions[idx.y] + soup.positions[idx.z]) / 3.0f;
-        const glm::vec3 albedo =
-            m.base_color *
-            ((in.vertex_color(idx.x) + in.vertex_color(idx.y) + in.vertex_color(idx.z)) / 3.0f);
-        const glm::vec3 n = facing * in.geometric_normal(idx);
-        corners[0] = blinn_phong(m, albedo, n, in.to_eye(centroid), in.lighting);
-        return;
-    }
-    const glm::vec3 ng = in.geometric_normal(idx);
-    for (int k = 0; k < 3; ++k) {
-        const std::uint32_t v = idx[k];
-        const glm::vec3 n = facing * (soup.normals.empty() ? ng : soup.normals[v]);
-        corners[k] = blinn_phong(m, m.base_color * in.vertex_color(v), n,
-                                 in.to_eye(soup.positions[v]), in.lighting);
-    }
-}
-
 void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t last,
-                                 const FrameInputs& in, const RenderOptions& options, int tiles_x) {
+                                 const ShadingInputs& in, const RenderOptions& options,
+                                 int tiles_x) {
     chunk.triangles.clear();
     chunk.source.clear();
     for (auto& bin : chunk.bins) bin.clear();
 
-    const ClipVolume volume{1.0f + 2.0f * kGuardBandPixels / float(in.width),
-                            1.0f + 2.0f * kGuardBandPixels / float(in.height)};
-    const float w = float(in.width), h = float(in.height);
-    const bool needs_lighting =
-        options.shading == ShadingMode::flat || options.shading == ShadingMode::gouraud;
+    const int width = options.width, height = options.height;
+    const float w = float(width), h = float(height);
+    const ClipVolume volume{1.0f + 2.0f * kGuardBandPixels / w, 1.0f + 2.0f * kGuardBandPixels / h};
+    const bool needs_lighting = needs_triangle_lighting(options.shading);
+    const glm::vec4* clip_positions = clip.data();
 
     for (std::size_t t = first; t < last; ++t) {
         const glm::uvec3 idx = in.soup->triangles[t];
-        const glm::vec4 corners[3] = {in.clip[idx.x], in.clip[idx.y], in.clip[idx.z]};
+        const glm::vec4 corners[3] = {clip_positions[idx.x], clip_positions[idx.y],
+                                      clip_positions[idx.z]};
         const unsigned c0 = outcode(corners[0], volume), c1 = outcode(corners[1], volume),
                        c2 = outcode(corners[2], volume);
         if (c0 & c1 & c2) continue;  // wholly outside one plane
@@ -168,7 +137,7 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
         for (int k = 1; k + 1 < count; ++k) {
             const glm::vec3 fan[3] = {screen[0], screen[k], screen[k + 1]};
             ScreenTriangle s;
-            if (!setup_triangle(fan, in.width, in.height, options.cull_backfaces, s)) continue;
+            if (!setup_triangle(fan, width, height, options.cull_backfaces, s)) continue;
             const auto local = static_cast<std::uint32_t>(chunk.triangles.size());
             for (int ty = s.min_y / kTileSize; ty <= s.max_y / kTileSize; ++ty)
                 for (int tx = s.min_x / kTileSize; tx <= s.max_x / kTileSize; ++tx)
@@ -179,57 +148,73 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
             any = true;
         }
         if (any && needs_lighting)
-            light_triangle(static_cast<std::uint32_t>(t), in, options.shading);
+            light_triangle(in, static_cast<std::uint32_t>(t), options.shading, back_facing[t],
+                           &lit[t * 3]);
     }
 }
 
-template <ShadingMode mode>
-void Renderer::Impl::shade_tile(const FrameInputs& in, int x0, int y0, int x1, int y1,
-                                const glm::vec3& bg, Image& out) const {
+template <ShadingMode mode, bool wireframe>
+void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& options, int x0,
+                                int y0, int x1, int y1, Image& out) const {
     const TriangleSoup& soup = *in.soup;
-    const float sx = 2.0f / float(in.width), sy = 2.0f / float(in.height);
+    const float half_w = 0.5f * float(options.width), half_h = 0.5f * float(options.height);
     for (int y = y0; y < y1; ++y) {
-        const float ndc_y = 1.0f - (float(y) + 0.5f) * sy;
+        const float ndc_y = 1.0f - (float(y) + 0.5f) / half_h;
         for (int x = x0; x < x1; ++x) {
             std::uint8_t* px = out.at(x, y);
             const std::uint32_t t = visibility.triangle_at(x, y);
             if (t == kNoTriangle) {
-                write_color(px, bg);
+                write_color(px, options.background);
                 continue;
             }
-            if constexpr (mode == ShadingMode::flat) {
-                write_color(px, lit[std::size_t(t) * 3]);
+            const glm::vec3* corners = nullptr;
+            if constexpr (mode == ShadingMode::flat || mode == ShadingMode::gouraud)
+                corners = &lit[std::size_t(t) * 3];
+            if constexpr (mode == ShadingMode::flat && !wireframe) {
+                write_color(px, corners[0]);
                 continue;
             }
             const glm::uvec3 idx = soup.triangles[t];
-            const float ndc_x = (float(x) + 0.5f) * sx - 1.0f;
-            const glm::vec3 b = perspective_barycentric(in.clip[idx.x], in.clip[idx.y],
-                                                        in.clip[idx.z], ndc_x, ndc_y);
-            if constexpr (mode == ShadingMode::gouraud) {
-                const glm::vec3* c = &lit[std::size_t(t) * 3];
-                write_color(px, b.x * c[0] + b.y * c[1] + b.z * c[2]);
-                continue;
+            const glm::vec3 q((float(x) + 0.5f) / half_w - 1.0f, ndc_y, 1.0f);
+            const HomogeneousEdges edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
+            const glm::vec3 b = perspective_barycentric(edges, q);
+            glm::vec3 color = shade<mode>(in, t, b, back_facing[t], corners);
+            if constexpr (wireframe) {
+                float d = edge_distance_pixels(edges.e[0], q, half_w, half_h);
+                d = std::min(d, edge_distance_pixels(edges.e[1], q, half_w, half_h));
+                d = std::min(d, edge_distance_pixels(edges.e[2], q, half_w, half_h));
+                // Each of the two triangles at an edge draws its own half: full strength up to
+                // a quarter pixel from the edge, fading out by three quarters.
+                const float alpha = std::clamp(1.5f - 2.0f * d, 0.0f, 1.0f);
+                color += (options.wireframe_color - color) * alpha;
             }
-            const Material& m = in.material(t);
-            glm::vec3 albedo = m.base_color;
-            if (!soup.colors.empty())
-                albedo *=
-                    b.x * soup.colors[idx.x] + b.y * soup.colors[idx.y] + b.z * soup.colors[idx.z];
-            if constexpr (mode == ShadingMode::unlit) {
-                write_color(px, albedo);
-                continue;
-            }
-            // phong: interpolate the rendering normal, renormalise, light here.
-            const glm::vec3 p = b.x * soup.positions[idx.x] + b.y * soup.positions[idx.y] +
-                                b.z * soup.positions[idx.z];
-            glm::vec3 n(0.0f);
-            if (!soup.normals.empty())
-                n = b.x * soup.normals[idx.x] + b.y * soup.normals[idx.y] +
-                    b.z * soup.normals[idx.z];
-            const float length = glm::length(n);
-            n = length > 1e-12f ? n / length : in.geometric_normal(idx);
-            if (back_facing[t]) n = -n;
-            write_color(px, blinn_phong(m, albedo, n, in.to_eye(p), in.lighting));
+            write_color(px, color);
+        }
+    }
+}
+
+void Renderer::Impl::rasterize_tile(std::size_t tile, std::size_t chunk_count, int x0, int y0,
+                                    int x1, int y1) {
+    VisibilityBuffer& vis = visibility;
+    const int width = vis.width;
+    for (int y = y0; y < y1; ++y) {
+        const std::size_t row = std::size_t(y) * width;
+        std::fill(vis.depth.begin() + row + x0, vis.depth.begin() + row + x1, INFINITY);
+        std::fill(vis.triangle.begin() + row + x0, vis.triangle.begin() + row + x1, kNoTriangle);
+    }
+    // Chunks in order, triangles in order within each: the submission order, whichever thread
+    // set them up. With a strict less-than, equal depths keep the earlier triangle.
+    for (std::size_t c = 0; c < chunk_count; ++c) {
+        const Chunk& chunk = chunks[c];
+        for (const std::uint32_t i : chunk.bins[tile]) {
+            const std::uint32_t source = chunk.source[i];
+            for_each_covered_pixel(chunk.triangles[i], x0, y0, x1, y1, [&](int x, int y, float z) {
+                const std::size_t p = std::size_t(y) * width + x;
+                if (z < vis.depth[p]) {
+                    vis.depth[p] = z;
+                    vis.triangle[p] = source;
+                }
+            });
         }
     }
 }
@@ -262,27 +247,14 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     r.visibility.depth.resize(pixels);
     r.visibility.triangle.resize(pixels);
 
-    static const Material kDefaultMaterial;
-    FrameInputs in{&soup,
-                   nullptr,
-                   soup.materials.empty() ? &kDefaultMaterial : soup.materials.data(),
-                   soup.materials.empty(),
-                   normalized(lighting),
-                   camera.eye,
-                   camera.projection == Projection::orthographic,
-                   glm::normalize(camera.eye - camera.target),
-                   width,
-                   height};
-
+    ShadingInputs in(soup, camera, lighting);
     r.vertex_stage(soup, camera.clip_from_world(float(width) / float(height)));
-    in.clip = r.clip.data();
     r.stats.vertex_ms = ms_since(start);
 
     const auto setup_start = Clock::now();
     const std::size_t triangles = soup.triangles.size();
     r.back_facing.assign(triangles, 0);
-    if (options.shading == ShadingMode::flat || options.shading == ShadingMode::gouraud)
-        r.lit.resize(triangles * 3);
+    if (needs_triangle_lighting(options.shading)) r.lit.resize(triangles * 3);
     const int tiles_x = (width + kTileSize - 1) / kTileSize;
     const int tiles_y = (height + kTileSize - 1) / kTileSize;
     const std::size_t tiles = std::size_t(tiles_x) * tiles_y;
@@ -302,47 +274,34 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
         r.stats.raster_triangles += r.chunks[c].triangles.size();
 
     const auto raster_start = Clock::now();
-    r.pool.parallel_for(tiles, [&](std::size_t tile) {
+    const auto tile_rect = [&](std::size_t tile) {
         const int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
-        const int x1 = std::min(width, x0 + kTileSize), y1 = std::min(height, y0 + kTileSize);
-        VisibilityBuffer& vis = r.visibility;
-        for (int y = y0; y < y1; ++y) {
-            const std::size_t row = std::size_t(y) * width;
-            std::fill(vis.depth.begin() + row + x0, vis.depth.begin() + row + x1, INFINITY);
-            std::fill(vis.triangle.begin() + row + x0, vis.triangle.begin() + row + x1,
-                      kNoTriangle);
-        }
-        // Chunks in order, triangles in order within each: the submission order, whichever
-        // thread set them up. With a strict less-than, equal depths keep the earlier triangle.
-        for (std::size_t c = 0; c < chunk_count; ++c) {
-            const Chunk& chunk = r.chunks[c];
-            for (const std::uint32_t i : chunk.bins[tile]) {
-                const std::uint32_t source = chunk.source[i];
-                for_each_covered_pixel(chunk.triangles[i], x0, y0, x1, y1,
-                                       [&](int x, int y, float z) {
-                                           const std::size_t p = std::size_t(y) * width + x;
-                                           if (z < vis.depth[p]) {
-                                               vis.depth[p] = z;
-                                               vis.triangle[p] = source;
-                                           }
-                                       });
-            }
-        }
-        switch (options.shading) {
-            case ShadingMode::flat:
-                r.shade_tile<ShadingMode::flat>(in, x0, y0, x1, y1, options.background, out);
-                break;
-            case ShadingMode::gouraud:
-                r.shade_tile<ShadingMode::gouraud>(in, x0, y0, x1, y1, options.background, out);
-                break;
-            case ShadingMode::phong:
-                r.shade_tile<ShadingMode::phong>(in, x0, y0, x1, y1, options.background, out);
-                break;
-            case ShadingMode::unlit:
-                r.shade_tile<ShadingMode::unlit>(in, x0, y0, x1, y1, options.background, out);
-                break;
-        }
-    });
+        return glm::ivec4(x0, y0, std::min(width, x0 + kTileSize), std::min(height, y0 + kTileSize));
+    };
+    const auto shade = [&](std::size_t tile) {
+        const glm::ivec4 rect = tile_rect(tile);
+        dispatch(options.shading, [&](auto mode) {
+            if (options.wireframe)
+                r.shade_tile<mode.value, true>(in, options, rect.x, rect.y, rect.z, rect.w, out);
+            else
+                r.shade_tile<mode.value, false>(in, options, rect.x, rect.y, rect.z, rect.w, out);
+        });
+    };
+    if (options.shading == ShadingMode::depth) {
+        // The depth view needs the visible depth range before it shades anything.
+        r.pool.parallel_for(tiles, [&](std::size_t tile) {
+            const glm::ivec4 rect = tile_rect(tile);
+            r.rasterize_tile(tile, chunk_count, rect.x, rect.y, rect.z, rect.w);
+        });
+        visible_depth_range(r.visibility, camera, in.depth_near, in.depth_far);
+        r.pool.parallel_for(tiles, shade);
+    } else {
+        r.pool.parallel_for(tiles, [&](std::size_t tile) {
+            const glm::ivec4 rect = tile_rect(tile);
+            r.rasterize_tile(tile, chunk_count, rect.x, rect.y, rect.z, rect.w);
+            shade(tile);
+        });
+    }
     r.stats.raster_shade_ms = ms_since(raster_start);
     r.stats.total_ms = ms_since(start);
 }

@@ -16,13 +16,18 @@ const char* to_string(ShadingMode mode) {
             return "phong";
         case ShadingMode::unlit:
             return "unlit";
+        case ShadingMode::barycentric:
+            return "barycentric";
+        case ShadingMode::normal:
+            return "normal";
+        case ShadingMode::depth:
+            return "depth";
     }
     return "?";
 }
 
 std::optional<ShadingMode> parse_shading_mode(const std::string& name) {
-    for (ShadingMode m :
-         {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong, ShadingMode::unlit})
+    for (ShadingMode m : kShadingModes)
         if (name == to_string(m)) return m;
     return std::nullopt;
 }
@@ -34,7 +39,8 @@ void check_options(const RenderOptions& o) {
                     " is outside 1x1 .. " + std::to_string(kMaxImageDimension) + "x" +
                     std::to_string(kMaxImageDimension));
     for (int i = 0; i < 3; ++i)
-        if (!std::isfinite(o.background[i])) throw Error("background colour must be finite");
+        if (!std::isfinite(o.background[i]) || !std::isfinite(o.wireframe_color[i]))
+            throw Error("background and wireframe colours must be finite");
 }
 
 }  // namespace baryon::raster

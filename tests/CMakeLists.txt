@@ -10,3 +10,17 @@ target_compile_definitions(baryon_tests PRIVATE
   BARYON_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(baryon_tests baryon)
 doctest_discover_tests(baryon_tests)
+
+# Smoke tests: every example runs and writes its pictures.
+if(BARYON_BUILD_EXAMPLES)
+  set(example_out ${CMAKE_CURRENT_BINARY_DIR}/examples)
+  file(MAKE_DIRECTORY ${example_out})
+  add_test(NAME "example robot_arm renders a pose"
+           COMMAND example_robot_arm -o ${example_out}/arm.png 10 40 60)
+  add_test(NAME "example robot_arm renders a sequence"
+           COMMAND example_robot_arm --sequence 3 -o ${example_out}/arm_seq_)
+  add_test(NAME "example instancing renders"
+           COMMAND example_instancing ${example_out}/instancing.png)
+  add_test(NAME "example shading renders the grid"
+           COMMAND example_shading ${example_out}/shading.png)
+endif()
