@@ -4,7 +4,7 @@
 BUILD ?= build
 JOBS ?= 2
 
-.PHONY: demo test build deps clean
+.PHONY: demo test build deps clean gallery
 
 demo: build
 	@mkdir -p out
@@ -17,6 +17,14 @@ test: build
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
 	cmake --build $(BUILD) -j$(JOBS)
+
+# The README's pictures, made by the project's own commands.
+gallery: build
+	$(BUILD)/baryon render --size 640x480 -o docs/demo.png
+	$(BUILD)/example_shading docs/shading.png
+	$(BUILD)/baryon render --size 640x480 --shading barycentric -o docs/barycentric.png
+	$(BUILD)/baryon render --size 640x480 --wireframe -o docs/wireframe.png
+	$(BUILD)/baryon render --size 320x240 --compare-shading flat,gouraud,phong,normal -o docs/compare-shading.png
 
 deps:
 	@tools/install-deps

@@ -165,3 +165,47 @@ TEST_CASE("the output never overwrites the input scene") {
     std::getline(in, first);
     CHECK(first == "v 0 0 0");
 }
+
+TEST_CASE("every shading mode and the wireframe overlay render from the command line") {
+    for (const char* mode :
+         {"flat", "gouraud", "phong", "unlit", "barycentric", "normal", "depth"}) {
+        CAPTURE(mode);
+        const fs::path out = scratch(std::string("mode_") + mode + ".png");
+        CHECK(run_baryon(std::string("render --size 64x48 --wireframe --shading ") + mode +
+                         " -o " + out.string())
+                  .code == 0);
+        CHECK(baryon::raster::read_png(out).width == 64);
+    }
+}
+
+TEST_CASE("--compare-shading puts one labelled panel per mode side by side") {
+    const fs::path out = scratch("grid.png");
+    REQUIRE(run_baryon("render --size 80x60 --compare-shading flat,gouraud,phong -o " +
+                       out.string())
+                .code == 0);
+    const baryon::raster::Image grid = baryon::raster::read_png(out);
+    CHECK(grid.width > 3 * 80);
+    CHECK(grid.width < 3 * 80 + 16);
+    CHECK(grid.height > 60);
+    CHECK(run_baryon("render --compare-shading flat,shiny -o " + out.string()).code == 2);
+}
+
+TEST_CASE("--reference passes against its own render and fails, with a diff image, otherwise") {
+    const fs::path golden = scratch("golden.png");
+    REQUIRE(run_baryon("render --size 96x72 -o " + golden.string()).code == 0);
+    const fs::path out = scratch("candidate.png");
+    const fs::path diff = scratch("candidate.diff.png");
+    CHECK(run_baryon("render --size 96x72 --reference " + golden.string() + " -o " + out.string())
+              .code == 0);
+    CHECK_FALSE(fs::exists(diff));
+    const Result r = run_baryon("render --size 96x72 --shading flat --reference " +
+                                golden.string() + " -o " + out.string());
+    CHECK(r.code == 1);
+    CHECK(r.err.find("differs") != std::string::npos);
+    CHECK(fs::exists(diff));
+    CHECK(baryon::raster::read_png(diff).width == 96);
+    // A golden of another size is an error, not a pass.
+    CHECK(run_baryon("render --size 50x50 --reference " + golden.string() + " -o " +
+                     out.string())
+              .code == 1);
+}
