@@ -116,8 +116,7 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
                 if (comma == std::string::npos) break;
                 start = comma + 1;
             }
-            if (r.compare_shading.size() > 16)
-                throw UsageError(flag + ": at most 16 modes");
+            if (r.compare_shading.size() > 16) throw UsageError(flag + ": at most 16 modes");
         } else if (flag == "--reference") {
             r.reference = args.value(flag);
         } else if (flag == "--reference-threshold") {
@@ -181,7 +180,8 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
     if (r.pose && r.scene_path)
         throw UsageError("--arm applies to the built-in scene only, not to a scene file");
     if (!r.compare_shading.empty()) {
-        const std::int64_t width = std::int64_t(r.options.width) * std::int64_t(r.compare_shading.size());
+        const std::int64_t width =
+            std::int64_t(r.options.width) * std::int64_t(r.compare_shading.size());
         if (width > raster::kMaxImageDimension)
             throw UsageError("--compare-shading: " + std::to_string(r.compare_shading.size()) +
                              " panels of width " + std::to_string(r.options.width) +

@@ -29,13 +29,13 @@ int main(int argc, char** argv) {
             const float t = float(i) / float(count);
             const float angle = 40.0f * t, radius = 2.0f + 14.0f * t;
             const glm::vec3 at(radius * std::cos(angle), 6.0f * t, radius * std::sin(angle));
-            const glm::quat turn = glm::angleAxis(3.0f * angle, glm::normalize(glm::vec3(1, 2, 0.5f)));
+            const glm::quat turn =
+                glm::angleAxis(3.0f * angle, glm::normalize(glm::vec3(1, 2, 0.5f)));
             const float size = 0.3f + 0.5f * t;
             const glm::vec3 scale(size, size * 0.7f, (i % 7 == 0) ? -size : size);
-            s.add_instance(
-                s.add_node("torus_" + std::to_string(i),
-                           scene::LocalTransform::from_trs(at, turn, scale), spiral),
-                mesh);
+            s.add_instance(s.add_node("torus_" + std::to_string(i),
+                                      scene::LocalTransform::from_trs(at, turn, scale), spiral),
+                           mesh);
         }
         const scene::Flattened flat = scene::flatten(s);
         std::printf("meshes stored: %zu (%zu triangles); instances: %zu; triangles rendered: %zu\n",

@@ -14,11 +14,11 @@ namespace baryon::raster {
 struct ImageDifference {
     int width = 0;
     int height = 0;
-    float max_difference = 0.0f;        // largest channel difference over all pixels
-    double mean_absolute_error = 0.0;   // over all channels of all pixels
-    double psnr_db = 0.0;               // +infinity when the images are identical
-    std::size_t bad_pixels = 0;         // pixels whose largest channel difference > threshold
-    double bad_fraction = 0.0;          // bad_pixels / (width * height)
+    float max_difference = 0.0f;       // largest channel difference over all pixels
+    double mean_absolute_error = 0.0;  // over all channels of all pixels
+    double psnr_db = 0.0;              // +infinity when the images are identical
+    std::size_t bad_pixels = 0;        // pixels whose largest channel difference > threshold
+    double bad_fraction = 0.0;         // bad_pixels / (width * height)
     float threshold = 2.0f / 255.0f;
 };
 

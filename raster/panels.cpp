@@ -43,7 +43,8 @@ void draw_label(Image& image, int x, int y, const std::string& text, int scale,
     std::vector<FontVertex> quads(chars.size() * 64);
     const int count = stb_easy_font_print(0, 0, chars.data(), nullptr, quads.data(),
                                           int(quads.size() * sizeof(FontVertex)));
-    const int width = stb_easy_font_width(chars.data()), height = stb_easy_font_height(chars.data());
+    const int width = stb_easy_font_width(chars.data()),
+              height = stb_easy_font_height(chars.data());
     const int pad = 2 * scale;
     fill_rect(image, x, y, x + width * scale + 2 * pad, y + height * scale + pad, glm::vec3(0.0f),
               0.6f);

@@ -50,8 +50,7 @@ void visible_depth_range(const VisibilityBuffer& vis, const Camera& camera, floa
     const double n = camera.near, f = camera.far;
     const auto view_depth = [&](double window) {
         const double z_ndc = 2.0 * window - 1.0;
-        if (camera.projection == Projection::orthographic)
-            return (z_ndc * (f - n) + f + n) / 2.0;
+        if (camera.projection == Projection::orthographic) return (z_ndc * (f - n) + f + n) / 2.0;
         return 2.0 * f * n / ((f + n) - z_ndc * (f - n));
     };
     near_out = float(view_depth(lo));
@@ -276,7 +275,8 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     const auto raster_start = Clock::now();
     const auto tile_rect = [&](std::size_t tile) {
         const int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
-        return glm::ivec4(x0, y0, std::min(width, x0 + kTileSize), std::min(height, y0 + kTileSize));
+        return glm::ivec4(x0, y0, std::min(width, x0 + kTileSize),
+                          std::min(height, y0 + kTileSize));
     };
     const auto shade = [&](std::size_t tile) {
         const glm::ivec4 rect = tile_rect(tile);

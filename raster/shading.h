@@ -53,7 +53,8 @@ struct ShadingInputs {
         return length > 0.0f ? n / length : glm::vec3(0.0f, 0.0f, 1.0f);
     }
     template <class T>
-    T interpolate(const std::vector<T>& attribute, const glm::uvec3& idx, const glm::vec3& b) const {
+    T interpolate(const std::vector<T>& attribute, const glm::uvec3& idx,
+                  const glm::vec3& b) const {
         return b.x * attribute[idx.x] + b.y * attribute[idx.y] + b.z * attribute[idx.z];
     }
     // The interpolated, renormalised rendering normal (the geometric one where there is none).
@@ -112,19 +113,27 @@ inline glm::vec3 shade(const ShadingInputs& in, std::uint32_t t, const glm::vec3
 template <class F>
 inline void dispatch(ShadingMode mode, F&& f) {
     switch (mode) {
-        case ShadingMode::flat: f(std::integral_constant<ShadingMode, ShadingMode::flat>{}); break;
+        case ShadingMode::flat:
+            f(std::integral_constant<ShadingMode, ShadingMode::flat>{});
+            break;
         case ShadingMode::gouraud:
             f(std::integral_constant<ShadingMode, ShadingMode::gouraud>{});
             break;
-        case ShadingMode::phong: f(std::integral_constant<ShadingMode, ShadingMode::phong>{}); break;
-        case ShadingMode::unlit: f(std::integral_constant<ShadingMode, ShadingMode::unlit>{}); break;
+        case ShadingMode::phong:
+            f(std::integral_constant<ShadingMode, ShadingMode::phong>{});
+            break;
+        case ShadingMode::unlit:
+            f(std::integral_constant<ShadingMode, ShadingMode::unlit>{});
+            break;
         case ShadingMode::barycentric:
             f(std::integral_constant<ShadingMode, ShadingMode::barycentric>{});
             break;
         case ShadingMode::normal:
             f(std::integral_constant<ShadingMode, ShadingMode::normal>{});
             break;
-        case ShadingMode::depth: f(std::integral_constant<ShadingMode, ShadingMode::depth>{}); break;
+        case ShadingMode::depth:
+            f(std::integral_constant<ShadingMode, ShadingMode::depth>{});
+            break;
     }
 }
 

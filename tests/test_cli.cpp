@@ -2,53 +2,19 @@
 // right code and leaves no file behind.
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <string>
 
+#include "cli_support.h"
 #include "raster/image.h"
 
 namespace fs = std::filesystem;
+using namespace baryon::test;
 
 namespace {
-
-// One folder per test process (CTest runs test cases in parallel), removed at exit.
-struct ScratchFolder {
-    fs::path dir = fs::path(BARYON_TEST_TMP) / ("cli-" + std::to_string(::getpid()));
-    ScratchFolder() { fs::create_directories(dir); }
-    ~ScratchFolder() {
-        std::error_code ec;
-        fs::remove_all(dir, ec);
-    }
-};
-
-fs::path scratch(const std::string& name) {
-    static const ScratchFolder folder;
-    const fs::path& dir = folder.dir;
-    const fs::path p = dir / name;
-    fs::remove_all(p);
-    return p;
-}
-
-struct Result {
-    int code;
-    std::string err;
-};
-
-Result run_baryon(const std::string& args) {
-    const fs::path err = scratch("stderr.txt");
-    const std::string command =
-        std::string(BARYON_EXE) + " " + args + " >/dev/null 2>" + err.string();
-    const int status = std::system(command.c_str());
-    std::ifstream in(err);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, text};
-}
 
 fs::path write_file(const std::string& name, const std::string& content) {
     const fs::path p = scratch(name);
@@ -76,7 +42,7 @@ f 2 3 7 6
 
 TEST_CASE("the default scene renders a non-trivial PNG") {
     const fs::path out = scratch("default.png");
-    const Result r = run_baryon("render --size 320x240 -o " + out.string());
+    const Run r = run_baryon("render --size 320x240 -o " + out.string());
     REQUIRE(r.code == 0);
     const baryon::raster::Image image = baryon::raster::read_png(out);
     CHECK(image.width == 320);
@@ -115,7 +81,7 @@ TEST_CASE("bad usage exits 2 and writes nothing") {
           "render --threads 0", "render --shading glossy", "render --light 0,0,0", "explode",
           "render a.obj b.obj", "render --cull-backfaces=yes"}) {
         CAPTURE(args);
-        const Result r = run_baryon(args + " -o " + out.string());
+        const Run r = run_baryon(args + " -o " + out.string());
         CHECK(r.code == 2);
         CHECK(r.err.find("baryon:") != std::string::npos);
         CHECK_FALSE(fs::exists(out));
@@ -134,7 +100,7 @@ TEST_CASE("bad input exits 1 with a message naming the file, and writes nothing"
     for (const fs::path& file :
          {out_of_range, negative, nan, inf, gltf, scratch("does-not-exist.obj")}) {
         CAPTURE(file);
-        const Result r = run_baryon("render " + file.string() + " -o " + out.string());
+        const Run r = run_baryon("render " + file.string() + " -o " + out.string());
         CHECK(r.code == 1);
         CHECK(r.err.find("baryon: error: ") != std::string::npos);
         CHECK(r.err.find(file.filename().string()) != std::string::npos);
@@ -144,7 +110,7 @@ TEST_CASE("bad input exits 1 with a message naming the file, and writes nothing"
 
 TEST_CASE("an unwritable output exits 1 and leaves no temporary file") {
     const fs::path dir = scratch("missing-folder");
-    const Result r = run_baryon("render --size 16x16 -o " + (dir / "x.png").string());
+    const Run r = run_baryon("render --size 16x16 -o " + (dir / "x.png").string());
     CHECK(r.code == 1);
     CHECK_FALSE(fs::exists(dir));
     // A failed write into an existing folder leaves nothing behind either: the target is a
@@ -171,8 +137,8 @@ TEST_CASE("every shading mode and the wireframe overlay render from the command 
          {"flat", "gouraud", "phong", "unlit", "barycentric", "normal", "depth"}) {
         CAPTURE(mode);
         const fs::path out = scratch(std::string("mode_") + mode + ".png");
-        CHECK(run_baryon(std::string("render --size 64x48 --wireframe --shading ") + mode +
-                         " -o " + out.string())
+        CHECK(run_baryon(std::string("render --size 64x48 --wireframe --shading ") + mode + " -o " +
+                         out.string())
                   .code == 0);
         CHECK(baryon::raster::read_png(out).width == 64);
     }
@@ -180,9 +146,9 @@ TEST_CASE("every shading mode and the wireframe overlay render from the command 
 
 TEST_CASE("--compare-shading puts one labelled panel per mode side by side") {
     const fs::path out = scratch("grid.png");
-    REQUIRE(run_baryon("render --size 80x60 --compare-shading flat,gouraud,phong -o " +
-                       out.string())
-                .code == 0);
+    REQUIRE(
+        run_baryon("render --size 80x60 --compare-shading flat,gouraud,phong -o " + out.string())
+            .code == 0);
     const baryon::raster::Image grid = baryon::raster::read_png(out);
     CHECK(grid.width > 3 * 80);
     CHECK(grid.width < 3 * 80 + 16);
@@ -198,14 +164,13 @@ TEST_CASE("--reference passes against its own render and fails, with a diff imag
     CHECK(run_baryon("render --size 96x72 --reference " + golden.string() + " -o " + out.string())
               .code == 0);
     CHECK_FALSE(fs::exists(diff));
-    const Result r = run_baryon("render --size 96x72 --shading flat --reference " +
-                                golden.string() + " -o " + out.string());
+    const Run r = run_baryon("render --size 96x72 --shading flat --reference " + golden.string() +
+                             " -o " + out.string());
     CHECK(r.code == 1);
     CHECK(r.err.find("differs") != std::string::npos);
     CHECK(fs::exists(diff));
     CHECK(baryon::raster::read_png(diff).width == 96);
     // A golden of another size is an error, not a pass.
-    CHECK(run_baryon("render --size 50x50 --reference " + golden.string() + " -o " +
-                     out.string())
+    CHECK(run_baryon("render --size 50x50 --reference " + golden.string() + " -o " + out.string())
               .code == 1);
 }

@@ -2,9 +2,6 @@
 // tolerances, the diff images, the JSON, and `baryon compare` as a user meets it.
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -13,11 +10,13 @@
 #include <limits>
 #include <string>
 
+#include "cli_support.h"
 #include "raster/compare.h"
 #include "raster/error.h"
 #include "raster/image.h"
 
 namespace fs = std::filesystem;
+using namespace baryon::test;
 using baryon::raster::Image;
 using baryon::raster::ImageDifference;
 using baryon::raster::Tolerance;
@@ -65,47 +64,14 @@ const char* const kJsonKeys[] = {"width",   "height",     "max_difference", "mea
                                  "psnr_db", "bad_pixels", "bad_fraction",   "threshold",
                                  "passed"};
 
-// One folder per test process (CTest runs test cases in parallel), removed at exit.
-struct CompareScratchFolder {
-    fs::path dir = fs::path(BARYON_TEST_TMP) / ("compare-" + std::to_string(::getpid()));
-    CompareScratchFolder() { fs::create_directories(dir); }
-    ~CompareScratchFolder() {
-        std::error_code ec;
-        fs::remove_all(dir, ec);
-    }
-};
-
-fs::path compare_scratch(const std::string& name) {
-    static const CompareScratchFolder folder;
-    const fs::path p = folder.dir / name;
-    fs::remove_all(p);
-    return p;
-}
-
 fs::path png_file(const std::string& name, const Image& image) {
-    const fs::path p = compare_scratch(name);
+    const fs::path p = scratch(name);
     baryon::raster::write_png(image, p);
     return p;
 }
 
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-struct CompareRun {
-    int code;
-    std::string out;
-    std::string err;
-};
-
-CompareRun run_compare(const std::string& args) {
-    const fs::path out = compare_scratch("stdout.txt");
-    const fs::path err = compare_scratch("stderr.txt");
-    const std::string command =
-        std::string(BARYON_EXE) + " compare " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, read_text(out), read_text(err)};
+Run run_compare(const std::string& args) {
+    return run_baryon("compare " + args);
 }
 
 }  // namespace
@@ -336,12 +302,12 @@ TEST_CASE("baryon compare exits 0 for identical images and 1 for images that dif
     const fs::path same = png_file("same.png", a);
     const fs::path changed = png_file("changed.png", with_pixel_changed(a, 3, 4, 0, 6));
 
-    const CompareRun identical = run_compare(expected.string() + " " + same.string());
+    const Run identical = run_compare(expected.string() + " " + same.string());
     CHECK(identical.code == 0);
     CHECK(identical.out.find("PSNR: inf dB") != std::string::npos);
     CHECK(identical.out.find("result: within tolerance") != std::string::npos);
 
-    const CompareRun different = run_compare(expected.string() + " " + changed.string());
+    const Run different = run_compare(expected.string() + " " + changed.string());
     CHECK(different.code == 1);
     CHECK(different.out.find("max difference: 0.02353 (6/255)") != std::string::npos);
     CHECK(different.out.find("pixels over threshold: 1 of 256") != std::string::npos);
@@ -359,7 +325,7 @@ TEST_CASE("baryon compare --json prints one object with every key") {
     const Image a = pattern(8, 8);
     const fs::path expected = png_file("json-a.png", a);
     const fs::path actual = png_file("json-b.png", with_pixel_changed(a, 0, 0, 2, 30));
-    const CompareRun r = run_compare("--json " + expected.string() + " " + actual.string());
+    const Run r = run_compare("--json " + expected.string() + " " + actual.string());
     CHECK(r.code == 1);
     REQUIRE(!r.out.empty());
     CHECK(r.out.front() == '{');
@@ -371,7 +337,7 @@ TEST_CASE("baryon compare --json prints one object with every key") {
     CHECK(json_number(r.out, "bad_pixels") == 1);
     CHECK(r.out.find("\"passed\": false") != std::string::npos);
 
-    const CompareRun same = run_compare(expected.string() + " " + expected.string() + " --json");
+    const Run same = run_compare(expected.string() + " " + expected.string() + " --json");
     CHECK(same.code == 0);
     CHECK(same.out.find("\"psnr_db\": \"inf\"") != std::string::npos);
 }
@@ -380,7 +346,7 @@ TEST_CASE("baryon compare --diff writes a readable image of the input size") {
     const Image a = pattern(12, 7);
     const fs::path expected = png_file("diff-a.png", a);
     const fs::path actual = png_file("diff-b.png", with_pixel_changed(a, 6, 3, 1, 90));
-    const fs::path diff = compare_scratch("diff.png");
+    const fs::path diff = scratch("diff.png");
     CHECK(
         run_compare(expected.string() + " " + actual.string() + " --diff " + diff.string()).code ==
         1);
@@ -391,7 +357,7 @@ TEST_CASE("baryon compare --diff writes a readable image of the input size") {
     CHECK(is_grey(written.at(0, 0)));
 
     // Written also when the images agree; --side-by-side makes it three panels.
-    const fs::path three = compare_scratch("three.png");
+    const fs::path three = scratch("three.png");
     CHECK(run_compare(expected.string() + " " + expected.string() +
                       " --side-by-side --diff=" + three.string())
               .code == 0);
@@ -403,16 +369,16 @@ TEST_CASE("baryon compare --diff writes a readable image of the input size") {
 TEST_CASE("baryon compare exits 2, naming the file, for unreadable images and size mismatch") {
     const fs::path good = png_file("good.png", pattern(8, 8));
     const fs::path other_size = png_file("other-size.png", pattern(6, 4));
-    const fs::path text = compare_scratch("text.png");
+    const fs::path text = scratch("text.png");
     std::ofstream(text) << "not an image\n";
-    const fs::path missing = compare_scratch("missing.png");
-    const fs::path diff = compare_scratch("never.png");
+    const fs::path missing = scratch("missing.png");
+    const fs::path diff = scratch("never.png");
 
     for (const fs::path& bad : {missing, text}) {
         for (const std::string& args :
              {good.string() + " " + bad.string(), bad.string() + " " + good.string()}) {
             CAPTURE(args);
-            const CompareRun r = run_compare(args + " --diff " + diff.string());
+            const Run r = run_compare(args + " --diff " + diff.string());
             CHECK(r.code == 2);
             CHECK(r.err.find("baryon: error: ") != std::string::npos);
             CHECK(r.err.find(bad.filename().string()) != std::string::npos);
@@ -420,7 +386,7 @@ TEST_CASE("baryon compare exits 2, naming the file, for unreadable images and si
         }
     }
 
-    const CompareRun sizes =
+    const Run sizes =
         run_compare(good.string() + " " + other_size.string() + " --diff " + diff.string());
     CHECK(sizes.code == 2);
     CHECK(sizes.err.find("8x8") != std::string::npos);
@@ -431,7 +397,7 @@ TEST_CASE("baryon compare exits 2, naming the file, for unreadable images and si
 
 TEST_CASE("baryon compare exits 2 on bad usage and writes nothing") {
     const fs::path a = png_file("usage-a.png", pattern(4, 4));
-    const fs::path diff = compare_scratch("usage-diff.png");
+    const fs::path diff = scratch("usage-diff.png");
     const std::string pair = a.string() + " " + a.string();
     for (const std::string& args :
          {pair + " --frobnicate", pair + " --threshold abc", pair + " --threshold -0.1",
@@ -441,7 +407,7 @@ TEST_CASE("baryon compare exits 2 on bad usage and writes nothing") {
           pair + " --json=yes", pair + " --diff", a.string(), pair + " " + a.string(),
           std::string(""), pair + " --threshold"}) {
         CAPTURE(args);
-        const CompareRun r = run_compare("--diff " + diff.string() + " " + args);
+        const Run r = run_compare("--diff " + diff.string() + " " + args);
         CHECK(r.code == 2);
         CHECK(r.err.find("baryon:") != std::string::npos);
         CHECK_FALSE(fs::exists(diff));
@@ -464,7 +430,7 @@ TEST_CASE("baryon compare refuses to write the diff image over an input") {
 }
 
 TEST_CASE("baryon compare --help exits 0 and explains every option") {
-    const CompareRun r = run_compare("--help");
+    const Run r = run_compare("--help");
     CHECK(r.code == 0);
     for (const char* option : {"--diff", "--side-by-side", "--threshold", "--max-bad-pixels",
                                "--max-bad-fraction", "--json", "--help", "Exit status"}) {

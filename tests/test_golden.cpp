@@ -62,7 +62,8 @@ GoldenScene instanced() {
     const scene::MeshId mesh = s.add_mesh(std::move(cone));
     for (int i = 0; i < 16; ++i) {
         const float x = float(i % 4) - 1.5f, z = float(i / 4) - 1.5f;
-        const glm::quat turn = glm::angleAxis(0.4f * float(i), glm::normalize(glm::vec3(1, 0.5f, 0.2f)));
+        const glm::quat turn =
+            glm::angleAxis(0.4f * float(i), glm::normalize(glm::vec3(1, 0.5f, 0.2f)));
         const glm::vec3 scale(1.0f, 0.6f + 0.1f * float(i % 5), i == 5 ? -1.0f : 1.0f);
         s.add_instance(s.add_node("cone_" + std::to_string(i),
                                   scene::LocalTransform::from_trs({x, 0, z}, turn, scale)),
@@ -86,12 +87,12 @@ GoldenScene near_plane_crossing() {
     box.material = s.add_material(material({0.2f, 0.4f, 0.85f}));
     const scene::MeshId box_mesh = s.add_mesh(std::move(box));
     s.add_instance(s.add_node("floor"), floor_mesh);
-    const glm::vec3 spots[] = {{0.0f, 0.5f, 0.0f}, {-1.2f, 0.5f, 3.0f}, {1.0f, 0.6f, 3.6f},
-                               {2.5f, 0.5f, -3.0f}};
+    const glm::vec3 spots[] = {
+        {0.0f, 0.5f, 0.0f}, {-1.2f, 0.5f, 3.0f}, {1.0f, 0.6f, 3.6f}, {2.5f, 0.5f, -3.0f}};
     for (int i = 0; i < 4; ++i)
-        s.add_instance(s.add_node("box_" + std::to_string(i),
-                                  scene::LocalTransform::from_trs(spots[i])),
-                       box_mesh);
+        s.add_instance(
+            s.add_node("box_" + std::to_string(i), scene::LocalTransform::from_trs(spots[i])),
+            box_mesh);
     raster::Camera camera;
     camera.eye = {0.3f, 0.9f, 4.0f};
     camera.target = {0.0f, 0.4f, -2.0f};
@@ -143,10 +144,10 @@ void check_golden(const std::string& name, const raster::Image& actual) {
     const fs::path actual_path = dir / (name + ".actual.png");
     const fs::path diff_path = dir / (name + ".diff.png");
     raster::write_png(actual, actual_path);
-    raster::write_png(raster::side_by_side(expected, actual,
-                                           raster::difference_image(expected, actual,
-                                                                    kTolerance.threshold)),
-                      diff_path);
+    raster::write_png(
+        raster::side_by_side(expected, actual,
+                             raster::difference_image(expected, actual, kTolerance.threshold)),
+        diff_path);
     FAIL_CHECK(name << ": " << d.bad_pixels << " pixels differ by more than "
                     << kTolerance.threshold << " (largest " << d.max_difference << ", PSNR "
                     << d.psnr_db << " dB)\n  expected: " << golden.string()
@@ -170,9 +171,13 @@ TEST_CASE("golden: the default scene in every lit mode") {
     check_all_modes("default", default_scene());
 }
 
-TEST_CASE("golden: a coarse sphere in every lit mode") { check_all_modes("sphere_coarse", sphere(12, 6)); }
+TEST_CASE("golden: a coarse sphere in every lit mode") {
+    check_all_modes("sphere_coarse", sphere(12, 6));
+}
 
-TEST_CASE("golden: a fine sphere in every lit mode") { check_all_modes("sphere_fine", sphere(64, 32)); }
+TEST_CASE("golden: a fine sphere in every lit mode") {
+    check_all_modes("sphere_fine", sphere(64, 32));
+}
 
 TEST_CASE("golden: an instanced scene in every lit mode") {
     check_all_modes("instanced", instanced());
