@@ -14,6 +14,8 @@ option(BARYON_BUILD_EXAMPLES "Build the example programs" ON)
 
 find_package(glm REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(Threads REQUIRED)
@@ -51,23 +53,29 @@ target_link_libraries(baryon_raster PUBLIC baryon_flags glm::glm Threads::Thread
 add_library(baryon_scenegraph STATIC
   scenegraph/default_scene.cpp
   scenegraph/flatten.cpp
+  scenegraph/io/gltf.cpp
+  scenegraph/io/json_scene.cpp
   scenegraph/io/load.cpp
   scenegraph/io/obj.cpp
   scenegraph/mesh.cpp
+  scenegraph/outline.cpp
   scenegraph/primitives.cpp
   scenegraph/scene.cpp
   scenegraph/transform.cpp
 )
 add_library(baryon::scenegraph ALIAS baryon_scenegraph)
-target_link_libraries(baryon_scenegraph PUBLIC baryon_raster PRIVATE tinyobjloader::tinyobjloader)
+target_link_libraries(baryon_scenegraph PUBLIC baryon_raster
+                      PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 
 add_executable(baryon
   cli/args.cpp
   cli/compare_command.cpp
+  cli/info_command.cpp
   cli/main.cpp
   cli/render_command.cpp
+  cli/scene_flags.cpp
 )
-target_link_libraries(baryon PRIVATE baryon_scenegraph)
+target_link_libraries(baryon PRIVATE baryon_scenegraph nlohmann_json::nlohmann_json)
 target_compile_definitions(baryon PRIVATE BARYON_VERSION="${PROJECT_VERSION}")
 
 if(BARYON_BUILD_EXAMPLES)

@@ -14,4 +14,7 @@ extern const char* const kRenderHelp;
 // unreadable image (as cmp and diff do, so that "differ" and "trouble" stay apart).
 int compare_command(const std::vector<std::string>& args);
 
+// Describes a scene: node tree, meshes stored vs instances drawn, bounds, cameras, lights.
+int info_command(const std::vector<std::string>& args);
+
 }  // namespace baryon::cli

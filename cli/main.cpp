@@ -17,7 +17,8 @@ Baryon renders scene graphs with a CPU rasterizer that decides coverage and inte
 barycentric coordinates.
 
 commands:
-  render [SCENE]    render SCENE (.obj) or the built-in robot arm scene to a PNG
+  render [SCENE]    render SCENE (.obj, .gltf, .glb, .json) or the built-in robot arm scene
+  info [SCENE]      print SCENE's node tree, meshes, instances, bounds, cameras and lights
   compare A.png B.png   compare two images: metrics, a diff image, exit 1 when they differ
   help              show this text
 
@@ -40,6 +41,7 @@ int run(const std::vector<std::string>& args) {
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     if (args[0] == "render") return baryon::cli::render_command(rest);
     if (args[0] == "compare") return baryon::cli::compare_command(rest);
+    if (args[0] == "info") return baryon::cli::info_command(rest);
     throw baryon::cli::UsageError("unknown command '" + args[0] + "' (see baryon --help)");
 }
 

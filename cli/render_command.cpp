@@ -5,26 +5,25 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/scene_flags.h"
 #include "raster/compare.h"
 #include "raster/error.h"
 #include "raster/panels.h"
 #include "raster/rasterizer.h"
-#include "scenegraph/default_scene.h"
-#include "scenegraph/flatten.h"
-#include "scenegraph/io/load.h"
 
 namespace baryon::cli {
 
 const char* const kRenderHelp = R"(usage: baryon render [SCENE] [options]
 
-Renders SCENE (a Wavefront .obj file) to a PNG. Without SCENE, renders the built-in robot arm
-scene. Colours are linear components in 0..1.
+Renders SCENE (.obj, .gltf, .glb, or a Baryon .json scene) to a PNG. Without SCENE, renders the
+built-in robot arm scene. Colours are linear components in 0..1.
 
   -o, --output FILE       PNG to write (default: render.png); written whole or not at all
-  --size WxH              image size in pixels (default: 800x600)
-  --shading MODE          flat | gouraud | phong | unlit (default: phong), or a teaching view:
-                          barycentric (alpha, beta, gamma as R, G, B), normal (world-space
-                          rendering normal as RGB), depth (linear depth as grey, near = white)
+  --shading MODE          flat | gouraud | phong | unlit (default: phong, or the scene file's),
+                          or a teaching view: barycentric (alpha, beta, gamma as R, G, B),
+                          normal (world-space rendering normal as RGB), depth (linear depth as
+                          grey, near = white)
+  --background R,G,B      background colour (default: 0.08,0.09,0.11, or the scene file's)
   --wireframe             draw triangle edges over any mode, about one pixel wide
   --wireframe-color R,G,B colour of the wireframe (default: 0,0,0)
   --compare-shading M,M.. render the same view in each listed mode, side by side in one
@@ -33,40 +32,20 @@ scene. Colours are linear components in 0..1.
                           difference image beside the output (OUT.diff.png) and exit 1
   --reference-threshold T largest channel difference (0..1) a pixel may have and still match
                           (default: 2/255)
-  --eye X,Y,Z             camera position (default: the scene's camera, or one that frames it)
-  --target X,Y,Z          point the camera looks at
-  --up X,Y,Z              camera up direction (default: 0,1,0)
-  --fov DEG               vertical field of view in degrees (default: 45)
-  --near N, --far F       clipping distances (default: fitted around the scene)
-  --orthographic          orthographic instead of perspective projection
-  --light X,Y,Z           a white directional light, given as the direction towards it in
-                          world space; repeat for more lights (default: the scene's lights, or
-                          one light towards 0.4,0.8,0.45)
-  --ambient A             ambient light intensity (default: 0.15, or the scene's)
-  --color R,G,B           base colour for every material
-  --specular S            specular strength for every material
-  --shininess N           Blinn-Phong exponent for every material
-  --background R,G,B      background colour (default: 0.08,0.09,0.11)
   --cull-backfaces        skip triangles seen from behind (off by default)
-  --arm YAW,SHOULDER,ELBOW  joint angles in degrees for the built-in robot arm
   --threads N             worker threads (default: all cores); the image is the same for any N
   --stats                 print triangle counts and the time of each stage to stderr
-
-Exit status: 0 on success, 1 on bad input (unreadable or invalid scene, unwritable output),
-2 on bad usage.
+)" "%SCENE_FLAGS%" R"(
+Exit status: 0 on success, 1 on bad input (unreadable or invalid scene, unwritable output,
+an image that differs from --reference), 2 on bad usage.
 )";
 
 namespace {
 
 struct RenderRequest {
-    std::optional<std::filesystem::path> scene_path;
+    SceneFlags scene;
     std::filesystem::path output = "render.png";
-    raster::RenderOptions options;
-    raster::CameraOverrides camera;
-    raster::MaterialOverrides materials;
-    std::vector<raster::DirectionalLight> lights;
-    std::optional<float> ambient;
-    std::optional<scene::RobotArmPose> pose;
+    raster::RenderOptions options;  // threads, culling, wireframe; the rest comes from `scene`
     std::vector<raster::ShadingMode> compare_shading;
     std::optional<std::filesystem::path> reference;
     float reference_threshold = 2.0f / 255.0f;
@@ -74,34 +53,17 @@ struct RenderRequest {
     bool stats = false;
 };
 
-raster::ShadingMode parse_mode(const std::string& flag, const std::string& name) {
-    const auto parsed = raster::parse_shading_mode(name);
-    if (!parsed)
-        throw UsageError(flag + ": unknown mode '" + name +
-                         "' (flat, gouraud, phong, unlit, barycentric, normal, depth)");
-    return *parsed;
-}
-
-float non_negative(const std::string& flag, float v) {
-    if (v < 0.0f) throw UsageError(flag + " must not be negative");
-    return v;
-}
-
 RenderRequest parse_render_args(const std::vector<std::string>& argv) {
     RenderRequest r;
     Args args(argv);
     while (!args.done()) {
         const std::string flag = args.next();
+        if (parse_scene_flag(flag, args, r.scene)) continue;
         if (flag == "-h" || flag == "--help") {
             r.help = true;
         } else if (flag == "-o" || flag == "--output") {
             r.output = args.value(flag);
             if (r.output.empty()) throw UsageError(flag + " needs a file name");
-        } else if (flag == "--size") {
-            parse_size(flag, args.value(flag), raster::kMaxImageDimension, r.options.width,
-                       r.options.height);
-        } else if (flag == "--shading") {
-            r.options.shading = parse_mode(flag, args.value(flag));
         } else if (flag == "--wireframe") {
             args.no_value(flag);
             r.options.wireframe = true;
@@ -123,44 +85,9 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
             r.reference_threshold = parse_float(flag, args.value(flag));
             if (r.reference_threshold < 0.0f || r.reference_threshold > 1.0f)
                 throw UsageError(flag + " must be between 0 and 1");
-        } else if (flag == "--eye") {
-            r.camera.eye = parse_vec3(flag, args.value(flag));
-        } else if (flag == "--target") {
-            r.camera.target = parse_vec3(flag, args.value(flag));
-        } else if (flag == "--up") {
-            r.camera.up = parse_vec3(flag, args.value(flag));
-        } else if (flag == "--fov") {
-            const float fov = parse_float(flag, args.value(flag));
-            if (!(fov > 0.0f && fov < 180.0f))
-                throw UsageError("--fov must be between 0 and 180 degrees");
-            r.camera.fov_y_degrees = fov;
-        } else if (flag == "--near") {
-            r.camera.near = parse_float(flag, args.value(flag));
-        } else if (flag == "--far") {
-            r.camera.far = parse_float(flag, args.value(flag));
-        } else if (flag == "--orthographic") {
-            args.no_value(flag);
-            r.camera.projection = raster::Projection::orthographic;
-        } else if (flag == "--light") {
-            const glm::vec3 d = parse_vec3(flag, args.value(flag));
-            if (d == glm::vec3(0.0f)) throw UsageError("--light: direction must not be 0,0,0");
-            r.lights.push_back({d, glm::vec3(1.0f)});
-        } else if (flag == "--ambient") {
-            r.ambient = non_negative(flag, parse_float(flag, args.value(flag)));
-        } else if (flag == "--color") {
-            r.materials.base_color = parse_vec3(flag, args.value(flag));
-        } else if (flag == "--specular") {
-            r.materials.specular = non_negative(flag, parse_float(flag, args.value(flag)));
-        } else if (flag == "--shininess") {
-            r.materials.shininess = non_negative(flag, parse_float(flag, args.value(flag)));
-        } else if (flag == "--background") {
-            r.options.background = parse_vec3(flag, args.value(flag));
         } else if (flag == "--cull-backfaces") {
             args.no_value(flag);
             r.options.cull_backfaces = true;
-        } else if (flag == "--arm") {
-            const glm::vec3 a = parse_vec3(flag, args.value(flag));
-            r.pose = scene::RobotArmPose{a.x, a.y, a.z};
         } else if (flag == "--threads") {
             r.options.threads = parse_int(flag, args.value(flag));
             if (r.options.threads < 1 || r.options.threads > 256)
@@ -170,24 +97,11 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
             r.stats = true;
         } else if (!flag.empty() && flag[0] == '-') {
             throw UsageError("render: unknown option '" + flag + "' (see baryon render --help)");
-        } else if (r.scene_path) {
-            throw UsageError("render: more than one scene given ('" + r.scene_path->string() +
-                             "' and '" + flag + "')");
         } else {
-            r.scene_path = flag;
+            set_scene_path(flag, r.scene);
         }
     }
-    if (r.pose && r.scene_path)
-        throw UsageError("--arm applies to the built-in scene only, not to a scene file");
-    if (!r.compare_shading.empty()) {
-        const std::int64_t width =
-            std::int64_t(r.options.width) * std::int64_t(r.compare_shading.size());
-        if (width > raster::kMaxImageDimension)
-            throw UsageError("--compare-shading: " + std::to_string(r.compare_shading.size()) +
-                             " panels of width " + std::to_string(r.options.width) +
-                             " exceed the image limit of " +
-                             std::to_string(raster::kMaxImageDimension) + " pixels");
-    }
+    check_scene_flags(r.scene);
     return r;
 }
 
@@ -214,58 +128,44 @@ int check_reference(const raster::Image& image, const std::filesystem::path& gol
 int render_command(const std::vector<std::string>& argv) {
     const RenderRequest r = parse_render_args(argv);
     if (r.help) {
-        std::cout << kRenderHelp;
+        std::string help = kRenderHelp;
+        help.replace(help.find("%SCENE_FLAGS%"), 13, kSceneFlagsHelp);
+        std::cout << help;
         return 0;
     }
-
-    using Clock = std::chrono::steady_clock;
-    const auto since = [](Clock::time_point t) {
-        return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-    };
-    const auto load_start = Clock::now();
-    std::vector<std::string> warnings;
-    scene::Scene scene;
-    if (r.scene_path) {
+    if (r.scene.scene_path) {
         std::error_code ec;
         if (std::filesystem::exists(r.output, ec) &&
-            std::filesystem::equivalent(*r.scene_path, r.output, ec))
+            std::filesystem::equivalent(*r.scene.scene_path, r.output, ec))
             throw Error(r.output.string() + ": refusing to write the output over the input");
-        scene = scene::load_scene(*r.scene_path, &warnings);
-    } else {
-        scene = scene::make_default_scene(r.pose.value_or(scene::RobotArmPose{}));
     }
-    for (const std::string& w : warnings) std::cerr << "baryon: warning: " << w << '\n';
+    PreparedScene p = prepare(r.scene, r.options);
+    for (const std::string& w : p.warnings) std::cerr << "baryon: warning: " << w << '\n';
+    const raster::RenderOptions& options = p.options;
+    if (!r.compare_shading.empty() &&
+        std::int64_t(options.width) * std::int64_t(r.compare_shading.size()) >
+            raster::kMaxImageDimension)
+        throw UsageError("--compare-shading: " + std::to_string(r.compare_shading.size()) +
+                         " panels of width " + std::to_string(options.width) +
+                         " exceed the image limit of " +
+                         std::to_string(raster::kMaxImageDimension) + " pixels");
 
-    const double load_ms = since(load_start);
-    const auto flatten_start = Clock::now();
-    scene::Flattened flat = scene::flatten(scene);
-    const double flatten_ms = since(flatten_start);
-    r.materials.apply(flat.soup.materials);
-
-    raster::Lighting lighting = scene.lighting.value_or(raster::Lighting::default_lighting());
-    if (!r.lights.empty()) lighting.lights = r.lights;
-    if (r.ambient) lighting.ambient = glm::vec3(*r.ambient);
-
-    const raster::Bounds box = raster::bounds(flat.soup);
-    const float aspect = float(r.options.width) / float(r.options.height);
-    const raster::Camera camera =
-        raster::choose_camera(scene.camera, box.lo, box.hi, aspect, r.camera);
-
-    raster::Renderer renderer(r.options.threads);
+    raster::Renderer renderer(options.threads);
     raster::Image image;
     if (r.compare_shading.empty()) {
-        renderer.render(flat.soup, camera, lighting, r.options, image);
+        renderer.render(p.flat.soup, p.camera, p.lighting, options, image);
     } else {
         std::vector<raster::Image> panels(r.compare_shading.size());
         std::vector<std::string> labels;
-        raster::RenderOptions options = r.options;
+        raster::RenderOptions panel = options;
         for (std::size_t i = 0; i < panels.size(); ++i) {
-            options.shading = r.compare_shading[i];
-            renderer.render(flat.soup, camera, lighting, options, panels[i]);
-            labels.push_back(raster::to_string(options.shading));
+            panel.shading = r.compare_shading[i];
+            renderer.render(p.flat.soup, p.camera, p.lighting, panel, panels[i]);
+            labels.push_back(raster::to_string(panel.shading));
         }
         image = raster::compose_panels(panels, labels, int(panels.size()));
     }
+    using Clock = std::chrono::steady_clock;
     const auto png_start = Clock::now();
     raster::write_png(image, r.output);
     if (r.stats) {
@@ -274,9 +174,10 @@ int render_command(const std::vector<std::string>& argv) {
                      "baryon: %zu triangles (%zu set up), %dx%d %s, %d threads: load %.1f ms, "
                      "flatten %.1f ms, render %.1f ms (vertex %.1f, setup %.1f, raster+shade "
                      "%.1f), png %.1f ms\n",
-                     f.input_triangles, f.raster_triangles, r.options.width, r.options.height,
-                     raster::to_string(r.options.shading), renderer.threads(), load_ms, flatten_ms,
-                     f.total_ms, f.vertex_ms, f.setup_ms, f.raster_shade_ms, since(png_start));
+                     f.input_triangles, f.raster_triangles, options.width, options.height,
+                     raster::to_string(options.shading), renderer.threads(), p.load_ms,
+                     p.flatten_ms, f.total_ms, f.vertex_ms, f.setup_ms, f.raster_shade_ms,
+                     std::chrono::duration<double, std::milli>(Clock::now() - png_start).count());
     }
     if (r.reference) return check_reference(image, *r.reference, r.reference_threshold, r.output);
     return 0;

@@ -89,7 +89,7 @@ Scene make_default_scene(const RobotArmPose& pose) {
     // One torus mesh, five instances: moved, turned, scaled unevenly, and one mirrored
     // (negative scale), whose winding flatten() flips so that it still faces outward.
     const glm::vec3 spots[5] = {{1.6f, 0.15f, -1.9f},
-                                {2.7f, 0.2f, -0.6f},
+                                {2.7f, 0.32f, -0.6f},
                                 {3.0f, 0.62f, 1.0f},
                                 {2.2f, 0.15f, 2.4f},
                                 {0.4f, 0.3f, 2.6f}};

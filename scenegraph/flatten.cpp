@@ -57,7 +57,7 @@ void append_instance(const Scene& scene, const Mesh& mesh, const std::vector<glm
 struct Frame {
     NodeId node;
     std::size_t next_child;
-    Transform world;
+    glm::mat4 world;  // a plain matrix: the inverse and normal matrix are only needed for meshes
 };
 
 }  // namespace
@@ -88,7 +88,7 @@ Flattened flatten(const Scene& scene) {
     std::vector<Frame> stack;
     std::vector<NodeId> path;
 
-    const auto enter = [&](NodeId id, const Transform& parent_world) {
+    const auto enter = [&](NodeId id, const glm::mat4& parent_world) {
         if (id >= scene.nodes.size())
             throw Error("scene: node " + std::to_string(id) + " does not exist (" +
                         std::to_string(scene.nodes.size()) + " nodes)");
@@ -99,9 +99,10 @@ Flattened flatten(const Scene& scene) {
                         " (a node is its own ancestor)");
         }
         const Node& node = scene.nodes[id];
-        const Transform world = parent_world * Transform(node.local.parent_from_local());
+        const glm::mat4 world_matrix = parent_world * node.local.parent_from_local();
         on_path[id] = 1;
         path.push_back(id);
+        const Transform world(node.meshes.empty() ? glm::mat4(1.0f) : world_matrix);
         for (const MeshId mesh : node.meshes) {
             if (mesh >= scene.meshes.size())
                 throw Error("scene: node '" + path_string(scene, path) + "' uses mesh " +
@@ -114,17 +115,17 @@ Flattened flatten(const Scene& scene) {
                 Instance{path, mesh, world, first,
                          static_cast<std::uint32_t>(out.soup.triangles.size() - first)});
         }
-        stack.push_back(Frame{id, 0, world});
+        stack.push_back(Frame{id, 0, world_matrix});
     };
 
     for (const NodeId root : scene.roots) {
-        enter(root, Transform());
+        enter(root, glm::mat4(1.0f));
         while (!stack.empty()) {
             Frame& top = stack.back();
             const Node& node = scene.nodes[top.node];
             if (top.next_child < node.children.size()) {
                 const NodeId child = node.children[top.next_child++];
-                const Transform world = top.world;  // `top` may move when the stack grows
+                const glm::mat4 world = top.world;  // `top` may move when the stack grows
                 enter(child, world);
             } else {
                 on_path[top.node] = 0;

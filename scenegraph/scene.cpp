@@ -1,8 +1,11 @@
 #include "scenegraph/scene.h"
 
+#include <algorithm>
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "raster/error.h"
+#include "scenegraph/transform.h"
 
 namespace baryon::scene {
 
@@ -62,6 +65,98 @@ std::optional<NodeId> Scene::find(const std::string& name) const {
     for (NodeId i = 0; i < nodes.size(); ++i)
         if (nodes[i].name == name) return i;
     return std::nullopt;
+}
+
+NodeId Scene::append(const Scene& other, std::string name) {
+    const auto node_base = static_cast<NodeId>(nodes.size());
+    const auto mesh_base = static_cast<MeshId>(meshes.size());
+    // Materials: an empty list means "the default material", which index 0 of ours may not be.
+    auto material_base = static_cast<std::uint32_t>(materials.size());
+    if (other.materials.empty() && !other.meshes.empty()) {
+        materials.emplace_back();
+    } else {
+        materials.insert(materials.end(), other.materials.begin(), other.materials.end());
+    }
+    for (Mesh mesh : other.meshes) {
+        mesh.material = other.materials.empty() ? material_base : material_base + mesh.material;
+        meshes.push_back(std::move(mesh));
+    }
+    for (Node node : other.nodes) {
+        for (NodeId& c : node.children) c += node_base;
+        for (MeshId& m : node.meshes) m += mesh_base;
+        nodes.push_back(std::move(node));
+    }
+    for (CameraNode camera : other.cameras) {
+        camera.node += node_base;
+        cameras.push_back(std::move(camera));
+    }
+    const auto group = static_cast<NodeId>(nodes.size());
+    nodes.push_back(Node{std::move(name), {}, {}, {}});
+    for (NodeId r : other.roots) nodes[group].children.push_back(r + node_base);
+    return group;
+}
+
+std::optional<NodePath> find_path(const Scene& scene, NodeId target) {
+    struct Frame {
+        NodeId node;
+        std::size_t next_child;
+        glm::mat4 world;
+    };
+    std::vector<std::uint8_t> visited(scene.nodes.size(), 0);
+    std::vector<Frame> stack;
+    for (const NodeId root : scene.roots) {
+        if (root >= scene.nodes.size() || visited[root]) continue;
+        visited[root] = 1;
+        stack.push_back({root, 0, scene.nodes[root].local.parent_from_local()});
+        while (!stack.empty()) {
+            Frame& top = stack.back();
+            if (top.node == target) {
+                NodePath out;
+                for (const Frame& f : stack) out.path.push_back(f.node);
+                out.world_from_node = top.world;
+                return out;
+            }
+            const Node& node = scene.nodes[top.node];
+            if (top.next_child >= node.children.size()) {
+                stack.pop_back();
+                continue;
+            }
+            const NodeId child = node.children[top.next_child++];
+            // Each node is explored once: the first path that reaches it is the one reported.
+            if (child >= scene.nodes.size() || visited[child]) continue;
+            visited[child] = 1;
+            const glm::mat4 world = top.world * scene.nodes[child].local.parent_from_local();
+            stack.push_back({child, 0, world});
+        }
+    }
+    return std::nullopt;
+}
+
+raster::Camera camera_from_node(const Scene& scene, const CameraNode& c, const glm::vec3& lo,
+                                const glm::vec3& hi) {
+    const std::string label = "camera '" + c.name + "'";
+    const auto path = find_path(scene, c.node);
+    if (!path) throw Error(label + ": its node is not reachable from the scene's roots");
+    const Transform world(path->world_from_node);
+    if (world.is_singular()) throw Error(label + ": its node's transform is singular");
+    raster::Camera camera;
+    camera.eye = world.point(glm::vec3(0.0f));
+    const glm::vec3 forward = world.direction(glm::vec3(0, 0, -1));
+    camera.up = world.direction(glm::vec3(0, 1, 0));
+    camera.target = camera.eye + glm::normalize(forward);
+    camera.projection = c.projection;
+    camera.fov_y_degrees = c.yfov_degrees;
+    camera.ortho_height = 2.0f * c.ymag;
+    camera.near = c.znear;
+    if (c.zfar) {
+        camera.far = *c.zfar;
+    } else {
+        // An infinite far plane: put it just beyond the farthest corner of the scene.
+        raster::Camera fitted = camera;
+        raster::fit_near_far(fitted, lo, hi);
+        camera.far = std::max(fitted.far, camera.near * 2.0f);
+    }
+    return camera;
 }
 
 }  // namespace baryon::scene

@@ -16,6 +16,7 @@
 #include "raster/camera.h"
 #include "raster/lighting.h"
 #include "raster/material.h"
+#include "raster/render_options.h"
 #include "scenegraph/mesh.h"
 
 namespace baryon::scene {
@@ -45,6 +46,26 @@ struct Node {
     std::vector<MeshId> meshes;
 };
 
+// A camera that lives in the graph (glTF's camera nodes): it looks down the node's -Z with +Y up,
+// from the node's origin, through the node's world transform.
+struct CameraNode {
+    std::string name;
+    NodeId node = 0;
+    raster::Projection projection = raster::Projection::perspective;
+    float yfov_degrees = 45.0f;       // perspective
+    std::optional<float> aspect;      // perspective: the aspect ratio the file asks for
+    float znear = 0.1f;
+    std::optional<float> zfar;        // empty: infinite (perspective)
+    float xmag = 1.0f, ymag = 1.0f;   // orthographic half extents
+};
+
+// What a scene file may say about how it wants to be rendered; command-line flags win.
+struct RenderDefaults {
+    std::optional<int> width, height;
+    std::optional<raster::ShadingMode> shading;
+    std::optional<glm::vec3> background;
+};
+
 struct Scene {
     std::vector<Node> nodes;
     std::vector<NodeId> roots;
@@ -52,6 +73,8 @@ struct Scene {
     std::vector<raster::Material> materials;   // a mesh's `material` indexes this list
     std::optional<raster::Camera> camera;      // the scene's own camera, if it has one
     std::optional<raster::Lighting> lighting;  // the scene's own lights, if it has any
+    std::vector<CameraNode> cameras;           // cameras placed in the graph
+    RenderDefaults defaults;
 
     // Adds a node under `parent` (or as a root when parent is empty) and returns its id.
     NodeId add_node(std::string name, const LocalTransform& local = {},
@@ -62,6 +85,25 @@ struct Scene {
 
     // The first node with this name, if any.
     std::optional<NodeId> find(const std::string& name) const;
+
+    // Copies every node, mesh, material and camera of `other` into this scene (indices shifted)
+    // and returns a new node named `name` whose children are other's roots. The new node is not
+    // a root: attach it where it belongs (under several parents to instance the whole subtree).
+    NodeId append(const Scene& other, std::string name);
 };
+
+// The world transform of `node` along the first path from a root that reaches it (depth first,
+// roots in order), with that path; empty when no root reaches it. Iterative and cycle-safe.
+struct NodePath {
+    std::vector<NodeId> path;
+    glm::mat4 world_from_node{1.0f};
+};
+std::optional<NodePath> find_path(const Scene& scene, NodeId node);
+
+// The raster camera of a camera node. `lo`/`hi` bound the scene, to choose a far plane when the
+// file gives none (infinite). Throws baryon::Error when the node is unreachable or its
+// transform is singular.
+raster::Camera camera_from_node(const Scene& scene, const CameraNode& camera, const glm::vec3& lo,
+                                const glm::vec3& hi);
 
 }  // namespace baryon::scene

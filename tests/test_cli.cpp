@@ -174,3 +174,19 @@ TEST_CASE("--reference passes against its own render and fails, with a diff imag
     CHECK(run_baryon("render --size 50x50 --reference " + golden.string() + " -o " + out.string())
               .code == 1);
 }
+
+TEST_CASE("info prints the built-in scene's tree, counts, bounds, cameras and lights") {
+    const Run r = run_baryon("info");
+    REQUIRE(r.code == 0);
+    for (const char* expected : {"nodes: 17", "meshes stored: 6", "instances drawn: 12",
+                                 "world bounds:", "lights:", "tree:", "    base  R(35 deg",
+                                 "[mesh 'torus', 2304 triangles]"})
+        CHECK_MESSAGE(r.out.find(expected) != std::string::npos, expected);
+    const Run j = run_baryon("info --json");
+    REQUIRE(j.code == 0);
+    for (const char* key : {"\"nodes\"", "\"meshes_stored\": 6", "\"instances_drawn\": 12",
+                            "\"bounds\"", "\"cameras\"", "\"lights\"", "\"render_camera\""})
+        CHECK_MESSAGE(j.out.find(key) != std::string::npos, key);
+    CHECK(run_baryon("info --frobnicate").code == 2);
+    CHECK(run_baryon("info " + scratch("missing.obj").string()).code == 1);
+}

@@ -4,20 +4,24 @@
 #include <cctype>
 
 #include "raster/error.h"
+#include "scenegraph/io/gltf.h"
+#include "scenegraph/io/json_scene.h"
 #include "scenegraph/io/obj.h"
 
 namespace baryon::scene {
 
-Scene load_scene(const std::filesystem::path& path, std::vector<std::string>* warnings) {
+Scene load_scene(const std::filesystem::path& path, const LoadOptions& options,
+                 std::vector<std::string>* warnings) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (options.gltf_scene && ext != ".gltf" && ext != ".glb")
+        throw Error(path.string() + ": a scene index applies to glTF files only");
     if (ext == ".obj") return load_obj(path, warnings);
-    if (ext == ".gltf" || ext == ".glb" || ext == ".json")
-        throw Error(path.string() + ": " + ext.substr(1) +
-                    " scene files are not supported yet; this version reads .obj only");
+    if (ext == ".gltf" || ext == ".glb") return load_gltf(path, options.gltf_scene, warnings);
+    if (ext == ".json") return load_json_scene(path, warnings);
     throw Error(path.string() + ": unknown scene format '" + ext +
-                "' (this version reads .obj files)");
+                "' (Baryon reads .obj, .gltf, .glb and .json scene files)");
 }
 
 }  // namespace baryon::scene

@@ -1,8 +1,9 @@
-// Loading a scene file by its extension. Today: Wavefront OBJ. glTF 2.0 / GLB and the JSON scene
-// format are refused with a message that says they are not supported yet.
+// Loading a scene file by its extension: Wavefront .obj, glTF 2.0 .gltf / .glb, and Baryon's
+// JSON scene format (.json).
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,7 +11,12 @@
 
 namespace baryon::scene {
 
+struct LoadOptions {
+    std::optional<int> gltf_scene;  // glTF: which of the file's scenes (default: its own choice)
+};
+
 // Throws baryon::Error naming the file on any problem; warnings are appended when given.
-Scene load_scene(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
+Scene load_scene(const std::filesystem::path& path, const LoadOptions& options = {},
+                 std::vector<std::string>* warnings = nullptr);
 
 }  // namespace baryon::scene

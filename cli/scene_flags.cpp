@@ -1,0 +1,181 @@
+#include "cli/scene_flags.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "raster/error.h"
+#include "raster/triangle_soup.h"
+#include "scenegraph/io/load.h"
+
+namespace baryon::cli {
+
+const char* const kSceneFlagsHelp = R"(  --scene N               glTF: render the file's scene N (default: the file's own choice)
+  --camera N|NAME         render through the scene's camera N (0-based) or the camera called NAME
+  --size WxH              image size in pixels (default: the scene file's, else 800x600)
+  --eye X,Y,Z             camera position (default: the scene's camera, or one that frames it)
+  --target X,Y,Z          point the camera looks at
+  --up X,Y,Z              camera up direction (default: 0,1,0)
+  --fov DEG               vertical field of view in degrees (default: 45)
+  --near N, --far F       clipping distances (default: fitted around the scene)
+  --orthographic          orthographic instead of perspective projection
+  --light X,Y,Z           a white directional light, given as the direction towards it in
+                          world space; repeat for more lights (default: the scene's lights, or
+                          one light towards 0.4,0.8,0.45)
+  --ambient A             ambient light intensity (default: 0.15, or the scene's)
+  --color R,G,B           base colour for every material
+  --specular S            specular strength for every material
+  --shininess N           Blinn-Phong exponent for every material
+  --arm YAW,SHOULDER,ELBOW  joint angles in degrees for the built-in robot arm
+)";
+
+namespace {
+float non_negative(const std::string& flag, float v) {
+    if (v < 0.0f) throw UsageError(flag + " must not be negative");
+    return v;
+}
+}  // namespace
+
+raster::ShadingMode parse_mode(const std::string& flag, const std::string& name) {
+    const auto parsed = raster::parse_shading_mode(name);
+    if (!parsed)
+        throw UsageError(flag + ": unknown mode '" + name +
+                         "' (flat, gouraud, phong, unlit, barycentric, normal, depth)");
+    return *parsed;
+}
+
+bool parse_scene_flag(const std::string& flag, Args& args, SceneFlags& f) {
+    if (flag == "--scene") {
+        f.gltf_scene = parse_int(flag, args.value(flag));
+        if (*f.gltf_scene < 0) throw UsageError("--scene must not be negative");
+    } else if (flag == "--camera") {
+        f.camera_node = args.value(flag);
+        if (f.camera_node->empty()) throw UsageError("--camera needs a number or a name");
+    } else if (flag == "--size") {
+        int w = 0, h = 0;
+        parse_size(flag, args.value(flag), raster::kMaxImageDimension, w, h);
+        f.width = w;
+        f.height = h;
+    } else if (flag == "--shading") {
+        f.shading = parse_mode(flag, args.value(flag));
+    } else if (flag == "--background") {
+        f.background = parse_vec3(flag, args.value(flag));
+    } else if (flag == "--eye") {
+        f.camera.eye = parse_vec3(flag, args.value(flag));
+    } else if (flag == "--target") {
+        f.camera.target = parse_vec3(flag, args.value(flag));
+    } else if (flag == "--up") {
+        f.camera.up = parse_vec3(flag, args.value(flag));
+    } else if (flag == "--fov") {
+        const float fov = parse_float(flag, args.value(flag));
+        if (!(fov > 0.0f && fov < 180.0f))
+            throw UsageError("--fov must be between 0 and 180 degrees");
+        f.camera.fov_y_degrees = fov;
+    } else if (flag == "--near") {
+        f.camera.near = parse_float(flag, args.value(flag));
+    } else if (flag == "--far") {
+        f.camera.far = parse_float(flag, args.value(flag));
+    } else if (flag == "--orthographic") {
+        args.no_value(flag);
+        f.camera.projection = raster::Projection::orthographic;
+    } else if (flag == "--light") {
+        const glm::vec3 d = parse_vec3(flag, args.value(flag));
+        if (d == glm::vec3(0.0f)) throw UsageError("--light: direction must not be 0,0,0");
+        f.lights.push_back({d, glm::vec3(1.0f)});
+    } else if (flag == "--ambient") {
+        f.ambient = non_negative(flag, parse_float(flag, args.value(flag)));
+    } else if (flag == "--color") {
+        f.materials.base_color = parse_vec3(flag, args.value(flag));
+    } else if (flag == "--specular") {
+        f.materials.specular = non_negative(flag, parse_float(flag, args.value(flag)));
+    } else if (flag == "--shininess") {
+        f.materials.shininess = non_negative(flag, parse_float(flag, args.value(flag)));
+    } else if (flag == "--arm") {
+        const glm::vec3 a = parse_vec3(flag, args.value(flag));
+        f.pose = scene::RobotArmPose{a.x, a.y, a.z};
+    } else {
+        return false;
+    }
+    return true;
+}
+
+void set_scene_path(const std::string& arg, SceneFlags& f) {
+    if (f.scene_path)
+        throw UsageError("more than one scene given ('" + f.scene_path->string() + "' and '" +
+                         arg + "')");
+    f.scene_path = arg;
+}
+
+void check_scene_flags(const SceneFlags& f) {
+    if (f.pose && f.scene_path)
+        throw UsageError("--arm applies to the built-in scene only, not to a scene file");
+    if (f.gltf_scene && !f.scene_path)
+        throw UsageError("--scene applies to glTF files, not to the built-in scene");
+}
+
+namespace {
+
+// --camera N or NAME: an index into the scene's cameras, or the name of a camera or its node.
+const scene::CameraNode& find_camera(const scene::Scene& s, const std::string& which,
+                                     const std::string& file) {
+    if (s.cameras.empty()) throw Error(file + ": the scene has no cameras (--camera " + which + ")");
+    if (!which.empty() && which.find_first_not_of("0123456789") == std::string::npos) {
+        const std::size_t i = std::stoul(which.size() > 9 ? std::string("999999999") : which);
+        if (i >= s.cameras.size())
+            throw Error(file + ": --camera " + which + ": the scene has " +
+                        std::to_string(s.cameras.size()) + " cameras");
+        return s.cameras[i];
+    }
+    for (const scene::CameraNode& c : s.cameras)
+        if (c.name == which || s.nodes[c.node].name == which) return c;
+    throw Error(file + ": no camera named '" + which + "'");
+}
+
+}  // namespace
+
+PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base) {
+    using Clock = std::chrono::steady_clock;
+    const auto ms_since = [](Clock::time_point t) {
+        return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+    };
+    PreparedScene p;
+    const auto load_start = Clock::now();
+    const std::string file = f.scene_path ? f.scene_path->string() : "built-in scene";
+    if (f.scene_path)
+        p.scene = scene::load_scene(*f.scene_path, scene::LoadOptions{f.gltf_scene}, &p.warnings);
+    else
+        p.scene = scene::make_default_scene(f.pose.value_or(scene::RobotArmPose{}));
+    p.load_ms = ms_since(load_start);
+
+    const auto flatten_start = Clock::now();
+    p.flat = scene::flatten(p.scene);
+    p.flatten_ms = ms_since(flatten_start);
+    f.materials.apply(p.flat.soup.materials);
+
+    p.lighting = p.scene.lighting.value_or(raster::Lighting::default_lighting());
+    if (!f.lights.empty()) p.lighting.lights = f.lights;
+    if (f.ambient) p.lighting.ambient = glm::vec3(*f.ambient);
+
+    p.options = base;
+    const scene::RenderDefaults& d = p.scene.defaults;
+    p.options.width = f.width.value_or(d.width.value_or(base.width));
+    p.options.height = f.height.value_or(d.height.value_or(base.height));
+    p.options.shading = f.shading.value_or(d.shading.value_or(base.shading));
+    p.options.background = f.background.value_or(d.background.value_or(base.background));
+
+    const raster::Bounds box = raster::bounds(p.flat.soup);
+    std::optional<raster::Camera> scene_camera = p.scene.camera;
+    if (f.camera_node) {
+        const scene::CameraNode& node = find_camera(p.scene, *f.camera_node, file);
+        scene_camera = scene::camera_from_node(p.scene, node, box.lo, box.hi);
+        // A camera that asks for an aspect ratio gets it when the size was not given.
+        if (node.aspect && !f.height && !d.height && *node.aspect > 0.0f)
+            p.options.height = std::clamp(int(std::lround(float(p.options.width) / *node.aspect)),
+                                          1, raster::kMaxImageDimension);
+    }
+    const float aspect = float(p.options.width) / float(p.options.height);
+    p.camera = raster::choose_camera(scene_camera, box.lo, box.hi, aspect, f.camera);
+    return p;
+}
+
+}  // namespace baryon::cli

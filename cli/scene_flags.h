@@ -1,0 +1,64 @@
+// The flags every scene-reading command shares (render, info, and later pick and bench): which
+// scene, which camera and lights, and the image the scene is seen in. Parsing maps them onto the
+// library's option structs; prepare() loads, flattens and chooses the camera with library calls.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/args.h"
+#include "raster/camera.h"
+#include "raster/lighting.h"
+#include "raster/material.h"
+#include "raster/render_options.h"
+#include "scenegraph/default_scene.h"
+#include "scenegraph/flatten.h"
+#include "scenegraph/scene.h"
+
+namespace baryon::cli {
+
+struct SceneFlags {
+    std::optional<std::filesystem::path> scene_path;  // empty: the built-in scene
+    std::optional<int> gltf_scene;                     // --scene N
+    std::optional<std::string> camera_node;            // --camera N or NAME
+    raster::CameraOverrides camera;
+    raster::MaterialOverrides materials;
+    std::vector<raster::DirectionalLight> lights;
+    std::optional<float> ambient;
+    std::optional<scene::RobotArmPose> pose;
+    // Image flags given on the command line; where not given, the scene file's defaults apply.
+    std::optional<int> width, height;
+    std::optional<raster::ShadingMode> shading;
+    std::optional<glm::vec3> background;
+};
+
+// The option lines for --help, shared by the commands that take these flags.
+extern const char* const kSceneFlagsHelp;
+
+raster::ShadingMode parse_mode(const std::string& flag, const std::string& name);
+
+// If `flag` is one of the scene flags, consumes its value and returns true.
+bool parse_scene_flag(const std::string& flag, Args& args, SceneFlags& flags);
+// A positional argument: the scene file (only one).
+void set_scene_path(const std::string& arg, SceneFlags& flags);
+// Checks that hold across flags (--arm only with the built-in scene).
+void check_scene_flags(const SceneFlags& flags);
+
+struct PreparedScene {
+    scene::Scene scene;
+    scene::Flattened flat;
+    raster::Camera camera;
+    raster::Lighting lighting;
+    raster::RenderOptions options;  // size, shading, background: flags, else the scene's, else defaults
+    std::vector<std::string> warnings;
+    double load_ms = 0, flatten_ms = 0;
+};
+
+// Loads (or builds) the scene, flattens it, applies the material and light overrides, and
+// chooses the camera: --camera's node, else the scene's camera, else one framing the scene;
+// then the camera flags. `base` carries the command's other render options (threads, culling).
+PreparedScene prepare(const SceneFlags& flags, const raster::RenderOptions& base);
+
+}  // namespace baryon::cli

@@ -1,0 +1,1033 @@
+#include "scenegraph/io/json_scene.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/trigonometric.hpp>
+#include <initializer_list>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "raster/error.h"
+#include "scenegraph/io/load.h"
+#include "scenegraph/primitives.h"
+
+namespace baryon::scene {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+constexpr std::uint64_t kFormatVersion = 1;
+// How many JSON scene files may include one another ("file" meshes), outermost included.
+constexpr std::size_t kMaxIncludeDepth = 32;
+constexpr std::uint32_t kTopLevel = std::numeric_limits<std::uint32_t>::max();
+
+// A JSON file being loaded, as the chain of includes sees it.
+struct OpenFile {
+    fs::path identity;  // canonical where possible, to recognise a file named two ways
+    std::string label;  // as given, for messages
+};
+
+// ---- JSON paths --------------------------------------------------------------------------
+
+bool is_plain_key(const std::string& key) {
+    if (key.empty() || std::isdigit(static_cast<unsigned char>(key[0]))) return false;
+    return std::all_of(key.begin(), key.end(),
+                       [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
+}
+
+std::string quote(const std::string& text) {
+    return Json(text).dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+// `.key`, or `["odd key"]` for keys that would not read back unambiguously.
+std::string key_step(const std::string& key) {
+    return is_plain_key(key) ? "." + key : "[" + quote(key) + "]";
+}
+
+// Keys that carry notes for people: skipped everywhere, never an error.
+bool is_note(const std::string& key) {
+    return key.starts_with("_") || key.starts_with("comment");
+}
+
+// A node of the "nodes" list or an inline child, as it was found in the file.
+struct Child {
+    std::uint32_t json_index;  // position in the "children" array
+    const std::string* name;   // a reference by name, or
+    std::uint32_t record = 0;  // an inline node
+};
+// A named mesh: a primitive until a node uses it, or a loaded file until a node uses it.
+struct MeshEntry {
+    std::string name;
+    std::optional<Mesh> mesh;   // a primitive, with its material
+    std::optional<Scene> file;  // a loaded file, until it is appended
+    std::optional<MeshId> id;   // once stored
+    std::optional<NodeId> group;
+};
+struct Record {
+    const Json* json;
+    std::uint32_t parent;  // kTopLevel for the entries of "nodes"
+    std::uint32_t index;   // in "nodes", or in the parent's "children"
+    std::vector<MeshEntry*> meshes;
+    std::vector<Child> children;
+};
+
+// The JSON path of a node: built only when a message needs it, since an inline hierarchy may be
+// 100 000 levels deep. Long paths keep their first and last steps.
+std::string node_path(const std::vector<Record>& records, std::uint32_t r) {
+    std::vector<std::uint32_t> chain;  // r, its parent, ..., a top-level node
+    for (std::uint32_t i = r;; i = records[i].parent) {
+        chain.push_back(i);
+        if (records[i].parent == kTopLevel) break;
+    }
+    const auto step = [&](std::size_t k) {
+        const Record& rec = records[chain[k]];
+        return (rec.parent == kTopLevel ? "nodes[" : ".children[") + std::to_string(rec.index) +
+               "]";
+    };
+    constexpr std::size_t kShown = 4;
+    const std::size_t n = chain.size();
+    std::string out;
+    if (n <= 3 * kShown) {
+        for (std::size_t k = n; k-- > 0;) out += step(k);
+        return out;
+    }
+    for (std::size_t k = n; k-- > n - kShown;) out += step(k);
+    out += ".<" + std::to_string(n - 2 * kShown) + " more levels>";
+    for (std::size_t k = kShown; k-- > 0;) out += step(k);
+    return out;
+}
+
+// Where a value sits in the file: a path, optionally below a node whose own path is only
+// computed when an error is reported.
+class Where {
+  public:
+    Where() = default;
+    Where(const std::vector<Record>* records, std::uint32_t record)
+        : records_(records), record_(record) {}
+
+    Where key(const std::string& k) const {
+        Where w = *this;
+        const bool first = tail_.empty() && !records_;
+        w.tail_ += first && is_plain_key(k) ? k : key_step(k);
+        return w;
+    }
+    Where at(std::size_t i) const {
+        // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) about "[" + to_string(i).
+        Where w = *this;
+        w.tail_ += '[';
+        w.tail_ += std::to_string(i);
+        w.tail_ += ']';
+        return w;
+    }
+    std::string str() const { return records_ ? node_path(*records_, record_) + tail_ : tail_; }
+
+  private:
+    const std::vector<Record>* records_ = nullptr;
+    std::uint32_t record_ = 0;
+    std::string tail_;
+};
+
+// ---- values ------------------------------------------------------------------------------
+
+std::string shorten(std::string text, std::size_t limit = 40) {
+    if (text.size() > limit) text = text.substr(0, limit) + "...";
+    return text;
+}
+
+// "a string (\"abc\")", "an object", ...: what was found where something else belonged.
+std::string describe(const Json& j) {
+    const auto dumped = [&] {
+        return shorten(j.dump(-1, ' ', false, Json::error_handler_t::replace));
+    };
+    switch (j.type()) {
+        case Json::value_t::object:
+            return "an object";
+        case Json::value_t::array:
+            return "an array";
+        case Json::value_t::string:
+            return "a string (" + dumped() + ")";
+        case Json::value_t::boolean:
+            return "a boolean (" + dumped() + ")";
+        case Json::value_t::null:
+            return "null";
+        default:
+            return "a number (" + dumped() + ")";
+    }
+}
+
+std::string number_text(double v) {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+}
+
+std::string lower(std::string text) {
+    std::transform(text.begin(), text.end(), text.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return text;
+}
+
+const Json* member(const Json& object, const char* key) {
+    const auto it = object.find(key);
+    return it == object.end() ? nullptr : &*it;
+}
+
+// ---- reading one file ----------------------------------------------------------------------
+
+class Loader {
+  public:
+    Loader(const fs::path& path, std::vector<OpenFile>& chain, std::vector<std::string>* warnings)
+        : path_(path), file_(path.string()), chain_(chain), warnings_(warnings) {}
+
+    Scene load();
+
+  private:
+    [[noreturn]] void fail(const Where& where, const std::string& what) const {
+        const std::string place = where.str();
+        throw Error(file_ + ": " + (place.empty() ? "" : place + ": ") + what);
+    }
+    [[noreturn]] void fail_file(const std::string& what) const { throw Error(file_ + ": " + what); }
+
+    Json parse(const std::string& text) const;
+
+    void expect_object(const Json& j, const Where& w, const char* what = "an object") const {
+        if (!j.is_object()) fail(w, std::string("expected ") + what + ", got " + describe(j));
+    }
+    void check_keys(const Json& j, const Where& w, std::initializer_list<const char*> keys) const;
+    // expect_object, then check_keys.
+    void check_object(const Json& j, const Where& w, std::initializer_list<const char*> keys,
+                      const char* what = "an object") const {
+        expect_object(j, w, what);
+        check_keys(j, w, keys);
+    }
+    const Json& array(const Json& j, const Where& w, const char* what = "an array") const {
+        if (!j.is_array()) fail(w, std::string("expected ") + what + ", got " + describe(j));
+        return j;
+    }
+    const std::string& string(const Json& j, const Where& w) const {
+        if (!j.is_string()) fail(w, "expected a string, got " + describe(j));
+        return j.get_ref<const std::string&>();
+    }
+    bool boolean(const Json& j, const Where& w) const {
+        if (!j.is_boolean()) fail(w, "expected true or false, got " + describe(j));
+        return j.get<bool>();
+    }
+    float number(const Json& j, const Where& w) const;
+    float positive(const Json& j, const Where& w) const;
+    float non_negative(const Json& j, const Where& w) const;
+    int integer(const Json& j, const Where& w, std::int64_t lo, std::int64_t hi) const;
+    glm::vec3 vec3(const Json& j, const Where& w) const;
+    glm::vec3 color(const Json& j, const Where& w) const;
+
+    void read_image(const Json& j, const Where& w);
+    void read_camera(const Json& j, const Where& w);
+    void read_lights(const Json& j, const Where& w);
+    void read_materials(const Json& j, const Where& w);
+    void read_meshes(const Json& j, const Where& w);
+    void read_mesh(const std::string& name, const Json& j, const Where& w);
+    Mesh read_primitive(const std::string& shape, const Json& j, const Where& w) const;
+    Scene read_file_mesh(const Json& j, const Where& w);
+    void read_nodes(const Json& j, const Where& w);
+    void read_node(std::uint32_t r, std::vector<std::uint32_t>& stack);
+    LocalTransform read_transform(const Json& j, const Where& w) const;
+    void reject_cycles() const;
+    void attach_meshes();
+
+    std::uint32_t default_material();
+
+    fs::path path_;
+    std::string file_;
+    std::vector<OpenFile>& chain_;
+    std::vector<std::string>* warnings_;
+
+    Scene scene_;
+    std::map<std::string, std::uint32_t> materials_;
+    std::optional<std::uint32_t> default_material_;
+    std::map<std::string, MeshEntry> meshes_;
+    std::vector<Record> records_;
+    std::unordered_map<std::string, std::uint32_t> names_;
+};
+
+void Loader::check_keys(const Json& j, const Where& w,
+                        std::initializer_list<const char*> keys) const {
+    for (const auto& [key, value] : j.items()) {
+        if (is_note(key)) continue;
+        if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) !=
+            keys.end())
+            continue;
+        std::string expected;
+        for (const char* k : keys) expected += (expected.empty() ? "" : ", ") + std::string(k);
+        fail(w, "unknown key " + quote(key) + " (expected " +
+                    (keys.size() == 0 ? std::string("none") : expected) +
+                    "; keys starting with \"_\" or \"comment\" are notes)");
+    }
+}
+
+float Loader::number(const Json& j, const Where& w) const {
+    if (!j.is_number()) fail(w, "expected a number, got " + describe(j));
+    const double v = j.get<double>();
+    // The JSON parser already refuses NaN and infinities, but a finite double may still be
+    // beyond what a float holds (1e39).
+    if (!std::isfinite(v) || std::abs(v) > double(std::numeric_limits<float>::max()))
+        fail(w, number_text(v) + " is out of range (not finite as a 32-bit float)");
+    return static_cast<float>(v);
+}
+
+float Loader::positive(const Json& j, const Where& w) const {
+    const float v = number(j, w);
+    if (!(v > 0.0f)) fail(w, "must be > 0, got " + number_text(v));
+    return v;
+}
+
+float Loader::non_negative(const Json& j, const Where& w) const {
+    const float v = number(j, w);
+    if (!(v >= 0.0f)) fail(w, "must be >= 0, got " + number_text(v));
+    return v;
+}
+
+int Loader::integer(const Json& j, const Where& w, std::int64_t lo, std::int64_t hi) const {
+    // Counts take any int and leave their minimum to the primitives: only the upper bound of
+    // such a range is worth a word.
+    const auto out_of_range = [&](const std::string& value) {
+        fail(w, (lo == std::numeric_limits<int>::min()
+                     ? "must be at most " + std::to_string(hi)
+                     : "must be between " + std::to_string(lo) + " and " + std::to_string(hi)) +
+                    ", got " + value);
+    };
+    if (j.is_number_unsigned()) {
+        const auto v = j.get<std::uint64_t>();
+        if (v > static_cast<std::uint64_t>(hi)) out_of_range(std::to_string(v));
+        return static_cast<int>(v);
+    }
+    if (j.is_number_integer()) {
+        const auto v = j.get<std::int64_t>();
+        if (v < lo || v > hi) out_of_range(std::to_string(v));
+        return static_cast<int>(v);
+    }
+    if (j.is_number_float()) {
+        // 32.0 from a tool that writes every number as a double is still 32.
+        const double v = j.get<double>();
+        if (v != std::floor(v)) fail(w, "expected an integer, got " + number_text(v));
+        if (!(v >= double(lo) && v <= double(hi))) out_of_range(number_text(v));
+        return static_cast<int>(v);
+    }
+    fail(w, "expected an integer, got " + describe(j));
+}
+
+glm::vec3 Loader::vec3(const Json& j, const Where& w) const {
+    if (!j.is_array() || j.size() != 3)
+        fail(w, "expected an array of 3 numbers, got " +
+                    (j.is_array() ? "an array of " + std::to_string(j.size()) : describe(j)));
+    return {number(j[0], w.at(0)), number(j[1], w.at(1)), number(j[2], w.at(2))};
+}
+
+glm::vec3 Loader::color(const Json& j, const Where& w) const {
+    const glm::vec3 c = vec3(j, w);
+    for (int i = 0; i < 3; ++i)
+        if (c[i] < 0.0f) fail(w.at(i), "a colour component must be >= 0, got " + number_text(c[i]));
+    return c;
+}
+
+// ---- the file as a whole ---------------------------------------------------------------------
+
+// Line and column (1-based, the column in bytes) of the byte at `offset` (0-based).
+std::pair<std::size_t, std::size_t> line_and_column(const std::string& text, std::size_t offset) {
+    offset = std::min(offset, text.size());
+    const auto begin = text.begin();
+    const std::size_t line = 1 + std::count(begin, begin + std::ptrdiff_t(offset), '\n');
+    const std::size_t newline = offset == 0 ? std::string::npos : text.rfind('\n', offset - 1);
+    const std::size_t line_start = newline == std::string::npos ? 0 : newline + 1;
+    return {line, offset - line_start + 1};
+}
+
+// nlohmann-json's "syntax error while parsing value - invalid literal; last read: 'tru'" as
+// "invalid literal; last read: 'tru' (while parsing value)".
+std::string syntax_detail(const std::string& what) {
+    std::string detail = what;
+    const std::size_t colon = detail.find(": ", detail.find("parse error"));
+    if (colon != std::string::npos) detail = detail.substr(colon + 2);
+    const std::string lead = "syntax error while parsing ";
+    const std::size_t dash = detail.find(" - ");
+    if (detail.starts_with(lead) && dash != std::string::npos)
+        return detail.substr(dash + 3) + " (while parsing " +
+               detail.substr(lead.size(), dash - lead.size()) + ")";
+    return detail;
+}
+
+// A first pass over the text, through nlohmann-json's SAX interface, before the document is
+// built: it finds syntax errors with their byte offset, and keys given twice in one object,
+// which nlohmann-json's parser would silently resolve by keeping the last (a repeated "camera"
+// or "material" is as much a typo as an unknown key). Only the open objects and arrays are
+// kept, with the path to them for messages.
+//
+// Why not parse(text, parser_callback_t)? In nlohmann-json 3.11.2 the callback parser scans the
+// enclosing array for a discarded value at the end of every object, which makes an array of
+// 100 000 nodes take seconds; the plain parser used for the second pass has no such scan.
+class KeyChecker {
+  public:
+    explicit KeyChecker(std::function<void(const Where&, const std::string&)> fail)
+        : fail_(std::move(fail)) {}
+
+    bool null() { return value(); }
+    bool boolean(bool) { return value(); }
+    bool number_integer(Json::number_integer_t) { return value(); }
+    bool number_unsigned(Json::number_unsigned_t) { return value(); }
+    bool number_float(Json::number_float_t, const Json::string_t&) { return value(); }
+    bool string(Json::string_t&) { return value(); }
+    bool binary(Json::binary_t&) { return value(); }
+    bool start_object(std::size_t) { return open(false); }
+    bool key(Json::string_t& key) {
+        Open& top = open_[depth_ - 1];
+        if (!is_note(key) && !top.add(key))
+            fail_(path_to(key), "the key " + quote(key) + " appears twice in this object");
+        top.key = key;
+        return true;
+    }
+    bool end_object() { return close(); }
+    bool start_array(std::size_t) { return open(true); }
+    bool end_array() { return close(); }
+    bool parse_error(std::size_t position, const std::string& token, const Json::exception& e) {
+        // A number too large for a double is reported after it was read: point at its start.
+        error_position =
+            e.id == 406 && token.size() <= position ? position - token.size() + 1 : position;
+        error_message = e.what();
+        error_id = e.id;
+        return false;
+    }
+
+    std::size_t error_position = 0;  // 1-based byte offset of the error (nlohmann-json's count)
+    std::string error_message;
+    int error_id = 0;
+
+  private:
+    // The frames are reused as the parser goes in and out (objects in an array of 100 000
+    // nodes would otherwise each allocate their own); small objects search their keys linearly.
+    struct Open {
+        bool is_array = false;
+        std::size_t next_index = 0;
+        std::string key;
+        std::vector<std::string> keys;
+        std::unordered_set<std::string> many;
+
+        bool add(const std::string& k) {
+            constexpr std::size_t kLinear = 16;
+            if (keys.size() < kLinear) {
+                if (std::find(keys.begin(), keys.end(), k) != keys.end()) return false;
+                keys.push_back(k);
+                if (keys.size() == kLinear) many.insert(keys.begin(), keys.end());
+                return true;
+            }
+            return many.insert(k).second;
+        }
+    };
+    bool value() {
+        if (depth_ > 0 && open_[depth_ - 1].is_array) ++open_[depth_ - 1].next_index;
+        return true;
+    }
+    bool open(bool is_array) {
+        value();
+        if (depth_ == open_.size()) open_.emplace_back();
+        Open& top = open_[depth_++];
+        top.is_array = is_array;
+        top.next_index = 0;
+        top.keys.clear();
+        top.many.clear();
+        return true;
+    }
+    bool close() {
+        --depth_;
+        return true;
+    }
+    Where path_to(const std::string& key) const {
+        Where w;
+        for (std::size_t i = 0; i + 1 < depth_; ++i)
+            w = open_[i].is_array ? w.at(open_[i].next_index - 1) : w.key(open_[i].key);
+        return w.key(key);
+    }
+
+    std::vector<Open> open_;
+    std::size_t depth_ = 0;
+    std::function<void(const Where&, const std::string&)> fail_;
+};
+
+Json Loader::parse(const std::string& text) const {
+    KeyChecker checker([this](const Where& w, const std::string& what) { fail(w, what); });
+    if (!Json::sax_parse(text, &checker)) {
+        const auto [line, column] =
+            line_and_column(text, checker.error_position == 0 ? 0 : checker.error_position - 1);
+        const std::string place =
+            " at line " + std::to_string(line) + ", column " + std::to_string(column);
+        if (checker.error_id == 101)
+            fail_file("not valid JSON: syntax error" + place + ": " +
+                      syntax_detail(checker.error_message));
+        // out_of_range.406: a number beyond a double, such as 1e999.
+        std::string what = checker.error_message;
+        const std::size_t bracket = what.find("] ");
+        if (bracket != std::string::npos) what = what.substr(bracket + 2);
+        fail_file("not valid JSON" + place + ": " + what);
+    }
+    try {
+        return Json::parse(text);
+    } catch (const Json::exception& e) {
+        // Not expected after the first pass; kept so that no nlohmann-json exception escapes.
+        fail_file(std::string("not valid JSON: ") + e.what());
+    }
+}
+
+Scene Loader::load() {
+    std::error_code ec;
+    const fs::file_status status = fs::status(path_, ec);
+    if (status.type() == fs::file_type::not_found) fail_file("cannot open (no such file)");
+    if (ec) fail_file("cannot open (" + ec.message() + ")");
+    if (fs::is_directory(status)) fail_file("cannot open (it is a directory)");
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) fail_file("cannot open");
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (in.bad()) fail_file("cannot read");
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+        fail_file("the file is empty (a Baryon scene is a JSON object with \"baryon\": 1)");
+
+    const Json root = parse(text);
+    const Where top;
+    if (!root.is_object())
+        fail_file("expected a JSON object at the top level, got " + describe(root));
+    const Json* version = member(root, "baryon");
+    if (!version)
+        fail_file("not a Baryon scene: the key \"baryon\" (the format version, 1) is missing");
+    if (!version->is_number_integer())
+        fail(top.key("baryon"), "expected the format version 1, got " + describe(*version));
+    if (!version->is_number_unsigned() || version->get<std::uint64_t>() != kFormatVersion)
+        fail(top.key("baryon"), "unsupported format version " + version->dump() +
+                                    " (this Baryon reads version " +
+                                    std::to_string(kFormatVersion) + ")");
+    check_keys(root, top, {"baryon", "image", "camera", "lights", "materials", "meshes", "nodes"});
+
+    if (const Json* j = member(root, "image")) read_image(*j, top.key("image"));
+    if (const Json* j = member(root, "camera")) read_camera(*j, top.key("camera"));
+    if (const Json* j = member(root, "lights")) read_lights(*j, top.key("lights"));
+    if (const Json* j = member(root, "materials")) read_materials(*j, top.key("materials"));
+    if (const Json* j = member(root, "meshes")) read_meshes(*j, top.key("meshes"));
+    if (const Json* j = member(root, "nodes")) read_nodes(*j, top.key("nodes"));
+    return std::move(scene_);
+}
+
+// ---- image, camera, lights, materials ---------------------------------------------------------
+
+void Loader::read_image(const Json& j, const Where& w) {
+    check_object(j, w, {"width", "height", "shading", "background"});
+    RenderDefaults& d = scene_.defaults;
+    if (const Json* v = member(j, "width"))
+        d.width = integer(*v, w.key("width"), 1, raster::kMaxImageDimension);
+    if (const Json* v = member(j, "height"))
+        d.height = integer(*v, w.key("height"), 1, raster::kMaxImageDimension);
+    if (const Json* v = member(j, "shading")) {
+        const std::string& name = string(*v, w.key("shading"));
+        d.shading = raster::parse_shading_mode(name);
+        if (!d.shading) {
+            std::string modes;
+            for (raster::ShadingMode m : raster::kShadingModes)
+                modes += (modes.empty() ? "" : ", ") + std::string(raster::to_string(m));
+            fail(w.key("shading"),
+                 "unknown shading mode " + quote(name) + " (expected one of " + modes + ")");
+        }
+    }
+    if (const Json* v = member(j, "background")) d.background = color(*v, w.key("background"));
+}
+
+void Loader::read_camera(const Json& j, const Where& w) {
+    check_object(j, w, {"eye", "target", "up", "fov", "near", "far", "projection", "height"});
+    raster::Camera c;
+    if (const Json* v = member(j, "eye")) c.eye = vec3(*v, w.key("eye"));
+    if (const Json* v = member(j, "target")) c.target = vec3(*v, w.key("target"));
+    if (const Json* v = member(j, "up")) c.up = vec3(*v, w.key("up"));
+    if (const Json* v = member(j, "fov")) c.fov_y_degrees = number(*v, w.key("fov"));
+    if (const Json* v = member(j, "near")) c.near = number(*v, w.key("near"));
+    if (const Json* v = member(j, "far")) c.far = number(*v, w.key("far"));
+    if (const Json* v = member(j, "height")) c.ortho_height = positive(*v, w.key("height"));
+    if (const Json* v = member(j, "projection")) {
+        const std::string& p = string(*v, w.key("projection"));
+        if (p == "perspective") {
+            c.projection = raster::Projection::perspective;
+        } else if (p == "orthographic") {
+            c.projection = raster::Projection::orthographic;
+        } else {
+            fail(w.key("projection"), "unknown projection " + quote(p) +
+                                          " (expected \"perspective\" or \"orthographic\")");
+        }
+    }
+    try {
+        raster::check_camera(c);
+    } catch (const Error& e) {
+        std::string what = e.what();
+        if (what.starts_with("camera: ")) what = what.substr(8);
+        fail(w, what);
+    }
+    scene_.camera = c;
+}
+
+void Loader::read_lights(const Json& j, const Where& w) {
+    check_object(j, w, {"ambient", "directional"});
+    raster::Lighting lighting;
+    if (const Json* v = member(j, "ambient")) {
+        if (!v->is_number() && !v->is_array())
+            fail(w.key("ambient"),
+                 "expected a number or an array of 3 numbers, got " + describe(*v));
+        lighting.ambient = v->is_number() ? glm::vec3(non_negative(*v, w.key("ambient")))
+                                          : color(*v, w.key("ambient"));
+    }
+    if (const Json* v = member(j, "directional")) {
+        const Where list = w.key("directional");
+        const Json& lights = array(*v, list);
+        for (std::size_t i = 0; i < lights.size(); ++i) {
+            const Where lw = list.at(i);
+            check_object(lights[i], lw, {"direction", "color"});
+            raster::DirectionalLight light;
+            const Json* direction = member(lights[i], "direction");
+            if (!direction)
+                fail(lw, "a directional light needs a \"direction\" (towards the light)");
+            light.direction = vec3(*direction, lw.key("direction"));
+            if (light.direction == glm::vec3(0.0f))
+                fail(lw.key("direction"), "the direction must not be [0, 0, 0]");
+            if (const Json* c = member(lights[i], "color"))
+                light.color = color(*c, lw.key("color"));
+            lighting.lights.push_back(light);
+        }
+    }
+    scene_.lighting = lighting;
+}
+
+void Loader::read_materials(const Json& j, const Where& w) {
+    expect_object(j, w, "an object of named materials");
+    for (const auto& [name, value] : j.items()) {
+        if (is_note(name)) continue;
+        const Where mw = w.key(name);
+        check_object(value, mw, {"color", "specular", "shininess"});
+        raster::Material m;
+        m.name = name;
+        if (const Json* v = member(value, "color")) m.base_color = color(*v, mw.key("color"));
+        if (const Json* v = member(value, "specular"))
+            m.specular = non_negative(*v, mw.key("specular"));
+        if (const Json* v = member(value, "shininess"))
+            m.shininess = non_negative(*v, mw.key("shininess"));
+        materials_[name] = scene_.add_material(std::move(m));
+    }
+}
+
+std::uint32_t Loader::default_material() {
+    if (!default_material_) default_material_ = scene_.add_material(raster::Material{});
+    return *default_material_;
+}
+
+// ---- meshes ---------------------------------------------------------------------------------
+
+constexpr const char* kShapes[] = {"cube", "sphere", "cylinder", "cone", "plane", "torus", "file"};
+
+void Loader::read_meshes(const Json& j, const Where& w) {
+    expect_object(j, w, "an object of named meshes");
+    for (const auto& [name, value] : j.items())
+        if (!is_note(name)) read_mesh(name, value, w.key(name));
+}
+
+void Loader::read_mesh(const std::string& name, const Json& j, const Where& w) {
+    check_object(
+        j, w,
+        {"cube", "sphere", "cylinder", "cone", "plane", "torus", "file", "material", "faceted"},
+        "a mesh (an object)");
+    const char* shape = nullptr;
+    for (const char* s : kShapes) {
+        if (!member(j, s)) continue;
+        if (shape)
+            fail(w, std::string("a mesh has one shape, this one has both \"") + shape +
+                        "\" and \"" + s + "\"");
+        shape = s;
+    }
+    if (!shape)
+        fail(w,
+             "a mesh needs one of \"cube\", \"sphere\", \"cylinder\", \"cone\", \"plane\", "
+             "\"torus\" or \"file\"");
+
+    std::optional<std::uint32_t> material;
+    if (const Json* v = member(j, "material")) {
+        const std::string& m = string(*v, w.key("material"));
+        const auto it = materials_.find(m);
+        if (it == materials_.end()) fail(w.key("material"), "no material named " + quote(m));
+        material = it->second;
+    }
+    const bool facets = member(j, "faceted") && boolean(*member(j, "faceted"), w.key("faceted"));
+
+    MeshEntry entry;
+    entry.name = name;
+    if (std::string(shape) == "file") {
+        Scene loaded = read_file_mesh(*member(j, "file"), w.key("file"));
+        if (material) {
+            // The file's own materials give way to the one named here.
+            loaded.materials = {scene_.materials[*material]};
+            for (Mesh& m : loaded.meshes) m.material = 0;
+        }
+        if (facets)
+            for (Mesh& m : loaded.meshes) m = faceted(m);
+        entry.file = std::move(loaded);
+    } else {
+        Mesh mesh = read_primitive(shape, *member(j, shape), w.key(shape));
+        if (facets) mesh = faceted(mesh);
+        mesh.name = name;
+        mesh.material = material ? *material : default_material();
+        entry.mesh = std::move(mesh);
+    }
+    meshes_.emplace(name, std::move(entry));
+}
+
+Mesh Loader::read_primitive(const std::string& shape, const Json& j, const Where& w) const {
+    // Every parameter is optional, with the defaults of the make_* functions. Types, ranges of
+    // sizes and finiteness are checked here; counts only against int, since the primitives
+    // know their own minimum and triangle budget and say so (their message gets our path).
+    const auto size = [&](const char* key, float fallback) {
+        const Json* v = member(j, key);
+        return v ? positive(*v, w.key(key)) : fallback;
+    };
+    const auto count = [&](const char* key, int fallback) {
+        const Json* v = member(j, key);
+        return v ? integer(*v, w.key(key), std::numeric_limits<int>::min(),
+                           std::numeric_limits<int>::max())
+                 : fallback;
+    };
+    const auto make = [&](auto&& build) -> Mesh {
+        try {
+            return build();
+        } catch (const Error& e) {
+            fail(w, e.what());
+        }
+    };
+    if (shape == "cube") {
+        check_object(j, w, {"size"});
+        const float s = size("size", 1.0f);
+        return make([&] { return make_cube(s); });
+    }
+    if (shape == "sphere") {
+        check_object(j, w, {"radius", "segments", "rings"});
+        const float r = size("radius", 1.0f);
+        const int segments = count("segments", 32), rings = count("rings", 16);
+        return make([&] { return make_uv_sphere(r, segments, rings); });
+    }
+    if (shape == "cylinder" || shape == "cone") {
+        check_object(j, w, {"radius", "height", "segments"});
+        const float r = size("radius", 1.0f), h = size("height", 2.0f);
+        const int segments = count("segments", 32);
+        if (shape == "cone") return make([&] { return make_cone(r, h, segments); });
+        return make([&] { return make_cylinder(r, h, segments); });
+    }
+    if (shape == "plane") {
+        check_object(j, w, {"size", "subdivisions"});
+        const float s = size("size", 1.0f);
+        const int subdivisions = count("subdivisions", 1);
+        return make([&] { return make_plane(s, subdivisions); });
+    }
+    check_object(j, w, {"major_radius", "minor_radius", "segments", "rings"});
+    const float major = size("major_radius", 1.0f), minor = size("minor_radius", 0.25f);
+    const int segments = count("segments", 48), rings = count("rings", 24);
+    return make([&] { return make_torus(major, minor, segments, rings); });
+}
+
+Scene Loader::read_file_mesh(const Json& j, const Where& w) {
+    const std::string& name = string(j, w);
+    if (name.empty()) fail(w, "the file name is empty");
+    const fs::path given(name);
+    const fs::path resolved = given.is_absolute() ? given : path_.parent_path() / given;
+    if (lower(resolved.extension().string()) != ".json") {
+        try {
+            return load_scene(resolved, {}, warnings_);
+        } catch (const Error& e) {
+            fail(w, e.what());
+        }
+    }
+    // A JSON scene is loaded here rather than through load_scene, to pass down the chain of
+    // files being loaded: a file that includes itself, directly or through others, is an
+    // error instead of endless recursion.
+    std::error_code ec;
+    fs::path identity = fs::weakly_canonical(resolved, ec);
+    if (ec) identity = resolved.lexically_normal();
+    for (const OpenFile& open : chain_) {
+        if (open.identity != identity) continue;
+        std::string cycle;
+        for (const OpenFile& f : chain_) cycle += f.label + " -> ";
+        fail(w, "JSON scene files include each other in a cycle: " + cycle + resolved.string());
+    }
+    if (chain_.size() >= kMaxIncludeDepth)
+        fail(w,
+             "JSON scene files are nested more than " + std::to_string(kMaxIncludeDepth) + " deep");
+    struct Opened {
+        std::vector<OpenFile>& chain;
+        ~Opened() { chain.pop_back(); }
+    };
+    chain_.push_back({identity, resolved.string()});
+    const Opened opened{chain_};
+    try {
+        return Loader(resolved, chain_, warnings_).load();
+    } catch (const Error& e) {
+        fail(w, e.what());
+    }
+}
+
+// ---- nodes ----------------------------------------------------------------------------------
+
+LocalTransform Loader::read_transform(const Json& j, const Where& w) const {
+    const Json* matrix = member(j, "matrix");
+    const Json* translate = member(j, "translate");
+    const Json* rotate = member(j, "rotate");
+    const Json* euler = member(j, "euler");
+    const Json* scale = member(j, "scale");
+    if (matrix && (translate || rotate || euler || scale))
+        fail(w,
+             "\"matrix\" cannot be combined with \"translate\", \"rotate\", \"euler\" or "
+             "\"scale\"");
+    if (rotate && euler) fail(w, "\"rotate\" and \"euler\" are exclusive: give one rotation");
+
+    if (matrix) {
+        const Where mw = w.key("matrix");
+        if (!matrix->is_array() || matrix->size() != 16)
+            fail(mw, "expected an array of 16 numbers (column-major), got " +
+                         (matrix->is_array() ? "an array of " + std::to_string(matrix->size())
+                                             : describe(*matrix)));
+        glm::mat4 m;
+        for (int column = 0; column < 4; ++column)
+            for (int row = 0; row < 4; ++row)
+                m[column][row] = number((*matrix)[4 * column + row], mw.at(4 * column + row));
+        if (m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f)
+            fail(mw,
+                 "the bottom row (elements 3, 7, 11 and 15) must be 0, 0, 0, 1: a node's "
+                 "transform is affine");
+        return LocalTransform::from_matrix(m);
+    }
+
+    LocalTransform local;
+    if (translate) local.translation = vec3(*translate, w.key("translate"));
+    if (rotate) {
+        const Where rw = w.key("rotate");
+        check_object(*rotate, rw, {"axis", "degrees"});
+        const Json* axis = member(*rotate, "axis");
+        const Json* degrees = member(*rotate, "degrees");
+        if (!axis || !degrees) fail(rw, "a rotation needs both \"axis\" and \"degrees\"");
+        const glm::vec3 a = vec3(*axis, rw.key("axis"));
+        // In double, so that a tiny axis normalises instead of underflowing; a unit axis stays
+        // exactly what it was.
+        const double length = std::sqrt(double(a.x) * a.x + double(a.y) * a.y + double(a.z) * a.z);
+        if (!(length > 0.0)) fail(rw.key("axis"), "the axis must not be [0, 0, 0]");
+        const glm::vec3 unit(float(a.x / length), float(a.y / length), float(a.z / length));
+        local.rotation = glm::angleAxis(glm::radians(number(*degrees, rw.key("degrees"))), unit);
+    }
+    if (euler) {
+        const glm::vec3 e = glm::radians(vec3(*euler, w.key("euler")));
+        // X first, then Y, then Z: R = Rz * Ry * Rx.
+        local.rotation = glm::angleAxis(e.z, glm::vec3(0, 0, 1)) *
+                         glm::angleAxis(e.y, glm::vec3(0, 1, 0)) *
+                         glm::angleAxis(e.x, glm::vec3(1, 0, 0));
+    }
+    if (scale) {
+        if (!scale->is_number() && !scale->is_array())
+            fail(w.key("scale"),
+                 "expected a number or an array of 3 numbers, got " + describe(*scale));
+        local.scale = scale->is_number() ? glm::vec3(number(*scale, w.key("scale")))
+                                         : vec3(*scale, w.key("scale"));
+    }
+    return local;
+}
+
+void Loader::read_nodes(const Json& j, const Where& w) {
+    const Json& list = array(j, w, "an array of nodes");
+    if (list.size() >= kTopLevel) fail(w, "too many nodes");
+    for (std::size_t i = 0; i < list.size(); ++i)
+        records_.push_back(Record{&list[i], kTopLevel, static_cast<std::uint32_t>(i), {}, {}});
+
+    // Every node, inline ones included, in document order, with an explicit stack: a file may
+    // nest inline children 100 000 levels deep.
+    std::vector<std::uint32_t> stack;
+    for (std::size_t i = list.size(); i-- > 0;) stack.push_back(static_cast<std::uint32_t>(i));
+    while (!stack.empty()) {
+        const std::uint32_t r = stack.back();
+        stack.pop_back();
+        read_node(r, stack);
+    }
+
+    // Names resolve once every node is known: a reference may point forwards or into another
+    // node's inline children.
+    scene_.nodes.resize(records_.size());
+    std::vector<std::uint8_t> is_child(records_.size(), 0);
+    for (std::uint32_t r = 0; r < records_.size(); ++r) {
+        for (const Child& c : records_[r].children) {
+            std::uint32_t target = c.record;
+            if (c.name) {
+                const auto it = names_.find(*c.name);
+                if (it == names_.end())
+                    fail(Where(&records_, r).key("children").at(c.json_index),
+                         "no node named " + quote(*c.name));
+                target = it->second;
+            }
+            scene_.nodes[r].children.push_back(target);
+            is_child[target] = 1;
+        }
+    }
+    for (std::uint32_t r = 0; r < records_.size(); ++r) {
+        const Json& node = *records_[r].json;
+        if (const Json* name = member(node, "name"))
+            scene_.nodes[r].name = name->get<std::string>();
+        scene_.nodes[r].local = read_transform(node, Where(&records_, r));
+    }
+    reject_cycles();
+    attach_meshes();
+    for (std::uint32_t r = 0; r < list.size(); ++r)
+        if (!is_child[r]) scene_.roots.push_back(r);
+}
+
+void Loader::read_node(std::uint32_t r, std::vector<std::uint32_t>& stack) {
+    const Where w(&records_, r);
+    const Json& j = *records_[r].json;
+    check_object(
+        j, w,
+        {"name", "translate", "rotate", "euler", "scale", "matrix", "mesh", "meshes", "children"},
+        "a node (an object)");
+    if (const Json* v = member(j, "name")) {
+        const std::string& name = string(*v, w.key("name"));
+        if (name.empty()) fail(w.key("name"), "a node name must not be empty");
+        const auto [it, inserted] = names_.emplace(name, r);
+        if (!inserted)
+            fail(w.key("name"), "a second node named " + quote(name) + " (the first is " +
+                                    node_path(records_, it->second) + ")");
+    }
+    const auto use_mesh = [&](const Json& v, const Where& mw) {
+        const std::string& name = string(v, mw);
+        const auto it = meshes_.find(name);
+        if (it == meshes_.end()) fail(mw, "no mesh named " + quote(name));
+        records_[r].meshes.push_back(&it->second);
+    };
+    if (const Json* v = member(j, "mesh")) use_mesh(*v, w.key("mesh"));
+    if (const Json* v = member(j, "meshes")) {
+        const Where mw = w.key("meshes");
+        const Json& names = array(*v, mw, "an array of mesh names");
+        for (std::size_t i = 0; i < names.size(); ++i) use_mesh(names[i], mw.at(i));
+    }
+    if (const Json* v = member(j, "children")) {
+        const Where cw = w.key("children");
+        const Json& children = array(*v, cw, "an array of node names and nodes");
+        const std::size_t first_inline = records_.size();
+        for (std::size_t i = 0; i < children.size(); ++i) {
+            const Json& c = children[i];
+            const auto index = static_cast<std::uint32_t>(i);
+            if (c.is_string()) {
+                records_[r].children.push_back(Child{index, &c.get_ref<const std::string&>()});
+            } else if (c.is_object()) {
+                if (records_.size() >= kTopLevel - 1) fail(cw.at(i), "too many nodes");
+                const auto id = static_cast<std::uint32_t>(records_.size());
+                records_.push_back(Record{&c, r, index, {}, {}});
+                records_[r].children.push_back(Child{index, nullptr, id});
+            } else {
+                fail(cw.at(i),
+                     "expected a node name (a string) or a node (an object), got " + describe(c));
+            }
+        }
+        for (std::size_t id = records_.size(); id-- > first_inline;)
+            stack.push_back(static_cast<std::uint32_t>(id));
+    }
+}
+
+void Loader::reject_cycles() const {
+    // Depth-first over every node (not only from the roots: nodes in a cycle may all be
+    // children, leaving no root to start from), with an explicit stack.
+    enum : std::uint8_t { unseen, on_stack, done };
+    std::vector<std::uint8_t> state(records_.size(), unseen);
+    std::vector<std::uint32_t> position(records_.size(), 0);  // in `stack`, while on it
+    struct Frame {
+        std::uint32_t node;
+        std::size_t next_child;
+    };
+    std::vector<Frame> stack;
+    const auto label = [&](std::uint32_t r) {
+        const std::string& name = scene_.nodes[r].name;
+        if (!name.empty()) return quote(name);
+        return node_path(records_, r);
+    };
+    for (std::uint32_t start = 0; start < records_.size(); ++start) {
+        if (state[start] != unseen) continue;
+        state[start] = on_stack;
+        stack.push_back({start, 0});
+        while (!stack.empty()) {
+            Frame& top = stack.back();
+            const std::vector<NodeId>& children = scene_.nodes[top.node].children;
+            if (top.next_child == children.size()) {
+                state[top.node] = done;
+                stack.pop_back();
+                continue;
+            }
+            const std::size_t k = top.next_child++;
+            const NodeId child = children[k];
+            if (state[child] == done) continue;
+            if (state[child] == unseen) {
+                state[child] = on_stack;
+                position[child] = static_cast<std::uint32_t>(stack.size());
+                stack.push_back({child, 0});
+                continue;
+            }
+            // A child that is its own ancestor: name every node around the loop.
+            std::vector<std::uint32_t> loop;
+            for (std::size_t i = position[child]; i < stack.size(); ++i)
+                loop.push_back(stack[i].node);
+            loop.push_back(child);
+            std::string text;
+            constexpr std::size_t kShown = 6;
+            for (std::size_t i = 0; i < loop.size(); ++i) {
+                if (loop.size() > 3 * kShown && i == kShown) {
+                    text += " -> <" + std::to_string(loop.size() - 2 * kShown) + " more>";
+                    i = loop.size() - kShown - 1;
+                    continue;
+                }
+                text += (i == 0 ? "" : " -> ") + label(loop[i]);
+            }
+            const Record& rec = records_[top.node];
+            fail(Where(&records_, top.node).key("children").at(rec.children[k].json_index),
+                 "node cycle: " + text + " (a node cannot be its own ancestor)");
+        }
+    }
+}
+
+void Loader::attach_meshes() {
+    for (std::uint32_t r = 0; r < records_.size(); ++r) {
+        for (MeshEntry* entry : records_[r].meshes) {
+            if (entry->mesh) {
+                if (!entry->id) entry->id = scene_.add_mesh(std::move(*entry->mesh));
+                scene_.nodes[r].meshes.push_back(*entry->id);
+            } else {
+                // A file mesh is appended once, as a group node, and that group becomes a child
+                // of every node that uses it.
+                if (!entry->group) {
+                    entry->group = scene_.append(*entry->file, entry->name);
+                    entry->file.reset();
+                }
+                scene_.nodes[r].children.push_back(*entry->group);
+            }
+        }
+    }
+}
+
+}  // namespace
+
+Scene load_json_scene(const std::filesystem::path& path, std::vector<std::string>* warnings) {
+    std::error_code ec;
+    fs::path identity = fs::weakly_canonical(path, ec);
+    if (ec) identity = path.lexically_normal();
+    std::vector<OpenFile> chain{{identity, path.string()}};
+    return Loader(path, chain, warnings).load();
+}
+
+}  // namespace baryon::scene

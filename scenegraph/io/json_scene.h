@@ -1,0 +1,20 @@
+// Baryon's own readable scene format (.json), documented in docs/scene-format.md: nodes with
+// names, transforms, children and mesh references; named meshes (built-in primitives or
+// external .obj / .gltf / .glb files, relative to the JSON file) and materials shared by many
+// nodes; camera, lights, default shading mode and image size.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scenegraph/scene.h"
+
+namespace baryon::scene {
+
+// Throws baryon::Error whose message names the file and the JSON path of the problem, e.g.
+// `scene.json: nodes[3].children[1]: no node named "forearm"`.
+Scene load_json_scene(const std::filesystem::path& path,
+                      std::vector<std::string>* warnings = nullptr);
+
+}  // namespace baryon::scene

@@ -1,0 +1,115 @@
+#include "scenegraph/outline.h"
+
+#include <cmath>
+#include <cstdio>
+#include <glm/matrix.hpp>
+#include <glm/vector_relational.hpp>
+#include <glm/trigonometric.hpp>
+#include <optional>
+
+namespace baryon::scene {
+
+std::vector<OutlineEntry> outline(const Scene& scene) {
+    std::vector<OutlineEntry> out;
+    std::vector<std::uint8_t> listed(scene.nodes.size(), 0), on_path(scene.nodes.size(), 0);
+    struct Frame {
+        NodeId node;
+        std::size_t next_child;
+    };
+    std::vector<Frame> stack;
+    const auto visit = [&](NodeId id) {
+        if (id >= scene.nodes.size()) return;
+        if (listed[id]) {
+            out.push_back({id, stack.size(), true, on_path[id] != 0});
+            return;
+        }
+        listed[id] = on_path[id] = 1;
+        out.push_back({id, stack.size(), false, false});
+        stack.push_back({id, 0});
+    };
+    for (const NodeId root : scene.roots) {
+        visit(root);
+        while (!stack.empty()) {
+            Frame& top = stack.back();
+            const Node& node = scene.nodes[top.node];
+            if (top.next_child < node.children.size()) {
+                visit(node.children[top.next_child++]);
+            } else {
+                on_path[top.node] = 0;
+                stack.pop_back();
+            }
+        }
+    }
+    return out;
+}
+
+namespace {
+std::string format(const char* pattern, float a, float b, float c) {
+    char buffer[128];
+    std::snprintf(buffer, sizeof buffer, pattern, a, b, c);
+    return buffer;
+}
+}  // namespace
+
+namespace {
+
+// A matrix that is exactly translation * rotation * scale (no shear, no projection), as TRS;
+// empty otherwise.
+std::optional<LocalTransform> as_trs(const glm::mat4& m) {
+    if (m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f)
+        return std::nullopt;
+    glm::mat3 r(m);
+    glm::vec3 s(glm::length(r[0]), glm::length(r[1]), glm::length(r[2]));
+    if (s.x == 0.0f || s.y == 0.0f || s.z == 0.0f) return std::nullopt;
+    if (glm::determinant(r) < 0.0f) s.x = -s.x;  // a mirror: carried by the scale
+    for (int c = 0; c < 3; ++c) r[c] /= s[c];
+    const glm::mat3 should_be_identity = glm::transpose(r) * r;
+    for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < 3; ++k)
+            if (std::abs(should_be_identity[c][k] - (c == k ? 1.0f : 0.0f)) > 1e-4f)
+                return std::nullopt;
+    return LocalTransform::from_trs(glm::vec3(m[3]), glm::quat_cast(r), s);
+}
+
+}  // namespace
+
+std::string describe(const LocalTransform& local) {
+    if (local.matrix) {
+        if (const auto trs = as_trs(*local.matrix)) return "matrix = " + describe(*trs);
+        const glm::mat4& m = *local.matrix;
+        std::string out = "matrix [";
+        for (int r = 0; r < 4; ++r) {
+            char row[160];
+            std::snprintf(row, sizeof row, "%s[%g, %g, %g, %g]", r ? ", " : "", m[0][r], m[1][r],
+                          m[2][r], m[3][r]);
+            out += row;
+        }
+        return out + "]";
+    }
+    std::string out;
+    const auto add = [&](const std::string& part) {
+        if (!out.empty()) out += ' ';
+        out += part;
+    };
+    if (local.translation != glm::vec3(0.0f))
+        add(format("T(%g, %g, %g)", local.translation.x, local.translation.y,
+                   local.translation.z));
+    const glm::quat q = glm::normalize(local.rotation);
+    const float angle = 2.0f * std::acos(std::fmin(1.0f, std::fabs(q.w)));
+    if (angle > 1e-6f) {
+        glm::vec3 axis(q.x, q.y, q.z);
+        axis /= glm::length(axis);
+        if (q.w < 0.0f) axis = -axis;
+        axis += glm::vec3(0.0f);  // no "-0" in the text
+        char buffer[160];
+        std::snprintf(buffer, sizeof buffer, "R(%g deg about %g, %g, %g)", glm::degrees(angle),
+                      axis.x, axis.y, axis.z);
+        add(buffer);
+    }
+    // Scales within float rounding of 1 (as decomposed matrices give) count as no scale.
+    if (glm::any(glm::greaterThan(glm::abs(local.scale - 1.0f), glm::vec3(1e-5f))))
+        add(format("S(%g, %g, %g)", local.scale.x, local.scale.y, local.scale.z));
+    return out.empty() ? "identity" : out;
+}
+
+}  // namespace baryon::scene
