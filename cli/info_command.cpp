@@ -37,14 +37,15 @@ std::string vec(const glm::vec3& v) {
     return buffer;
 }
 
-nlohmann::json json_vec(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+nlohmann::json json_vec(const glm::vec3& v) {
+    return {v.x, v.y, v.z};
+}
 
 std::string camera_line(const scene::Scene& s, const scene::CameraNode& c) {
     char buffer[256];
     if (c.projection == raster::Projection::perspective)
         std::snprintf(buffer, sizeof buffer, "perspective, yfov %g deg, znear %g, zfar %.6g%s",
-                      c.yfov_degrees, c.znear, c.zfar.value_or(0.0f),
-                      c.zfar ? "" : " (infinite)");
+                      c.yfov_degrees, c.znear, c.zfar.value_or(0.0f), c.zfar ? "" : " (infinite)");
     else
         std::snprintf(buffer, sizeof buffer, "orthographic, xmag %g, ymag %g, znear %g, zfar %g",
                       c.xmag, c.ymag, c.znear, c.zfar.value_or(0.0f));
@@ -123,14 +124,14 @@ int info_command(const std::vector<std::string>& argv) {
         out["meshes"] = std::move(meshes);
         nlohmann::json cameras = nlohmann::json::array();
         for (const scene::CameraNode& c : s.cameras)
-            cameras.push_back({{"name", c.name},
-                               {"node", c.node},
-                               {"projection", c.projection == raster::Projection::perspective
-                                                  ? "perspective"
-                                                  : "orthographic"},
-                               {"yfov_degrees", c.yfov_degrees},
-                               {"znear", c.znear},
-                               {"zfar", c.zfar ? nlohmann::json(*c.zfar) : nlohmann::json()}});
+            cameras.push_back(
+                {{"name", c.name},
+                 {"node", c.node},
+                 {"projection",
+                  c.projection == raster::Projection::perspective ? "perspective" : "orthographic"},
+                 {"yfov_degrees", c.yfov_degrees},
+                 {"znear", c.znear},
+                 {"zfar", c.zfar ? nlohmann::json(*c.zfar) : nlohmann::json()}});
         out["cameras"] = std::move(cameras);
         nlohmann::json lights = nlohmann::json::array();
         for (const raster::DirectionalLight& l : p.lighting.lights)
@@ -138,19 +139,17 @@ int info_command(const std::vector<std::string>& argv) {
         out["lights"] = {{"ambient", json_vec(p.lighting.ambient)},
                          {"directional", std::move(lights)},
                          {"from_scene", s.lighting.has_value()}};
-        out["render_camera"] = {{"eye", json_vec(p.camera.eye)},
-                                {"target", json_vec(p.camera.target)},
-                                {"up", json_vec(p.camera.up)},
-                                {"fov_degrees", p.camera.fov_y_degrees},
-                                {"near", p.camera.near},
-                                {"far", p.camera.far}};
+        out["render_camera"] = {
+            {"eye", json_vec(p.camera.eye)}, {"target", json_vec(p.camera.target)},
+            {"up", json_vec(p.camera.up)},   {"fov_degrees", p.camera.fov_y_degrees},
+            {"near", p.camera.near},         {"far", p.camera.far}};
         std::cout << out.dump(2) << '\n';
         return 0;
     }
 
     std::cout << "scene: " << file << '\n'
-              << "nodes: " << s.nodes.size() << " (" << s.roots.size() << " roots, depth "
-              << depth << ")\n"
+              << "nodes: " << s.nodes.size() << " (" << s.roots.size() << " roots, depth " << depth
+              << ")\n"
               << "meshes stored: " << s.meshes.size() << " (" << stored_triangles
               << " triangles); instances drawn: " << p.flat.instances.size() << " ("
               << p.flat.soup.triangle_count() << " triangles)\n"

@@ -35,7 +35,9 @@ built-in robot arm scene. Colours are linear components in 0..1.
   --cull-backfaces        skip triangles seen from behind (off by default)
   --threads N             worker threads (default: all cores); the image is the same for any N
   --stats                 print triangle counts and the time of each stage to stderr
-)" "%SCENE_FLAGS%" R"(
+)"
+                                "%SCENE_FLAGS%"
+                                R"(
 Exit status: 0 on success, 1 on bad input (unreadable or invalid scene, unwritable output,
 an image that differs from --reference), 2 on bad usage.
 )";

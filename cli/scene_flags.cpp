@@ -10,7 +10,8 @@
 
 namespace baryon::cli {
 
-const char* const kSceneFlagsHelp = R"(  --scene N               glTF: render the file's scene N (default: the file's own choice)
+const char* const kSceneFlagsHelp =
+    R"(  --scene N               glTF: render the file's scene N (default: the file's own choice)
   --camera N|NAME         render through the scene's camera N (0-based) or the camera called NAME
   --size WxH              image size in pixels (default: the scene file's, else 800x600)
   --eye X,Y,Z             camera position (default: the scene's camera, or one that frames it)
@@ -101,8 +102,8 @@ bool parse_scene_flag(const std::string& flag, Args& args, SceneFlags& f) {
 
 void set_scene_path(const std::string& arg, SceneFlags& f) {
     if (f.scene_path)
-        throw UsageError("more than one scene given ('" + f.scene_path->string() + "' and '" +
-                         arg + "')");
+        throw UsageError("more than one scene given ('" + f.scene_path->string() + "' and '" + arg +
+                         "')");
     f.scene_path = arg;
 }
 
@@ -118,7 +119,8 @@ namespace {
 // --camera N or NAME: an index into the scene's cameras, or the name of a camera or its node.
 const scene::CameraNode& find_camera(const scene::Scene& s, const std::string& which,
                                      const std::string& file) {
-    if (s.cameras.empty()) throw Error(file + ": the scene has no cameras (--camera " + which + ")");
+    if (s.cameras.empty())
+        throw Error(file + ": the scene has no cameras (--camera " + which + ")");
     if (!which.empty() && which.find_first_not_of("0123456789") == std::string::npos) {
         const std::size_t i = std::stoul(which.size() > 9 ? std::string("999999999") : which);
         if (i >= s.cameras.size())

@@ -21,8 +21,8 @@ namespace baryon::cli {
 
 struct SceneFlags {
     std::optional<std::filesystem::path> scene_path;  // empty: the built-in scene
-    std::optional<int> gltf_scene;                     // --scene N
-    std::optional<std::string> camera_node;            // --camera N or NAME
+    std::optional<int> gltf_scene;                    // --scene N
+    std::optional<std::string> camera_node;           // --camera N or NAME
     raster::CameraOverrides camera;
     raster::MaterialOverrides materials;
     std::vector<raster::DirectionalLight> lights;
@@ -51,7 +51,8 @@ struct PreparedScene {
     scene::Flattened flat;
     raster::Camera camera;
     raster::Lighting lighting;
-    raster::RenderOptions options;  // size, shading, background: flags, else the scene's, else defaults
+    raster::RenderOptions
+        options;  // size, shading, background: flags, else the scene's, else defaults
     std::vector<std::string> warnings;
     double load_ms = 0, flatten_ms = 0;
 };

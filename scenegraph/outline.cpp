@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <glm/matrix.hpp>
-#include <glm/vector_relational.hpp>
 #include <glm/trigonometric.hpp>
+#include <glm/vector_relational.hpp>
 #include <optional>
 
 namespace baryon::scene {
@@ -92,8 +92,7 @@ std::string describe(const LocalTransform& local) {
         out += part;
     };
     if (local.translation != glm::vec3(0.0f))
-        add(format("T(%g, %g, %g)", local.translation.x, local.translation.y,
-                   local.translation.z));
+        add(format("T(%g, %g, %g)", local.translation.x, local.translation.y, local.translation.z));
     const glm::quat q = glm::normalize(local.rotation);
     const float angle = 2.0f * std::acos(std::fmin(1.0f, std::fabs(q.w)));
     if (angle > 1e-6f) {

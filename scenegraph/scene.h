@@ -52,11 +52,11 @@ struct CameraNode {
     std::string name;
     NodeId node = 0;
     raster::Projection projection = raster::Projection::perspective;
-    float yfov_degrees = 45.0f;       // perspective
-    std::optional<float> aspect;      // perspective: the aspect ratio the file asks for
+    float yfov_degrees = 45.0f;   // perspective
+    std::optional<float> aspect;  // perspective: the aspect ratio the file asks for
     float znear = 0.1f;
-    std::optional<float> zfar;        // empty: infinite (perspective)
-    float xmag = 1.0f, ymag = 1.0f;   // orthographic half extents
+    std::optional<float> zfar;       // empty: infinite (perspective)
+    float xmag = 1.0f, ymag = 1.0f;  // orthographic half extents
 };
 
 // What a scene file may say about how it wants to be rendered; command-line flags win.

@@ -190,3 +190,67 @@ TEST_CASE("info prints the built-in scene's tree, counts, bounds, cameras and li
     CHECK(run_baryon("info --frobnicate").code == 2);
     CHECK(run_baryon("info " + scratch("missing.obj").string()).code == 1);
 }
+
+namespace {
+const fs::path kGltfModels = "/usr/share/assimp/models/glTF2";
+}
+
+TEST_CASE("broken glTF files exit 1 with a message naming the file, and leave no PNG") {
+    if (!fs::exists(kGltfModels)) {
+        MESSAGE("skipped: " << kGltfModels.string() << " missing (install assimp-testmodels)");
+        return;
+    }
+    const fs::path out = scratch("broken.png");
+    for (const char* file :
+         {"IndexOutOfRange/IndexOutOfRange.gltf", "IndexOutOfRange/AllIndicesOutOfRange.gltf",
+          "RecursiveNodes/RecursiveNodes.gltf", "MissingBin/BoxTextured.gltf",
+          "BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "SchemaFailures/sceneWrongType.gltf",
+          "TestNoRootNode/NoScene.gltf", "draco/2CylinderEngine.gltf"}) {
+        CAPTURE(file);
+        const Run r = run_baryon("render " + (kGltfModels / file).string() + " -o " + out.string());
+        CHECK(r.code == 1);
+        CHECK(r.err.find(fs::path(file).filename().string()) != std::string::npos);
+        CHECK_FALSE(fs::exists(out));
+    }
+}
+
+TEST_CASE("real glTF files render, through their own cameras too, and info describes them") {
+    if (!fs::exists(kGltfModels)) {
+        MESSAGE("skipped: " << kGltfModels.string() << " missing (install assimp-testmodels)");
+        return;
+    }
+    const fs::path engine = kGltfModels / "2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+    const fs::path out = scratch("engine.png");
+    CHECK(run_baryon("render " + engine.string() + " --size 160x120 -o " + out.string()).code == 0);
+    CHECK(run_baryon("render " + engine.string() + " --camera 0 --size 160x120 -o " + out.string())
+              .code == 0);
+    CHECK(run_baryon("render " + engine.string() + " --camera 5 -o " + out.string()).code == 1);
+    CHECK(run_baryon("render " + engine.string() + " --scene 3 -o " + out.string()).code == 1);
+    const fs::path empty = kGltfModels / "TestNoRootNode/SceneWithoutNodes.gltf";
+    CHECK(run_baryon("render " + empty.string() + " --size 32x32 -o " + out.string()).code == 0);
+    const Run info = run_baryon("info " + engine.string());
+    REQUIRE(info.code == 0);
+    CHECK(info.out.find("nodes: 82") != std::string::npos);
+    CHECK(info.out.find("instances drawn: 115") != std::string::npos);
+    CHECK(info.out.find("[mesh 'body/0', 191 triangles]") != std::string::npos);
+    // The camera's aspect ratio sets the height when --size is not given.
+    const fs::path cameras = kGltfModels / "cameras/Cameras.gltf";
+    REQUIRE(run_baryon("render " + cameras.string() + " --camera 0 -o " + out.string()).code == 0);
+    const baryon::raster::Image image = baryon::raster::read_png(out);
+    CHECK(image.width == 800);
+    CHECK(image.height == 800);
+}
+
+TEST_CASE("every example JSON scene renders") {
+    const fs::path dir = fs::path(BARYON_SOURCE_DIR) / "examples/scenes";
+    int count = 0;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        if (entry.path().extension() != ".json") continue;
+        CAPTURE(entry.path());
+        const fs::path out = scratch("example.png");
+        CHECK(run_baryon("render " + entry.path().string() + " --size 96x72 -o " + out.string())
+                  .code == 0);
+        ++count;
+    }
+    CHECK(count >= 3);
+}

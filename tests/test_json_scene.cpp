@@ -622,6 +622,14 @@ TEST_CASE("inline children nested 100 000 levels deep load and flatten (no nesti
     CHECK(error_in(bad) ==
           "scene.json: nodes[0].children[0].children[0].children[0].<99993 more levels>.children[0]"
           ".children[0].children[0].children[0].mesh: no mesh named \"bolt\"");
+    // A key given twice at the bottom: found by the first pass, with a shortened path too.
+    const std::string twice = text.substr(0, text.find(R"({"name": "leaf")")) +
+                              R"({"mesh": "box", "mesh": "box"})" +
+                              text.substr(text.find(R"("box"})") + 6);
+    const std::string message = error_in(twice);
+    INFO(message);
+    CHECK(message.starts_with("scene.json: nodes[0].children[0].<199995 more steps>[0]"));
+    CHECK(message.ends_with(".children[0].mesh: the key \"mesh\" appears twice in this object"));
     // Cut off half way: a clean parse error, not a crash.
     CHECK(contains(error_in(text.substr(0, text.size() / 2)), "not valid JSON"));
 }

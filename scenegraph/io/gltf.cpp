@@ -5,12 +5,12 @@
 // to parse, casts every index to int (so 4294967296 becomes 0), never checks that an accessor
 // lies inside its buffer view, that a node, mesh or camera index is in range or that the
 // hierarchy is acyclic, reads glTF 1.0 files as if they were 2.0 ones, recurses over `extras`
-// and `extensions` (a deeply nested one overflows the stack), looks for external files in the
-// current folder when they are not beside the glTF file, and throws std::out_of_range on an
-// empty .glb. So before tinygltf sees a file, it is read here: its size, the GLB header, the
-// JSON's nesting depth, the glTF version, the type of every core property, the required
-// extensions and the external buffer files are checked. After tinygltf, every index, count,
-// offset, stride and number is checked again before it is used.
+// and `extensions` (100 000 nested arrays crash it with a stack overflow), looks for external
+// files in the current folder when they are not beside the glTF file, and says only "Invalid
+// glTF binary." of a truncated .glb. So before tinygltf sees a file, it is read here: its size,
+// the GLB header, the JSON's nesting depth, the glTF version, the type of every core property,
+// the required extensions, the buffer views and the external buffer files are checked. After
+// tinygltf, every index, count, offset, stride and number is checked again before it is used.
 #include "scenegraph/io/gltf.h"
 
 #include <tiny_gltf.h>

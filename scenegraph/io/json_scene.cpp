@@ -94,8 +94,10 @@ std::string node_path(const std::vector<Record>& records, std::uint32_t r) {
     }
     const auto step = [&](std::size_t k) {
         const Record& rec = records[chain[k]];
-        return (rec.parent == kTopLevel ? "nodes[" : ".children[") + std::to_string(rec.index) +
-               "]";
+        std::string out = rec.parent == kTopLevel ? "nodes[" : ".children[";
+        out += std::to_string(rec.index);
+        out += ']';
+        return out;
     };
     constexpr std::size_t kShown = 4;
     const std::size_t n = chain.size();
@@ -133,6 +135,11 @@ class Where {
         return w;
     }
     std::string str() const { return records_ ? node_path(*records_, record_) + tail_ : tail_; }
+    static Where raw(std::string path) {
+        Where w;
+        w.tail_ = std::move(path);
+        return w;
+    }
 
   private:
     const std::vector<Record>* records_ = nullptr;
@@ -451,11 +458,33 @@ class KeyChecker {
         --depth_;
         return true;
     }
+    // The path of `key` in the innermost object. Built step by step into one string (copying a
+    // growing Where per level would be quadratic at 100 000 levels), with long paths shortened
+    // as node paths are.
     Where path_to(const std::string& key) const {
-        Where w;
-        for (std::size_t i = 0; i + 1 < depth_; ++i)
-            w = open_[i].is_array ? w.at(open_[i].next_index - 1) : w.key(open_[i].key);
-        return w.key(key);
+        constexpr std::size_t kShown = 4;
+        const std::size_t steps = depth_;  // one per enclosing level, then the key
+        const auto step = [&](std::size_t i) {
+            const bool last = i + 1 == steps;
+            const std::string& k = last ? key : open_[i].key;
+            if (!last && open_[i].is_array) {
+                std::string index = "[";  // not "[" + ...: GCC 12 warns falsely (-Wrestrict)
+                index += std::to_string(open_[i].next_index - 1);
+                index += ']';
+                return index;
+            }
+            return i == 0 && is_plain_key(k) ? k : key_step(k);
+        };
+        std::string path;
+        for (std::size_t i = 0; i < steps; ++i) {
+            if (steps > 3 * kShown && i == kShown) {
+                path += ".<" + std::to_string(steps - 2 * kShown) + " more steps>";
+                i = steps - kShown - 1;
+                continue;
+            }
+            path += step(i);
+        }
+        return Where::raw(std::move(path));
     }
 
     std::vector<Open> open_;
