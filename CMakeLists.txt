@@ -54,6 +54,7 @@ add_library(baryon_scenegraph STATIC
   scenegraph/default_scene.cpp
   scenegraph/flatten.cpp
   scenegraph/io/gltf.cpp
+  scenegraph/io/input_file.cpp
   scenegraph/io/json_scene.cpp
   scenegraph/io/load.cpp
   scenegraph/io/obj.cpp

@@ -254,3 +254,22 @@ TEST_CASE("every example JSON scene renders") {
     }
     CHECK(count >= 3);
 }
+
+TEST_CASE("a scene 100 000 levels deep renders from the command line without a stack overflow") {
+    std::string json = R"({"baryon": 1, "meshes": {"box": {"cube": {}}}, "nodes": [)";
+    const int depth = 100000;
+    for (int i = 0; i < depth; ++i) {
+        json += "{\"name\": \"n" + std::to_string(i) + "\", \"translate\": [0.0001, 0, 0]";
+        json += i + 1 < depth ? ", \"children\": [\"n" + std::to_string(i + 1) + "\"]}, "
+                              : ", \"mesh\": \"box\"}";
+    }
+    json += "]}";
+    const fs::path scene = write_file("deep.json", json);
+    const fs::path out = scratch("deep.png");
+    const Run r = run_baryon("render " + scene.string() + " --size 64x48 -o " + out.string());
+    CHECK(r.code == 0);
+    CHECK(fs::exists(out));
+    const Run info = run_baryon("info " + scene.string());
+    CHECK(info.code == 0);
+    CHECK(info.out.find("depth 100000") != std::string::npos);
+}

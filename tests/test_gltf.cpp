@@ -3,7 +3,9 @@
 // generated files for the things those do not show (deep hierarchies, strips and fans, strides,
 // normalised colours, instancing, absurd counts). Generated files go to a fresh folder per test.
 #include <doctest/doctest.h>
+
 #include <unistd.h>
+#include "temp_dir.h"
 
 #include <algorithm>
 #include <atomic>
@@ -44,34 +46,7 @@ bool have_models() {
     return false;
 }
 
-// A folder of its own under the system's temporary folder, removed with everything in it.
-class TempDir {
-  public:
-    TempDir() {
-        static std::atomic<unsigned> counter{0};
-        path_ = fs::temp_directory_path() / ("baryon_test_gltf_" + std::to_string(::getpid()) +
-                                             "_" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ignored;
-        fs::remove_all(path_, ignored);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    const fs::path& path() const { return path_; }
-
-    fs::path write(const std::string& name, const std::string& bytes) const {
-        const fs::path file = path_ / name;
-        std::ofstream(file, std::ios::binary) << bytes;
-        return file;
-    }
-
-  private:
-    fs::path path_;
-};
+using baryon::test::TempDir;
 
 std::string read_bytes(const fs::path& file) {
     std::ifstream in(file, std::ios::binary);

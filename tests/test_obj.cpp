@@ -2,6 +2,8 @@
 // checks on untrusted indices and numbers. Each test writes its small files into a fresh folder.
 #include <doctest/doctest.h>
 
+#include "temp_dir.h"
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -23,35 +25,7 @@ using baryon::scene::Scene;
 
 namespace {
 
-// A folder of its own under the system's temporary folder, removed with everything in it.
-class TempDir {
-  public:
-    TempDir() {
-        static std::atomic<unsigned> counter{0};
-        std::random_device random;
-        const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
-        path_ = fs::temp_directory_path() / ("baryon_test_obj_" + std::to_string(random()) + "_" +
-                                             std::to_string(now) + "_" + std::to_string(counter++));
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ignored;
-        fs::remove_all(path_, ignored);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    const fs::path& path() const { return path_; }
-
-    fs::path write(const std::string& name, const std::string& text) const {
-        const fs::path file = path_ / name;
-        std::ofstream(file, std::ios::binary) << text;
-        return file;
-    }
-
-  private:
-    fs::path path_;
-};
+using baryon::test::TempDir;
 
 // The message of the baryon::Error that `load` throws, or "" when it throws none.
 std::string error_of(const std::function<void()>& load) {

@@ -37,6 +37,7 @@
 #include <utility>
 
 #include "raster/error.h"
+#include "scenegraph/io/input_file.h"
 
 namespace baryon::scene {
 namespace {
@@ -49,17 +50,6 @@ static_assert(std::endian::native == std::endian::little, "the glTF reader assum
 
 // ---------------------------------------------------------------------------------------------
 // The file, before tinygltf.
-
-void check_openable(const fs::path& path, const std::string& where) {
-    std::error_code ec;
-    const fs::file_status status = fs::status(path, ec);
-    if (status.type() == fs::file_type::not_found)
-        throw Error(where + ": cannot open (no such file)");
-    if (ec) throw Error(where + ": cannot open (" + ec.message() + ")");
-    if (fs::is_directory(status)) throw Error(where + ": cannot open (it is a directory)");
-    // The file is read twice (here, then by tinygltf), which a pipe or a device would not survive.
-    if (!fs::is_regular_file(status)) throw Error(where + ": cannot open (not a regular file)");
-}
 
 std::vector<unsigned char> read_file(const fs::path& path, const std::string& where) {
     std::error_code ec;

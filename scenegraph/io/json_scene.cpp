@@ -19,6 +19,7 @@
 #include <unordered_set>
 
 #include "raster/error.h"
+#include "scenegraph/io/input_file.h"
 #include "scenegraph/io/load.h"
 #include "scenegraph/primitives.h"
 
@@ -517,11 +518,7 @@ Json Loader::parse(const std::string& text) const {
 }
 
 Scene Loader::load() {
-    std::error_code ec;
-    const fs::file_status status = fs::status(path_, ec);
-    if (status.type() == fs::file_type::not_found) fail_file("cannot open (no such file)");
-    if (ec) fail_file("cannot open (" + ec.message() + ")");
-    if (fs::is_directory(status)) fail_file("cannot open (it is a directory)");
+    check_openable(path_, file_);
     std::ifstream in(path_, std::ios::binary);
     if (!in) fail_file("cannot open");
     const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

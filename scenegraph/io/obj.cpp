@@ -23,6 +23,7 @@
 #include <utility>
 
 #include "raster/error.h"
+#include "scenegraph/io/input_file.h"
 
 namespace baryon::scene {
 namespace {
@@ -326,17 +327,6 @@ struct Group {
     int material_id;  // into tinyobjloader's materials, -1 for faces without one
     std::vector<std::array<Corner, 3>> triangles;
 };
-
-void check_openable(const fs::path& path, const std::string& where) {
-    std::error_code ec;
-    const fs::file_status status = fs::status(path, ec);
-    if (status.type() == fs::file_type::not_found)
-        throw Error(where + ": cannot open (no such file)");
-    if (ec) throw Error(where + ": cannot open (" + ec.message() + ")");
-    if (fs::is_directory(status)) throw Error(where + ": cannot open (it is a directory)");
-    // The file is read twice (see scan_text), which a pipe or a device would not survive.
-    if (!fs::is_regular_file(status)) throw Error(where + ": cannot open (not a regular file)");
-}
 
 }  // namespace
 
