@@ -63,6 +63,7 @@ add_library(baryon_scenegraph STATIC
   scenegraph/primitives.cpp
   scenegraph/scene.cpp
   scenegraph/transform.cpp
+  scenegraph/traverse.cpp
 )
 add_library(baryon::scenegraph ALIAS baryon_scenegraph)
 target_link_libraries(baryon_scenegraph PUBLIC baryon_raster
