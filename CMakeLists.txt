@@ -36,6 +36,7 @@ add_library(baryon_raster STATIC
   raster/camera.cpp
   raster/clip.cpp
   raster/compare.cpp
+  raster/crosscheck.cpp
   raster/image.cpp
   raster/lighting.cpp
   raster/panels.cpp
@@ -51,6 +52,8 @@ target_link_libraries(baryon_raster PUBLIC baryon_flags glm::glm Threads::Thread
                       PRIVATE PkgConfig::STB)
 
 add_library(baryon_scenegraph STATIC
+  scenegraph/builtin_scenes.cpp
+  scenegraph/bvh.cpp
   scenegraph/default_scene.cpp
   scenegraph/flatten.cpp
   scenegraph/io/gltf.cpp
@@ -61,6 +64,8 @@ add_library(baryon_scenegraph STATIC
   scenegraph/mesh.cpp
   scenegraph/outline.cpp
   scenegraph/primitives.cpp
+  scenegraph/raycast.cpp
+  scenegraph/raycast_renderer.cpp
   scenegraph/scene.cpp
   scenegraph/transform.cpp
   scenegraph/traverse.cpp
@@ -71,9 +76,11 @@ target_link_libraries(baryon_scenegraph PUBLIC baryon_raster
 
 add_executable(baryon
   cli/args.cpp
+  cli/bench_command.cpp
   cli/compare_command.cpp
   cli/info_command.cpp
   cli/main.cpp
+  cli/pick_command.cpp
   cli/render_command.cpp
   cli/scene_flags.cpp
 )

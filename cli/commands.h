@@ -17,4 +17,10 @@ int compare_command(const std::vector<std::string>& args);
 // Describes a scene: node tree, meshes stored vs instances drawn, bounds, cameras, lights.
 int info_command(const std::vector<std::string>& args);
 
+// Casts one ray (through a pixel, or given) and reports the nearest hit.
+int pick_command(const std::vector<std::string>& args);
+
+// Renders frames of a scene and reports how long they take.
+int bench_command(const std::vector<std::string>& args);
+
 }  // namespace baryon::cli

@@ -19,6 +19,8 @@ barycentric coordinates.
 commands:
   render [SCENE]    render SCENE (.obj, .gltf, .glb, .json) or the built-in robot arm scene
   info [SCENE]      print SCENE's node tree, meshes, instances, bounds, cameras and lights
+  pick [SCENE] --pixel X,Y | --ray O,D   what the ray through a pixel (or a given ray) hits
+  bench SCENE       render frames of SCENE (or builtin:sphere:N, builtin:grid:N) and time them
   compare A.png B.png   compare two images: metrics, a diff image, exit 1 when they differ
   help              show this text
 
@@ -42,6 +44,8 @@ int run(const std::vector<std::string>& args) {
     if (args[0] == "render") return baryon::cli::render_command(rest);
     if (args[0] == "compare") return baryon::cli::compare_command(rest);
     if (args[0] == "info") return baryon::cli::info_command(rest);
+    if (args[0] == "pick") return baryon::cli::pick_command(rest);
+    if (args[0] == "bench") return baryon::cli::bench_command(rest);
     throw baryon::cli::UsageError("unknown command '" + args[0] + "' (see baryon --help)");
 }
 

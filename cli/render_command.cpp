@@ -7,8 +7,11 @@
 #include "cli/commands.h"
 #include "cli/scene_flags.h"
 #include "raster/compare.h"
+#include "raster/crosscheck.h"
 #include "raster/error.h"
 #include "raster/panels.h"
+#include "scenegraph/raycast.h"
+#include "scenegraph/raycast_renderer.h"
 #include "raster/rasterizer.h"
 
 namespace baryon::cli {
@@ -32,6 +35,13 @@ built-in robot arm scene. Colours are linear components in 0..1.
                           difference image beside the output (OUT.diff.png) and exit 1
   --reference-threshold T largest channel difference (0..1) a pixel may have and still match
                           (default: 2/255)
+  --renderer NAME         raster (default) or raycast: one ray per pixel centre through the
+                          same camera, shaded by the same code
+  --crosscheck            render with both renderers and report, per pixel, whether they see
+                          the same triangle; -o writes the disagreement image (grey: agree,
+                          orange: other triangle of the same object, red: other object, blue:
+                          only one sees something); exit 1 below the threshold
+  --crosscheck-threshold F  the fraction of covered pixels that must agree (default: 0.999)
   --cull-backfaces        skip triangles seen from behind (off by default)
   --threads N             worker threads (default: all cores); the image is the same for any N
   --stats                 print triangle counts and the time of each stage to stderr
@@ -51,6 +61,9 @@ struct RenderRequest {
     std::vector<raster::ShadingMode> compare_shading;
     std::optional<std::filesystem::path> reference;
     float reference_threshold = 2.0f / 255.0f;
+    bool raycast = false;
+    bool crosscheck = false;
+    double crosscheck_threshold = 0.999;
     bool help = false;
     bool stats = false;
 };
@@ -87,6 +100,18 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
             r.reference_threshold = parse_float(flag, args.value(flag));
             if (r.reference_threshold < 0.0f || r.reference_threshold > 1.0f)
                 throw UsageError(flag + " must be between 0 and 1");
+        } else if (flag == "--renderer") {
+            const std::string name = args.value(flag);
+            if (name != "raster" && name != "raycast")
+                throw UsageError("--renderer: unknown renderer '" + name + "' (raster, raycast)");
+            r.raycast = name == "raycast";
+        } else if (flag == "--crosscheck") {
+            args.no_value(flag);
+            r.crosscheck = true;
+        } else if (flag == "--crosscheck-threshold") {
+            r.crosscheck_threshold = parse_float(flag, args.value(flag));
+            if (r.crosscheck_threshold < 0.0 || r.crosscheck_threshold > 1.0)
+                throw UsageError(flag + " must be between 0 and 1");
         } else if (flag == "--cull-backfaces") {
             args.no_value(flag);
             r.options.cull_backfaces = true;
@@ -104,6 +129,10 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
         }
     }
     check_scene_flags(r.scene);
+    if (r.crosscheck && (!r.compare_shading.empty() || r.reference))
+        throw UsageError("--crosscheck writes its own image: not with --compare-shading or --reference");
+    if (r.options.cull_backfaces && (r.raycast || r.crosscheck))
+        throw UsageError("--cull-backfaces applies to the rasterizer only");
     return r;
 }
 
@@ -123,6 +152,30 @@ int check_reference(const raster::Image& image, const std::filesystem::path& gol
                  output.c_str(), golden.c_str(), d.bad_pixels, 100.0 * d.bad_fraction, threshold,
                  d.max_difference, d.psnr_db, diff.c_str());
     return 1;
+}
+
+// --crosscheck: both renderers, then the per-pixel comparison; the disagreement image is the
+// output.
+int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const RenderRequest& r) {
+    raster::Image raster_image, ray_image;
+    renderer.render(p.flat.soup, p.camera, p.lighting, p.options, raster_image);
+    const scene::RaycastScene rays(p.scene);
+    for (const scene::SkippedInstance& s : rays.skipped())
+        std::cerr << "baryon: warning: ray caster skips " << path_string(p.scene, s.path) << ": "
+                  << s.reason << '\n';
+    raster::VisibilityBuffer ray_visibility;
+    scene::render_raycast(rays, p.flat, p.camera, p.lighting, p.options, ray_image, ray_visibility);
+    const raster::Crosscheck c =
+        raster::crosscheck(renderer.visibility(), ray_visibility, p.flat.soup, p.camera);
+    raster::write_png(c.disagreement, r.output);
+    const bool pass = c.agreement >= r.crosscheck_threshold;
+    std::printf(
+        "crosscheck: %zu covered pixels; same triangle %.4f%% (%zu), same object %.4f%% (%zu); "
+        "largest depth difference %.6g; %s (threshold %.4f%%); disagreement image: %s\n",
+        c.covered, 100.0 * c.agreement, c.same_triangle, 100.0 * c.object_agreement,
+        c.same_object, c.max_depth_difference, pass ? "agree" : "DISAGREE",
+        100.0 * r.crosscheck_threshold, r.output.c_str());
+    return pass ? 0 : 1;
 }
 
 }  // namespace
@@ -154,15 +207,26 @@ int render_command(const std::vector<std::string>& argv) {
 
     raster::Renderer renderer(options.threads);
     raster::Image image;
+    std::optional<scene::RaycastScene> rays;
+    raster::VisibilityBuffer ray_visibility;
+    const auto render_one = [&](const raster::RenderOptions& o, raster::Image& into) {
+        if (r.raycast) {
+            if (!rays) rays.emplace(p.scene);
+            scene::render_raycast(*rays, p.flat, p.camera, p.lighting, o, into, ray_visibility);
+        } else {
+            renderer.render(p.flat.soup, p.camera, p.lighting, o, into);
+        }
+    };
+    if (r.crosscheck) return run_crosscheck(p, renderer, r);
     if (r.compare_shading.empty()) {
-        renderer.render(p.flat.soup, p.camera, p.lighting, options, image);
+        render_one(options, image);
     } else {
         std::vector<raster::Image> panels(r.compare_shading.size());
         std::vector<std::string> labels;
         raster::RenderOptions panel = options;
         for (std::size_t i = 0; i < panels.size(); ++i) {
             panel.shading = r.compare_shading[i];
-            renderer.render(p.flat.soup, p.camera, p.lighting, panel, panels[i]);
+            render_one(panel, panels[i]);
             labels.push_back(raster::to_string(panel.shading));
         }
         image = raster::compose_panels(panels, labels, int(panels.size()));

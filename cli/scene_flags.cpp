@@ -6,6 +6,7 @@
 
 #include "raster/error.h"
 #include "raster/triangle_soup.h"
+#include "scenegraph/builtin_scenes.h"
 #include "scenegraph/io/load.h"
 
 namespace baryon::cli {
@@ -143,7 +144,9 @@ PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base) {
     PreparedScene p;
     const auto load_start = Clock::now();
     const std::string file = f.scene_path ? f.scene_path->string() : "built-in scene";
-    if (f.scene_path)
+    if (f.scene_path && scene::is_builtin_scene(f.scene_path->string()))
+        p.scene = scene::make_builtin_scene(f.scene_path->string());
+    else if (f.scene_path)
         p.scene = scene::load_scene(*f.scene_path, scene::LoadOptions{f.gltf_scene}, &p.warnings);
     else
         p.scene = scene::make_default_scene(f.pose.value_or(scene::RobotArmPose{}));

@@ -27,6 +27,10 @@ struct Camera {
     }
 };
 
+// The view depth (distance along the viewing axis) of a window depth in [0, 1] of this camera's
+// projection: the inverse of the depth mapping of glm::perspective / glm::ortho.
+float view_depth(const Camera& camera, float window_depth);
+
 // Throws baryon::Error when the camera cannot form an image: eye == target, up parallel to the
 // view direction, near <= 0 (perspective), far <= near, fov outside (0, 180), non-finite values.
 void check_camera(const Camera& camera);

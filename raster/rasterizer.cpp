@@ -36,8 +36,8 @@ struct Chunk {
     std::vector<std::vector<std::uint32_t>> bins;
 };
 
-// The nearest and farthest visible view depth, from the window depths in the visibility buffer
-// (inverting the projection's depth mapping); unchanged when nothing is visible.
+}  // namespace
+
 void visible_depth_range(const VisibilityBuffer& vis, const Camera& camera, float& near_out,
                          float& far_out) {
     float lo = INFINITY, hi = -INFINITY;
@@ -47,23 +47,9 @@ void visible_depth_range(const VisibilityBuffer& vis, const Camera& camera, floa
         hi = std::max(hi, vis.depth[i]);
     }
     if (!(lo <= hi)) return;
-    const double n = camera.near, f = camera.far;
-    const auto view_depth = [&](double window) {
-        const double z_ndc = 2.0 * window - 1.0;
-        if (camera.projection == Projection::orthographic) return (z_ndc * (f - n) + f + n) / 2.0;
-        return 2.0 * f * n / ((f + n) - z_ndc * (f - n));
-    };
-    near_out = float(view_depth(lo));
-    far_out = float(view_depth(hi));
+    near_out = view_depth(camera, lo);
+    far_out = view_depth(camera, hi);
 }
-
-void write_color(std::uint8_t* out, const glm::vec3& c) {
-    out[0] = to_byte(c.x);
-    out[1] = to_byte(c.y);
-    out[2] = to_byte(c.z);
-}
-
-}  // namespace
 
 struct Renderer::Impl {
     explicit Impl(int threads) : pool(threads) {}
@@ -178,15 +164,8 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
             const HomogeneousEdges edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
             const glm::vec3 b = perspective_barycentric(edges, q);
             glm::vec3 color = shade<mode>(in, t, b, back_facing[t], corners);
-            if constexpr (wireframe) {
-                float d = edge_distance_pixels(edges.e[0], q, half_w, half_h);
-                d = std::min(d, edge_distance_pixels(edges.e[1], q, half_w, half_h));
-                d = std::min(d, edge_distance_pixels(edges.e[2], q, half_w, half_h));
-                // Each of the two triangles at an edge draws its own half: full strength up to
-                // a quarter pixel from the edge, fading out by three quarters.
-                const float alpha = std::clamp(1.5f - 2.0f * d, 0.0f, 1.0f);
-                color += (options.wireframe_color - color) * alpha;
-            }
+            if constexpr (wireframe) color = overlay_wireframe(color, edges, q, half_w, half_h,
+                                                               options.wireframe_color);
             write_color(px, color);
         }
     }

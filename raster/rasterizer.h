@@ -66,6 +66,11 @@ class Renderer {
     std::unique_ptr<Impl> impl_;
 };
 
+// The nearest and farthest view depth among the covered pixels of `vis` (whose depths are window
+// depths of `camera`'s projection); unchanged when nothing is covered.
+void visible_depth_range(const VisibilityBuffer& vis, const Camera& camera, float& near_out,
+                         float& far_out);
+
 // One frame with a Renderer of options.threads threads.
 Image render(const TriangleSoup& soup, const Camera& camera, const Lighting& lighting,
              const RenderOptions& options);

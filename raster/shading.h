@@ -13,7 +13,9 @@
 #include <type_traits>
 #include <vector>
 
+#include "raster/barycentric.h"
 #include "raster/camera.h"
+#include "raster/image.h"
 #include "raster/lighting.h"
 #include "raster/render_options.h"
 #include "raster/triangle_soup.h"
@@ -135,6 +137,26 @@ inline void dispatch(ShadingMode mode, F&& f) {
             f(std::integral_constant<ShadingMode, ShadingMode::depth>{});
             break;
     }
+}
+
+// The wireframe overlay: `color` blended towards `wire` where the pixel centre `q` (normalised
+// device coordinates) lies near one of the triangle's edges, measured in screen pixels. Each of
+// the two triangles at an edge draws its own half: full strength up to a quarter pixel from the
+// edge, fading out by three quarters, so an edge is about one pixel wide.
+inline glm::vec3 overlay_wireframe(const glm::vec3& color, const HomogeneousEdges& edges,
+                                   const glm::vec3& q, float half_width, float half_height,
+                                   const glm::vec3& wire) {
+    float d = edge_distance_pixels(edges.e[0], q, half_width, half_height);
+    d = std::min(d, edge_distance_pixels(edges.e[1], q, half_width, half_height));
+    d = std::min(d, edge_distance_pixels(edges.e[2], q, half_width, half_height));
+    const float alpha = std::clamp(1.5f - 2.0f * d, 0.0f, 1.0f);
+    return color + (wire - color) * alpha;
+}
+
+inline void write_color(std::uint8_t* out, const glm::vec3& c) {
+    out[0] = to_byte(c.x);
+    out[1] = to_byte(c.y);
+    out[2] = to_byte(c.z);
 }
 
 inline bool needs_triangle_lighting(ShadingMode mode) {

@@ -273,3 +273,43 @@ TEST_CASE("a scene 100 000 levels deep renders from the command line without a s
     CHECK(info.code == 0);
     CHECK(info.out.find("depth 100000") != std::string::npos);
 }
+
+TEST_CASE("pick reports what is under a pixel and along a ray, as text and as JSON") {
+    // The built-in scene's robot base sits near the image centre's lower left; the top-left
+    // corner shows only background.
+    const Run miss = run_baryon("pick --pixel 2,2 --json");
+    REQUIRE(miss.code == 0);
+    CHECK(miss.out.find("\"hit\": false") != std::string::npos);
+    const Run ray = run_baryon("pick --ray 0,5,0,0,-1,0 --json");
+    REQUIRE(ray.code == 0);
+    CHECK(ray.out.find("\"hit\": true") != std::string::npos);
+    for (const char* key : {"\"node\"", "\"mesh\"", "\"triangle\"", "\"barycentric\"", "\"t\"",
+                            "\"distance\"", "\"position\"", "\"normal\"", "\"shading_normal\""})
+        CHECK_MESSAGE(ray.out.find(key) != std::string::npos, key);
+    // Straight down from (0, 5, 0) the first thing is the ground or the robot: a named path.
+    CHECK(ray.out.find("robot/") != std::string::npos);
+    // t and distance differ once the direction is not unit length.
+    const Run scaled = run_baryon("pick --ray 0,5,0,0,-2,0");
+    REQUIRE(scaled.code == 0);
+    CHECK(scaled.out.find("hit: ") != std::string::npos);
+    for (const std::string bad : {"pick", "pick --pixel 1", "pick --pixel 5,5 --ray 0,0,0,0,0,1",
+                                  "pick --ray 0,0,0,0,0,0", "pick --pixel 9999,1"}) {
+        CAPTURE(bad);
+        CHECK(run_baryon(bad).code == 2);
+    }
+}
+
+TEST_CASE("the ray-cast renderer and the cross-check run from the command line") {
+    const fs::path out = scratch("rays.png");
+    CHECK(run_baryon("render --renderer raycast --size 96x72 --shading flat -o " + out.string())
+              .code == 0);
+    CHECK(baryon::raster::read_png(out).width == 96);
+    const fs::path diff = scratch("crosscheck.png");
+    const Run r = run_baryon("render --crosscheck --size 128x96 -o " + diff.string());
+    CHECK(r.code == 0);
+    CHECK(r.out.find("agree") != std::string::npos);
+    CHECK(fs::exists(diff));
+    // An impossible threshold fails.
+    CHECK(run_baryon("render --crosscheck --crosscheck-threshold 1.5 -o " + diff.string()).code == 2);
+    CHECK(run_baryon("render --renderer magic -o " + out.string()).code == 2);
+}

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "golden_scenes.h"
 #include "raster/compare.h"
 #include "raster/panels.h"
 #include "raster/rasterizer.h"
@@ -20,86 +21,9 @@
 using namespace baryon;
 using raster::ShadingMode;
 namespace fs = std::filesystem;
+using namespace baryon::test;
 
 namespace {
-
-struct GoldenScene {
-    raster::TriangleSoup soup;
-    raster::Camera camera;
-    raster::Lighting lighting;
-};
-
-raster::Material material(glm::vec3 color, float specular = 0.5f, float shininess = 24.0f) {
-    raster::Material m;
-    m.base_color = color;
-    m.specular = specular;
-    m.shininess = shininess;
-    return m;
-}
-
-GoldenScene default_scene() {
-    const scene::Scene s = scene::make_default_scene();
-    return {scene::flatten(s).soup, *s.camera, *s.lighting};
-}
-
-GoldenScene sphere(int segments, int rings) {
-    scene::Scene s;
-    scene::Mesh mesh = scene::make_uv_sphere(1.0f, segments, rings);
-    mesh.material = s.add_material(material({0.85f, 0.35f, 0.2f}, 0.7f, 30.0f));
-    s.add_instance(s.add_node("sphere"), s.add_mesh(std::move(mesh)));
-    raster::Camera camera;
-    camera.eye = {0.0f, 0.6f, 3.2f};
-    camera.near = 1.0f;
-    camera.far = 6.0f;
-    return {scene::flatten(s).soup, camera, raster::Lighting::default_lighting()};
-}
-
-// One cone mesh under a 4x4 grid of nodes: turned, stretched and one mirrored.
-GoldenScene instanced() {
-    scene::Scene s;
-    scene::Mesh cone = scene::make_cone(0.4f, 0.9f, 24);
-    cone.material = s.add_material(material({0.3f, 0.65f, 0.35f}));
-    const scene::MeshId mesh = s.add_mesh(std::move(cone));
-    for (int i = 0; i < 16; ++i) {
-        const float x = float(i % 4) - 1.5f, z = float(i / 4) - 1.5f;
-        const glm::quat turn =
-            glm::angleAxis(0.4f * float(i), glm::normalize(glm::vec3(1, 0.5f, 0.2f)));
-        const glm::vec3 scale(1.0f, 0.6f + 0.1f * float(i % 5), i == 5 ? -1.0f : 1.0f);
-        s.add_instance(s.add_node("cone_" + std::to_string(i),
-                                  scene::LocalTransform::from_trs({x, 0, z}, turn, scale)),
-                       mesh);
-    }
-    raster::Camera camera;
-    camera.eye = {3.5f, 3.0f, 4.5f};
-    camera.target = {0, 0, 0};
-    camera.near = 2.0f;
-    camera.far = 12.0f;
-    return {scene::flatten(s).soup, camera, raster::Lighting::default_lighting()};
-}
-
-// A floor that runs far behind the eye, and boxes close to the camera that the near plane cuts.
-GoldenScene near_plane_crossing() {
-    scene::Scene s;
-    scene::Mesh floor = scene::make_plane(40.0f, 4);
-    floor.material = s.add_material(material({0.6f, 0.6f, 0.65f}, 0.1f, 8.0f));
-    const scene::MeshId floor_mesh = s.add_mesh(std::move(floor));
-    scene::Mesh box = scene::make_cube(1.0f);
-    box.material = s.add_material(material({0.2f, 0.4f, 0.85f}));
-    const scene::MeshId box_mesh = s.add_mesh(std::move(box));
-    s.add_instance(s.add_node("floor"), floor_mesh);
-    const glm::vec3 spots[] = {
-        {0.0f, 0.5f, 0.0f}, {-1.2f, 0.5f, 3.0f}, {1.0f, 0.6f, 3.6f}, {2.5f, 0.5f, -3.0f}};
-    for (int i = 0; i < 4; ++i)
-        s.add_instance(
-            s.add_node("box_" + std::to_string(i), scene::LocalTransform::from_trs(spots[i])),
-            box_mesh);
-    raster::Camera camera;
-    camera.eye = {0.3f, 0.9f, 4.0f};
-    camera.target = {0.0f, 0.4f, -2.0f};
-    camera.near = 0.3f;
-    camera.far = 50.0f;
-    return {scene::flatten(s).soup, camera, raster::Lighting::default_lighting()};
-}
 
 raster::RenderOptions options(ShadingMode mode, int w = 256, int h = 192) {
     raster::RenderOptions o;

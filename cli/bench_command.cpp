@@ -1,0 +1,127 @@
+// baryon bench: load and flatten once, then render N frames as the renderer really runs (clear,
+// every stage, into the image) and report the times. Timing lives here, never in a test.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "cli/scene_flags.h"
+#include "raster/rasterizer.h"
+
+namespace baryon::cli {
+
+namespace {
+
+const char* const kBenchHelp = R"help(usage: baryon bench SCENE [--size WxH] [--shading MODE] [--frames N] [--threads N]
+                    [camera flags as render] [--json]
+
+Loads and flattens SCENE once, renders --frames frames (default 20) at --size (default
+1920x1080) with every stage of the renderer, and prints the median, fastest and slowest frame,
+million triangles per second, the median time of each stage, the load and flatten times, and
+the peak resident memory. SCENE is a scene file, or builtin:default, builtin:sphere:N (a sphere
+of about N triangles) or builtin:grid:N (N tiny triangles filling the view).
+
+  --frames N              frames to render (1..10000)
+  --threads N             worker threads (default: all cores)
+  --cull-backfaces        as render
+  --json                  print one JSON object
+)help" "%SCENE_FLAGS%";
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int bench_command(const std::vector<std::string>& argv) {
+    SceneFlags flags;
+    flags.width = 1920;
+    flags.height = 1080;
+    raster::RenderOptions base;
+    int frames = 20;
+    bool json = false;
+    Args args(argv);
+    while (!args.done()) {
+        const std::string flag = args.next();
+        if (parse_scene_flag(flag, args, flags)) continue;
+        if (flag == "-h" || flag == "--help") {
+            std::string help = kBenchHelp;
+            help.replace(help.find("%SCENE_FLAGS%"), 13, kSceneFlagsHelp);
+            std::cout << help;
+            return 0;
+        } else if (flag == "--frames") {
+            frames = parse_int(flag, args.value(flag));
+            if (frames < 1 || frames > 10000) throw UsageError("--frames must be 1..10000");
+        } else if (flag == "--threads") {
+            base.threads = parse_int(flag, args.value(flag));
+            if (base.threads < 1 || base.threads > 256)
+                throw UsageError("--threads must be between 1 and 256");
+        } else if (flag == "--cull-backfaces") {
+            args.no_value(flag);
+            base.cull_backfaces = true;
+        } else if (flag == "--json") {
+            args.no_value(flag);
+            json = true;
+        } else if (!flag.empty() && flag[0] == '-') {
+            throw UsageError("bench: unknown option '" + flag + "' (see baryon bench --help)");
+        } else {
+            set_scene_path(flag, flags);
+        }
+    }
+    check_scene_flags(flags);
+    if (!flags.scene_path) throw UsageError("bench: give a SCENE (a file, or builtin:...)");
+
+    const PreparedScene p = prepare(flags, base);
+    raster::Renderer renderer(p.options.threads);
+    raster::Image image;
+    std::vector<double> total, vertex, setup, raster_shade;
+    for (int i = 0; i < frames; ++i) {
+        const auto start = std::chrono::steady_clock::now();
+        renderer.render(p.flat.soup, p.camera, p.lighting, p.options, image);
+        total.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count());
+        const raster::FrameStats& s = renderer.stats();
+        vertex.push_back(s.vertex_ms);
+        setup.push_back(s.setup_ms);
+        raster_shade.push_back(s.raster_shade_ms);
+    }
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const double ms = median(total);
+    const std::size_t triangles = p.flat.soup.triangle_count();
+
+    nlohmann::json out;
+    out["scene"] = flags.scene_path->string();
+    out["triangles"] = triangles;
+    out["width"] = p.options.width;
+    out["height"] = p.options.height;
+    out["shading"] = raster::to_string(p.options.shading);
+    out["threads"] = renderer.threads();
+    out["frames"] = frames;
+    out["ms_median"] = ms;
+    out["ms_min"] = *std::min_element(total.begin(), total.end());
+    out["ms_max"] = *std::max_element(total.begin(), total.end());
+    out["mtris_per_s"] = ms > 0 ? double(triangles) / (ms * 1000.0) : 0.0;
+    out["load_ms"] = p.load_ms;
+    out["flatten_ms"] = p.flatten_ms;
+    out["vertex_ms_median"] = median(vertex);
+    out["setup_ms_median"] = median(setup);
+    out["raster_shade_ms_median"] = median(raster_shade);
+    out["peak_rss_mb"] = double(usage.ru_maxrss) / 1024.0;
+    if (json) {
+        std::cout << out.dump() << '\n';
+    } else {
+        for (const auto& [key, value] : out.items()) std::cout << key << ": " << value << '\n';
+    }
+    return 0;
+}
+
+}  // namespace baryon::cli

@@ -1,0 +1,95 @@
+// Ray casting through the hierarchy, as the lecture does it: the world ray is taken into each
+// instance's model space by M^-1 (positions) and M_L^-1 (the direction, NOT renormalised, so the
+// ray parameter t means the same point in every space), intersected there with the mesh's BVH
+// (built once per mesh, shared by all its instances), and the hit is brought back: position by
+// M, normals by M_L^-T, renormalised. Distance in world units is reported beside t; the two
+// agree only when the world direction has unit length.
+//
+// Instances are found by the same walk as flatten() (for_each_instance), so an instance's id
+// here is the object id the rasterizer's soup carries. A top-level BVH over the instances'
+// world bounds culls whole groups of instances and is visited nearest first.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scenegraph/scene.h"
+#include "scenegraph/transform.h"
+
+namespace baryon::scene {
+
+struct Ray {
+    glm::vec3 origin{0.0f};
+    glm::vec3 direction{0.0f, 0.0f, -1.0f};  // need not be unit length
+    float t_min = 0.0f;
+    float t_max = INFINITY;
+};
+
+struct Hit {
+    std::vector<NodeId> path;    // node ids from the root to the node holding the mesh
+    std::string path_names;      // the same, as "root/arm/hand"
+    std::uint32_t object = 0;    // instance id (= flatten()'s object id)
+    MeshId mesh = 0;
+    std::uint32_t triangle = 0;  // index into the mesh's own triangles
+    glm::vec3 barycentric{0.0f}; // (alpha, beta, gamma) for the mesh triangle's corners 0, 1, 2
+    float t = 0.0f;              // ray parameter: hit = origin + t * direction, in every space
+    float distance = 0.0f;       // world units from the origin: t * |direction|
+    glm::vec3 position{0.0f};    // world space
+    glm::vec3 geometric_normal{0.0f};  // world, unit, outward (mirrors accounted for)
+    glm::vec3 shading_normal{0.0f};    // world, unit: interpolated rendering normal via M_L^-T
+    std::uint32_t material = 0;
+};
+
+// A per-mesh bounding volume hierarchy in model space (binned SAH), with a watertight
+// ray/triangle test: a ray through an edge or vertex shared by triangles of a closed mesh hits
+// exactly one of them.
+class MeshBvh;
+
+// An instance that cannot be hit, and why (a singular transform: scale 0 on some axis).
+struct SkippedInstance {
+    std::vector<NodeId> path;
+    std::string reason;
+};
+
+class RaycastScene {
+public:
+    // Builds one BVH per mesh that some node instances, and the top-level structure. Throws
+    // baryon::Error as flatten() does (cycles, bad indices). Keeps a reference to `scene`,
+    // which must outlive this object.
+    explicit RaycastScene(const Scene& scene);
+    ~RaycastScene();
+    RaycastScene(RaycastScene&&) noexcept;
+    RaycastScene& operator=(RaycastScene&&) noexcept;
+
+    // The nearest hit with t in [t_min, t_max], if any. Thread-safe (const).
+    std::optional<Hit> raycast(const Ray& ray) const;
+    // Every hit along the ray, sorted by t (ties by object, then triangle).
+    std::vector<Hit> raycast_all(const Ray& ray) const;
+
+    // The same as raycast() but without filling the path (cheap: for rendering many rays).
+    struct FastHit {
+        std::uint32_t object;
+        std::uint32_t triangle;
+        glm::vec3 barycentric;
+        float t;
+    };
+    std::optional<FastHit> intersect(const Ray& ray) const;
+
+    const std::vector<SkippedInstance>& skipped() const;
+    std::size_t instance_count() const;
+    const Scene& scene() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// Brute force: every triangle of every instance, no BVH. The reference the BVH is tested
+// against; O(triangles) per ray.
+std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray);
+
+}  // namespace baryon::scene

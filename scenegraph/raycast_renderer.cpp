@@ -1,0 +1,146 @@
+#include "scenegraph/raycast_renderer.h"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "raster/parallel.h"
+#include "raster/shading.h"
+
+namespace baryon::scene {
+
+// The pixel's points on the near and far planes are unprojected through the same matrices the
+// rasterizer uses, in double so that the ray is as exact as the projection.
+PixelRays::PixelRays(const raster::Camera& camera, int width, int height)
+    : world_from_clip_(glm::inverse(glm::dmat4(camera.clip_from_world(float(width) / float(height))))),
+      eye_(camera.eye),
+      orthographic_(camera.projection == raster::Projection::orthographic),
+      width_(width),
+      height_(height) {}
+
+Ray PixelRays::ray(float px, float py) const {
+    const double ndc_x = 2.0 * double(px) / width_ - 1.0;
+    const double ndc_y = 1.0 - 2.0 * double(py) / height_;
+    const auto unproject = [&](double z) {
+        const glm::dvec4 p = world_from_clip_ * glm::dvec4(ndc_x, ndc_y, z, 1.0);
+        return glm::dvec3(p) / p.w;
+    };
+    const glm::dvec3 near_point = unproject(-1.0), far_point = unproject(1.0);
+    Ray ray;
+    if (orthographic_) {
+        ray.origin = glm::vec3(near_point);
+        ray.direction = glm::vec3(far_point - near_point);
+        ray.t_min = 0.0f;
+        ray.t_max = 1.0f;
+        return ray;
+    }
+    const glm::dvec3 direction = glm::normalize(far_point - eye_);
+    ray.origin = glm::vec3(eye_);
+    ray.direction = glm::vec3(direction);
+    ray.t_min = float(glm::dot(near_point - eye_, direction));
+    ray.t_max = float(glm::dot(far_point - eye_, direction));
+    return ray;
+}
+
+Ray pixel_ray(const raster::Camera& camera, int width, int height, float px, float py) {
+    return PixelRays(camera, width, height).ray(px, py);
+}
+
+namespace {
+
+constexpr int kRowsPerTask = 8;
+
+struct PixelHit {
+    std::uint32_t triangle = raster::kNoTriangle;  // soup index
+    glm::vec3 barycentric{0.0f};                    // in the soup triangle's corner order
+    bool back_facing = false;
+};
+
+}  // namespace
+
+void render_raycast(const RaycastScene& rays, const Flattened& flat, const raster::Camera& camera,
+                    const raster::Lighting& lighting, const raster::RenderOptions& options,
+                    raster::Image& out, raster::VisibilityBuffer& vis) {
+    raster::check_options(options);
+    raster::check_camera(camera);
+    const int width = options.width, height = options.height;
+    const std::size_t pixels = std::size_t(width) * height;
+    if (out.width != width || out.height != height) out = raster::Image(width, height);
+    vis.width = width;
+    vis.height = height;
+    vis.depth.assign(pixels, INFINITY);
+    vis.triangle.assign(pixels, raster::kNoTriangle);
+    std::vector<PixelHit> hits(pixels);
+
+    const raster::TriangleSoup& soup = flat.soup;
+    const glm::mat4 clip_from_world = camera.clip_from_world(float(width) / float(height));
+    const PixelRays pixel_rays(camera, width, height);
+    raster::ThreadPool pool(options.threads);
+    const std::size_t tasks = (std::size_t(height) + kRowsPerTask - 1) / kRowsPerTask;
+
+    // Pass 1: what each pixel centre's ray hits, as a visibility buffer.
+    pool.parallel_for(tasks, [&](std::size_t task) {
+        const int y1 = std::min(height, int(task + 1) * kRowsPerTask);
+        for (int y = int(task) * kRowsPerTask; y < y1; ++y)
+            for (int x = 0; x < width; ++x) {
+                const Ray ray = pixel_rays.ray(float(x) + 0.5f, float(y) + 0.5f);
+                const auto hit = rays.intersect(ray);
+                if (!hit) continue;
+                const Instance& instance = flat.instances[hit->object];
+                PixelHit& h = hits[std::size_t(y) * width + x];
+                h.triangle = instance.first_triangle + hit->triangle;
+                // flatten() writes a mirrored instance's triangles as (0, 2, 1).
+                h.barycentric = instance.world_from_model.flips_handedness()
+                                    ? glm::vec3(hit->barycentric.x, hit->barycentric.z,
+                                                hit->barycentric.y)
+                                    : hit->barycentric;
+                const glm::uvec3 idx = soup.triangles[h.triangle];
+                const glm::vec3 p0 = soup.positions[idx.x];
+                const glm::vec3 ng = glm::cross(soup.positions[idx.y] - p0, soup.positions[idx.z] - p0);
+                h.back_facing = glm::dot(ng, ray.direction) > 0.0f;
+                const glm::vec4 clip = clip_from_world * glm::vec4(ray.origin + hit->t * ray.direction, 1.0f);
+                vis.depth[std::size_t(y) * width + x] = clip.z / clip.w * 0.5f + 0.5f;
+                vis.triangle[std::size_t(y) * width + x] = h.triangle;
+            }
+    });
+
+    // Pass 2: shade each pixel with the rasterizer's shading code.
+    raster::ShadingInputs in(soup, camera, lighting);
+    if (options.shading == raster::ShadingMode::depth)
+        raster::visible_depth_range(vis, camera, in.depth_near, in.depth_far);
+    const float half_w = 0.5f * float(width), half_h = 0.5f * float(height);
+    raster::dispatch(options.shading, [&](auto mode) {
+        pool.parallel_for(tasks, [&](std::size_t task) {
+            const int y1 = std::min(height, int(task + 1) * kRowsPerTask);
+            for (int y = int(task) * kRowsPerTask; y < y1; ++y)
+                for (int x = 0; x < width; ++x) {
+                    const PixelHit& h = hits[std::size_t(y) * width + x];
+                    std::uint8_t* px = out.at(x, y);
+                    if (h.triangle == raster::kNoTriangle) {
+                        raster::write_color(px, options.background);
+                        continue;
+                    }
+                    glm::vec3 corners[3];
+                    if (raster::needs_triangle_lighting(options.shading))
+                        raster::light_triangle(in, h.triangle, options.shading, h.back_facing,
+                                               corners);
+                    glm::vec3 color =
+                        raster::shade<mode.value>(in, h.triangle, h.barycentric, h.back_facing, corners);
+                    if (options.wireframe) {
+                        const glm::uvec3 idx = soup.triangles[h.triangle];
+                        const raster::HomogeneousEdges edges = raster::homogeneous_edges(
+                            clip_from_world * glm::vec4(soup.positions[idx.x], 1.0f),
+                            clip_from_world * glm::vec4(soup.positions[idx.y], 1.0f),
+                            clip_from_world * glm::vec4(soup.positions[idx.z], 1.0f));
+                        const glm::vec3 q((float(x) + 0.5f) / half_w - 1.0f,
+                                          1.0f - (float(y) + 0.5f) / half_h, 1.0f);
+                        color = raster::overlay_wireframe(color, edges, q, half_w, half_h,
+                                                          options.wireframe_color);
+                    }
+                    raster::write_color(px, color);
+                }
+        });
+    });
+}
+
+}  // namespace baryon::scene

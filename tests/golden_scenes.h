@@ -1,0 +1,102 @@
+// The scenes of the golden-image suite, shared with the renderer cross-check: the default scene,
+// a coarse and a fine sphere, an instanced scene, and a scene that crosses the near plane, each
+// with its own fixed camera and lights.
+#pragma once
+
+#include <string>
+
+#include "raster/camera.h"
+#include "raster/lighting.h"
+#include "raster/triangle_soup.h"
+#include "scenegraph/default_scene.h"
+#include "scenegraph/flatten.h"
+#include "scenegraph/primitives.h"
+
+namespace baryon::test {
+
+struct GoldenScene {
+    scene::Scene graph;
+    raster::TriangleSoup soup;
+    raster::Camera camera;
+    raster::Lighting lighting;
+};
+
+inline raster::Material material(glm::vec3 color, float specular = 0.5f, float shininess = 24.0f) {
+    raster::Material m;
+    m.base_color = color;
+    m.specular = specular;
+    m.shininess = shininess;
+    return m;
+}
+
+inline GoldenScene default_scene() {
+    scene::Scene s = scene::make_default_scene();
+    raster::Camera camera = *s.camera;
+    raster::Lighting lighting = *s.lighting;
+    raster::TriangleSoup soup = scene::flatten(s).soup;
+    return {std::move(s), std::move(soup), camera, lighting};
+}
+
+inline GoldenScene sphere(int segments, int rings) {
+    scene::Scene s;
+    scene::Mesh mesh = scene::make_uv_sphere(1.0f, segments, rings);
+    mesh.material = s.add_material(material({0.85f, 0.35f, 0.2f}, 0.7f, 30.0f));
+    s.add_instance(s.add_node("sphere"), s.add_mesh(std::move(mesh)));
+    raster::Camera camera;
+    camera.eye = {0.0f, 0.6f, 3.2f};
+    camera.near = 1.0f;
+    camera.far = 6.0f;
+    raster::TriangleSoup soup = scene::flatten(s).soup;
+    return {std::move(s), std::move(soup), camera, raster::Lighting::default_lighting()};
+}
+
+// One cone mesh under a 4x4 grid of nodes: turned, stretched and one mirrored.
+inline GoldenScene instanced() {
+    scene::Scene s;
+    scene::Mesh cone = scene::make_cone(0.4f, 0.9f, 24);
+    cone.material = s.add_material(material({0.3f, 0.65f, 0.35f}));
+    const scene::MeshId mesh = s.add_mesh(std::move(cone));
+    for (int i = 0; i < 16; ++i) {
+        const float x = float(i % 4) - 1.5f, z = float(i / 4) - 1.5f;
+        const glm::quat turn =
+            glm::angleAxis(0.4f * float(i), glm::normalize(glm::vec3(1, 0.5f, 0.2f)));
+        const glm::vec3 scale(1.0f, 0.6f + 0.1f * float(i % 5), i == 5 ? -1.0f : 1.0f);
+        s.add_instance(s.add_node("cone_" + std::to_string(i),
+                                  scene::LocalTransform::from_trs({x, 0, z}, turn, scale)),
+                       mesh);
+    }
+    raster::Camera camera;
+    camera.eye = {3.5f, 3.0f, 4.5f};
+    camera.target = {0, 0, 0};
+    camera.near = 2.0f;
+    camera.far = 12.0f;
+    raster::TriangleSoup soup = scene::flatten(s).soup;
+    return {std::move(s), std::move(soup), camera, raster::Lighting::default_lighting()};
+}
+
+// A floor that runs far behind the eye, and boxes close to the camera that the near plane cuts.
+inline GoldenScene near_plane_crossing() {
+    scene::Scene s;
+    scene::Mesh floor = scene::make_plane(40.0f, 4);
+    floor.material = s.add_material(material({0.6f, 0.6f, 0.65f}, 0.1f, 8.0f));
+    const scene::MeshId floor_mesh = s.add_mesh(std::move(floor));
+    scene::Mesh box = scene::make_cube(1.0f);
+    box.material = s.add_material(material({0.2f, 0.4f, 0.85f}));
+    const scene::MeshId box_mesh = s.add_mesh(std::move(box));
+    s.add_instance(s.add_node("floor"), floor_mesh);
+    const glm::vec3 spots[] = {
+        {0.0f, 0.5f, 0.0f}, {-1.2f, 0.5f, 3.0f}, {1.0f, 0.6f, 3.6f}, {2.5f, 0.5f, -3.0f}};
+    for (int i = 0; i < 4; ++i)
+        s.add_instance(
+            s.add_node("box_" + std::to_string(i), scene::LocalTransform::from_trs(spots[i])),
+            box_mesh);
+    raster::Camera camera;
+    camera.eye = {0.3f, 0.9f, 4.0f};
+    camera.target = {0.0f, 0.4f, -2.0f};
+    camera.near = 0.3f;
+    camera.far = 50.0f;
+    raster::TriangleSoup soup = scene::flatten(s).soup;
+    return {std::move(s), std::move(soup), camera, raster::Lighting::default_lighting()};
+}
+
+}  // namespace baryon::test
