@@ -33,11 +33,13 @@ glm::vec4 intersect(const glm::vec4& inside, float d_in, const glm::vec4& outsid
 
 }  // namespace
 
-unsigned outcode(const glm::vec4& v, const ClipVolume& volume) {
-    unsigned code = 0;
-    for (int i = 0; i < kPlaneCount; ++i)
-        if (!(distance(v, i, volume) >= 0.0f)) code |= 1u << i;  // NaN counts as outside
-    return code;
+// Straight-line code, one comparison per plane in the order of distance(): this runs for every
+// vertex of every triangle. `!(d >= 0)` so that NaN counts as outside.
+unsigned outcode(const glm::vec4& v, const ClipVolume& vol) {
+    const float gx = vol.guard_x * v.w, gy = vol.guard_y * v.w;
+    return unsigned(!(v.z + v.w >= 0.0f)) | unsigned(!(v.w - v.z >= 0.0f)) << 1 |
+           unsigned(!(gx + v.x >= 0.0f)) << 2 | unsigned(!(gx - v.x >= 0.0f)) << 3 |
+           unsigned(!(gy + v.y >= 0.0f)) << 4 | unsigned(!(gy - v.y >= 0.0f)) << 5;
 }
 
 int clip_triangle(const glm::vec4 in[3], unsigned codes, const ClipVolume& volume,

@@ -31,8 +31,7 @@ double ms_since(Clock::time_point start) {
 
 // The triangles one setup task produced, and for each tile the indices of those touching it.
 struct Chunk {
-    std::vector<ScreenTriangle> triangles;
-    std::vector<std::uint32_t> source;  // soup index of each raster triangle
+    std::vector<SnappedTriangle> triangles;
     std::vector<std::vector<std::uint32_t>> bins;
 };
 
@@ -86,7 +85,6 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
                                  const ShadingInputs& in, const RenderOptions& options,
                                  int tiles_x) {
     chunk.triangles.clear();
-    chunk.source.clear();
     for (auto& bin : chunk.bins) bin.clear();
 
     const int width = options.width, height = options.height;
@@ -121,15 +119,15 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
         bool any = false;
         for (int k = 1; k + 1 < count; ++k) {
             const glm::vec3 fan[3] = {screen[0], screen[k], screen[k + 1]};
-            ScreenTriangle s;
-            if (!setup_triangle(fan, width, height, options.cull_backfaces, s)) continue;
+            SnappedTriangle s;
+            if (!snap_triangle(fan, width, height, options.cull_backfaces, s)) continue;
+            s.source = static_cast<std::uint32_t>(t);
             const auto local = static_cast<std::uint32_t>(chunk.triangles.size());
             for (int ty = s.min_y / kTileSize; ty <= s.max_y / kTileSize; ++ty)
                 for (int tx = s.min_x / kTileSize; tx <= s.max_x / kTileSize; ++tx)
                     chunk.bins[std::size_t(ty) * tiles_x + tx].push_back(local);
             back_facing[t] = s.back_facing;
             chunk.triangles.push_back(s);
-            chunk.source.push_back(static_cast<std::uint32_t>(t));
             any = true;
         }
         if (any && needs_lighting)
@@ -185,8 +183,11 @@ void Renderer::Impl::rasterize_tile(std::size_t tile, std::size_t chunk_count, i
     for (std::size_t c = 0; c < chunk_count; ++c) {
         const Chunk& chunk = chunks[c];
         for (const std::uint32_t i : chunk.bins[tile]) {
-            const std::uint32_t source = chunk.source[i];
-            for_each_covered_pixel(chunk.triangles[i], x0, y0, x1, y1, [&](int x, int y, float z) {
+            const SnappedTriangle& snapped = chunk.triangles[i];
+            const std::uint32_t source = snapped.source;
+            ScreenTriangle s;
+            expand_triangle(snapped, s);
+            for_each_covered_pixel(s, x0, y0, x1, y1, [&](int x, int y, float z) {
                 const std::size_t p = std::size_t(y) * width + x;
                 if (z < vis.depth[p]) {
                     vis.depth[p] = z;

@@ -22,8 +22,8 @@ bool is_top_left(std::int64_t dx, std::int64_t dy) {
 
 }  // namespace
 
-bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
-                    ScreenTriangle& out) {
+bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
+                   SnappedTriangle& out) {
     std::int64_t x[3], y[3];
     for (int i = 0; i < 3; ++i) {
         if (!(std::abs(screen[i].x) <= kMaxScreenCoordinate) ||
@@ -39,6 +39,40 @@ bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_
     if (signed_area2 == 0) return false;
     out.back_facing = signed_area2 > 0;
     if (cull_backfaces && out.back_facing) return false;
+
+    const std::int64_t half = kSubpixelScale / 2;
+    const std::int64_t lo_x = std::min({x[0], x[1], x[2]});
+    const std::int64_t hi_x = std::max({x[0], x[1], x[2]});
+    const std::int64_t lo_y = std::min({y[0], y[1], y[2]});
+    const std::int64_t hi_y = std::max({y[0], y[1], y[2]});
+    const std::int64_t min_x =
+        std::max<std::int64_t>(0, floor_div(lo_x - half + kSubpixelScale - 1, kSubpixelScale));
+    const std::int64_t min_y =
+        std::max<std::int64_t>(0, floor_div(lo_y - half + kSubpixelScale - 1, kSubpixelScale));
+    const std::int64_t max_x = std::min<std::int64_t>(width - 1, floor_div(hi_x - half, kSubpixelScale));
+    const std::int64_t max_y =
+        std::min<std::int64_t>(height - 1, floor_div(hi_y - half, kSubpixelScale));
+    if (min_x > max_x || min_y > max_y) return false;
+    for (int i = 0; i < 3; ++i) {
+        out.x[i] = std::int32_t(x[i]);
+        out.y[i] = std::int32_t(y[i]);
+        out.z[i] = screen[i].z;
+    }
+    out.min_x = std::int16_t(min_x);
+    out.min_y = std::int16_t(min_y);
+    out.max_x = std::int16_t(max_x);
+    out.max_y = std::int16_t(max_y);
+    return true;
+}
+
+void expand_triangle(const SnappedTriangle& t, ScreenTriangle& out) {
+    const std::int64_t x[3] = {t.x[0], t.x[1], t.x[2]}, y[3] = {t.y[0], t.y[1], t.y[2]};
+    const std::int64_t signed_area2 = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    out.back_facing = t.back_facing;
+    out.min_x = t.min_x;
+    out.min_y = t.min_y;
+    out.max_x = t.max_x;
+    out.max_y = t.max_y;
 
     // order[] walks the vertices with positive orientation.
     int order[3] = {0, 1, 2};
@@ -59,27 +93,14 @@ bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_
         e.c -= out.bias[order[k]];
     }
 
-    const std::int64_t half = kSubpixelScale / 2;
-    const std::int64_t lo_x = std::min({x[0], x[1], x[2]});
-    const std::int64_t hi_x = std::max({x[0], x[1], x[2]});
-    const std::int64_t lo_y = std::min({y[0], y[1], y[2]});
-    const std::int64_t hi_y = std::max({y[0], y[1], y[2]});
-    out.min_x =
-        int(std::max<std::int64_t>(0, floor_div(lo_x - half + kSubpixelScale - 1, kSubpixelScale)));
-    out.min_y =
-        int(std::max<std::int64_t>(0, floor_div(lo_y - half + kSubpixelScale - 1, kSubpixelScale)));
-    out.max_x = int(std::min<std::int64_t>(width - 1, floor_div(hi_x - half, kSubpixelScale)));
-    out.max_y = int(std::min<std::int64_t>(height - 1, floor_div(hi_y - half, kSubpixelScale)));
-    if (out.min_x > out.max_x || out.min_y > out.max_y) return false;
-
     // Depth is affine in screen space: z = sum_i z_i * E_i / area2 (unbiased E). Its plane is
-    // evaluated in double once and stored relative to the bounding box corner.
+    // evaluated in double and stored relative to the bounding box corner.
     const double inv_area = 1.0 / double(out.area2);
     double dzdx = 0.0, dzdy = 0.0, z0 = 0.0;
     const std::int64_t cx = pixel_centre(out.min_x), cy = pixel_centre(out.min_y);
     for (int i = 0; i < 3; ++i) {
         const EdgeFunction& e = out.edge[i];
-        const double zi = screen[i].z * inv_area;
+        const double zi = t.z[i] * inv_area;
         dzdx += zi * double(e.a * kSubpixelScale);
         dzdy += zi * double(e.b * kSubpixelScale);
         z0 += zi * double(e.at(cx, cy) + out.bias[i]);
@@ -87,6 +108,13 @@ bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_
     out.z_origin = float(z0);
     out.z_dx = float(dzdx);
     out.z_dy = float(dzdy);
+}
+
+bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
+                    ScreenTriangle& out) {
+    SnappedTriangle snapped;
+    if (!snap_triangle(screen, width, height, cull_backfaces, snapped)) return false;
+    expand_triangle(snapped, out);
     return true;
 }
 

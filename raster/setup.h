@@ -32,6 +32,17 @@ struct ScreenTriangle {
     bool back_facing = false;  // clockwise on screen, i.e. seen from behind its geometric normal
 };
 
+// What setup keeps of a triangle until its tiles are rasterized: the snapped corners, their
+// depths and the covered pixel box, 48 bytes. The edge functions are derived from it per tile
+// (expand_triangle), which costs less than writing and reading them back through memory.
+struct SnappedTriangle {
+    std::int32_t x[3], y[3];  // fixed point, the caller's vertex order
+    float z[3];
+    std::int16_t min_x, min_y, max_x, max_y;  // inclusive, inside the viewport
+    std::uint32_t source;                     // the soup triangle it came from
+    bool back_facing;
+};
+
 // The fixed-point coordinate of the centre of pixel `i`.
 inline std::int64_t pixel_centre(int i) {
     return std::int64_t{i} * kSubpixelScale + kSubpixelScale / 2;
@@ -44,6 +55,12 @@ inline std::int64_t pixel_centre(int i) {
 // weigh the caller's vertices (edge[i] belongs to screen[i]).
 bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
                     ScreenTriangle& out);
+
+// setup_triangle() in two steps: snapping and the accept/reject decision, then the edge
+// functions and the depth plane. Together they give exactly setup_triangle()'s result.
+bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
+                   SnappedTriangle& out);
+void expand_triangle(const SnappedTriangle& snapped, ScreenTriangle& out);
 
 // Calls visit(x, y, depth) for every pixel of the rectangle [x0, x1) x [y0, y1) whose centre the
 // triangle covers. The same function serves the renderer and the coverage tests.

@@ -92,8 +92,9 @@ std::uint32_t sah_split(std::vector<std::uint32_t>& order, std::uint32_t begin, 
     // Both costs are scaled by the node's half area, which the comparison does not need.
     const float area = node_box.half_area();
     if (best_bin < 0 || !(kTraversalCost * area + best_cost < float(count) * area)) return end;
-    const auto middle = std::partition(order.begin() + begin, order.begin() + end,
-                                       [&](std::uint32_t item) { return bin_of(item) <= best_bin; });
+    const auto middle =
+        std::partition(order.begin() + begin, order.begin() + end,
+                       [&](std::uint32_t item) { return bin_of(item) <= best_bin; });
     return static_cast<std::uint32_t>(middle - order.begin());
 }
 
@@ -134,8 +135,8 @@ Bvh build_bvh(std::span<const Aabb> boxes) {
             continue;
         }
         const int axis = longest_axis(centroid_box.hi - centroid_box.lo);
-        std::uint32_t middle = sah_split(out.order, task.begin, task.end, boxes, centroids, box,
-                                         centroid_box, axis);
+        std::uint32_t middle =
+            sah_split(out.order, task.begin, task.end, boxes, centroids, box, centroid_box, axis);
         if (middle == task.begin || middle == task.end) {
             if (count <= kLargestLeaf) {
                 make_leaf();
@@ -163,8 +164,8 @@ PreparedRay::PreparedRay(const glm::vec3& o, const glm::vec3& d) {
         direction[a] = d[a];
     }
     const glm::vec3 magnitude = glm::abs(d);
-    valid = std::isfinite(o.x) && std::isfinite(o.y) && std::isfinite(o.z) &&
-            std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z) &&
+    valid = std::isfinite(o.x) && std::isfinite(o.y) && std::isfinite(o.z) && std::isfinite(d.x) &&
+            std::isfinite(d.y) && std::isfinite(d.z) &&
             (magnitude.x > 0.0f || magnitude.y > 0.0f || magnitude.z > 0.0f);
     // Woop et al.: z is the dominant axis; x and y are swapped when d[kz] < 0, which keeps the
     // sign of the edge functions (the winding) as seen along the ray.
@@ -172,12 +173,19 @@ PreparedRay::PreparedRay(const glm::vec3& o, const glm::vec3& d) {
     kx = (kz + 1) % 3;
     ky = (kx + 1) % 3;
     if (d[kz] < 0.0f) std::swap(kx, ky);
+    finite_inverse = false;
+    for (bool& n : negative) n = false;
     if (!valid) {
         for (float& v : inv_direction) v = 0.0f;
         sx = sy = sz = 0.0f;
         return;
     }
-    for (int a = 0; a < 3; ++a) inv_direction[a] = 1.0f / d[a];
+    for (int a = 0; a < 3; ++a) {
+        inv_direction[a] = 1.0f / d[a];
+        negative[a] = std::signbit(inv_direction[a]);
+    }
+    finite_inverse = std::isfinite(inv_direction[0]) && std::isfinite(inv_direction[1]) &&
+                     std::isfinite(inv_direction[2]);
     sx = d[kx] / d[kz];
     sy = d[ky] / d[kz];
     sz = 1.0f / d[kz];
@@ -222,11 +230,10 @@ int sign_of(double value, int tie) {
     return true;
 }
 
-}  // namespace
-
-bool intersect_triangle(const PreparedRay& ray, const float p0[3], const float p1[3],
-                        const float p2[3], float t_min, float t_max, glm::vec3& barycentric,
-                        float& t) {
+// The float path, forced inline into the traversal loop (measured: 5-10% more rays/s).
+[[gnu::always_inline]] inline bool watertight(const PreparedRay& ray, const float p0[3],
+                                              const float p1[3], const float p2[3], float t_min,
+                                              float t_max, glm::vec3& barycentric, float& t) {
     const int kx = ray.kx, ky = ray.ky, kz = ray.kz;
     const float* o = ray.origin;
     // Corners relative to the origin, then sheared so that the ray runs along +z from (0, 0).
@@ -239,8 +246,8 @@ bool intersect_triangle(const PreparedRay& ray, const float p0[3], const float p
     const float v = ax * cy - ay * cx;
     const float w = bx * ay - by * ax;
     if (u == 0.0f || v == 0.0f || w == 0.0f)
-        return intersect_exact(ax, ay, ray.sz * az, bx, by, ray.sz * bz, cx, cy, ray.sz * cz,
-                               t_min, t_max, barycentric, t);
+        return intersect_exact(ax, ay, ray.sz * az, bx, by, ray.sz * bz, cx, cy, ray.sz * cz, t_min,
+                               t_max, barycentric, t);
     if ((u < 0.0f || v < 0.0f || w < 0.0f) && (u > 0.0f || v > 0.0f || w > 0.0f)) return false;
     const float det = u + v + w;  // non-zero: three terms of one sign
     const float t_scaled = u * (ray.sz * az) + v * (ray.sz * bz) + w * (ray.sz * cz);
@@ -250,6 +257,14 @@ bool intersect_triangle(const PreparedRay& ray, const float p0[3], const float p
     t = t_hit;
     barycentric = glm::vec3(u * inv_det, v * inv_det, w * inv_det);
     return true;
+}
+
+}  // namespace
+
+bool intersect_triangle(const PreparedRay& ray, const float p0[3], const float p1[3],
+                        const float p2[3], float t_min, float t_max, glm::vec3& barycentric,
+                        float& t) {
+    return watertight(ray, p0, p1, p2, t_min, t_max, barycentric, t);
 }
 
 bool intersect_triangle(const PreparedRay& ray, const glm::vec3& p0, const glm::vec3& p1,
@@ -277,12 +292,13 @@ Aabb MeshBvh::bounds() const {
     return Aabb{bvh_.nodes[0].lo, bvh_.nodes[0].hi};
 }
 
-bool MeshBvh::intersect(const PreparedRay& ray, float t_min, float t_max,
-                        TriangleHit& hit) const {
+template <bool kInfiniteInverse>
+bool MeshBvh::nearest(const PreparedRay& ray, float t_min, float t_max, TriangleHit& hit) const {
     if (bvh_.nodes.empty() || !ray.valid) return false;
     const BvhNode* nodes = bvh_.nodes.data();
     float t_entry;
-    if (!ray_box(ray, nodes[0].lo, nodes[0].hi, t_min, t_max, t_entry)) return false;
+    if (!ray_box<kInfiniteInverse>(ray, nodes[0].lo, nodes[0].hi, t_min, t_max, t_entry))
+        return false;
     struct Pending {
         std::uint32_t node;
         float t_entry;
@@ -296,13 +312,11 @@ bool MeshBvh::intersect(const PreparedRay& ray, float t_min, float t_max,
     for (;;) {
         const BvhNode& current = nodes[node];
         if (current.is_leaf()) {
-            for (std::uint32_t slot = current.index; slot < current.index + current.count;
-                 ++slot) {
+            for (std::uint32_t slot = current.index; slot < current.index + current.count; ++slot) {
                 const Corners& c = corners_[slot];
                 glm::vec3 barycentric;
                 float t;
-                if (!intersect_triangle(ray, c.p[0], c.p[1], c.p[2], t_min, best, barycentric, t))
-                    continue;
+                if (!watertight(ray, c.p[0], c.p[1], c.p[2], t_min, best, barycentric, t)) continue;
                 const std::uint32_t triangle = bvh_.order[slot];
                 if (found && !(t < best) && triangle > hit.triangle) continue;
                 found = true;
@@ -313,13 +327,13 @@ bool MeshBvh::intersect(const PreparedRay& ray, float t_min, float t_max,
             float t_a, t_b;
             const BvhNode& a = nodes[current.index];
             const BvhNode& b = nodes[current.index + 1];
-            const bool hit_a = ray_box(ray, a.lo, a.hi, t_min, best, t_a);
-            const bool hit_b = ray_box(ray, b.lo, b.hi, t_min, best, t_b);
+            const bool hit_a = ray_box<kInfiniteInverse>(ray, a.lo, a.hi, t_min, best, t_a);
+            const bool hit_b = ray_box<kInfiniteInverse>(ray, b.lo, b.hi, t_min, best, t_b);
             if (hit_a && hit_b) {
                 const bool a_first = t_a <= t_b;
                 assert(size < kBvhStackSize);
-                stack[size++] = a_first ? Pending{current.index + 1, t_b}
-                                        : Pending{current.index, t_a};
+                stack[size++] =
+                    a_first ? Pending{current.index + 1, t_b} : Pending{current.index, t_a};
                 node = a_first ? current.index : current.index + 1;
                 continue;
             }
@@ -340,6 +354,9 @@ bool MeshBvh::intersect(const PreparedRay& ray, float t_min, float t_max,
     }
 }
 
+template bool MeshBvh::nearest<false>(const PreparedRay&, float, float, TriangleHit&) const;
+template bool MeshBvh::nearest<true>(const PreparedRay&, float, float, TriangleHit&) const;
+
 void MeshBvh::intersect_all(const PreparedRay& ray, float t_min, float t_max,
                             std::vector<TriangleHit>& hits) const {
     if (bvh_.nodes.empty() || !ray.valid) return;
@@ -352,8 +369,7 @@ void MeshBvh::intersect_all(const PreparedRay& ray, float t_min, float t_max,
         float t_entry;
         if (!ray_box(ray, current.lo, current.hi, t_min, t_max, t_entry)) continue;
         if (current.is_leaf()) {
-            for (std::uint32_t slot = current.index; slot < current.index + current.count;
-                 ++slot) {
+            for (std::uint32_t slot = current.index; slot < current.index + current.count; ++slot) {
                 const Corners& c = corners_[slot];
                 glm::vec3 barycentric;
                 float t;

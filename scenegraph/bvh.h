@@ -4,11 +4,11 @@
 // explicit, bounded stacks: no recursion, no allocation while tracing.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <glm/vec3.hpp>
 #include <span>
-#include <utility>
 #include <vector>
 
 #include "scenegraph/mesh.h"
@@ -67,29 +67,39 @@ struct PreparedRay {
     float origin[3];
     float direction[3];
     float inv_direction[3];  // 1/d, +-inf for a zero component
+    bool negative[3];        // the sign bit of 1/d: the ray meets the box's `hi` plane first
     int kx, ky, kz;          // kz: the dominant axis of the direction; kx, ky keep the winding
     float sx, sy, sz;        // the shear d[kx]/d[kz], d[ky]/d[kz] and the scale 1/d[kz]
     bool valid;              // a finite origin and a finite, non-zero direction
+    bool finite_inverse;     // no component of inv_direction is infinite
 
     PreparedRay(const glm::vec3& origin, const glm::vec3& direction);
 };
 
 // The ray's parameter interval inside the box, clipped to [t_min, t_max]; false when empty. The
-// far end is widened by 2*gamma(3) (pbrt's bound on the rounding error of the slab test), so a
-// ray grazing a box face that a triangle lies in is never culled. A NaN from 0 * inf (origin on
-// the slab plane of a zero direction component) leaves the interval unchanged.
+// box is closed: a ray along a face counts as inside. The far end is widened by 2*gamma(3)
+// (pbrt's bound on the rounding error of the slab test), so that a ray through an edge or a
+// vertex lying on a box face is never culled.
+// kInfiniteInverse: some 1/d is infinite, so (lo - o) * 1/d can be 0 * inf = NaN; rays without
+// one (PreparedRay::finite_inverse) take the version without the check.
+template <bool kInfiniteInverse = true>
 inline bool ray_box(const PreparedRay& ray, const glm::vec3& lo, const glm::vec3& hi, float t_min,
                     float t_max, float& t_entry) {
     constexpr float kFarWidening = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
     float t_near = t_min, t_far = t_max;
     for (int a = 0; a < 3; ++a) {
-        float t0 = (lo[a] - ray.origin[a]) * ray.inv_direction[a];
-        float t1 = (hi[a] - ray.origin[a]) * ray.inv_direction[a];
-        if (t0 > t1) std::swap(t0, t1);
-        t1 *= kFarWidening;
-        // Written so that a NaN fails the comparison and keeps the current bound.
+        // The plane the ray meets first is known from the sign of its direction, so there is no
+        // data-dependent swap (rounding is monotonic: t0 <= t1 still holds).
+        const bool negative = ray.negative[a];
+        const float t0 = ((negative ? hi[a] : lo[a]) - ray.origin[a]) * ray.inv_direction[a];
+        const float t1 = ((negative ? lo[a] : hi[a]) - ray.origin[a]) * ray.inv_direction[a];
+        // 0 * inf: a zero direction component and the origin on this slab's plane, so the ray
+        // runs inside the closed slab. Merely ignoring the NaN would keep the other bound, +-inf,
+        // and cull the box.
+        if constexpr (kInfiniteInverse)
+            if (std::isnan(t0) || std::isnan(t1)) continue;
         t_near = t0 > t_near ? t0 : t_near;
-        t_far = t1 < t_far ? t1 : t_far;
+        t_far = std::min(t_far, t1 * kFarWidening);
     }
     t_entry = t_near;
     return t_near <= t_far;
@@ -129,12 +139,18 @@ class MeshBvh {
 
     // The nearest hit with t in [t_min, t_max] (equal t: the lower triangle index), children
     // visited front to back. No allocation.
-    bool intersect(const PreparedRay& ray, float t_min, float t_max, TriangleHit& hit) const;
+    bool intersect(const PreparedRay& ray, float t_min, float t_max, TriangleHit& hit) const {
+        return ray.finite_inverse ? nearest<false>(ray, t_min, t_max, hit)
+                                  : nearest<true>(ray, t_min, t_max, hit);
+    }
     // Appends every hit with t in [t_min, t_max], in no particular order.
     void intersect_all(const PreparedRay& ray, float t_min, float t_max,
                        std::vector<TriangleHit>& hits) const;
 
   private:
+    template <bool kInfiniteInverse>
+    bool nearest(const PreparedRay& ray, float t_min, float t_max, TriangleHit& hit) const;
+
     struct Corners {
         float p[3][3];
     };

@@ -73,14 +73,15 @@ void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
     const glm::vec3 model_geometric = glm::cross(p1 - p0, p2 - p0);
     hit.geometric_normal = unit_or(world_from_model.normal(model_geometric), glm::vec3(0, 0, 1));
     const glm::vec3& b = hit.barycentric;
-    const glm::vec3 model_shading = b.x * normals[tri.x] + b.y * normals[tri.y] + b.z * normals[tri.z];
+    const glm::vec3 model_shading =
+        b.x * normals[tri.x] + b.y * normals[tri.y] + b.z * normals[tri.z];
     hit.shading_normal = unit_or(world_from_model.normal(model_shading), hit.geometric_normal);
 }
 
 struct MeshRecord {
-    std::optional<MeshBvh> bvh;                 // built when some node instances the mesh
-    std::vector<glm::vec3> computed_normals;    // area-weighted, for a mesh without normals
-    std::span<const glm::vec3> normals;         // the mesh's own, or computed_normals
+    std::optional<MeshBvh> bvh;               // built when some node instances the mesh
+    std::vector<glm::vec3> computed_normals;  // area-weighted, for a mesh without normals
+    std::span<const glm::vec3> normals;       // the mesh's own, or computed_normals
 };
 
 struct InstanceRecord {
@@ -141,29 +142,29 @@ RaycastScene::RaycastScene(const Scene& scene) : impl_(std::make_unique<Impl>())
     impl.meshes.resize(scene.meshes.size());
     std::vector<Aabb> boxes;
     std::uint32_t object = 0;
-    for_each_instance(scene, [&](const std::vector<NodeId>& path, MeshId mesh_id,
-                                 const Transform& world) {
-        const std::uint32_t id = object++;
-        if (world.is_singular()) {
-            impl.skipped.push_back(SkippedInstance{
-                path, "singular transform (determinant 0): " + path_string(scene, path)});
-            return;
-        }
-        const Mesh& mesh = scene.meshes[mesh_id];
-        MeshRecord& record = impl.meshes[mesh_id];
-        if (!record.bvh) {
-            record.bvh.emplace(mesh);
-            if (mesh.normals.empty()) {
-                record.computed_normals = area_weighted_normals(mesh);
-                record.normals = record.computed_normals;
-            } else {
-                record.normals = mesh.normals;
+    for_each_instance(
+        scene, [&](const std::vector<NodeId>& path, MeshId mesh_id, const Transform& world) {
+            const std::uint32_t id = object++;
+            if (world.is_singular()) {
+                impl.skipped.push_back(SkippedInstance{
+                    path, "singular transform (determinant 0): " + path_string(scene, path)});
+                return;
             }
-        }
-        if (mesh.triangles.empty()) return;  // nothing to hit; the id is still used up
-        impl.instances.push_back(InstanceRecord{id, mesh_id, world, path});
-        boxes.push_back(world_bounds(record.bvh->bounds(), world.matrix()));
-    });
+            const Mesh& mesh = scene.meshes[mesh_id];
+            MeshRecord& record = impl.meshes[mesh_id];
+            if (!record.bvh) {
+                record.bvh.emplace(mesh);
+                if (mesh.normals.empty()) {
+                    record.computed_normals = area_weighted_normals(mesh);
+                    record.normals = record.computed_normals;
+                } else {
+                    record.normals = mesh.normals;
+                }
+            }
+            if (mesh.triangles.empty()) return;  // nothing to hit; the id is still used up
+            impl.instances.push_back(InstanceRecord{id, mesh_id, world, path});
+            boxes.push_back(world_bounds(record.bvh->bounds(), world.matrix()));
+        });
     impl.instance_total = object;
     impl.top = build_bvh(boxes);
 }
@@ -190,13 +191,12 @@ bool RaycastScene::Impl::nearest(const Ray& ray, Candidate& best) const {
     for (;;) {
         const BvhNode& current = nodes[node];
         if (current.is_leaf()) {
-            for (std::uint32_t slot = current.index; slot < current.index + current.count;
-                 ++slot) {
+            for (std::uint32_t slot = current.index; slot < current.index + current.count; ++slot) {
                 const std::uint32_t index = top.order[slot];
                 const InstanceRecord& instance = instances[index];
                 TriangleHit hit;
-                if (!meshes[instance.mesh].bvh->intersect(
-                        model_ray(instance.world_from_model, ray), ray.t_min, best_t, hit))
+                if (!meshes[instance.mesh].bvh->intersect(model_ray(instance.world_from_model, ray),
+                                                          ray.t_min, best_t, hit))
                     continue;
                 // Equal t: the lower object id, as the brute-force loop in object order finds.
                 if (found && !(hit.t < best_t) && instance.object > instances[best.instance].object)
@@ -304,56 +304,62 @@ std::vector<Hit> RaycastScene::raycast_all(const Ray& ray) const {
 std::optional<RaycastScene::FastHit> RaycastScene::intersect(const Ray& ray) const {
     Candidate best;
     if (!impl_->nearest(ray, best)) return std::nullopt;
-    return FastHit{impl_->instances[best.instance].object, best.hit.triangle,
-                   best.hit.barycentric, best.hit.t};
+    return FastHit{impl_->instances[best.instance].object, best.hit.triangle, best.hit.barycentric,
+                   best.hit.t};
 }
 
-const std::vector<SkippedInstance>& RaycastScene::skipped() const { return impl_->skipped; }
+const std::vector<SkippedInstance>& RaycastScene::skipped() const {
+    return impl_->skipped;
+}
 
-std::size_t RaycastScene::instance_count() const { return impl_->instance_total; }
+std::size_t RaycastScene::instance_count() const {
+    return impl_->instance_total;
+}
 
-const Scene& RaycastScene::scene() const { return *impl_->scene; }
+const Scene& RaycastScene::scene() const {
+    return *impl_->scene;
+}
 
 std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray) {
     check_scene_meshes(scene);
     std::optional<Hit> best;
     std::uint32_t object = 0;
     std::vector<std::vector<glm::vec3>> computed(scene.meshes.size());
-    for_each_instance(scene, [&](const std::vector<NodeId>& path, MeshId mesh_id,
-                                 const Transform& world) {
-        const std::uint32_t id = object++;
-        if (world.is_singular() || !usable(ray)) return;
-        const Mesh& mesh = scene.meshes[mesh_id];
-        const PreparedRay model = model_ray(world, ray);
-        if (!model.valid) return;
-        bool improved = false;
-        for (std::uint32_t i = 0; i < mesh.triangles.size(); ++i) {
-            const glm::uvec3& tri = mesh.triangles[i];
-            glm::vec3 barycentric;
-            float t;
-            const float t_max = best ? best->t : ray.t_max;
-            if (!intersect_triangle(model, mesh.positions[tri.x], mesh.positions[tri.y],
-                                    mesh.positions[tri.z], ray.t_min, t_max, barycentric, t))
-                continue;
-            // Strictly nearer only: in object and triangle order, the first of equal t wins.
-            if (best && !(t < best->t)) continue;
-            if (!best) best.emplace();
-            best->object = id;
-            best->mesh = mesh_id;
-            best->triangle = i;
-            best->barycentric = barycentric;
-            best->t = t;
-            improved = true;
-        }
-        if (!improved) return;
-        best->path = path;
-        if (mesh.normals.empty() && computed[mesh_id].empty())
-            computed[mesh_id] = area_weighted_normals(mesh);
-        best->path_names = path_string(scene, path);
-        best->material = material_of(scene, mesh);
-        complete_hit(mesh, mesh.normals.empty() ? computed[mesh_id] : mesh.normals, world, ray,
-                     *best);
-    });
+    for_each_instance(
+        scene, [&](const std::vector<NodeId>& path, MeshId mesh_id, const Transform& world) {
+            const std::uint32_t id = object++;
+            if (world.is_singular() || !usable(ray)) return;
+            const Mesh& mesh = scene.meshes[mesh_id];
+            const PreparedRay model = model_ray(world, ray);
+            if (!model.valid) return;
+            bool improved = false;
+            for (std::uint32_t i = 0; i < mesh.triangles.size(); ++i) {
+                const glm::uvec3& tri = mesh.triangles[i];
+                glm::vec3 barycentric;
+                float t;
+                const float t_max = best ? best->t : ray.t_max;
+                if (!intersect_triangle(model, mesh.positions[tri.x], mesh.positions[tri.y],
+                                        mesh.positions[tri.z], ray.t_min, t_max, barycentric, t))
+                    continue;
+                // Strictly nearer only: in object and triangle order, the first of equal t wins.
+                if (best && !(t < best->t)) continue;
+                if (!best) best.emplace();
+                best->object = id;
+                best->mesh = mesh_id;
+                best->triangle = i;
+                best->barycentric = barycentric;
+                best->t = t;
+                improved = true;
+            }
+            if (!improved) return;
+            best->path = path;
+            if (mesh.normals.empty() && computed[mesh_id].empty())
+                computed[mesh_id] = area_weighted_normals(mesh);
+            best->path_names = path_string(scene, path);
+            best->material = material_of(scene, mesh);
+            complete_hit(mesh, mesh.normals.empty() ? computed[mesh_id] : mesh.normals, world, ray,
+                         *best);
+        });
     return best;
 }
 
