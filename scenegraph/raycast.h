@@ -10,6 +10,7 @@
 // world bounds culls whole groups of instances and is visited nearest first.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <glm/vec3.hpp>
 #include <memory>
@@ -65,12 +66,16 @@ public:
     RaycastScene(RaycastScene&&) noexcept;
     RaycastScene& operator=(RaycastScene&&) noexcept;
 
-    // The nearest hit with t in [t_min, t_max], if any. Thread-safe (const).
+    // The nearest hit with t in [t_min, t_max] (both ends included), if any; at equal t the
+    // lower object id, then the lower triangle, exactly as raycast_brute_force(). A ray with a
+    // zero or non-finite direction, a non-finite origin, or a NaN or inverted t range hits
+    // nothing. Thread-safe (const).
     std::optional<Hit> raycast(const Ray& ray) const;
     // Every hit along the ray, sorted by t (ties by object, then triangle).
     std::vector<Hit> raycast_all(const Ray& ray) const;
 
     // The same as raycast() but without filling the path (cheap: for rendering many rays).
+    // Allocates nothing.
     struct FastHit {
         std::uint32_t object;
         std::uint32_t triangle;
@@ -80,6 +85,8 @@ public:
     std::optional<FastHit> intersect(const Ray& ray) const;
 
     const std::vector<SkippedInstance>& skipped() const;
+    // Every instance the walk found, skipped ones included (as flatten() numbers them): object
+    // ids are below this.
     std::size_t instance_count() const;
     const Scene& scene() const;
 
