@@ -12,12 +12,15 @@
 #include "cli/commands.h"
 #include "cli/scene_flags.h"
 #include "raster/rasterizer.h"
+#include "scenegraph/raycast.h"
+#include "scenegraph/raycast_renderer.h"
 
 namespace baryon::cli {
 
 namespace {
 
-const char* const kBenchHelp = R"help(usage: baryon bench SCENE [--size WxH] [--shading MODE] [--frames N] [--threads N]
+const char* const kBenchHelp =
+    R"help(usage: baryon bench SCENE [--size WxH] [--shading MODE] [--frames N] [--threads N]
                     [camera flags as render] [--json]
 
 Loads and flattens SCENE once, renders --frames frames (default 20) at --size (default
@@ -27,10 +30,13 @@ the peak resident memory. SCENE is a scene file, or builtin:default, builtin:sph
 of about N triangles) or builtin:grid:N (N tiny triangles filling the view).
 
   --frames N              frames to render (1..10000)
+  --renderer NAME         raster (default) or raycast (one ray per pixel centre; the report
+                          then adds million rays per second, mrays_per_s, and the BVH build time)
   --threads N             worker threads (default: all cores)
   --cull-backfaces        as render
   --json                  print one JSON object
-)help" "%SCENE_FLAGS%";
+)help"
+    "%SCENE_FLAGS%";
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -47,6 +53,7 @@ int bench_command(const std::vector<std::string>& argv) {
     raster::RenderOptions base;
     int frames = 20;
     bool json = false;
+    bool raycast = false;
     Args args(argv);
     while (!args.done()) {
         const std::string flag = args.next();
@@ -63,6 +70,11 @@ int bench_command(const std::vector<std::string>& argv) {
             base.threads = parse_int(flag, args.value(flag));
             if (base.threads < 1 || base.threads > 256)
                 throw UsageError("--threads must be between 1 and 256");
+        } else if (flag == "--renderer") {
+            const std::string name = args.value(flag);
+            if (name != "raster" && name != "raycast")
+                throw UsageError("--renderer: unknown renderer '" + name + "' (raster, raycast)");
+            raycast = name == "raycast";
         } else if (flag == "--cull-backfaces") {
             args.no_value(flag);
             base.cull_backfaces = true;
@@ -81,10 +93,23 @@ int bench_command(const std::vector<std::string>& argv) {
     const PreparedScene p = prepare(flags, base);
     raster::Renderer renderer(p.options.threads);
     raster::Image image;
+    std::optional<scene::RaycastScene> rays;
+    raster::VisibilityBuffer ray_visibility;
+    double bvh_ms = 0.0;
+    if (raycast) {
+        const auto start = std::chrono::steady_clock::now();
+        rays.emplace(p.scene);
+        bvh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                     .count();
+    }
     std::vector<double> total, vertex, setup, raster_shade;
     for (int i = 0; i < frames; ++i) {
         const auto start = std::chrono::steady_clock::now();
-        renderer.render(p.flat.soup, p.camera, p.lighting, p.options, image);
+        if (raycast)
+            scene::render_raycast(*rays, p.flat, p.camera, p.lighting, p.options, image,
+                                  ray_visibility);
+        else
+            renderer.render(p.flat.soup, p.camera, p.lighting, p.options, image);
         total.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count());
@@ -104,6 +129,7 @@ int bench_command(const std::vector<std::string>& argv) {
     out["width"] = p.options.width;
     out["height"] = p.options.height;
     out["shading"] = raster::to_string(p.options.shading);
+    out["renderer"] = raycast ? "raycast" : "raster";
     out["threads"] = renderer.threads();
     out["frames"] = frames;
     out["ms_median"] = ms;
@@ -112,9 +138,14 @@ int bench_command(const std::vector<std::string>& argv) {
     out["mtris_per_s"] = ms > 0 ? double(triangles) / (ms * 1000.0) : 0.0;
     out["load_ms"] = p.load_ms;
     out["flatten_ms"] = p.flatten_ms;
-    out["vertex_ms_median"] = median(vertex);
-    out["setup_ms_median"] = median(setup);
-    out["raster_shade_ms_median"] = median(raster_shade);
+    if (raycast) {
+        out["bvh_build_ms"] = bvh_ms;
+        out["mrays_per_s"] = double(p.options.width) * p.options.height / (ms * 1000.0);
+    } else {
+        out["vertex_ms_median"] = median(vertex);
+        out["setup_ms_median"] = median(setup);
+        out["raster_shade_ms_median"] = median(raster_shade);
+    }
     out["peak_rss_mb"] = double(usage.ru_maxrss) / 1024.0;
     if (json) {
         std::cout << out.dump() << '\n';

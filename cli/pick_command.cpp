@@ -15,7 +15,8 @@ namespace baryon::cli {
 
 namespace {
 
-const char* const kPickHelp = R"help(usage: baryon pick [SCENE] --pixel X,Y [camera flags] [--size WxH] [--json]
+const char* const kPickHelp =
+    R"help(usage: baryon pick [SCENE] --pixel X,Y [camera flags] [--size WxH] [--json]
        baryon pick [SCENE] --ray OX,OY,OZ,DX,DY,DZ [--json]
 
 Casts one ray into SCENE (or the built-in scene) through the scene graph and reports the
@@ -32,7 +33,9 @@ shading normal (both unit, world space), or that nothing was hit.
                           is not normalised, so t and distance differ unless |D| = 1
   --json                  print one JSON object: hit, node, mesh, triangle, barycentric, t,
                           distance, position, normal, shading_normal
-)help" "%SCENE_FLAGS%" R"help(
+)help"
+    "%SCENE_FLAGS%"
+    R"help(
 Exit status: 0 whether or not something was hit, 1 on bad input, 2 on bad usage.
 )help";
 
@@ -42,12 +45,14 @@ std::vector<float> parse_floats(const std::string& flag, const std::string& text
     std::string part;
     while (std::getline(in, part, ',')) values.push_back(parse_float(flag, part));
     if (values.size() != n || (!text.empty() && text.back() == ','))
-        throw UsageError(flag + ": expected " + std::to_string(n) + " comma-separated numbers, got '" +
-                         text + "'");
+        throw UsageError(flag + ": expected " + std::to_string(n) +
+                         " comma-separated numbers, got '" + text + "'");
     return values;
 }
 
-nlohmann::json json_vec(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+nlohmann::json json_vec(const glm::vec3& v) {
+    return {v.x, v.y, v.z};
+}
 
 std::string vec(const glm::vec3& v) {
     char buffer[128];

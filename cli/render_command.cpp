@@ -10,9 +10,9 @@
 #include "raster/crosscheck.h"
 #include "raster/error.h"
 #include "raster/panels.h"
+#include "raster/rasterizer.h"
 #include "scenegraph/raycast.h"
 #include "scenegraph/raycast_renderer.h"
-#include "raster/rasterizer.h"
 
 namespace baryon::cli {
 
@@ -130,7 +130,8 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
     }
     check_scene_flags(r.scene);
     if (r.crosscheck && (!r.compare_shading.empty() || r.reference))
-        throw UsageError("--crosscheck writes its own image: not with --compare-shading or --reference");
+        throw UsageError(
+            "--crosscheck writes its own image: not with --compare-shading or --reference");
     if (r.options.cull_backfaces && (r.raycast || r.crosscheck))
         throw UsageError("--cull-backfaces applies to the rasterizer only");
     return r;
@@ -172,9 +173,9 @@ int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const Ren
     std::printf(
         "crosscheck: %zu covered pixels; same triangle %.4f%% (%zu), same object %.4f%% (%zu); "
         "largest depth difference %.6g; %s (threshold %.4f%%); disagreement image: %s\n",
-        c.covered, 100.0 * c.agreement, c.same_triangle, 100.0 * c.object_agreement,
-        c.same_object, c.max_depth_difference, pass ? "agree" : "DISAGREE",
-        100.0 * r.crosscheck_threshold, r.output.c_str());
+        c.covered, 100.0 * c.agreement, c.same_triangle, 100.0 * c.object_agreement, c.same_object,
+        c.max_depth_difference, pass ? "agree" : "DISAGREE", 100.0 * r.crosscheck_threshold,
+        r.output.c_str());
     return pass ? 0 : 1;
 }
 

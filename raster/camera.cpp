@@ -25,7 +25,8 @@ glm::mat4 Camera::clip_from_view(float aspect) const {
 float view_depth(const Camera& camera, float window_depth) {
     const double n = camera.near, f = camera.far;
     const double z_ndc = 2.0 * double(window_depth) - 1.0;
-    if (camera.projection == Projection::orthographic) return float((z_ndc * (f - n) + f + n) / 2.0);
+    if (camera.projection == Projection::orthographic)
+        return float((z_ndc * (f - n) + f + n) / 2.0);
     return float(2.0 * f * n / ((f + n) - z_ndc * (f - n)));
 }
 

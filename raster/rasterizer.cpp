@@ -162,8 +162,8 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
             const HomogeneousEdges edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
             const glm::vec3 b = perspective_barycentric(edges, q);
             glm::vec3 color = shade<mode>(in, t, b, back_facing[t], corners);
-            if constexpr (wireframe) color = overlay_wireframe(color, edges, q, half_w, half_h,
-                                                               options.wireframe_color);
+            if constexpr (wireframe)
+                color = overlay_wireframe(color, edges, q, half_w, half_h, options.wireframe_color);
             write_color(px, color);
         }
     }

@@ -49,7 +49,8 @@ bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_b
         std::max<std::int64_t>(0, floor_div(lo_x - half + kSubpixelScale - 1, kSubpixelScale));
     const std::int64_t min_y =
         std::max<std::int64_t>(0, floor_div(lo_y - half + kSubpixelScale - 1, kSubpixelScale));
-    const std::int64_t max_x = std::min<std::int64_t>(width - 1, floor_div(hi_x - half, kSubpixelScale));
+    const std::int64_t max_x =
+        std::min<std::int64_t>(width - 1, floor_div(hi_x - half, kSubpixelScale));
     const std::int64_t max_y =
         std::min<std::int64_t>(height - 1, floor_div(hi_y - half, kSubpixelScale));
     if (min_x > max_x || min_y > max_y) return false;

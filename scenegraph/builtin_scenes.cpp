@@ -55,9 +55,10 @@ Scene grid(long long triangles) {
     Scene s;
     Mesh mesh = make_plane(2.0f, cells);
     mesh.material = s.add_material(plastic({0.3f, 0.55f, 0.8f}));
-    s.add_instance(s.add_node("grid", LocalTransform::from_trs(
-                                          {}, glm::angleAxis(glm::radians(90.0f), glm::vec3(1, 0, 0)))),
-                   s.add_mesh(std::move(mesh)));
+    s.add_instance(
+        s.add_node("grid", LocalTransform::from_trs(
+                               {}, glm::angleAxis(glm::radians(90.0f), glm::vec3(1, 0, 0)))),
+        s.add_mesh(std::move(mesh)));
     raster::Camera camera;
     camera.eye = {0.0f, 0.0f, 1.3f};
     camera.fov_y_degrees = 45.0f;
@@ -69,14 +70,17 @@ Scene grid(long long triangles) {
 
 }  // namespace
 
-bool is_builtin_scene(const std::string& name) { return name.rfind(kPrefix, 0) == 0; }
+bool is_builtin_scene(const std::string& name) {
+    return name.rfind(kPrefix, 0) == 0;
+}
 
 Scene make_builtin_scene(const std::string& name) {
     const std::string rest = name.substr(std::string(kPrefix).size());
     if (rest == "default") return make_default_scene();
     if (rest.rfind("sphere:", 0) == 0) return sphere(parse_count(name, rest.substr(7)));
     if (rest.rfind("grid:", 0) == 0) return grid(parse_count(name, rest.substr(5)));
-    throw Error(name + ": unknown built-in scene (builtin:default, builtin:sphere:N, builtin:grid:N)");
+    throw Error(name +
+                ": unknown built-in scene (builtin:default, builtin:sphere:N, builtin:grid:N)");
 }
 
 }  // namespace baryon::scene

@@ -79,15 +79,16 @@ Flattened flatten(const Scene& scene) {
 
     Flattened out;
     out.soup.materials = scene.materials;
-    for_each_instance(scene, [&](const std::vector<NodeId>& path, MeshId mesh,
-                                 const Transform& world) {
-        const auto object = static_cast<std::uint32_t>(out.instances.size());
-        const auto first = static_cast<std::uint32_t>(out.soup.triangles.size());
-        append_instance(scene, scene.meshes[mesh], normals_of(mesh), world, with_colors, object,
-                        out);
-        out.instances.push_back(Instance{
-            path, mesh, world, first, static_cast<std::uint32_t>(out.soup.triangles.size() - first)});
-    });
+    for_each_instance(
+        scene, [&](const std::vector<NodeId>& path, MeshId mesh, const Transform& world) {
+            const auto object = static_cast<std::uint32_t>(out.instances.size());
+            const auto first = static_cast<std::uint32_t>(out.soup.triangles.size());
+            append_instance(scene, scene.meshes[mesh], normals_of(mesh), world, with_colors, object,
+                            out);
+            out.instances.push_back(
+                Instance{path, mesh, world, first,
+                         static_cast<std::uint32_t>(out.soup.triangles.size() - first)});
+        });
     return out;
 }
 

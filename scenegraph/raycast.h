@@ -31,15 +31,15 @@ struct Ray {
 };
 
 struct Hit {
-    std::vector<NodeId> path;    // node ids from the root to the node holding the mesh
-    std::string path_names;      // the same, as "root/arm/hand"
-    std::uint32_t object = 0;    // instance id (= flatten()'s object id)
+    std::vector<NodeId> path;  // node ids from the root to the node holding the mesh
+    std::string path_names;    // the same, as "root/arm/hand"
+    std::uint32_t object = 0;  // instance id (= flatten()'s object id)
     MeshId mesh = 0;
-    std::uint32_t triangle = 0;  // index into the mesh's own triangles
-    glm::vec3 barycentric{0.0f}; // (alpha, beta, gamma) for the mesh triangle's corners 0, 1, 2
-    float t = 0.0f;              // ray parameter: hit = origin + t * direction, in every space
-    float distance = 0.0f;       // world units from the origin: t * |direction|
-    glm::vec3 position{0.0f};    // world space
+    std::uint32_t triangle = 0;   // index into the mesh's own triangles
+    glm::vec3 barycentric{0.0f};  // (alpha, beta, gamma) for the mesh triangle's corners 0, 1, 2
+    float t = 0.0f;               // ray parameter: hit = origin + t * direction, in every space
+    float distance = 0.0f;        // world units from the origin: t * |direction|
+    glm::vec3 position{0.0f};     // world space
     glm::vec3 geometric_normal{0.0f};  // world, unit, outward (mirrors accounted for)
     glm::vec3 shading_normal{0.0f};    // world, unit: interpolated rendering normal via M_L^-T
     std::uint32_t material = 0;
@@ -57,7 +57,7 @@ struct SkippedInstance {
 };
 
 class RaycastScene {
-public:
+  public:
     // Builds one BVH per mesh that some node instances, and the top-level structure. Throws
     // baryon::Error as flatten() does (cycles, bad indices). Keeps a reference to `scene`,
     // which must outlive this object.
@@ -90,7 +90,7 @@ public:
     std::size_t instance_count() const;
     const Scene& scene() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

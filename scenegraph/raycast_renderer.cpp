@@ -12,7 +12,8 @@ namespace baryon::scene {
 // The pixel's points on the near and far planes are unprojected through the same matrices the
 // rasterizer uses, in double so that the ray is as exact as the projection.
 PixelRays::PixelRays(const raster::Camera& camera, int width, int height)
-    : world_from_clip_(glm::inverse(glm::dmat4(camera.clip_from_world(float(width) / float(height))))),
+    : world_from_clip_(
+          glm::inverse(glm::dmat4(camera.clip_from_world(float(width) / float(height))))),
       eye_(camera.eye),
       orthographic_(camera.projection == raster::Projection::orthographic),
       width_(width),
@@ -52,7 +53,7 @@ constexpr int kRowsPerTask = 8;
 
 struct PixelHit {
     std::uint32_t triangle = raster::kNoTriangle;  // soup index
-    glm::vec3 barycentric{0.0f};                    // in the soup triangle's corner order
+    glm::vec3 barycentric{0.0f};                   // in the soup triangle's corner order
     bool back_facing = false;
 };
 
@@ -90,15 +91,17 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
                 PixelHit& h = hits[std::size_t(y) * width + x];
                 h.triangle = instance.first_triangle + hit->triangle;
                 // flatten() writes a mirrored instance's triangles as (0, 2, 1).
-                h.barycentric = instance.world_from_model.flips_handedness()
-                                    ? glm::vec3(hit->barycentric.x, hit->barycentric.z,
-                                                hit->barycentric.y)
-                                    : hit->barycentric;
+                h.barycentric =
+                    instance.world_from_model.flips_handedness()
+                        ? glm::vec3(hit->barycentric.x, hit->barycentric.z, hit->barycentric.y)
+                        : hit->barycentric;
                 const glm::uvec3 idx = soup.triangles[h.triangle];
                 const glm::vec3 p0 = soup.positions[idx.x];
-                const glm::vec3 ng = glm::cross(soup.positions[idx.y] - p0, soup.positions[idx.z] - p0);
+                const glm::vec3 ng =
+                    glm::cross(soup.positions[idx.y] - p0, soup.positions[idx.z] - p0);
                 h.back_facing = glm::dot(ng, ray.direction) > 0.0f;
-                const glm::vec4 clip = clip_from_world * glm::vec4(ray.origin + hit->t * ray.direction, 1.0f);
+                const glm::vec4 clip =
+                    clip_from_world * glm::vec4(ray.origin + hit->t * ray.direction, 1.0f);
                 vis.depth[std::size_t(y) * width + x] = clip.z / clip.w * 0.5f + 0.5f;
                 vis.triangle[std::size_t(y) * width + x] = h.triangle;
             }
@@ -124,8 +127,8 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
                     if (raster::needs_triangle_lighting(options.shading))
                         raster::light_triangle(in, h.triangle, options.shading, h.back_facing,
                                                corners);
-                    glm::vec3 color =
-                        raster::shade<mode.value>(in, h.triangle, h.barycentric, h.back_facing, corners);
+                    glm::vec3 color = raster::shade<mode.value>(in, h.triangle, h.barycentric,
+                                                                h.back_facing, corners);
                     if (options.wireframe) {
                         const glm::uvec3 idx = soup.triangles[h.triangle];
                         const raster::HomogeneousEdges edges = raster::homogeneous_edges(

@@ -21,11 +21,11 @@ namespace baryon::scene {
 // is the distance from the eye); for an orthographic camera from the near plane, along the
 // view direction.
 class PixelRays {
-public:
+  public:
     PixelRays(const raster::Camera& camera, int width, int height);
     Ray ray(float px, float py) const;
 
-private:
+  private:
     glm::dmat4 world_from_clip_;
     glm::dvec3 eye_;
     bool orthographic_;

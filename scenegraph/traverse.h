@@ -14,9 +14,8 @@ namespace baryon::scene {
 
 // visit(path, mesh, world_from_model) once per (path, mesh instance), in the order flatten()
 // numbers its object ids. Throws baryon::Error on a cycle or an index out of range.
-void for_each_instance(
-    const Scene& scene,
-    const std::function<void(const std::vector<NodeId>& path, MeshId mesh, const Transform& world)>&
-        visit);
+void for_each_instance(const Scene& scene,
+                       const std::function<void(const std::vector<NodeId>& path, MeshId mesh,
+                                                const Transform& world)>& visit);
 
 }  // namespace baryon::scene

@@ -310,6 +310,7 @@ TEST_CASE("the ray-cast renderer and the cross-check run from the command line")
     CHECK(r.out.find("agree") != std::string::npos);
     CHECK(fs::exists(diff));
     // An impossible threshold fails.
-    CHECK(run_baryon("render --crosscheck --crosscheck-threshold 1.5 -o " + diff.string()).code == 2);
+    CHECK(run_baryon("render --crosscheck --crosscheck-threshold 1.5 -o " + diff.string()).code ==
+          2);
     CHECK(run_baryon("render --renderer magic -o " + out.string()).code == 2);
 }

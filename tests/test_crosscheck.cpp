@@ -62,8 +62,9 @@ TEST_CASE("rasterizer and ray caster agree on every example scene") {
         const raster::Bounds box = raster::bounds(flat.soup);
         const raster::Camera camera =
             raster::choose_camera(s.camera, box.lo, box.hi, 256.0f / 192.0f, {});
-        require_agreement(entry.path().filename().c_str(),
-                          check(s, camera, s.lighting.value_or(raster::Lighting::default_lighting())));
+        require_agreement(
+            entry.path().filename().c_str(),
+            check(s, camera, s.lighting.value_or(raster::Lighting::default_lighting())));
         ++count;
     }
     CHECK(count >= 3);
@@ -90,7 +91,8 @@ TEST_CASE("the cross-check reports disagreement when the two renderers see diffe
     raster::Camera moved = g.camera;
     moved.eye.x += 0.3f;
     renderer.render(flat.soup, moved, g.lighting, o, b);
-    const raster::Crosscheck c = raster::crosscheck(first, renderer.visibility(), flat.soup, g.camera);
+    const raster::Crosscheck c =
+        raster::crosscheck(first, renderer.visibility(), flat.soup, g.camera);
     CHECK(c.agreement < 0.9);
     CHECK(c.disagreement.width == 128);
 }
@@ -99,12 +101,13 @@ TEST_CASE("the pixel ray goes through the pixel centre of the rasterizer's proje
     const GoldenScene g = default_scene();
     const int w = 320, h = 240;
     const glm::mat4 clip_from_world = g.camera.clip_from_world(float(w) / float(h));
-    for (const glm::vec2 pixel : {glm::vec2(0.5f, 0.5f), glm::vec2(160.5f, 120.5f),
-                                  glm::vec2(319.5f, 10.5f)}) {
+    for (const glm::vec2 pixel :
+         {glm::vec2(0.5f, 0.5f), glm::vec2(160.5f, 120.5f), glm::vec2(319.5f, 10.5f)}) {
         const scene::Ray ray = scene::pixel_ray(g.camera, w, h, pixel.x, pixel.y);
         CHECK(glm::length(ray.direction) == doctest::Approx(1.0f));
         for (float t : {ray.t_min, 0.5f * (ray.t_min + ray.t_max), ray.t_max}) {
-            const glm::vec4 clip = clip_from_world * glm::vec4(ray.origin + t * ray.direction, 1.0f);
+            const glm::vec4 clip =
+                clip_from_world * glm::vec4(ray.origin + t * ray.direction, 1.0f);
             CHECK((clip.x / clip.w * 0.5f + 0.5f) * w == doctest::Approx(pixel.x).epsilon(1e-3));
             CHECK((0.5f - clip.y / clip.w * 0.5f) * h == doctest::Approx(pixel.y).epsilon(1e-3));
         }
