@@ -58,13 +58,7 @@ void append_instance(const Scene& scene, const Mesh& mesh, const std::vector<glm
 }  // namespace
 
 Flattened flatten(const Scene& scene) {
-    for (const Mesh& mesh : scene.meshes) {
-        check_mesh(mesh, "scene");
-        if (!scene.materials.empty() && mesh.material >= scene.materials.size())
-            throw Error("scene: mesh '" + mesh.name + "' uses material " +
-                        std::to_string(mesh.material) + " of " +
-                        std::to_string(scene.materials.size()));
-    }
+    check_scene_meshes(scene);
     bool with_colors = false;
     for (const Mesh& mesh : scene.meshes) with_colors |= !mesh.colors.empty();
 

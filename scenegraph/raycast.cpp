@@ -48,16 +48,6 @@ std::uint32_t material_of(const Scene& scene, const Mesh& mesh) {
     return scene.materials.empty() ? 0 : mesh.material;
 }
 
-// The same checks as flatten(), so that both refuse the same scenes with the same messages.
-void check_scene_meshes(const Scene& scene) {
-    for (const Mesh& mesh : scene.meshes) {
-        check_mesh(mesh, "scene");
-        if (!scene.materials.empty() && mesh.material >= scene.materials.size())
-            throw Error("scene: mesh '" + mesh.name + "' uses material " +
-                        std::to_string(mesh.material) + " of " +
-                        std::to_string(scene.materials.size()));
-    }
-}
 
 // Everything a Hit says beyond (object, triangle, barycentric, t), brought back to world space.
 void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
@@ -136,9 +126,9 @@ Aabb world_bounds(const Aabb& model, const glm::mat4& m) {
 }  // namespace
 
 RaycastScene::RaycastScene(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+    check_scene_meshes(scene);
     Impl& impl = *impl_;
     impl.scene = &scene;
-    check_scene_meshes(scene);
     impl.meshes.resize(scene.meshes.size());
     std::vector<Aabb> boxes;
     std::uint32_t object = 0;

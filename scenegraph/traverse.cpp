@@ -13,6 +13,16 @@ struct Frame {
 };
 }  // namespace
 
+void check_scene_meshes(const Scene& scene) {
+    for (const Mesh& mesh : scene.meshes) {
+        check_mesh(mesh, "scene");
+        if (!scene.materials.empty() && mesh.material >= scene.materials.size())
+            throw Error("scene: mesh '" + mesh.name + "' uses material " +
+                        std::to_string(mesh.material) + " of " +
+                        std::to_string(scene.materials.size()));
+    }
+}
+
 void for_each_instance(
     const Scene& scene,
     const std::function<void(const std::vector<NodeId>&, MeshId, const Transform&)>& visit) {

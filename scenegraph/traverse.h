@@ -12,6 +12,10 @@
 
 namespace baryon::scene {
 
+// Every mesh valid (check_mesh) and its material index in range: the checks flatten() and the
+// ray caster both make before they walk, so that both refuse the same scenes with one message.
+void check_scene_meshes(const Scene& scene);
+
 // visit(path, mesh, world_from_model) once per (path, mesh instance), in the order flatten()
 // numbers its object ids. Throws baryon::Error on a cycle or an index out of range.
 void for_each_instance(const Scene& scene,
