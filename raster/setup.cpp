@@ -16,6 +16,14 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) {
 // With y pointing down and positive orientation, the interior lies to the right of each edge
 // a -> b when walking it. A top edge is horizontal with the interior below: it runs towards +x.
 // A left edge has the interior to its right while going up the screen: it runs towards -y.
+// llround(v * 256), without the library call: v * 256 is exact in double, and for |v| within the
+// guard band adding one half is exact too, so truncation rounds halves away from zero as
+// llround does.
+std::int64_t round_to_subpixel(float v) {
+    const double d = double(v) * double(kSubpixelScale);
+    return static_cast<std::int64_t>(d >= 0.0 ? d + 0.5 : d - 0.5);
+}
+
 bool is_top_left(std::int64_t dx, std::int64_t dy) {
     return (dy == 0 && dx > 0) || dy < 0;
 }
@@ -29,8 +37,8 @@ bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_b
         if (!(std::abs(screen[i].x) <= kMaxScreenCoordinate) ||
             !(std::abs(screen[i].y) <= kMaxScreenCoordinate) || !std::isfinite(screen[i].z))
             return false;
-        x[i] = std::llround(double(screen[i].x) * kSubpixelScale);
-        y[i] = std::llround(double(screen[i].y) * kSubpixelScale);
+        x[i] = round_to_subpixel(screen[i].x);
+        y[i] = round_to_subpixel(screen[i].y);
     }
 
     // Twice the signed area; with y down, a triangle that is counter-clockwise in OpenGL's
