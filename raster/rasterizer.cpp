@@ -258,8 +258,22 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
         return glm::ivec4(x0, y0, std::min(width, x0 + kTileSize),
                           std::min(height, y0 + kTileSize));
     };
+    // A tile no triangle touches is only background: one row of it is made once, then copied.
+    std::uint8_t background_row[kTileSize * 3];
+    write_color(background_row, options.background);
+    for (int i = 1; i < kTileSize; ++i) std::copy_n(background_row, 3, background_row + i * 3);
+    const auto tile_is_empty = [&](std::size_t tile) {
+        for (std::size_t c = 0; c < chunk_count; ++c)
+            if (!r.chunks[c].bins[tile].empty()) return false;
+        return true;
+    };
     const auto shade = [&](std::size_t tile) {
         const glm::ivec4 rect = tile_rect(tile);
+        if (tile_is_empty(tile)) {
+            for (int y = rect.y; y < rect.w; ++y)
+                std::copy_n(background_row, std::size_t(rect.z - rect.x) * 3, out.at(rect.x, y));
+            return;
+        }
         dispatch(options.shading, [&](auto mode) {
             if (options.wireframe)
                 r.shade_tile<mode.value, true>(in, options, rect.x, rect.y, rect.z, rect.w, out);
