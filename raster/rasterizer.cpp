@@ -59,6 +59,7 @@ struct Renderer::Impl {
     std::vector<glm::vec4> clip;
     std::vector<Chunk> chunks;
     std::vector<glm::vec3> lit;             // flat and gouraud: three lit corners per triangle
+    std::vector<glm::vec3> vertex_lit;      // gouraud, when the soup allows: front, back per vertex
     std::vector<std::uint8_t> back_facing;  // per soup triangle, from its screen orientation
 
     void vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world);
@@ -91,6 +92,7 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
     const float w = float(width), h = float(height);
     const ClipVolume volume{1.0f + 2.0f * kGuardBandPixels / w, 1.0f + 2.0f * kGuardBandPixels / h};
     const bool needs_lighting = needs_triangle_lighting(options.shading);
+    const bool vertex_lighting = !vertex_lit.empty();
     const glm::vec4* clip_positions = clip.data();
 
     for (std::size_t t = first; t < last; ++t) {
@@ -130,9 +132,15 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
             chunk.triangles.push_back(s);
             any = true;
         }
-        if (any && needs_lighting)
-            light_triangle(in, static_cast<std::uint32_t>(t), options.shading, back_facing[t],
-                           &lit[t * 3]);
+        if (any && needs_lighting) {
+            if (vertex_lighting) {
+                for (int k = 0; k < 3; ++k)
+                    lit[t * 3 + k] = vertex_lit[std::size_t(idx[k]) * 2 + back_facing[t]];
+            } else {
+                light_triangle(in, static_cast<std::uint32_t>(t), options.shading, back_facing[t],
+                               &lit[t * 3]);
+            }
+        }
     }
 }
 
@@ -234,6 +242,24 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     const std::size_t triangles = soup.triangles.size();
     r.back_facing.assign(triangles, 0);
     if (needs_triangle_lighting(options.shading)) r.lit.resize(triangles * 3);
+    // Gouraud lights each vertex once, from the front and from behind, when every vertex has
+    // one material (and a normal of its own); otherwise each corner is lit in setup.
+    r.vertex_lit.clear();
+    if (options.shading == ShadingMode::gouraud && !soup.vertex_materials.empty() &&
+        !soup.normals.empty()) {
+        const std::size_t n = soup.positions.size();
+        r.vertex_lit.resize(n * 2);
+        const std::size_t blocks = (n + kVertexBlock - 1) / kVertexBlock;
+        r.pool.parallel_for(blocks, [&](std::size_t b) {
+            const std::size_t end = std::min(n, (b + 1) * kVertexBlock);
+            for (std::size_t v = b * kVertexBlock; v < end; ++v) {
+                const Material& m = in.material_by_id(soup.vertex_materials[v]);
+                const auto vi = static_cast<std::uint32_t>(v);
+                r.vertex_lit[2 * v] = light_vertex(in, vi, m, 1.0f, glm::vec3(0.0f));
+                r.vertex_lit[2 * v + 1] = light_vertex(in, vi, m, -1.0f, glm::vec3(0.0f));
+            }
+        });
+    }
     const int tiles_x = (width + kTileSize - 1) / kTileSize;
     const int tiles_y = (height + kTileSize - 1) / kTileSize;
     const std::size_t tiles = std::size_t(tiles_x) * tiles_y;

@@ -34,12 +34,7 @@ void light_triangle(const ShadingInputs& in, std::uint32_t t, ShadingMode mode, 
             blinn_phong(m, albedo, facing * ng, in.to_eye(centroid), in.lighting);
         return;
     }
-    for (int k = 0; k < 3; ++k) {
-        const std::uint32_t v = idx[k];
-        const glm::vec3 n = facing * (soup.normals.empty() ? ng : soup.normals[v]);
-        corners[k] = blinn_phong(m, m.base_color * in.vertex_color(v), n,
-                                 in.to_eye(soup.positions[v]), in.lighting);
-    }
+    for (int k = 0; k < 3; ++k) corners[k] = light_vertex(in, idx[k], m, facing, ng);
 }
 
 }  // namespace baryon::raster

@@ -42,6 +42,9 @@ struct ShadingInputs {
     const Material& material(std::uint32_t t) const {
         return single_material ? materials[0] : materials[soup->material_ids[t]];
     }
+    const Material& material_by_id(std::uint32_t id) const {
+        return single_material ? materials[0] : materials[id];
+    }
     glm::vec3 to_eye(const glm::vec3& p) const {
         return orthographic ? -forward : glm::normalize(eye - p);
     }
@@ -73,6 +76,18 @@ struct ShadingInputs {
 // rendering normal.
 void light_triangle(const ShadingInputs& in, std::uint32_t t, ShadingMode mode, bool back_facing,
                     glm::vec3 corners[3]);
+
+// Gouraud's light at one vertex, with material m, seen from the front (facing = 1) or from
+// behind (facing = -1, the normal turned towards the viewer). light_triangle() uses it for
+// each corner; the rasterizer calls it once per vertex when the soup says each vertex has one
+// material.
+inline glm::vec3 light_vertex(const ShadingInputs& in, std::uint32_t v, const Material& m,
+                              float facing, const glm::vec3& geometric_normal) {
+    const TriangleSoup& soup = *in.soup;
+    const glm::vec3 n = facing * (soup.normals.empty() ? geometric_normal : soup.normals[v]);
+    return blinn_phong(m, m.base_color * in.vertex_color(v), n, in.to_eye(soup.positions[v]),
+                       in.lighting);
+}
 
 // The colour of triangle t at barycentric coordinates b. `corners` is light_triangle()'s result
 // for flat and Gouraud, unused otherwise.

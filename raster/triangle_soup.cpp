@@ -24,11 +24,21 @@ void validate(const TriangleSoup& soup) {
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             throw Error("triangle soup: position " + std::to_string(i) + " is not finite");
     }
+    if (!soup.vertex_materials.empty() && soup.vertex_materials.size() != n)
+        throw Error("triangle soup: " + std::to_string(soup.vertex_materials.size()) +
+                    " vertex materials for " + std::to_string(n) + " positions");
     for (std::size_t i = 0; i < t; ++i) {
         for (int k = 0; k < 3; ++k)
             if (soup.triangles[i][k] >= n)
                 throw Error("triangle soup: triangle " + std::to_string(i) + " uses vertex " +
                             std::to_string(soup.triangles[i][k]) + " of " + std::to_string(n));
+        if (!soup.vertex_materials.empty())
+            for (int k = 0; k < 3; ++k)
+                if (soup.vertex_materials[soup.triangles[i][k]] != soup.material_ids[i])
+                    throw Error("triangle soup: triangle " + std::to_string(i) + " has material " +
+                                std::to_string(soup.material_ids[i]) + " but its vertex " +
+                                std::to_string(soup.triangles[i][k]) + " says " +
+                                std::to_string(soup.vertex_materials[soup.triangles[i][k]]));
         if (!soup.materials.empty() && soup.material_ids[i] >= soup.materials.size())
             throw Error("triangle soup: triangle " + std::to_string(i) + " uses material " +
                         std::to_string(soup.material_ids[i]) + " of " +

@@ -27,6 +27,11 @@ struct TriangleSoup {
     // Indexed by material_ids; an empty list means every triangle uses a default Material.
     std::vector<Material> materials;
 
+    // Optional, per vertex: the material of the triangles that use it, for soups in which no
+    // vertex is shared by triangles of different materials (flatten() guarantees that). It lets
+    // Gouraud shading light each vertex once instead of each triangle corner.
+    std::vector<std::uint32_t> vertex_materials;
+
     std::size_t triangle_count() const { return triangles.size(); }
 };
 

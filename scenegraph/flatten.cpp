@@ -47,6 +47,8 @@ void append_instance(const Scene& scene, const Mesh& mesh, const std::vector<glm
     }
     const bool mirror = world.flips_handedness();
     const std::uint32_t material = scene.materials.empty() ? 0 : mesh.material;
+    // Every vertex of an instance belongs to its mesh's one material.
+    soup.vertex_materials.insert(soup.vertex_materials.end(), mesh.positions.size(), material);
     for (const glm::uvec3& t : mesh.triangles) {
         const glm::uvec3 w = t + glm::uvec3(base);
         soup.triangles.push_back(mirror ? glm::uvec3(w.x, w.z, w.y) : w);

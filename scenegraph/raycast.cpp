@@ -48,7 +48,6 @@ std::uint32_t material_of(const Scene& scene, const Mesh& mesh) {
     return scene.materials.empty() ? 0 : mesh.material;
 }
 
-
 // Everything a Hit says beyond (object, triangle, barycentric, t), brought back to world space.
 void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
                   const Transform& world_from_model, const Ray& ray, Hit& hit) {
