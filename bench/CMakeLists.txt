@@ -1,0 +1,16 @@
+# baryon_osmesa_bench: the same scenes and camera as `baryon bench`, drawn by Mesa's llvmpipe
+# through OSMesa, for a side-by-side comparison (bench/README.md). Optional: built only where
+# OSMesa is installed (Debian: libosmesa6-dev, which brings GL/gl.h and GL/glext.h).
+find_package(PkgConfig)
+if(PkgConfig_FOUND)
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+endif()
+
+if(OSMESA_FOUND)
+  add_executable(baryon_osmesa_bench osmesa_bench.cpp)
+  target_link_libraries(baryon_osmesa_bench PRIVATE baryon_scenegraph PkgConfig::OSMESA
+                        nlohmann_json::nlohmann_json)
+else()
+  message(STATUS "OSMesa not found (pkg-config osmesa): baryon_osmesa_bench is not built "
+                 "(apt-get install libosmesa6-dev to build it)")
+endif()
