@@ -295,24 +295,11 @@ Aabb MeshBvh::bounds() const {
 template <bool kInfiniteInverse>
 bool MeshBvh::nearest(const PreparedRay& ray, float t_min, float t_max, TriangleHit& hit) const {
     if (bvh_.nodes.empty() || !ray.valid) return false;
-    const BvhNode* nodes = bvh_.nodes.data();
-    float t_entry;
-    if (!ray_box<kInfiniteInverse>(ray, nodes[0].lo, nodes[0].hi, t_min, t_max, t_entry))
-        return false;
-    struct Pending {
-        std::uint32_t node;
-        float t_entry;
-    };
-    // At most one pending sibling per level: the build caps the depth at kBvhMaxDepth.
-    Pending stack[kBvhStackSize];
-    int size = 0;
     bool found = false;
     float best = t_max;
-    std::uint32_t node = 0;
-    for (;;) {
-        const BvhNode& current = nodes[node];
-        if (current.is_leaf()) {
-            for (std::uint32_t slot = current.index; slot < current.index + current.count; ++slot) {
+    traverse_nearest<kInfiniteInverse>(
+        bvh_.nodes.data(), ray, t_min, best, [&](const BvhNode& leaf) {
+            for (std::uint32_t slot = leaf.index; slot < leaf.index + leaf.count; ++slot) {
                 const Corners& c = corners_[slot];
                 glm::vec3 barycentric;
                 float t;
@@ -323,35 +310,8 @@ bool MeshBvh::nearest(const PreparedRay& ray, float t_min, float t_max, Triangle
                 best = t;
                 hit = TriangleHit{triangle, barycentric, t};
             }
-        } else {
-            float t_a, t_b;
-            const BvhNode& a = nodes[current.index];
-            const BvhNode& b = nodes[current.index + 1];
-            const bool hit_a = ray_box<kInfiniteInverse>(ray, a.lo, a.hi, t_min, best, t_a);
-            const bool hit_b = ray_box<kInfiniteInverse>(ray, b.lo, b.hi, t_min, best, t_b);
-            if (hit_a && hit_b) {
-                const bool a_first = t_a <= t_b;
-                assert(size < kBvhStackSize);
-                stack[size++] =
-                    a_first ? Pending{current.index + 1, t_b} : Pending{current.index, t_a};
-                node = a_first ? current.index : current.index + 1;
-                continue;
-            }
-            if (hit_a || hit_b) {
-                node = hit_a ? current.index : current.index + 1;
-                continue;
-            }
-        }
-        // The next pending node that can still hold something nearer than the best hit.
-        for (;;) {
-            if (size == 0) return found;
-            const Pending next = stack[--size];
-            if (next.t_entry <= best) {
-                node = next.node;
-                break;
-            }
-        }
-    }
+        });
+    return found;
 }
 
 template bool MeshBvh::nearest<false>(const PreparedRay&, float, float, TriangleHit&) const;

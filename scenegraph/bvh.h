@@ -4,6 +4,8 @@
 // explicit, bounded stacks: no recursion, no allocation while tracing.
 #pragma once
 
+#include <cassert>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -110,6 +112,57 @@ struct TriangleHit {
     glm::vec3 barycentric{0.0f};
     float t = 0.0f;
 };
+
+// Nearest-first traversal of a BVH (the mesh BVHs and the top level over instances share it):
+// visits the leaves that the ray reaches with t in [t_min, best], the nearer child first, and
+// calls leaf(node) for each; leaf lowers `best` when it finds something nearer, which prunes the
+// rest. At most one pending sibling per level: the build caps the depth at kBvhMaxDepth.
+template <bool kInfiniteInverse, class Leaf>
+inline void traverse_nearest(const BvhNode* nodes, const PreparedRay& ray, float t_min, float& best,
+                             Leaf&& leaf) {
+    float t_entry;
+    if (!ray_box<kInfiniteInverse>(ray, nodes[0].lo, nodes[0].hi, t_min, best, t_entry)) return;
+    struct Pending {
+        std::uint32_t node;
+        float t_entry;
+    };
+    Pending stack[kBvhStackSize];
+    int size = 0;
+    std::uint32_t node = 0;
+    for (;;) {
+        const BvhNode& current = nodes[node];
+        if (current.is_leaf()) {
+            leaf(current);
+        } else {
+            float t_a, t_b;
+            const BvhNode& a = nodes[current.index];
+            const BvhNode& b = nodes[current.index + 1];
+            const bool hit_a = ray_box<kInfiniteInverse>(ray, a.lo, a.hi, t_min, best, t_a);
+            const bool hit_b = ray_box<kInfiniteInverse>(ray, b.lo, b.hi, t_min, best, t_b);
+            if (hit_a && hit_b) {
+                const bool a_first = t_a <= t_b;
+                assert(size < kBvhStackSize);
+                stack[size++] =
+                    a_first ? Pending{current.index + 1, t_b} : Pending{current.index, t_a};
+                node = a_first ? current.index : current.index + 1;
+                continue;
+            }
+            if (hit_a || hit_b) {
+                node = hit_a ? current.index : current.index + 1;
+                continue;
+            }
+        }
+        // The next pending node that can still hold something nearer than the best hit.
+        for (;;) {
+            if (size == 0) return;
+            const Pending next = stack[--size];
+            if (next.t_entry <= best) {
+                node = next.node;
+                break;
+            }
+        }
+    }
+}
 
 // Watertight ray/triangle intersection (Woop, Benthin, Wald 2013): corners sheared into ray
 // space, edge functions U, V, W (recomputed in double when one is exactly 0, where their sign is

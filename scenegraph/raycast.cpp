@@ -165,63 +165,25 @@ RaycastScene& RaycastScene::operator=(RaycastScene&&) noexcept = default;
 bool RaycastScene::Impl::nearest(const Ray& ray, Candidate& best) const {
     if (top.nodes.empty() || !usable(ray)) return false;
     const PreparedRay world(ray.origin, ray.direction);
-    const BvhNode* nodes = top.nodes.data();
-    float t_entry;
-    if (!ray_box(world, nodes[0].lo, nodes[0].hi, ray.t_min, ray.t_max, t_entry)) return false;
-    struct Pending {
-        std::uint32_t node;
-        float t_entry;
-    };
-    Pending stack[kBvhStackSize];
-    int size = 0;
     bool found = false;
     float best_t = ray.t_max;
-    std::uint32_t node = 0;
-    for (;;) {
-        const BvhNode& current = nodes[node];
-        if (current.is_leaf()) {
-            for (std::uint32_t slot = current.index; slot < current.index + current.count; ++slot) {
-                const std::uint32_t index = top.order[slot];
-                const InstanceRecord& instance = instances[index];
-                TriangleHit hit;
-                if (!meshes[instance.mesh].bvh->intersect(model_ray(instance.world_from_model, ray),
-                                                          ray.t_min, best_t, hit))
-                    continue;
-                // Equal t: the lower object id, as the brute-force loop in object order finds.
-                if (found && !(hit.t < best_t) && instance.object > instances[best.instance].object)
-                    continue;
-                found = true;
-                best_t = hit.t;
-                best = Candidate{index, hit};
-            }
-        } else {
-            float t_a, t_b;
-            const BvhNode& a = nodes[current.index];
-            const BvhNode& b = nodes[current.index + 1];
-            const bool hit_a = ray_box(world, a.lo, a.hi, ray.t_min, best_t, t_a);
-            const bool hit_b = ray_box(world, b.lo, b.hi, ray.t_min, best_t, t_b);
-            if (hit_a && hit_b) {
-                const bool a_first = t_a <= t_b;
-                assert(size < kBvhStackSize);
-                stack[size++] =
-                    a_first ? Pending{current.index + 1, t_b} : Pending{current.index, t_a};
-                node = a_first ? current.index : current.index + 1;
+    traverse_nearest<true>(top.nodes.data(), world, ray.t_min, best_t, [&](const BvhNode& leaf) {
+        for (std::uint32_t slot = leaf.index; slot < leaf.index + leaf.count; ++slot) {
+            const std::uint32_t index = top.order[slot];
+            const InstanceRecord& instance = instances[index];
+            TriangleHit hit;
+            if (!meshes[instance.mesh].bvh->intersect(model_ray(instance.world_from_model, ray),
+                                                      ray.t_min, best_t, hit))
                 continue;
-            }
-            if (hit_a || hit_b) {
-                node = hit_a ? current.index : current.index + 1;
+            // Equal t: the lower object id, as the brute-force loop in object order finds.
+            if (found && !(hit.t < best_t) && instance.object > instances[best.instance].object)
                 continue;
-            }
+            found = true;
+            best_t = hit.t;
+            best = Candidate{index, hit};
         }
-        for (;;) {
-            if (size == 0) return found;
-            const Pending next = stack[--size];
-            if (next.t_entry <= best_t) {
-                node = next.node;
-                break;
-            }
-        }
-    }
+    });
+    return found;
 }
 
 void RaycastScene::Impl::all(const Ray& ray, std::vector<Candidate>& out) const {
