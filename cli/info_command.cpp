@@ -7,6 +7,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/report.h"
 #include "cli/scene_flags.h"
 #include "scenegraph/outline.h"
 
@@ -32,13 +33,7 @@ Exit status: 0 on success, 1 on bad input, 2 on bad usage.
 constexpr std::size_t kMaxIndent = 40;
 
 std::string vec(const glm::vec3& v) {
-    char buffer[128];
-    std::snprintf(buffer, sizeof buffer, "(%g, %g, %g)", v.x, v.y, v.z);
-    return buffer;
-}
-
-nlohmann::json json_vec(const glm::vec3& v) {
-    return {v.x, v.y, v.z};
+    return "(" + vec_text(v) + ")";
 }
 
 std::string camera_line(const scene::Scene& s, const scene::CameraNode& c) {

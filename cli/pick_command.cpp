@@ -7,6 +7,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/report.h"
 #include "cli/scene_flags.h"
 #include "scenegraph/raycast.h"
 #include "scenegraph/raycast_renderer.h"
@@ -50,14 +51,8 @@ std::vector<float> parse_floats(const std::string& flag, const std::string& text
     return values;
 }
 
-nlohmann::json json_vec(const glm::vec3& v) {
-    return {v.x, v.y, v.z};
-}
-
 std::string vec(const glm::vec3& v) {
-    char buffer[128];
-    std::snprintf(buffer, sizeof buffer, "%.9g, %.9g, %.9g", v.x, v.y, v.z);
-    return buffer;
+    return vec_text(v, true);
 }
 
 }  // namespace
