@@ -62,6 +62,14 @@ struct Renderer::Impl {
     std::vector<glm::vec3> vertex_lit;      // gouraud, when the soup allows: front, back per vertex
     std::vector<std::uint8_t> back_facing;  // per soup triangle, from its screen orientation
 
+    // f(v) for every vertex index in [0, n), in blocks spread over the pool.
+    template <class F>
+    void for_each_vertex(std::size_t n, F&& f) {
+        pool.parallel_for((n + kVertexBlock - 1) / kVertexBlock, [&](std::size_t b) {
+            const std::size_t end = std::min(n, (b + 1) * kVertexBlock);
+            for (std::size_t v = b * kVertexBlock; v < end; ++v) f(v);
+        });
+    }
     void vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world);
     void setup_chunk(Chunk& chunk, std::size_t first, std::size_t last, const ShadingInputs& in,
                      const RenderOptions& options, int tiles_x);
@@ -74,12 +82,8 @@ struct Renderer::Impl {
 void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world) {
     const std::size_t n = soup.positions.size();
     clip.resize(n);
-    const std::size_t blocks = (n + kVertexBlock - 1) / kVertexBlock;
-    pool.parallel_for(blocks, [&](std::size_t b) {
-        const std::size_t end = std::min(n, (b + 1) * kVertexBlock);
-        for (std::size_t i = b * kVertexBlock; i < end; ++i)
-            clip[i] = clip_from_world * glm::vec4(soup.positions[i], 1.0f);
-    });
+    for_each_vertex(
+        n, [&](std::size_t i) { clip[i] = clip_from_world * glm::vec4(soup.positions[i], 1.0f); });
 }
 
 void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t last,
@@ -249,15 +253,11 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
         !soup.normals.empty()) {
         const std::size_t n = soup.positions.size();
         r.vertex_lit.resize(n * 2);
-        const std::size_t blocks = (n + kVertexBlock - 1) / kVertexBlock;
-        r.pool.parallel_for(blocks, [&](std::size_t b) {
-            const std::size_t end = std::min(n, (b + 1) * kVertexBlock);
-            for (std::size_t v = b * kVertexBlock; v < end; ++v) {
-                const Material& m = in.material_by_id(soup.vertex_materials[v]);
-                const auto vi = static_cast<std::uint32_t>(v);
-                r.vertex_lit[2 * v] = light_vertex(in, vi, m, 1.0f, glm::vec3(0.0f));
-                r.vertex_lit[2 * v + 1] = light_vertex(in, vi, m, -1.0f, glm::vec3(0.0f));
-            }
+        r.for_each_vertex(n, [&](std::size_t v) {
+            const Material& m = in.material_by_id(soup.vertex_materials[v]);
+            const auto vi = static_cast<std::uint32_t>(v);
+            r.vertex_lit[2 * v] = light_vertex(in, vi, m, 1.0f, glm::vec3(0.0f));
+            r.vertex_lit[2 * v + 1] = light_vertex(in, vi, m, -1.0f, glm::vec3(0.0f));
         });
     }
     const int tiles_x = (width + kTileSize - 1) / kTileSize;
