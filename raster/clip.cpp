@@ -33,15 +33,6 @@ glm::vec4 intersect(const glm::vec4& inside, float d_in, const glm::vec4& outsid
 
 }  // namespace
 
-// Straight-line code, one comparison per plane in the order of distance(): this runs for every
-// vertex of every triangle. `!(d >= 0)` so that NaN counts as outside.
-unsigned outcode(const glm::vec4& v, const ClipVolume& vol) {
-    const float gx = vol.guard_x * v.w, gy = vol.guard_y * v.w;
-    return unsigned(!(v.z + v.w >= 0.0f)) | unsigned(!(v.w - v.z >= 0.0f)) << 1 |
-           unsigned(!(gx + v.x >= 0.0f)) << 2 | unsigned(!(gx - v.x >= 0.0f)) << 3 |
-           unsigned(!(gy + v.y >= 0.0f)) << 4 | unsigned(!(gy - v.y >= 0.0f)) << 5;
-}
-
 int clip_triangle(const glm::vec4 in[3], unsigned codes, const ClipVolume& volume,
                   glm::vec4 out[kMaxClippedVertices]) {
     glm::vec4 buffer[2][kMaxClippedVertices];

@@ -16,9 +16,18 @@ struct ClipVolume {
     float guard_y = 1.0f;  // inside when |y| <= guard_y * w
 };
 
-// Bit i set when `v` is outside plane i; a triangle is wholly outside when the three outcodes
-// share a bit, wholly inside when all are zero.
-unsigned outcode(const glm::vec4& v, const ClipVolume& volume);
+constexpr unsigned kAllPlanes = 0x3f;
+
+// Bit i set when `v` is outside plane i (near, far, -x, +x, -y, +y); a triangle is wholly
+// outside when the three outcodes share a bit, wholly inside when all are zero. Straight-line
+// code, one comparison per plane: this runs for every vertex. `!(d >= 0)` so that NaN counts
+// as outside.
+inline unsigned outcode(const glm::vec4& v, const ClipVolume& vol) {
+    const float gx = vol.guard_x * v.w, gy = vol.guard_y * v.w;
+    return unsigned(!(v.z + v.w >= 0.0f)) | unsigned(!(v.w - v.z >= 0.0f)) << 1 |
+           unsigned(!(gx + v.x >= 0.0f)) << 2 | unsigned(!(gx - v.x >= 0.0f)) << 3 |
+           unsigned(!(gy + v.y >= 0.0f)) << 4 | unsigned(!(gy - v.y >= 0.0f)) << 5;
+}
 
 // Sutherland-Hodgman against every plane that `codes` (the OR of the vertex outcodes) says is
 // crossed. Writes the convex polygon to `out` and returns its vertex count (0: nothing left).

@@ -29,11 +29,67 @@ double ms_since(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// The triangles one setup task produced, and for each tile the indices of those touching it.
-struct Chunk {
-    std::vector<SnappedTriangle> triangles;
-    std::vector<std::vector<std::uint32_t>> bins;
+// Window coordinates of a clip-space point: x right and y down in pixels, z in [0, 1].
+struct Viewport {
+    float width, height;
+    glm::vec3 to_screen(const glm::vec4& c) const {
+        const float inv_w = 1.0f / c.w;
+        return glm::vec3((c.x * inv_w * 0.5f + 0.5f) * width, (0.5f - c.y * inv_w * 0.5f) * height,
+                         c.z * inv_w * 0.5f + 0.5f);
+    }
 };
+
+// What the vertex stage leaves for setup: the vertex's outcode and, when it is inside every
+// plane, its snapped screen position, so that a triangle needing no clipping is set up from
+// three loads. kUnsnapped marks a vertex inside every plane that still cannot be snapped (w = 0
+// at the eye); its triangles take the general path, which drops them.
+struct ScreenVertex {
+    std::int32_t x, y;
+    float z;
+    std::uint32_t code;
+};
+constexpr unsigned kUnsnapped = 0x40;
+
+// What one setup task produced: for each tile, the triangles touching it, in triangle order.
+struct Chunk {
+    std::vector<std::vector<SnappedTriangle>> bins;
+    std::size_t triangles = 0;  // set up and binned (a clipped triangle counts once per piece)
+};
+
+// False when the tile's rectangle [x0, x1) x [y0, y1) lies wholly outside one of the
+// triangle's edges, judged at the pixel centre where each edge function is largest.
+bool tile_may_overlap(const ScreenTriangle& t, int x0, int y0, int x1, int y1) {
+    for (const EdgeFunction& e : t.edge) {
+        const std::int64_t px = pixel_centre(e.a > 0 ? x1 - 1 : x0);
+        const std::int64_t py = pixel_centre(e.b > 0 ? y1 - 1 : y0);
+        if (e.at(px, py) < 0) return false;
+    }
+    return true;
+}
+
+// Appends `s` to the bin of every tile it may cover.
+void bin_triangle(Chunk& chunk, const SnappedTriangle& s, int tiles_x, int width, int height) {
+    const int tx0 = s.min_x / kTileSize, tx1 = s.max_x / kTileSize;
+    const int ty0 = s.min_y / kTileSize, ty1 = s.max_y / kTileSize;
+    ++chunk.triangles;
+    if (tx0 == tx1 && ty0 == ty1) {
+        chunk.bins[std::size_t(ty0) * tiles_x + tx0].push_back(s);
+        return;
+    }
+    // A triangle spanning a few tiles goes to each of them; a larger one skips the tiles of its
+    // box that one of its edges rules out (a long diagonal sliver touches few of its box's tiles).
+    const bool test_tiles = (tx1 - tx0 + 1) * (ty1 - ty0 + 1) > 4;
+    ScreenTriangle edges;
+    if (test_tiles) expand_triangle(s, edges);
+    for (int ty = ty0; ty <= ty1; ++ty)
+        for (int tx = tx0; tx <= tx1; ++tx) {
+            if (test_tiles && !tile_may_overlap(edges, tx * kTileSize, ty * kTileSize,
+                                                std::min(width, (tx + 1) * kTileSize),
+                                                std::min(height, (ty + 1) * kTileSize)))
+                continue;
+            chunk.bins[std::size_t(ty) * tiles_x + tx].push_back(s);
+        }
+}
 
 }  // namespace
 
@@ -56,7 +112,9 @@ struct Renderer::Impl {
     ThreadPool pool;
     VisibilityBuffer visibility;
     FrameStats stats;
+    const glm::uvec3* soup_triangles = nullptr;
     std::vector<glm::vec4> clip;
+    std::vector<ScreenVertex> screen;
     std::vector<Chunk> chunks;
     std::vector<glm::vec3> lit;             // flat and gouraud: three lit corners per triangle
     std::vector<glm::vec3> vertex_lit;      // gouraud, when the soup allows: front, back per vertex
@@ -70,81 +128,98 @@ struct Renderer::Impl {
             for (std::size_t v = b * kVertexBlock; v < end; ++v) f(v);
         });
     }
-    void vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world);
+    void vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world,
+                      const Viewport& viewport, const ClipVolume& volume);
     void setup_chunk(Chunk& chunk, std::size_t first, std::size_t last, const ShadingInputs& in,
-                     const RenderOptions& options, int tiles_x);
+                     const RenderOptions& options, const ClipVolume& volume, int tiles_x);
+    bool setup_clipped(Chunk& chunk, std::uint32_t t, unsigned codes, const RenderOptions& options,
+                       const ClipVolume& volume, int tiles_x);
     void rasterize_tile(std::size_t tile, std::size_t chunk_count, int x0, int y0, int x1, int y1);
     template <ShadingMode mode, bool wireframe>
     void shade_tile(const ShadingInputs& in, const RenderOptions& options, int x0, int y0, int x1,
                     int y1, Image& out) const;
 };
 
-void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world) {
+void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world,
+                                  const Viewport& viewport, const ClipVolume& volume) {
     const std::size_t n = soup.positions.size();
     clip.resize(n);
-    for_each_vertex(
-        n, [&](std::size_t i) { clip[i] = clip_from_world * glm::vec4(soup.positions[i], 1.0f); });
+    screen.resize(n);
+    for_each_vertex(n, [&](std::size_t i) {
+        const glm::vec4 c = clip_from_world * glm::vec4(soup.positions[i], 1.0f);
+        clip[i] = c;
+        ScreenVertex& v = screen[i];
+        v.code = outcode(c, volume);
+        if (v.code != 0) return;
+        const glm::vec3 p = viewport.to_screen(c);
+        v.z = p.z;
+        if (!snap_vertex(p, v.x, v.y)) v.code = kUnsnapped;
+    });
+}
+
+// A triangle crossing a plane: clipped in homogeneous space, then set up as a fan.
+bool Renderer::Impl::setup_clipped(Chunk& chunk, std::uint32_t t, unsigned codes,
+                                   const RenderOptions& options, const ClipVolume& volume,
+                                   int tiles_x) {
+    const int width = options.width, height = options.height;
+    const Viewport viewport{float(width), float(height)};
+    const glm::uvec3 idx = soup_triangles[t];
+    const glm::vec4 corners[3] = {clip[idx.x], clip[idx.y], clip[idx.z]};
+    glm::vec4 polygon[kMaxClippedVertices];
+    int count = 3;
+    if ((codes & kAllPlanes) == 0) {
+        for (int k = 0; k < 3; ++k) polygon[k] = corners[k];
+    } else {
+        count = clip_triangle(corners, codes & kAllPlanes, volume, polygon);
+    }
+    glm::vec3 screen_polygon[kMaxClippedVertices];
+    for (int k = 0; k < count; ++k) screen_polygon[k] = viewport.to_screen(polygon[k]);
+    bool any = false;
+    for (int k = 1; k + 1 < count; ++k) {
+        const glm::vec3 fan[3] = {screen_polygon[0], screen_polygon[k], screen_polygon[k + 1]};
+        SnappedTriangle s;
+        if (!snap_triangle(fan, width, height, options.cull_backfaces, s)) continue;
+        s.source = t;
+        bin_triangle(chunk, s, tiles_x, width, height);
+        back_facing[t] = s.back_facing;
+        any = true;
+    }
+    return any;
 }
 
 void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t last,
                                  const ShadingInputs& in, const RenderOptions& options,
-                                 int tiles_x) {
-    chunk.triangles.clear();
+                                 const ClipVolume& volume, int tiles_x) {
+    chunk.triangles = 0;
     for (auto& bin : chunk.bins) bin.clear();
-
     const int width = options.width, height = options.height;
-    const float w = float(width), h = float(height);
-    const ClipVolume volume{1.0f + 2.0f * kGuardBandPixels / w, 1.0f + 2.0f * kGuardBandPixels / h};
-    const bool needs_lighting = needs_triangle_lighting(options.shading);
-    const bool vertex_lighting = !vertex_lit.empty();
-    const glm::vec4* clip_positions = clip.data();
+    const bool triangle_lighting = needs_triangle_lighting(options.shading) && vertex_lit.empty();
+    const ScreenVertex* vertices = screen.data();
 
     for (std::size_t t = first; t < last; ++t) {
-        const glm::uvec3 idx = in.soup->triangles[t];
-        const glm::vec4 corners[3] = {clip_positions[idx.x], clip_positions[idx.y],
-                                      clip_positions[idx.z]};
-        const unsigned c0 = outcode(corners[0], volume), c1 = outcode(corners[1], volume),
-                       c2 = outcode(corners[2], volume);
-        if (c0 & c1 & c2) continue;  // wholly outside one plane
-
-        glm::vec4 polygon[kMaxClippedVertices];
-        int count = 3;
-        if ((c0 | c1 | c2) == 0) {
-            for (int k = 0; k < 3; ++k) polygon[k] = corners[k];
-        } else {
-            count = clip_triangle(corners, c0 | c1 | c2, volume, polygon);
-        }
-
-        glm::vec3 screen[kMaxClippedVertices];
-        for (int k = 0; k < count; ++k) {
-            const glm::vec4& c = polygon[k];
-            const float inv_w = 1.0f / c.w;
-            screen[k] = glm::vec3((c.x * inv_w * 0.5f + 0.5f) * w, (0.5f - c.y * inv_w * 0.5f) * h,
-                                  c.z * inv_w * 0.5f + 0.5f);
-        }
+        const glm::uvec3 idx = soup_triangles[t];
+        const ScreenVertex& v0 = vertices[idx.x];
+        const ScreenVertex& v1 = vertices[idx.y];
+        const ScreenVertex& v2 = vertices[idx.z];
+        if (v0.code & v1.code & v2.code & kAllPlanes) continue;  // wholly outside one plane
+        const auto source = static_cast<std::uint32_t>(t);
         bool any = false;
-        for (int k = 1; k + 1 < count; ++k) {
-            const glm::vec3 fan[3] = {screen[0], screen[k], screen[k + 1]};
+        if ((v0.code | v1.code | v2.code) == 0) {
+            const std::int32_t x[3] = {v0.x, v1.x, v2.x}, y[3] = {v0.y, v1.y, v2.y};
+            const float z[3] = {v0.z, v1.z, v2.z};
             SnappedTriangle s;
-            if (!snap_triangle(fan, width, height, options.cull_backfaces, s)) continue;
-            s.source = static_cast<std::uint32_t>(t);
-            const auto local = static_cast<std::uint32_t>(chunk.triangles.size());
-            for (int ty = s.min_y / kTileSize; ty <= s.max_y / kTileSize; ++ty)
-                for (int tx = s.min_x / kTileSize; tx <= s.max_x / kTileSize; ++tx)
-                    chunk.bins[std::size_t(ty) * tiles_x + tx].push_back(local);
-            back_facing[t] = s.back_facing;
-            chunk.triangles.push_back(s);
-            any = true;
-        }
-        if (any && needs_lighting) {
-            if (vertex_lighting) {
-                for (int k = 0; k < 3; ++k)
-                    lit[t * 3 + k] = vertex_lit[std::size_t(idx[k]) * 2 + back_facing[t]];
-            } else {
-                light_triangle(in, static_cast<std::uint32_t>(t), options.shading, back_facing[t],
-                               &lit[t * 3]);
+            if (accept_snapped(x, y, z, width, height, options.cull_backfaces, s)) {
+                s.source = source;
+                bin_triangle(chunk, s, tiles_x, width, height);
+                back_facing[t] = s.back_facing;
+                any = true;
             }
+        } else {
+            any =
+                setup_clipped(chunk, source, v0.code | v1.code | v2.code, options, volume, tiles_x);
         }
+        if (any && triangle_lighting)
+            light_triangle(in, source, options.shading, back_facing[t], &lit[t * 3]);
     }
 }
 
@@ -153,6 +228,12 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                                 int y0, int x1, int y1, Image& out) const {
     const TriangleSoup& soup = *in.soup;
     const float half_w = 0.5f * float(options.width), half_h = 0.5f * float(options.height);
+    const bool vertex_lighting = !vertex_lit.empty();
+    // Neighbouring pixels mostly show the same triangle: its edges and lit corners are kept.
+    std::uint32_t current = kNoTriangle;
+    HomogeneousEdges edges{};
+    glm::vec3 gathered[3];
+    const glm::vec3* corners = gathered;
     for (int y = y0; y < y1; ++y) {
         const float ndc_y = 1.0f - (float(y) + 0.5f) / half_h;
         for (int x = x0; x < x1; ++x) {
@@ -162,16 +243,25 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                 write_color(px, options.background);
                 continue;
             }
-            const glm::vec3* corners = nullptr;
-            if constexpr (mode == ShadingMode::flat || mode == ShadingMode::gouraud)
-                corners = &lit[std::size_t(t) * 3];
             if constexpr (mode == ShadingMode::flat && !wireframe) {
-                write_color(px, corners[0]);
+                write_color(px, lit[std::size_t(t) * 3]);
                 continue;
             }
-            const glm::uvec3 idx = soup.triangles[t];
+            if (t != current) {
+                current = t;
+                const glm::uvec3 idx = soup.triangles[t];
+                edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
+                if constexpr (mode == ShadingMode::flat || mode == ShadingMode::gouraud) {
+                    if (mode == ShadingMode::gouraud && vertex_lighting) {
+                        for (int k = 0; k < 3; ++k)
+                            gathered[k] = vertex_lit[std::size_t(idx[k]) * 2 + back_facing[t]];
+                        corners = gathered;
+                    } else {
+                        corners = &lit[std::size_t(t) * 3];
+                    }
+                }
+            }
             const glm::vec3 q((float(x) + 0.5f) / half_w - 1.0f, ndc_y, 1.0f);
-            const HomogeneousEdges edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
             const glm::vec3 b = perspective_barycentric(edges, q);
             glm::vec3 color = shade<mode>(in, t, b, back_facing[t], corners);
             if constexpr (wireframe)
@@ -193,9 +283,7 @@ void Renderer::Impl::rasterize_tile(std::size_t tile, std::size_t chunk_count, i
     // Chunks in order, triangles in order within each: the submission order, whichever thread
     // set them up. With a strict less-than, equal depths keep the earlier triangle.
     for (std::size_t c = 0; c < chunk_count; ++c) {
-        const Chunk& chunk = chunks[c];
-        for (const std::uint32_t i : chunk.bins[tile]) {
-            const SnappedTriangle& snapped = chunk.triangles[i];
+        for (const SnappedTriangle& snapped : chunks[c].bins[tile]) {
             const std::uint32_t source = snapped.source;
             ScreenTriangle s;
             expand_triangle(snapped, s);
@@ -239,13 +327,18 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     r.visibility.triangle.resize(pixels);
 
     ShadingInputs in(soup, camera, lighting);
-    r.vertex_stage(soup, camera.clip_from_world(float(width) / float(height)));
+    const Viewport viewport{float(width), float(height)};
+    const ClipVolume volume{1.0f + 2.0f * kGuardBandPixels / viewport.width,
+                            1.0f + 2.0f * kGuardBandPixels / viewport.height};
+    r.soup_triangles = soup.triangles.data();
+    r.vertex_stage(soup, camera.clip_from_world(viewport.width / viewport.height), viewport,
+                   volume);
     r.stats.vertex_ms = ms_since(start);
 
     const auto setup_start = Clock::now();
     const std::size_t triangles = soup.triangles.size();
-    r.back_facing.assign(triangles, 0);
-    if (needs_triangle_lighting(options.shading)) r.lit.resize(triangles * 3);
+    // Only triangles that were set up are shaded, and setup writes their entries: no clearing.
+    r.back_facing.resize(triangles);
     // Gouraud lights each vertex once, from the front and from behind, when every vertex has
     // one material (and a normal of its own); otherwise each corner is lit in setup.
     r.vertex_lit.clear();
@@ -259,6 +352,8 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
             r.vertex_lit[2 * v] = light_vertex(in, vi, m, 1.0f, glm::vec3(0.0f));
             r.vertex_lit[2 * v + 1] = light_vertex(in, vi, m, -1.0f, glm::vec3(0.0f));
         });
+    } else if (needs_triangle_lighting(options.shading)) {
+        r.lit.resize(triangles * 3);
     }
     const int tiles_x = (width + kTileSize - 1) / kTileSize;
     const int tiles_y = (height + kTileSize - 1) / kTileSize;
@@ -270,13 +365,12 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     for (std::size_t c = 0; c < chunk_count; ++c) r.chunks[c].bins.resize(tiles);
     r.pool.parallel_for(chunk_count, [&](std::size_t c) {
         r.setup_chunk(r.chunks[c], c * per_chunk, std::min(triangles, (c + 1) * per_chunk), in,
-                      options, tiles_x);
+                      options, volume, tiles_x);
     });
     r.stats.setup_ms = ms_since(setup_start);
     r.stats.input_triangles = triangles;
     r.stats.raster_triangles = 0;
-    for (std::size_t c = 0; c < chunk_count; ++c)
-        r.stats.raster_triangles += r.chunks[c].triangles.size();
+    for (std::size_t c = 0; c < chunk_count; ++c) r.stats.raster_triangles += r.chunks[c].triangles;
 
     const auto raster_start = Clock::now();
     const auto tile_rect = [&](std::size_t tile) {

@@ -4,6 +4,8 @@
 // centre on it belongs to exactly one of them.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <glm/vec3.hpp>
 
@@ -46,6 +48,64 @@ struct SnappedTriangle {
 // The fixed-point coordinate of the centre of pixel `i`.
 inline std::int64_t pixel_centre(int i) {
     return std::int64_t{i} * kSubpixelScale + kSubpixelScale / 2;
+}
+
+// llround(v * 256), without the library call: v * 256 is exact in double, and for |v| within
+// kMaxScreenCoordinate adding one half is exact too, so truncation rounds halves away from zero
+// as llround does.
+inline std::int64_t round_to_subpixel(float v) {
+    const double d = double(v) * double(kSubpixelScale);
+    return static_cast<std::int64_t>(d >= 0.0 ? d + 0.5 : d - 0.5);
+}
+
+// A screen position snapped to fixed point; false when it is outside the range that
+// kMaxScreenCoordinate allows or its depth is not finite (the triangle is then dropped).
+inline bool snap_vertex(const glm::vec3& screen, std::int32_t& x, std::int32_t& y) {
+    if (!(std::abs(screen.x) <= kMaxScreenCoordinate) ||
+        !(std::abs(screen.y) <= kMaxScreenCoordinate) || !std::isfinite(screen.z))
+        return false;
+    x = std::int32_t(round_to_subpixel(screen.x));
+    y = std::int32_t(round_to_subpixel(screen.y));
+    return true;
+}
+
+// The accept/reject decision for three snapped corners: false when the triangle has no area,
+// covers no pixel centre of the width x height viewport's bounding box, or is back-facing and
+// `cull_backfaces` is set. Otherwise fills `out` (all but `source`).
+inline bool accept_snapped(const std::int32_t x[3], const std::int32_t y[3], const float z[3],
+                           int width, int height, bool cull_backfaces, SnappedTriangle& out) {
+    // Twice the signed area; with y down, a triangle that is counter-clockwise in OpenGL's
+    // y-up window (front-facing) comes out negative here.
+    const std::int64_t signed_area2 =
+        std::int64_t(x[1] - x[0]) * (y[2] - y[0]) - std::int64_t(y[1] - y[0]) * (x[2] - x[0]);
+    if (signed_area2 == 0) return false;
+    const bool back_facing = signed_area2 > 0;
+    if (cull_backfaces && back_facing) return false;
+
+    // The first and last pixel centres inside [lo, hi]: centres sit at i * 256 + 128, and an
+    // arithmetic shift right divides by 256 rounding towards minus infinity.
+    constexpr std::int32_t half = std::int32_t(kSubpixelScale / 2);
+    constexpr std::int32_t up = std::int32_t(kSubpixelScale) - 1 - half;
+    const std::int32_t lo_x = std::min(x[0], std::min(x[1], x[2]));
+    const std::int32_t hi_x = std::max(x[0], std::max(x[1], x[2]));
+    const std::int32_t lo_y = std::min(y[0], std::min(y[1], y[2]));
+    const std::int32_t hi_y = std::max(y[0], std::max(y[1], y[2]));
+    const std::int32_t min_x = std::max(0, (lo_x + up) >> kSubpixelBits);
+    const std::int32_t min_y = std::max(0, (lo_y + up) >> kSubpixelBits);
+    const std::int32_t max_x = std::min(width - 1, (hi_x - half) >> kSubpixelBits);
+    const std::int32_t max_y = std::min(height - 1, (hi_y - half) >> kSubpixelBits);
+    if (min_x > max_x || min_y > max_y) return false;
+    for (int i = 0; i < 3; ++i) {
+        out.x[i] = x[i];
+        out.y[i] = y[i];
+        out.z[i] = z[i];
+    }
+    out.min_x = std::int16_t(min_x);
+    out.min_y = std::int16_t(min_y);
+    out.max_x = std::int16_t(max_x);
+    out.max_y = std::int16_t(max_y);
+    out.back_facing = back_facing;
+    return true;
 }
 
 // `screen`: x right and y down in pixels, z window depth in [0, 1]. Returns false (and the
