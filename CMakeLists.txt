@@ -32,6 +32,21 @@ if(BARYON_SANITIZE)
   target_link_options(baryon_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+# Fuzzing (tests/fuzz, tools/fuzz): libFuzzer targets, with every library they use built with
+# ASan, UBSan and coverage instrumentation. Needs clang (CC=clang CXX=clang++) and its runtime
+# (Debian: clang, libclang-rt-dev); configure it in a build folder of its own.
+option(BARYON_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+if(BARYON_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BARYON_FUZZ needs clang: configure with CC=clang CXX=clang++ "
+                        "in a fresh build folder")
+  endif()
+  set(BARYON_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                        -fno-omit-frame-pointer -g)
+  target_compile_options(baryon_flags INTERFACE ${BARYON_FUZZ_FLAGS})
+  target_link_options(baryon_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
 add_library(baryon_raster STATIC
   raster/camera.cpp
   raster/clip.cpp
@@ -100,3 +115,6 @@ if(BARYON_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 add_subdirectory(bench)
+if(BARYON_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

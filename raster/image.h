@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <glm/vec3.hpp>
+#include <span>
+#include <string>
 #include <vector>
 
 namespace baryon::raster {
@@ -34,8 +36,11 @@ inline std::uint8_t to_byte(float v) {
 // Encodes the image as PNG into memory.
 std::vector<std::uint8_t> encode_png(const Image& image);
 
-// Reads a PNG (or any image stb_image reads) as 8-bit RGB. Throws baryon::Error naming the path.
+// Reads a PNG (or any image stb_image reads) as 8-bit RGB. Throws baryon::Error naming the path,
+// also for images wider or taller than kMaxImageDimension (checked before decoding).
 Image read_png(const std::filesystem::path& path);
+// The same for a file already in memory; `where` names it in messages.
+Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where);
 
 // Writes the PNG to a temporary file beside `path` and renames it into place, so a failure never
 // leaves a partial or stale file behind. Throws baryon::Error naming the path.

@@ -271,7 +271,9 @@ class Loader {
 
 void Loader::check_keys(const Json& j, const Where& w,
                         std::initializer_list<const char*> keys) const {
-    for (const auto& [key, value] : j.items()) {
+    for (const auto& item : j.items()) {
+        // A named reference, not a structured binding: clang 14 cannot capture those.
+        const std::string& key = item.key();
         if (is_note(key)) continue;
         if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) !=
             keys.end())

@@ -1,0 +1,134 @@
+// The scene graph's geometry code on any small graph: meshes with any positions and normals,
+// nodes with any matrix or translation / rotation / scale (singular, mirroring, non-affine,
+// NaN, 1e30), shared subtrees and cycles. The graph is flattened and ray cast: single rays
+// (picking), the ray-cast renderer, and the cross-check against the rasterizer that
+// `baryon render --crosscheck` makes. Bad graphs must be refused with a baryon::Error.
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <glm/gtc/quaternion.hpp>
+#include <optional>
+
+#include "fuzz_values.h"
+#include "raster/crosscheck.h"
+#include "raster/error.h"
+#include "raster/rasterizer.h"
+#include "scenegraph/flatten.h"
+#include "scenegraph/raycast.h"
+#include "scenegraph/raycast_renderer.h"
+#include "scenegraph/scene.h"
+
+namespace {
+
+using baryon::fuzz::any_float;
+using baryon::fuzz::any_vec3;
+using namespace baryon::scene;
+
+Mesh any_mesh(FuzzedDataProvider& in) {
+    Mesh mesh;
+    const std::size_t vertices = in.ConsumeIntegralInRange<std::size_t>(0, 16);
+    const std::size_t triangles = in.ConsumeIntegralInRange<std::size_t>(0, 16);
+    for (std::size_t i = 0; i < vertices; ++i) mesh.positions.push_back(any_vec3(in));
+    if (in.ConsumeBool())
+        for (std::size_t i = 0; i < vertices; ++i) mesh.normals.push_back(any_vec3(in));
+    const bool wild = in.ConsumeProbability<float>() < 0.05f;
+    for (std::size_t t = 0; t < triangles; ++t) {
+        glm::uvec3 tri;
+        for (int k = 0; k < 3; ++k) {
+            const auto index = in.ConsumeIntegral<std::uint32_t>();
+            tri[k] = wild || vertices == 0 ? index : index % vertices;
+        }
+        mesh.triangles.push_back(tri);
+    }
+    mesh.material = in.ConsumeIntegralInRange<std::uint32_t>(0, 2);
+    return mesh;
+}
+
+LocalTransform any_transform(FuzzedDataProvider& in) {
+    switch (in.ConsumeIntegralInRange<int>(0, 2)) {
+        case 0:
+            return {};
+        case 1: {
+            glm::mat4 m(1.0f);
+            const int entries = in.ConsumeIntegralInRange<int>(0, 16);
+            for (int e = 0; e < entries; ++e)
+                m[in.ConsumeIntegralInRange<int>(0, 3)][in.ConsumeIntegralInRange<int>(0, 3)] =
+                    any_float(in);
+            return LocalTransform::from_matrix(m);
+        }
+        default: {
+            const glm::vec3 t = any_vec3(in);
+            const float w = any_float(in);
+            const glm::vec3 axis = any_vec3(in);
+            return LocalTransform::from_trs(t, glm::quat(w, axis.x, axis.y, axis.z), any_vec3(in));
+        }
+    }
+}
+
+Scene any_scene(FuzzedDataProvider& in) {
+    Scene scene;
+    const std::size_t meshes = in.ConsumeIntegralInRange<std::size_t>(1, 3);
+    for (std::size_t m = 0; m < meshes; ++m) scene.meshes.push_back(any_mesh(in));
+    scene.materials.resize(in.ConsumeIntegralInRange<std::size_t>(0, 2));
+    const std::size_t nodes = in.ConsumeIntegralInRange<std::size_t>(1, 6);
+    scene.nodes.resize(nodes);
+    for (std::size_t n = 0; n < nodes; ++n) {
+        Node& node = scene.nodes[n];
+        node.name = "n" + std::to_string(n);
+        node.local = any_transform(in);
+        // Children mostly later nodes (a tree or a DAG), sometimes any node (maybe a cycle).
+        const int children = in.ConsumeIntegralInRange<int>(0, 3);
+        for (int c = 0; c < children; ++c) {
+            const auto child = in.ConsumeIntegralInRange<std::uint32_t>(0, nodes);
+            if (in.ConsumeProbability<float>() < 0.05f || child > n) node.children.push_back(child);
+        }
+        const int instances = in.ConsumeIntegralInRange<int>(0, 2);
+        for (int i = 0; i < instances; ++i)
+            node.meshes.push_back(in.ConsumeIntegralInRange<std::uint32_t>(0, meshes));
+    }
+    scene.roots.push_back(0);
+    if (nodes > 1 && in.ConsumeBool())
+        scene.roots.push_back(in.ConsumeIntegralInRange<NodeId>(1, nodes));
+    return scene;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    FuzzedDataProvider in(data, size);
+    const Scene scene = any_scene(in);
+    const baryon::raster::Camera camera = baryon::fuzz::any_camera(in);
+    const baryon::raster::Lighting lighting = baryon::fuzz::any_lighting(in);
+    baryon::raster::RenderOptions options = baryon::fuzz::any_options(in);
+    options.threads = 1;
+    try {
+        const Flattened flat = flatten(scene);
+        const RaycastScene rays(scene);
+
+        // Picking: a few rays, anywhere.
+        for (int r = in.ConsumeIntegralInRange<int>(0, 3); r > 0; --r) {
+            Ray ray;
+            ray.origin = any_vec3(in);
+            ray.direction = any_vec3(in);
+            ray.t_min = in.ConsumeBool() ? 0.0f : any_float(in);
+            ray.t_max = in.ConsumeBool() ? INFINITY : any_float(in);
+            const std::optional<Hit> hit = rays.raycast(ray);
+            if (hit && hit->object >= rays.instance_count()) std::abort();
+            (void)rays.raycast_all(ray);
+        }
+        if (in.ConsumeBool()) {
+            const float px = any_float(in);
+            (void)rays.raycast(pixel_ray(camera, options.width, options.height, px, any_float(in)));
+        }
+
+        baryon::raster::Image traced;
+        baryon::raster::VisibilityBuffer traced_vis;
+        render_raycast(rays, flat, camera, lighting, options, traced, traced_vis);
+        static baryon::raster::Renderer renderer(1);
+        baryon::raster::Image image;
+        renderer.render(flat.soup, camera, lighting, options, image);
+        (void)baryon::raster::crosscheck(renderer.visibility(), traced_vis, flat.soup, camera);
+    } catch (const baryon::Error&) {
+    }
+    return 0;
+}

@@ -1,0 +1,34 @@
+// One libFuzzer target per scene format, from this one file: BARYON_FUZZ_EXTENSION (".obj",
+// ".gltf", ".glb" or ".json") names the file the input is written to, and so the loader that
+// load_scene() picks, exactly as `baryon render FILE` does. A scene that loads is flattened,
+// as every render does next; either step may refuse the input with a baryon::Error, nothing
+// else may happen.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fuzz_support.h"
+#include "raster/error.h"
+#include "scenegraph/flatten.h"
+#include "scenegraph/io/load.h"
+
+#ifndef BARYON_FUZZ_EXTENSION
+#error "BARYON_FUZZ_EXTENSION must name the scene file's extension"
+#endif
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const auto& dir = baryon::fuzz::scratch();
+    const auto file = dir.write(std::string("input") + BARYON_FUZZ_EXTENSION,
+                                std::string_view(reinterpret_cast<const char*>(data), size));
+    std::vector<std::string> warnings;
+    try {
+        const baryon::scene::Scene scene = baryon::scene::load_scene(file, {}, &warnings);
+        const baryon::scene::Flattened flat = baryon::scene::flatten(scene);
+        baryon::raster::validate(flat.soup);
+    } catch (const baryon::Error&) {
+        // A clear refusal is a correct answer to a broken file.
+    }
+    return 0;
+}
