@@ -11,6 +11,7 @@
 #include "raster/error.h"
 #include "raster/panels.h"
 #include "raster/rasterizer.h"
+#include "scenegraph/builtin_scenes.h"
 #include "scenegraph/raycast.h"
 #include "scenegraph/raycast_renderer.h"
 
@@ -137,6 +138,25 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
     return r;
 }
 
+// Where --reference writes the difference image: OUT.diff.png beside OUT.png.
+std::filesystem::path reference_diff_path(const std::filesystem::path& output) {
+    std::filesystem::path diff = output;
+    diff.replace_extension(".diff.png");
+    return diff;
+}
+
+// Throws when `output` names one of `inputs` (the same file by any path, or the same path).
+void refuse_overwrite(const std::filesystem::path& output,
+                      const std::vector<std::filesystem::path>& inputs, const std::string& what) {
+    for (const std::filesystem::path& input : inputs) {
+        std::error_code ec;
+        if (output.lexically_normal() == input.lexically_normal() ||
+            (std::filesystem::exists(output, ec) && std::filesystem::equivalent(input, output, ec)))
+            throw Error(output.string() + ": refusing to write " + what + " over the input " +
+                        input.string());
+    }
+}
+
 // The golden check of `--reference`: 0 when the render matches, 1 (with the difference image
 // written beside the output) when it does not.
 int check_reference(const raster::Image& image, const std::filesystem::path& golden,
@@ -144,8 +164,7 @@ int check_reference(const raster::Image& image, const std::filesystem::path& gol
     const raster::Image expected = raster::read_png(golden);
     const raster::ImageDifference d = raster::compare(expected, image, threshold);
     if (raster::within(d, raster::Tolerance{threshold, {}, {}})) return 0;
-    std::filesystem::path diff = output;
-    diff.replace_extension(".diff.png");
+    const std::filesystem::path diff = reference_diff_path(output);
     raster::write_png(raster::difference_image(expected, image, threshold), diff);
     std::fprintf(stderr,
                  "baryon: %s differs from %s: %zu pixels (%.3f%%) over %.4f, largest difference "
@@ -157,7 +176,8 @@ int check_reference(const raster::Image& image, const std::filesystem::path& gol
 
 // --crosscheck: both renderers, then the per-pixel comparison; the disagreement image is the
 // output.
-int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const RenderRequest& r) {
+int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const RenderRequest& r,
+                   raster::PngOutput& output) {
     raster::Image raster_image, ray_image;
     renderer.render(p.flat.soup, p.camera, p.lighting, p.options, raster_image);
     const scene::RaycastScene rays(p.scene);
@@ -168,7 +188,7 @@ int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const Ren
     scene::render_raycast(rays, p.flat, p.camera, p.lighting, p.options, ray_image, ray_visibility);
     const raster::Crosscheck c =
         raster::crosscheck(renderer.visibility(), ray_visibility, p.flat.soup, p.camera);
-    raster::write_png(c.disagreement, r.output);
+    output.commit(c.disagreement);
     const bool pass = c.agreement >= r.crosscheck_threshold;
     std::printf(
         "crosscheck: %zu covered pixels; same triangle %.4f%% (%zu), same object %.4f%% (%zu); "
@@ -189,12 +209,17 @@ int render_command(const std::vector<std::string>& argv) {
         std::cout << help;
         return 0;
     }
-    if (r.scene.scene_path) {
-        std::error_code ec;
-        if (std::filesystem::exists(r.output, ec) &&
-            std::filesystem::equivalent(*r.scene.scene_path, r.output, ec))
-            throw Error(r.output.string() + ": refusing to write the output over the input");
-    }
+    // Never over an input: the scene, the golden, or (for the difference image) either of them.
+    std::vector<std::filesystem::path> inputs;
+    if (r.scene.scene_path && !scene::is_builtin_scene(r.scene.scene_path->string()))
+        inputs.push_back(*r.scene.scene_path);
+    if (r.reference) inputs.push_back(*r.reference);
+    refuse_overwrite(r.output, inputs, "the output");
+    if (r.reference)
+        refuse_overwrite(reference_diff_path(r.output), inputs, "the difference image");
+    // The output's temporary file is made now, so that an unwritable or missing folder is
+    // reported before the render, and a render that is interrupted leaves nothing behind.
+    raster::PngOutput output(r.output);
     PreparedScene p = prepare(r.scene, r.options);
     for (const std::string& w : p.warnings) std::cerr << "baryon: warning: " << w << '\n';
     const raster::RenderOptions& options = p.options;
@@ -218,7 +243,7 @@ int render_command(const std::vector<std::string>& argv) {
             renderer.render(p.flat.soup, p.camera, p.lighting, o, into);
         }
     };
-    if (r.crosscheck) return run_crosscheck(p, renderer, r);
+    if (r.crosscheck) return run_crosscheck(p, renderer, r, output);
     if (r.compare_shading.empty()) {
         render_one(options, image);
     } else {
@@ -234,7 +259,7 @@ int render_command(const std::vector<std::string>& argv) {
     }
     using Clock = std::chrono::steady_clock;
     const auto png_start = Clock::now();
-    raster::write_png(image, r.output);
+    output.commit(image);
     if (r.stats) {
         const raster::FrameStats& f = renderer.stats();
         std::fprintf(stderr,

@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
         poses.push_back(angles.empty() ? scene::RobotArmPose{}
                                        : scene::RobotArmPose{angles[0], angles[1], angles[2]});
     }
+    // Interrupted during a sequence: the frames written so far stay, the one being written does
+    // not appear at all.
+    raster::remove_partial_outputs_on_signals();
     try {
         raster::Renderer renderer;
         raster::RenderOptions options;
