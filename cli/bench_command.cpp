@@ -92,6 +92,7 @@ int bench_command(const std::vector<std::string>& argv) {
 
     const PreparedScene p = prepare(flags, base);
     raster::Renderer renderer(p.options.threads);
+    renderer.set_keep_visibility(false);  // as `baryon render` draws: the image only
     raster::Image image;
     std::optional<scene::RaycastScene> rays;
     raster::VisibilityBuffer ray_visibility;

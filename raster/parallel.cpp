@@ -4,7 +4,7 @@ namespace baryon::raster {
 
 ThreadPool::ThreadPool(int threads) {
     if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+    for (int i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -18,19 +18,19 @@ ThreadPool::~ThreadPool() {
 
 // Tasks are claimed one at a time under the lock; a task is a whole chunk or tile, so the lock
 // is taken a few hundred times per frame, not per pixel.
-void ThreadPool::run_tasks() {
+void ThreadPool::run_tasks(int worker) {
     std::unique_lock lock(mutex_);
     while (next_ < count_) {
         const std::size_t i = next_++;
         const auto* task = task_;
         lock.unlock();
-        (*task)(i);
+        (*task)(i, worker);
         lock.lock();
         if (--unfinished_ == 0) done_.notify_all();
     }
 }
 
-void ThreadPool::worker_loop() {
+void ThreadPool::worker_loop(int worker) {
     std::size_t seen = 0;
     for (;;) {
         {
@@ -39,14 +39,19 @@ void ThreadPool::worker_loop() {
             if (stopping_) return;
             seen = generation_;
         }
-        run_tasks();
+        run_tasks(worker);
     }
 }
 
 void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::size_t)>& task) {
+    parallel_for_workers(count, [&](std::size_t i, int) { task(i); });
+}
+
+void ThreadPool::parallel_for_workers(std::size_t count,
+                                      const std::function<void(std::size_t, int)>& task) {
     if (count == 0) return;
     if (workers_.empty() || count == 1) {
-        for (std::size_t i = 0; i < count; ++i) task(i);
+        for (std::size_t i = 0; i < count; ++i) task(i, 0);
         return;
     }
     {
@@ -58,7 +63,7 @@ void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::s
         ++generation_;
     }
     wake_.notify_all();
-    run_tasks();
+    run_tasks(0);
     std::unique_lock lock(mutex_);
     done_.wait(lock, [&] { return unfinished_ == 0; });
     task_ = nullptr;

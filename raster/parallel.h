@@ -26,16 +26,19 @@ class ThreadPool {
     // Runs task(i) for every i in [0, count) and returns when all have finished.
     // Tasks must not throw.
     void parallel_for(std::size_t count, const std::function<void(std::size_t)>& task);
+    // The same, also telling each task which thread runs it: task(i, worker) with worker in
+    // [0, size()), so that a task can use scratch memory of its own thread.
+    void parallel_for_workers(std::size_t count, const std::function<void(std::size_t, int)>& task);
 
   private:
-    void worker_loop();
-    void run_tasks();
+    void worker_loop(int worker);
+    void run_tasks(int worker);
 
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_;
     std::condition_variable done_;
-    const std::function<void(std::size_t)>* task_ = nullptr;
+    const std::function<void(std::size_t, int)>* task_ = nullptr;
     std::size_t count_ = 0;
     std::size_t next_ = 0;
     std::size_t unfinished_ = 0;

@@ -13,12 +13,12 @@
 #include "raster/parallel.h"
 #include "raster/setup.h"
 #include "raster/shading.h"
+#include "raster/tile_raster.h"
 
 namespace baryon::raster {
 
 namespace {
 
-constexpr int kTileSize = 64;
 constexpr std::size_t kVertexBlock = 16384;
 constexpr std::size_t kMinChunkTriangles = 4096;
 // How far outside the viewport, in pixels, vertices may lie before the clipper cuts them.
@@ -110,7 +110,9 @@ struct Renderer::Impl {
     explicit Impl(int threads) : pool(threads) {}
 
     ThreadPool pool;
+    bool keep_visibility = true;
     VisibilityBuffer visibility;
+    std::vector<TileBuffer> tile_buffers;  // one per thread
     FrameStats stats;
     const glm::uvec3* soup_triangles = nullptr;
     std::vector<glm::vec4> clip;
@@ -134,10 +136,14 @@ struct Renderer::Impl {
                      const RenderOptions& options, const ClipVolume& volume, int tiles_x);
     bool setup_clipped(Chunk& chunk, std::uint32_t t, unsigned codes, const RenderOptions& options,
                        const ClipVolume& volume, int tiles_x);
-    void rasterize_tile(std::size_t tile, std::size_t chunk_count, int x0, int y0, int x1, int y1);
+    void rasterize_tile(std::size_t tile, std::size_t chunk_count, const glm::ivec4& rect,
+                        TileBuffer& buffer) const;
+    void store_visibility(const TileBuffer& buffer, const glm::ivec4& rect);
+    // Shades [x0, x1) x [y0, y1) from `ids`, the visible triangle of pixel (x0, y0), whose
+    // rows are `stride` apart.
     template <ShadingMode mode, bool wireframe>
-    void shade_tile(const ShadingInputs& in, const RenderOptions& options, int x0, int y0, int x1,
-                    int y1, Image& out) const;
+    void shade_tile(const ShadingInputs& in, const RenderOptions& options, const std::uint32_t* ids,
+                    std::size_t stride, const glm::ivec4& rect, Image& out) const;
 };
 
 void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world,
@@ -224,8 +230,10 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
 }
 
 template <ShadingMode mode, bool wireframe>
-void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& options, int x0,
-                                int y0, int x1, int y1, Image& out) const {
+void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& options,
+                                const std::uint32_t* ids, std::size_t stride,
+                                const glm::ivec4& rect, Image& out) const {
+    const int x0 = rect.x, y0 = rect.y, x1 = rect.z, y1 = rect.w;
     const TriangleSoup& soup = *in.soup;
     const float half_w = 0.5f * float(options.width), half_h = 0.5f * float(options.height);
     const bool vertex_lighting = !vertex_lit.empty();
@@ -238,7 +246,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
         const float ndc_y = 1.0f - (float(y) + 0.5f) / half_h;
         for (int x = x0; x < x1; ++x) {
             std::uint8_t* px = out.at(x, y);
-            const std::uint32_t t = visibility.triangle_at(x, y);
+            const std::uint32_t t = ids[std::size_t(y - y0) * stride + std::size_t(x - x0)];
             if (t == kNoTriangle) {
                 write_color(px, options.background);
                 continue;
@@ -271,35 +279,35 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     }
 }
 
-void Renderer::Impl::rasterize_tile(std::size_t tile, std::size_t chunk_count, int x0, int y0,
-                                    int x1, int y1) {
-    VisibilityBuffer& vis = visibility;
-    const int width = vis.width;
-    for (int y = y0; y < y1; ++y) {
-        const std::size_t row = std::size_t(y) * width;
-        std::fill(vis.depth.begin() + row + x0, vis.depth.begin() + row + x1, INFINITY);
-        std::fill(vis.triangle.begin() + row + x0, vis.triangle.begin() + row + x1, kNoTriangle);
-    }
+void Renderer::Impl::rasterize_tile(std::size_t tile, std::size_t chunk_count,
+                                    const glm::ivec4& rect, TileBuffer& buffer) const {
+    buffer.clear(kNoTriangle);
     // Chunks in order, triangles in order within each: the submission order, whichever thread
     // set them up. With a strict less-than, equal depths keep the earlier triangle.
     for (std::size_t c = 0; c < chunk_count; ++c) {
         for (const SnappedTriangle& snapped : chunks[c].bins[tile]) {
-            const std::uint32_t source = snapped.source;
             ScreenTriangle s;
             expand_triangle(snapped, s);
-            for_each_covered_pixel(s, x0, y0, x1, y1, [&](int x, int y, float z) {
-                const std::size_t p = std::size_t(y) * width + x;
-                if (z < vis.depth[p]) {
-                    vis.depth[p] = z;
-                    vis.triangle[p] = source;
-                }
-            });
+            rasterize_in_tile(s, snapped.source, rect.x, rect.y, rect.z, rect.w, buffer);
         }
+    }
+}
+
+void Renderer::Impl::store_visibility(const TileBuffer& buffer, const glm::ivec4& rect) {
+    for (int y = rect.y; y < rect.w; ++y) {
+        const std::size_t row = std::size_t(y) * visibility.width + rect.x;
+        const int from = (y - rect.y) * kTileSize;
+        std::copy_n(buffer.depth + from, rect.z - rect.x, visibility.depth.begin() + row);
+        std::copy_n(buffer.triangle + from, rect.z - rect.x, visibility.triangle.begin() + row);
     }
 }
 
 Renderer::Renderer(int threads) : impl_(std::make_unique<Impl>(threads)) {}
 Renderer::~Renderer() = default;
+
+void Renderer::set_keep_visibility(bool keep) {
+    impl_->keep_visibility = keep;
+}
 
 const VisibilityBuffer& Renderer::visibility() const {
     return impl_->visibility;
@@ -321,10 +329,14 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     const int width = options.width, height = options.height;
     const std::size_t pixels = std::size_t(width) * height;
     if (out.width != width || out.height != height) out = Image(width, height);
-    r.visibility.width = width;
-    r.visibility.height = height;
-    r.visibility.depth.resize(pixels);
-    r.visibility.triangle.resize(pixels);
+    // The depth view reads the whole frame's visibility before it shades.
+    const bool depth_view = options.shading == ShadingMode::depth;
+    const bool keep_visibility = r.keep_visibility || depth_view;
+    r.visibility.width = keep_visibility ? width : 0;
+    r.visibility.height = keep_visibility ? height : 0;
+    r.visibility.depth.resize(keep_visibility ? pixels : 0);
+    r.visibility.triangle.resize(keep_visibility ? pixels : 0);
+    r.tile_buffers.resize(std::size_t(r.pool.size()));
 
     ShadingInputs in(soup, camera, lighting);
     const Viewport viewport{float(width), float(height)};
@@ -348,9 +360,8 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
         r.vertex_lit.resize(n * 2);
         r.for_each_vertex(n, [&](std::size_t v) {
             const Material& m = in.material_by_id(soup.vertex_materials[v]);
-            const auto vi = static_cast<std::uint32_t>(v);
-            r.vertex_lit[2 * v] = light_vertex(in, vi, m, 1.0f, glm::vec3(0.0f));
-            r.vertex_lit[2 * v + 1] = light_vertex(in, vi, m, -1.0f, glm::vec3(0.0f));
+            light_vertex_two_sided(in, static_cast<std::uint32_t>(v), m, r.vertex_lit[2 * v],
+                                   r.vertex_lit[2 * v + 1]);
         });
     } else if (needs_triangle_lighting(options.shading)) {
         r.lit.resize(triangles * 3);
@@ -387,33 +398,52 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
             if (!r.chunks[c].bins[tile].empty()) return false;
         return true;
     };
-    const auto shade = [&](std::size_t tile) {
-        const glm::ivec4 rect = tile_rect(tile);
-        if (tile_is_empty(tile)) {
-            for (int y = rect.y; y < rect.w; ++y)
-                std::copy_n(background_row, std::size_t(rect.z - rect.x) * 3, out.at(rect.x, y));
-            return;
-        }
+    const auto fill_background = [&](const glm::ivec4& rect) {
+        for (int y = rect.y; y < rect.w; ++y)
+            std::copy_n(background_row, std::size_t(rect.z - rect.x) * 3, out.at(rect.x, y));
+    };
+    const auto shade = [&](const std::uint32_t* ids, std::size_t stride, const glm::ivec4& rect) {
         dispatch(options.shading, [&](auto mode) {
             if (options.wireframe)
-                r.shade_tile<mode.value, true>(in, options, rect.x, rect.y, rect.z, rect.w, out);
+                r.shade_tile<mode.value, true>(in, options, ids, stride, rect, out);
             else
-                r.shade_tile<mode.value, false>(in, options, rect.x, rect.y, rect.z, rect.w, out);
+                r.shade_tile<mode.value, false>(in, options, ids, stride, rect, out);
         });
     };
-    if (options.shading == ShadingMode::depth) {
+    // Rasterizes a tile into its thread's tile buffer, and keeps it in the frame's visibility
+    // buffer when that is wanted; false for a tile no triangle touches.
+    const auto rasterize = [&](std::size_t tile, const glm::ivec4& rect, TileBuffer& buffer) {
+        if (tile_is_empty(tile)) {
+            if (keep_visibility) {
+                buffer.clear(kNoTriangle);
+                r.store_visibility(buffer, rect);
+            }
+            return false;
+        }
+        r.rasterize_tile(tile, chunk_count, rect, buffer);
+        if (keep_visibility) r.store_visibility(buffer, rect);
+        return true;
+    };
+    if (depth_view) {
         // The depth view needs the visible depth range before it shades anything.
-        r.pool.parallel_for(tiles, [&](std::size_t tile) {
-            const glm::ivec4 rect = tile_rect(tile);
-            r.rasterize_tile(tile, chunk_count, rect.x, rect.y, rect.z, rect.w);
+        r.pool.parallel_for_workers(tiles, [&](std::size_t tile, int worker) {
+            rasterize(tile, tile_rect(tile), r.tile_buffers[std::size_t(worker)]);
         });
         visible_depth_range(r.visibility, camera, in.depth_near, in.depth_far);
-        r.pool.parallel_for(tiles, shade);
-    } else {
         r.pool.parallel_for(tiles, [&](std::size_t tile) {
             const glm::ivec4 rect = tile_rect(tile);
-            r.rasterize_tile(tile, chunk_count, rect.x, rect.y, rect.z, rect.w);
-            shade(tile);
+            if (tile_is_empty(tile)) return fill_background(rect);
+            shade(&r.visibility.triangle[std::size_t(rect.y) * width + rect.x], std::size_t(width),
+                  rect);
+        });
+    } else {
+        r.pool.parallel_for_workers(tiles, [&](std::size_t tile, int worker) {
+            const glm::ivec4 rect = tile_rect(tile);
+            TileBuffer& buffer = r.tile_buffers[std::size_t(worker)];
+            if (rasterize(tile, rect, buffer))
+                shade(buffer.triangle, kTileSize, rect);
+            else
+                fill_background(rect);
         });
     }
     r.stats.raster_shade_ms = ms_since(raster_start);

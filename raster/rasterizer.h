@@ -56,7 +56,10 @@ class Renderer {
     void render(const TriangleSoup& soup, const Camera& camera, const Lighting& lighting,
                 const RenderOptions& options, Image& out);
 
-    // The visibility buffer of the last frame.
+    // The visibility buffer of the last frame. Keeping it costs a write of 8 bytes per pixel;
+    // with set_keep_visibility(false) the tiles are drawn in cache-sized buffers only and
+    // visibility() is empty (0 x 0) after frames other than the depth view. Kept by default.
+    void set_keep_visibility(bool keep);
     const VisibilityBuffer& visibility() const;
     const FrameStats& stats() const;
     int threads() const;

@@ -89,6 +89,15 @@ inline glm::vec3 light_vertex(const ShadingInputs& in, std::uint32_t v, const Ma
                        in.lighting);
 }
 
+// light_vertex() from the front and from behind at once (no geometric normal needed: the soup
+// has rendering normals).
+inline void light_vertex_two_sided(const ShadingInputs& in, std::uint32_t v, const Material& m,
+                                   glm::vec3& front, glm::vec3& back) {
+    const TriangleSoup& soup = *in.soup;
+    blinn_phong_two_sided(m, m.base_color * in.vertex_color(v), soup.normals[v],
+                          in.to_eye(soup.positions[v]), in.lighting, front, back);
+}
+
 // The colour of triangle t at barycentric coordinates b. `corners` is light_triangle()'s result
 // for flat and Gouraud, unused otherwise.
 template <ShadingMode mode>

@@ -1,0 +1,121 @@
+#include "raster/tile_raster.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+
+namespace baryon::raster {
+
+namespace {
+
+constexpr int kBlock = 8;  // block edge in pixels, and the lanes of one row
+
+using Lanes = std::int32_t __attribute__((vector_size(kBlock * sizeof(std::int32_t))));
+using Floats = float __attribute__((vector_size(kBlock * sizeof(float))));
+
+// An edge crossing an 8 x 8 block takes both signs there, so its values in the block are bounded
+// by its spread across the block, (|A| + |B|) * 7 with A, B its steps per pixel. Below this
+// slope (|a| + |b| in sub-pixel units, about 4096 pixels of edge) that spread fits in 32 bits
+// and the vector lanes are exact; steeper edges are drawn by the reference loop.
+constexpr std::int64_t kMaxVectorSlope = std::int64_t{1} << 20;
+static_assert(kMaxVectorSlope * kSubpixelScale * (kBlock - 1) < (std::int64_t{1} << 31));
+
+// The triangle's pixel box in tile coordinates, [lx0, lx1] x [ly0, ly1] inclusive, walked in
+// blocks of 8 x 8. Compiled twice, for AVX2 and for baseline x86-64; the loader picks one.
+__attribute__((target_clones("avx2", "default"))) void rasterize_blocks(const ScreenTriangle& t,
+                                                                        std::uint32_t id, int x0,
+                                                                        int y0, int lx0, int ly0,
+                                                                        int lx1, int ly1,
+                                                                        TileBuffer& tile) {
+    const Lanes lane = {0, 1, 2, 3, 4, 5, 6, 7};
+    std::int64_t step_x[3], step_y[3];
+    for (int k = 0; k < 3; ++k) {
+        step_x[k] = t.edge[k].a * kSubpixelScale;
+        step_y[k] = t.edge[k].b * kSubpixelScale;
+    }
+    for (int by = ly0; by <= ly1; by += kBlock) {
+        const int row_end = std::min(by + kBlock - 1, ly1);
+        for (int bx = lx0; bx <= lx1; bx += kBlock) {
+            // The block's window of eight columns stays inside the tile; lanes left of bx were
+            // done by the previous block and are masked off, as are those right of the box.
+            const int ox = std::min(bx, kTileSize - kBlock);
+            const Lanes column = ox + lane;
+            const Lanes in_box = (column >= bx) & (column <= lx1);
+
+            // Classify the window against each edge by its corners' values.
+            std::int64_t origin[3];
+            bool partial[3];
+            bool outside = false;
+            for (int k = 0; k < 3; ++k) {
+                origin[k] = t.edge[k].at(pixel_centre(x0 + ox), pixel_centre(y0 + by));
+                const std::int64_t dx = step_x[k] * (kBlock - 1), dy = step_y[k] * (kBlock - 1);
+                const std::int64_t high =
+                    origin[k] + std::max<std::int64_t>(dx, 0) + std::max<std::int64_t>(dy, 0);
+                const std::int64_t low =
+                    origin[k] + std::min<std::int64_t>(dx, 0) + std::min<std::int64_t>(dy, 0);
+                outside |= high < 0;
+                partial[k] = low < 0;
+            }
+            if (outside) continue;
+
+            for (int y = by; y <= row_end; ++y) {
+                Lanes covered = in_box;
+                for (int k = 0; k < 3; ++k) {
+                    if (!partial[k]) continue;
+                    const auto row = std::int32_t(origin[k] + step_y[k] * (y - by));
+                    covered &= (row + std::int32_t(step_x[k]) * lane) >= 0;
+                }
+                const int image_y = y0 + y;
+                const float z_row = t.z_origin + t.z_dy * float(image_y - t.min_y);
+                const Floats offset = __builtin_convertvector(x0 + column - t.min_x, Floats);
+                const Floats z = z_row + t.z_dx * offset;
+                float* depth = tile.depth + y * kTileSize + ox;
+                std::uint32_t* ids = tile.triangle + y * kTileSize + ox;
+                Floats old_depth;
+                Lanes old_ids;
+                std::memcpy(&old_depth, depth, sizeof old_depth);
+                std::memcpy(&old_ids, ids, sizeof old_ids);
+                const Lanes nearer = covered & (z < old_depth);
+                const Floats new_depth = nearer ? z : old_depth;
+                const Lanes new_ids = nearer ? Lanes{} + std::int32_t(id) : old_ids;
+                std::memcpy(depth, &new_depth, sizeof new_depth);
+                std::memcpy(ids, &new_ids, sizeof new_ids);
+            }
+        }
+    }
+}
+
+}  // namespace
+
+void TileBuffer::clear(std::uint32_t none) {
+    std::fill_n(depth, kTileSize * kTileSize, INFINITY);
+    std::fill_n(triangle, kTileSize * kTileSize, none);
+}
+
+void rasterize_in_tile_reference(const ScreenTriangle& t, std::uint32_t id, int x0, int y0, int x1,
+                                 int y1, TileBuffer& tile) {
+    for_each_covered_pixel(t, x0, y0, x1, y1, [&](int x, int y, float z) {
+        const int p = (y - y0) * kTileSize + (x - x0);
+        if (z < tile.depth[p]) {
+            tile.depth[p] = z;
+            tile.triangle[p] = id;
+        }
+    });
+}
+
+void rasterize_in_tile(const ScreenTriangle& t, std::uint32_t id, int x0, int y0, int x1, int y1,
+                       TileBuffer& tile) {
+    const int bx0 = std::max(x0, t.min_x), by0 = std::max(y0, t.min_y);
+    const int bx1 = std::min(x1 - 1, t.max_x), by1 = std::min(y1 - 1, t.max_y);
+    if (bx0 > bx1 || by0 > by1) return;
+    for (const EdgeFunction& e : t.edge) {
+        if (std::abs(e.a) + std::abs(e.b) >= kMaxVectorSlope) {
+            rasterize_in_tile_reference(t, id, x0, y0, x1, y1, tile);
+            return;
+        }
+    }
+    rasterize_blocks(t, id, x0, y0, bx0 - x0, by0 - y0, bx1 - x0, by1 - y0, tile);
+}
+
+}  // namespace baryon::raster

@@ -1,0 +1,130 @@
+// The fast paths against their references: the block-and-SIMD tile rasterizer against the
+// one-pixel-at-a-time loop, two-sided vertex lighting against two one-sided calls, and a frame
+// drawn without keeping the visibility buffer against one that keeps it.
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <random>
+
+#include "golden_scenes.h"
+#include "raster/lighting.h"
+#include "raster/rasterizer.h"
+#include "raster/tile_raster.h"
+
+using namespace baryon;
+using namespace baryon::raster;
+
+namespace {
+
+// Draws the same triangles into two tile buffers, by the fast path and by the reference.
+struct TilePair {
+    TileBuffer fast, reference;
+    int x0, y0, x1, y1;
+    TilePair(int x0_, int y0_, int x1_, int y1_) : x0(x0_), y0(y0_), x1(x1_), y1(y1_) {
+        fast.clear(kNoTriangle);
+        reference.clear(kNoTriangle);
+    }
+    void draw(const glm::vec3 screen[3], std::uint32_t id, int width, int height) {
+        ScreenTriangle t;
+        if (!setup_triangle(screen, width, height, false, t)) return;
+        rasterize_in_tile(t, id, x0, y0, x1, y1, fast);
+        rasterize_in_tile_reference(t, id, x0, y0, x1, y1, reference);
+    }
+    bool identical() const {
+        return std::memcmp(fast.triangle, reference.triangle, sizeof fast.triangle) == 0 &&
+               std::memcmp(fast.depth, reference.depth, sizeof fast.depth) == 0;
+    }
+    int covered() const {
+        int n = 0;
+        for (std::uint32_t id : fast.triangle) n += id != kNoTriangle;
+        return n;
+    }
+};
+
+}  // namespace
+
+TEST_CASE("the block rasterizer matches the reference pixel for pixel, depth for depth") {
+    std::mt19937 rng(20261213);
+    // Triangles of every size class: sub-pixel, a few pixels, tile-sized, larger than the tile,
+    // and long slivers; the tile is a full one and a cut-off one at the image's corner.
+    const float scales[] = {0.7f, 3.0f, 12.0f, 40.0f, 150.0f, 3000.0f};
+    const glm::ivec4 tiles[] = {{64, 64, 128, 128}, {192, 128, 200, 135}};
+    const int width = 200, height = 135;
+    int total_covered = 0;
+    for (const glm::ivec4& tile : tiles) {
+        for (const float scale : scales) {
+            TilePair pair(tile.x, tile.y, tile.z, tile.w);
+            std::uniform_real_distribution<float> centre_x(float(tile.x) - 8, float(tile.z) + 8);
+            std::uniform_real_distribution<float> centre_y(float(tile.y) - 8, float(tile.w) + 8);
+            std::uniform_real_distribution<float> offset(-scale, scale);
+            std::uniform_real_distribution<float> depth(0.0f, 1.0f);
+            for (std::uint32_t id = 0; id < 300; ++id) {
+                const glm::vec2 c(centre_x(rng), centre_y(rng));
+                glm::vec3 screen[3];
+                for (auto& v : screen)
+                    v = glm::vec3(c.x + offset(rng), c.y + offset(rng), depth(rng));
+                if (id % 7 == 0) screen[2] = glm::vec3(glm::vec2(screen[0]) + 1e-3f, depth(rng));
+                pair.draw(screen, id, width, height);
+            }
+            CAPTURE(scale);
+            CHECK(pair.identical());
+            total_covered += pair.covered();
+        }
+    }
+    CHECK(total_covered > 1000);  // the comparison saw real coverage
+}
+
+TEST_CASE("steep edges beyond the vector range fall back to the reference and still match") {
+    TilePair pair(0, 0, 64, 64);
+    // Edges spanning thousands of pixels (the guard band allows them) take the 64-bit loop.
+    const glm::vec3 a[3] = {
+        {-8000.0f, -7000.5f, 0.5f}, {9000.25f, 30.0f, 0.25f}, {10.0f, 9000.0f, 0.75f}};
+    const glm::vec3 b[3] = {{32.3f, -9000.0f, 0.1f}, {33.1f, 9000.0f, 0.1f}, {40.0f, 10.0f, 0.1f}};
+    pair.draw(a, 1, 64, 64);
+    pair.draw(b, 2, 64, 64);
+    CHECK(pair.identical());
+    CHECK(pair.covered() == 64 * 64);
+}
+
+TEST_CASE("two-sided lighting equals lighting each side alone, bit for bit") {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    Lighting lighting;
+    lighting.lights = {{{0.4f, 0.8f, 0.45f}, {1.0f, 0.9f, 0.8f}},
+                       {{-0.7f, 0.1f, -0.2f}, {0.3f, 0.3f, 0.6f}}};
+    lighting = normalized(lighting);
+    Material m;
+    m.specular = 0.6f;
+    m.shininess = 37.0f;
+    for (int i = 0; i < 2000; ++i) {
+        const glm::vec3 n = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+        const glm::vec3 v = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+        const glm::vec3 albedo(0.5f + 0.5f * u(rng), 0.7f, 0.2f);
+        glm::vec3 front, back;
+        blinn_phong_two_sided(m, albedo, n, v, lighting, front, back);
+        const glm::vec3 expect_front = blinn_phong(m, albedo, n, v, lighting);
+        const glm::vec3 expect_back = blinn_phong(m, albedo, -n, v, lighting);
+        REQUIRE(std::memcmp(&front, &expect_front, sizeof front) == 0);
+        REQUIRE(std::memcmp(&back, &expect_back, sizeof back) == 0);
+    }
+}
+
+TEST_CASE("a frame drawn without keeping visibility is the same image") {
+    const test::GoldenScene g = test::default_scene();
+    RenderOptions options;
+    options.width = 211;
+    options.height = 157;
+    options.threads = 2;
+    for (const ShadingMode mode : {ShadingMode::gouraud, ShadingMode::phong, ShadingMode::depth}) {
+        options.shading = mode;
+        Renderer keeping(2), streaming(2);
+        streaming.set_keep_visibility(false);
+        Image a, b;
+        keeping.render(g.soup, g.camera, g.lighting, options, a);
+        streaming.render(g.soup, g.camera, g.lighting, options, b);
+        CHECK(a.pixels == b.pixels);
+        CHECK(keeping.visibility().width == options.width);
+        // The depth view needs the whole frame's visibility, so it is kept there regardless.
+        CHECK((streaming.visibility().width == 0) == (mode != ShadingMode::depth));
+    }
+}
