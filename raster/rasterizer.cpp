@@ -121,6 +121,7 @@ struct Renderer::Impl {
     std::vector<glm::vec3> lit;             // flat and gouraud: three lit corners per triangle
     std::vector<glm::vec3> vertex_lit;      // gouraud, when the soup allows: front, back per vertex
     std::vector<std::uint8_t> back_facing;  // per soup triangle, from its screen orientation
+    std::vector<float> column_ndc;          // per pixel column, its centre's x in NDC
 
     // f(v) for every vertex index in [0, n), in blocks spread over the pool.
     template <class F>
@@ -236,6 +237,8 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     const int x0 = rect.x, y0 = rect.y, x1 = rect.z, y1 = rect.w;
     const TriangleSoup& soup = *in.soup;
     const float half_w = 0.5f * float(options.width), half_h = 0.5f * float(options.height);
+    std::uint8_t background[3];
+    write_color(background, options.background);
     const bool vertex_lighting = !vertex_lit.empty();
     // Neighbouring pixels mostly show the same triangle: its edges and lit corners are kept.
     std::uint32_t current = kNoTriangle;
@@ -248,7 +251,9 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
             std::uint8_t* px = out.at(x, y);
             const std::uint32_t t = ids[std::size_t(y - y0) * stride + std::size_t(x - x0)];
             if (t == kNoTriangle) {
-                write_color(px, options.background);
+                px[0] = background[0];
+                px[1] = background[1];
+                px[2] = background[2];
                 continue;
             }
             if constexpr (mode == ShadingMode::flat && !wireframe) {
@@ -269,7 +274,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                     }
                 }
             }
-            const glm::vec3 q((float(x) + 0.5f) / half_w - 1.0f, ndc_y, 1.0f);
+            const glm::vec3 q(column_ndc[std::size_t(x)], ndc_y, 1.0f);
             const glm::vec3 b = perspective_barycentric(edges, q);
             glm::vec3 color = shade<mode>(in, t, b, back_facing[t], corners);
             if constexpr (wireframe)
@@ -366,6 +371,9 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     } else if (needs_triangle_lighting(options.shading)) {
         r.lit.resize(triangles * 3);
     }
+    r.column_ndc.resize(std::size_t(width));
+    for (int x = 0; x < width; ++x)
+        r.column_ndc[std::size_t(x)] = (float(x) + 0.5f) / (0.5f * float(width)) - 1.0f;
     const int tiles_x = (width + kTileSize - 1) / kTileSize;
     const int tiles_y = (height + kTileSize - 1) / kTileSize;
     const std::size_t tiles = std::size_t(tiles_x) * tiles_y;
