@@ -1,5 +1,6 @@
 #include "cli/args.h"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -40,6 +41,29 @@ glm::vec3 parse_vec3(const std::string& flag, const std::string& text) {
     if (parts.size() != 3) throw UsageError(flag + ": expected X,Y,Z, got '" + text + "'");
     return glm::vec3(parse_float(flag, parts[0]), parse_float(flag, parts[1]),
                      parse_float(flag, parts[2]));
+}
+
+std::uint64_t parse_bytes(const std::string& flag, const std::string& text) {
+    const auto bad = [&] {
+        return UsageError(flag + ": '" + text +
+                          "' is not a size in bytes (a number, optionally with K, M, G or T: 4G)");
+    };
+    double value = 0.0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (text.empty() || ec != std::errc()) throw bad();
+    std::string unit(ptr, end);
+    if (unit.size() == 3 && unit.substr(1) == "iB") unit.resize(1);  // GiB
+    if (unit.size() == 2 && unit[1] == 'B') unit.resize(1);          // GB, taken as GiB
+    const std::string units = "KMGT";
+    double scale = 1.0;
+    if (unit.size() == 1 && units.find(char(std::toupper(unit[0]))) != std::string::npos)
+        scale = std::ldexp(1.0, 10 * int(1 + units.find(char(std::toupper(unit[0])))));
+    else if (!unit.empty())
+        throw bad();
+    const double bytes = value * scale;
+    if (!(bytes >= 1.0) || bytes >= 1.8e19) throw bad();
+    return static_cast<std::uint64_t>(bytes);
 }
 
 void parse_size(const std::string& flag, const std::string& text, int max, int& width,

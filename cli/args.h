@@ -3,6 +3,7 @@
 // "--flag=value". Anything malformed throws UsageError, which the CLI turns into exit code 2.
 #pragma once
 
+#include <cstdint>
 #include <glm/vec3.hpp>
 #include <optional>
 #include <stdexcept>
@@ -19,6 +20,8 @@ class UsageError : public std::runtime_error {
 float parse_float(const std::string& flag, const std::string& text);
 int parse_int(const std::string& flag, const std::string& text);
 glm::vec3 parse_vec3(const std::string& flag, const std::string& text);
+// A number of bytes: "4G", "512M", "1.5GiB", "65536" (K, M, G, T: powers of 1024), above 0.
+std::uint64_t parse_bytes(const std::string& flag, const std::string& text);
 // "WxH", both in 1..max.
 void parse_size(const std::string& flag, const std::string& text, int max, int& width, int& height);
 

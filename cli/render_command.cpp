@@ -220,7 +220,7 @@ int render_command(const std::vector<std::string>& argv) {
     // The output's temporary file is made now, so that an unwritable or missing folder is
     // reported before the render, and a render that is interrupted leaves nothing behind.
     raster::PngOutput output(r.output);
-    PreparedScene p = prepare(r.scene, r.options);
+    PreparedScene p = prepare(r.scene, r.options, std::max<int>(1, int(r.compare_shading.size())));
     for (const std::string& w : p.warnings) std::cerr << "baryon: warning: " << w << '\n';
     const raster::RenderOptions& options = p.options;
     if (!r.compare_shading.empty() &&

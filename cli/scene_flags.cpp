@@ -29,6 +29,8 @@ const char* const kSceneFlagsHelp =
   --specular S            specular strength for every material
   --shininess N           Blinn-Phong exponent for every material
   --arm YAW,SHOULDER,ELBOW  joint angles in degrees for the built-in robot arm
+  --memory-limit SIZE     memory the image and the flattened scene may need, e.g. 2G or 512M
+                          (default: half of the physical memory); larger ones are refused
 )";
 
 namespace {
@@ -92,6 +94,8 @@ bool parse_scene_flag(const std::string& flag, Args& args, SceneFlags& f) {
         f.materials.specular = non_negative(flag, parse_float(flag, args.value(flag)));
     } else if (flag == "--shininess") {
         f.materials.shininess = non_negative(flag, parse_float(flag, args.value(flag)));
+    } else if (flag == "--memory-limit") {
+        f.memory_limit = parse_bytes(flag, args.value(flag));
     } else if (flag == "--arm") {
         const glm::vec3 a = parse_vec3(flag, args.value(flag));
         f.pose = scene::RobotArmPose{a.x, a.y, a.z};
@@ -136,7 +140,18 @@ const scene::CameraNode& find_camera(const scene::Scene& s, const std::string& w
 
 }  // namespace
 
-PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base) {
+namespace {
+std::uint64_t image_memory_for(int width, int height, int panels) {
+    // Panels side by side: each panel's own image, then the composed one and its PNG.
+    const std::uint64_t one = raster::image_memory(width, height);
+    if (panels <= 1) return one;
+    return one * std::uint64_t(panels) +
+           std::uint64_t(width) * std::uint64_t(height) * 3u * std::uint64_t(panels);
+}
+
+}  // namespace
+
+PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base, int panels) {
     using Clock = std::chrono::steady_clock;
     const auto ms_since = [](Clock::time_point t) {
         return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
@@ -152,8 +167,43 @@ PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base) {
         p.scene = scene::make_default_scene(f.pose.value_or(scene::RobotArmPose{}));
     p.load_ms = ms_since(load_start);
 
+    p.options = base;
+    const scene::RenderDefaults& d = p.scene.defaults;
+    p.options.width = f.width.value_or(d.width.value_or(base.width));
+    p.options.height = f.height.value_or(d.height.value_or(base.height));
+    p.options.shading = f.shading.value_or(d.shading.value_or(base.shading));
+    p.options.background = f.background.value_or(d.background.value_or(base.background));
+    const scene::CameraNode* camera_node =
+        f.camera_node ? &find_camera(p.scene, *f.camera_node, file) : nullptr;
+    // A camera that asks for an aspect ratio gets it when the size was not given.
+    if (camera_node && camera_node->aspect && !f.height && !d.height && *camera_node->aspect > 0.0f)
+        p.options.height =
+            std::clamp(int(std::lround(float(p.options.width) / *camera_node->aspect)), 1,
+                       raster::kMaxImageDimension);
+
+    // The image first, before anything is allocated for the scene: all of it must fit.
+    const std::uint64_t limit = raster::resolve_memory_limit(f.memory_limit.value_or(0));
+    p.options.memory_limit = limit;
+    const std::uint64_t image_bytes = image_memory_for(p.options.width, p.options.height, panels);
+    if (image_bytes > limit) {
+        const std::string size = std::to_string(p.options.width) + "x" +
+                                 std::to_string(p.options.height) +
+                                 (panels > 1 ? " (" + std::to_string(panels) + " panels)" : "");
+        const std::string need = " needs about " + raster::format_bytes(image_bytes) +
+                                 " of memory, more than the limit of " +
+                                 raster::format_bytes(limit) + " (--memory-limit)";
+        if (f.width) throw UsageError("--size " + size + need);
+        throw Error(file + ": the image size " + size + " it asks for" + need);
+    }
     const auto flatten_start = Clock::now();
-    p.flat = scene::flatten(p.scene);
+    try {
+        p.flat = scene::flatten(p.scene, limit - image_bytes);
+    } catch (const Error& e) {
+        // flatten() speaks of "scene: ..."; the user knows it by its file.
+        std::string message = e.what();
+        if (message.rfind("scene: ", 0) == 0) message.erase(0, 7);
+        throw Error(file + ": " + message);
+    }
     p.flatten_ms = ms_since(flatten_start);
     f.materials.apply(p.flat.soup.materials);
 
@@ -161,23 +211,9 @@ PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base) {
     if (!f.lights.empty()) p.lighting.lights = f.lights;
     if (f.ambient) p.lighting.ambient = glm::vec3(*f.ambient);
 
-    p.options = base;
-    const scene::RenderDefaults& d = p.scene.defaults;
-    p.options.width = f.width.value_or(d.width.value_or(base.width));
-    p.options.height = f.height.value_or(d.height.value_or(base.height));
-    p.options.shading = f.shading.value_or(d.shading.value_or(base.shading));
-    p.options.background = f.background.value_or(d.background.value_or(base.background));
-
     const raster::Bounds box = raster::bounds(p.flat.soup);
     std::optional<raster::Camera> scene_camera = p.scene.camera;
-    if (f.camera_node) {
-        const scene::CameraNode& node = find_camera(p.scene, *f.camera_node, file);
-        scene_camera = scene::camera_from_node(p.scene, node, box.lo, box.hi);
-        // A camera that asks for an aspect ratio gets it when the size was not given.
-        if (node.aspect && !f.height && !d.height && *node.aspect > 0.0f)
-            p.options.height = std::clamp(int(std::lround(float(p.options.width) / *node.aspect)),
-                                          1, raster::kMaxImageDimension);
-    }
+    if (camera_node) scene_camera = scene::camera_from_node(p.scene, *camera_node, box.lo, box.hi);
     const float aspect = float(p.options.width) / float(p.options.height);
     p.camera = raster::choose_camera(scene_camera, box.lo, box.hi, aspect, f.camera);
     return p;

@@ -32,6 +32,7 @@ struct SceneFlags {
     std::optional<int> width, height;
     std::optional<raster::ShadingMode> shading;
     std::optional<glm::vec3> background;
+    std::optional<std::uint64_t> memory_limit;  // --memory-limit, bytes
 };
 
 // The option lines for --help, shared by the commands that take these flags.
@@ -60,6 +61,9 @@ struct PreparedScene {
 // Loads (or builds) the scene, flattens it, applies the material and light overrides, and
 // chooses the camera: --camera's node, else the scene's camera, else one framing the scene;
 // then the camera flags. `base` carries the command's other render options (threads, culling).
-PreparedScene prepare(const SceneFlags& flags, const raster::RenderOptions& base);
+// Before flattening, the image (`panels` of them side by side) is checked against the memory
+// limit: a UsageError when --size asked for it, a baryon::Error naming the file when the scene
+// did; then flatten() gets what is left of the limit.
+PreparedScene prepare(const SceneFlags& flags, const raster::RenderOptions& base, int panels = 1);
 
 }  // namespace baryon::cli

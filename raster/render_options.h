@@ -1,6 +1,7 @@
 // What a render is asked to produce: image size, shading mode, background, culling, threads.
 #pragma once
 
+#include <cstdint>
 #include <glm/vec3.hpp>
 #include <optional>
 #include <string>
@@ -23,7 +24,29 @@ inline constexpr ShadingMode kShadingModes[] = {
 const char* to_string(ShadingMode mode);
 std::optional<ShadingMode> parse_shading_mode(const std::string& name);
 
+// The largest image side. Fixed: the rasterizer's fixed-point coordinates and guard band are
+// sized for it. Within it, the memory an image needs is checked as well (below).
 constexpr int kMaxImageDimension = 16384;
+
+// What a render keeps in memory, for the checks made before anything is allocated. Per pixel:
+// 3 bytes of image, 8 of visibility buffer (depth and triangle id) and up to 9 for encoding the
+// PNG (stb's filtered copy and compressed stream); a render of 8192 x 8192 peaks at about 14.
+constexpr std::uint64_t kBytesPerPixel = 20;
+// Per vertex and per triangle of a flattened scene: the soup (position, normal, colour,
+// material; indices, object and material ids) and the renderer's working copies (clip and
+// screen positions, lit corners, the triangle as set up and binned into one tile).
+constexpr std::uint64_t kBytesPerVertex = 96;
+constexpr std::uint64_t kBytesPerTriangle = 128;
+
+// The memory a render may use when RenderOptions::memory_limit is 0: half of the physical
+// memory, or of the control group's limit when that is lower (4 GiB when neither can be read).
+std::uint64_t default_memory_limit();
+// `limit`, or default_memory_limit() when it is 0.
+std::uint64_t resolve_memory_limit(std::uint64_t limit);
+// kBytesPerPixel per pixel, without overflow.
+std::uint64_t image_memory(int width, int height);
+// "1.5 GiB", "512 MiB", "300 bytes".
+std::string format_bytes(std::uint64_t bytes);
 
 struct RenderOptions {
     int width = 800;
@@ -36,9 +59,13 @@ struct RenderOptions {
     bool wireframe = false;
     glm::vec3 wireframe_color{0.0f, 0.0f, 0.0f};
     int threads = 0;  // <= 0: one per hardware thread; the image is the same for any count
+    // Bytes the render may use; 0: default_memory_limit(). An image whose image_memory() is
+    // larger is refused before anything is allocated.
+    std::uint64_t memory_limit = 0;
 };
 
-// Throws baryon::Error for sizes outside 1..kMaxImageDimension or a non-finite background.
+// Throws baryon::Error for sizes outside 1..kMaxImageDimension, an image that needs more than
+// the memory limit, or a non-finite background.
 void check_options(const RenderOptions& options);
 
 }  // namespace baryon::raster

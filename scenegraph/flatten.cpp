@@ -1,11 +1,13 @@
 #include "scenegraph/flatten.h"
 
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
 #include <limits>
 #include <optional>
 
 #include "raster/error.h"
+#include "raster/render_options.h"
 #include "scenegraph/traverse.h"
 
 namespace baryon::scene {
@@ -25,14 +27,59 @@ std::string path_string(const Scene& scene, const std::vector<NodeId>& path) {
     return out;
 }
 
+std::string short_path_string(const Scene& scene, const std::vector<NodeId>& path,
+                              std::size_t keep) {
+    if (path.size() <= 2 * keep + 1) return path_string(scene, path);
+    const std::vector<NodeId> head(path.begin(), path.begin() + std::ptrdiff_t(keep));
+    const std::vector<NodeId> tail(path.end() - std::ptrdiff_t(keep), path.end());
+    std::string out = path_string(scene, head);
+    out += "/... ";
+    out += std::to_string(path.size() - 2 * keep);
+    out += " more .../";
+    out += path_string(scene, tail);
+    return out;
+}
+
+std::uint64_t flattened_memory(const SceneCounts& c) {
+    constexpr std::uint64_t kMax = ~std::uint64_t{0};
+    const auto times = [](std::uint64_t a, std::uint64_t b) {
+        std::uint64_t p;
+        return __builtin_mul_overflow(a, b, &p) ? kMax : p;
+    };
+    std::uint64_t total = 0;
+    for (const std::uint64_t part :
+         {times(c.vertices, raster::kBytesPerVertex), times(c.triangles, raster::kBytesPerTriangle),
+          times(c.instances, kBytesPerInstance), times(c.path_nodes, kBytesPerPathNode)})
+        if (__builtin_add_overflow(total, part, &total)) return kMax;
+    return total;
+}
+
 namespace {
+
+// Refuses, before anything is allocated, a scene whose flattened soup would not fit.
+void check_flatten_limits(const SceneCounts& c, std::uint64_t memory_limit) {
+    check_instance_limits(c, memory_limit);
+    const std::string size = count_text(c.instances) + " instances with " +
+                             count_text(c.triangles) + " triangles and " + count_text(c.vertices) +
+                             " vertices";
+    constexpr std::uint64_t kMaxVertices = std::numeric_limits<std::uint32_t>::max();
+    constexpr std::uint64_t kMaxTriangles = std::numeric_limits<std::uint32_t>::max() - 1;
+    if (c.vertices > kMaxVertices || c.triangles > kMaxTriangles)
+        throw Error("scene: flattened, it has " + size + "; the limit is " +
+                    std::to_string(kMaxVertices) + " vertices and " +
+                    std::to_string(kMaxTriangles) + " triangles");
+    const std::uint64_t limit = raster::resolve_memory_limit(memory_limit);
+    const std::uint64_t need = flattened_memory(c);
+    if (need > limit)
+        throw Error("scene: flattened, it has " + size + ", which need about " +
+                    raster::format_bytes(need) + " of memory to render; the limit is " +
+                    raster::format_bytes(limit));
+}
 
 void append_instance(const Scene& scene, const Mesh& mesh, const std::vector<glm::vec3>& normals,
                      const Transform& world, bool with_colors, std::uint32_t object,
                      Flattened& out) {
     raster::TriangleSoup& soup = out.soup;
-    if (soup.positions.size() + mesh.positions.size() > std::numeric_limits<std::uint32_t>::max())
-        throw Error("scene has more than 4 billion vertices");
     const auto base = static_cast<std::uint32_t>(soup.positions.size());
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
         soup.positions.push_back(world.point(mesh.positions[i]));
@@ -59,8 +106,10 @@ void append_instance(const Scene& scene, const Mesh& mesh, const std::vector<glm
 
 }  // namespace
 
-Flattened flatten(const Scene& scene) {
+Flattened flatten(const Scene& scene, std::uint64_t memory_limit) {
     check_scene_meshes(scene);
+    const SceneCounts counts = count_instances(scene);
+    check_flatten_limits(counts, memory_limit);
     bool with_colors = false;
     for (const Mesh& mesh : scene.meshes) with_colors |= !mesh.colors.empty();
 
@@ -73,10 +122,20 @@ Flattened flatten(const Scene& scene) {
         return *computed[id];
     };
 
+    // Counted exactly, so reserved exactly: no vector grows to twice its size on the way.
     Flattened out;
     out.soup.materials = scene.materials;
+    out.instances.reserve(counts.instances);
+    out.soup.positions.reserve(counts.vertices);
+    out.soup.normals.reserve(counts.vertices);
+    if (with_colors) out.soup.colors.reserve(counts.vertices);
+    out.soup.vertex_materials.reserve(counts.vertices);
+    out.soup.triangles.reserve(counts.triangles);
+    out.soup.object_ids.reserve(counts.triangles);
+    out.soup.material_ids.reserve(counts.triangles);
     for_each_instance(
-        scene, [&](const std::vector<NodeId>& path, MeshId mesh, const Transform& world) {
+        scene,
+        [&](const std::vector<NodeId>& path, MeshId mesh, const Transform& world) {
             const auto object = static_cast<std::uint32_t>(out.instances.size());
             const auto first = static_cast<std::uint32_t>(out.soup.triangles.size());
             append_instance(scene, scene.meshes[mesh], normals_of(mesh), world, with_colors, object,
@@ -84,7 +143,8 @@ Flattened flatten(const Scene& scene) {
             out.instances.push_back(
                 Instance{path, mesh, world, first,
                          static_cast<std::uint32_t>(out.soup.triangles.size() - first)});
-        });
+        },
+        memory_limit);
     return out;
 }
 

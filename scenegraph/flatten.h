@@ -4,12 +4,14 @@
 // winding flipped where M mirrors, so faces keep pointing outward.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "raster/triangle_soup.h"
 #include "scenegraph/scene.h"
 #include "scenegraph/transform.h"
+#include "scenegraph/traverse.h"
 
 namespace baryon::scene {
 
@@ -28,10 +30,22 @@ struct Flattened {
 };
 
 // Iterative (an explicit stack, no recursion on input structure). Throws baryon::Error when a
-// node is its own ancestor (naming the path), or when an index in the scene is out of range.
-Flattened flatten(const Scene& scene);
+// node is its own ancestor (naming the path), when an index in the scene is out of range, when
+// an instance's world transform cannot be drawn (see for_each_instance), and, before anything
+// is allocated, when what it would write does not fit: more than 2^32 - 1 vertices or 2^32 - 2
+// triangles (the soup's 32-bit indices), or more memory than `memory_limit` bytes
+// (0: raster::default_memory_limit()) by raster::kBytesPerVertex and kBytesPerTriangle and the
+// walk's kBytesPerInstance and kBytesPerPathNode.
+Flattened flatten(const Scene& scene, std::uint64_t memory_limit = 0);
+
+// The memory flatten() and a render of its soup need for `counts`, in bytes (saturating).
+std::uint64_t flattened_memory(const SceneCounts& counts);
 
 // "root/arm/hand": node names joined by '/', unnamed nodes as #id.
 std::string path_string(const Scene& scene, const std::vector<NodeId>& path);
+// The same, for messages: a path longer than 2 * `keep` nodes shows its first and last `keep`
+// with the number left out between them ("a/b/c/... 999994 more .../x/y/z").
+std::string short_path_string(const Scene& scene, const std::vector<NodeId>& path,
+                              std::size_t keep = 4);
 
 }  // namespace baryon::scene

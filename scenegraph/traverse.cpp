@@ -1,16 +1,154 @@
 #include "scenegraph/traverse.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 #include "raster/error.h"
+#include "raster/render_options.h"
 #include "scenegraph/flatten.h"
 
 namespace baryon::scene {
 
 namespace {
-struct Frame {
-    NodeId node;
-    std::size_t next_child;
-    glm::mat4 world;  // a plain matrix: the inverse and normal matrix are only needed for meshes
+
+constexpr std::uint64_t kSaturated = ~std::uint64_t{0};
+
+std::uint64_t add(std::uint64_t a, std::uint64_t b) {
+    std::uint64_t sum;
+    return __builtin_add_overflow(a, b, &sum) ? kSaturated : sum;
+}
+
+std::uint64_t multiply(std::uint64_t a, std::uint64_t b) {
+    std::uint64_t product;
+    return __builtin_mul_overflow(a, b, &product) ? kSaturated : product;
+}
+
+void check_node(const Scene& scene, NodeId id) {
+    if (id >= scene.nodes.size())
+        throw Error("scene: node " + std::to_string(id) + " does not exist (" +
+                    std::to_string(scene.nodes.size()) + " nodes)");
+}
+
+// The analysis both the count and the walk need: which nodes are reachable, in an order where
+// every parent comes before its children, and which of them have an instance at or below them.
+struct Analysis {
+    std::vector<NodeId> topological;     // reachable nodes, parents first
+    std::vector<std::uint8_t> has_mesh;  // per node: an instance at or below it
 };
+
+// Depth-first over the reachable nodes, each visited once (colours: 0 new, 1 on the current
+// path, 2 finished). A child on the current path closes a cycle; the path is the stack.
+Analysis analyse(const Scene& scene) {
+    const std::size_t n = scene.nodes.size();
+    std::vector<std::uint8_t> colour(n, 0);
+    Analysis a;
+    a.has_mesh.assign(n, 0);
+    struct Frame {
+        NodeId node;
+        std::size_t next_child;
+    };
+    std::vector<Frame> stack;
+    std::vector<NodeId> finished;  // post-order: children before parents
+    const auto stack_path = [&](std::optional<NodeId> last) {
+        std::vector<NodeId> path;
+        path.reserve(stack.size() + 1);
+        for (const Frame& f : stack) path.push_back(f.node);
+        if (last) path.push_back(*last);
+        return path;
+    };
+    const auto push = [&](NodeId id) {
+        colour[id] = 1;
+        stack.push_back({id, 0});
+        const Node& node = scene.nodes[id];
+        for (const MeshId mesh : node.meshes)
+            if (mesh >= scene.meshes.size())
+                throw Error("scene: node '" + short_path_string(scene, stack_path(std::nullopt)) +
+                            "' uses mesh " + std::to_string(mesh) + " of " +
+                            std::to_string(scene.meshes.size()));
+    };
+    for (const NodeId root : scene.roots) {
+        check_node(scene, root);
+        if (colour[root] != 0) continue;
+        push(root);
+        while (!stack.empty()) {
+            Frame& top = stack.back();
+            const Node& node = scene.nodes[top.node];
+            if (top.next_child < node.children.size()) {
+                const NodeId child = node.children[top.next_child++];
+                check_node(scene, child);
+                if (colour[child] == 1)
+                    throw Error(
+                        "scene: node cycle: " + short_path_string(scene, stack_path(child)) +
+                        " (a node is its own ancestor)");
+                if (colour[child] == 0) push(child);
+            } else {
+                const NodeId id = top.node;
+                colour[id] = 2;
+                std::uint8_t below = node.meshes.empty() ? 0 : 1;
+                for (const NodeId child : node.children) below |= a.has_mesh[child];
+                a.has_mesh[id] = below;
+                finished.push_back(id);
+                stack.pop_back();
+            }
+        }
+    }
+    a.topological.assign(finished.rbegin(), finished.rend());
+    return a;
+}
+
+SceneCounts count(const Scene& scene, const Analysis& a) {
+    const std::size_t n = scene.nodes.size();
+    std::vector<std::uint64_t> paths(n, 0), lengths(n, 0);
+    std::vector<std::size_t> depth(n, 0);
+    for (const NodeId root : scene.roots) {
+        paths[root] = add(paths[root], 1);
+        depth[root] = 1;
+    }
+    SceneCounts c;
+    c.nodes_reached = a.topological.size();
+    for (const NodeId id : a.topological) {
+        // Every path to a parent, extended by this node: `lengths` sums their lengths.
+        lengths[id] = add(lengths[id], paths[id]);
+        const Node& node = scene.nodes[id];
+        c.depth = std::max(c.depth, depth[id]);
+        for (const NodeId child : node.children) {
+            paths[child] = add(paths[child], paths[id]);
+            lengths[child] = add(lengths[child], lengths[id]);
+            depth[child] = std::max(depth[child], depth[id] + 1);
+        }
+        for (const MeshId mesh : node.meshes) {
+            const Mesh& m = scene.meshes[mesh];
+            c.instances = add(c.instances, paths[id]);
+            c.triangles = add(c.triangles, multiply(paths[id], m.triangles.size()));
+            c.vertices = add(c.vertices, multiply(paths[id], m.positions.size()));
+            c.path_nodes = add(c.path_nodes, lengths[id]);
+        }
+    }
+    return c;
+}
+
+// A world transform flatten() can apply: finite, and affine (positions by M need no divide,
+// normals by M_L^-T are only defined then). Products of affine matrices keep the last row
+// exactly, so a tolerance only forgives files that wrote it with rounding.
+void check_world(const Scene& scene, const std::vector<NodeId>& path, const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r]))
+                throw Error("scene: node '" + short_path_string(scene, path) +
+                            "': its world transform is not finite (the product of the local "
+                            "transforms along the path overflows), so it cannot be drawn");
+    constexpr float kTolerance = 1e-6f;
+    if (std::abs(m[0][3]) > kTolerance || std::abs(m[1][3]) > kTolerance ||
+        std::abs(m[2][3]) > kTolerance || std::abs(m[3][3] - 1.0f) > kTolerance) {
+        char row[160];
+        std::snprintf(row, sizeof row, "%g, %g, %g, %g", m[0][3], m[1][3], m[2][3], m[3][3]);
+        throw Error("scene: node '" + short_path_string(scene, path) +
+                    "': its world transform is projective (last row " + row +
+                    ", not 0, 0, 0, 1); only affine transforms can be drawn");
+    }
+}
+
 }  // namespace
 
 void check_scene_meshes(const Scene& scene) {
@@ -23,51 +161,74 @@ void check_scene_meshes(const Scene& scene) {
     }
 }
 
+std::string count_text(std::uint64_t n) {
+    if (n == kSaturated) return "more than 2^64";
+    std::string out = std::to_string(n);
+    if (n >= (std::uint64_t{1} << 32)) {
+        char power[32];
+        std::snprintf(power, sizeof power, " (about 2^%.1f)", std::log2(double(n)));
+        out += power;
+    }
+    return out;
+}
+
+SceneCounts count_instances(const Scene& scene) {
+    return count(scene, analyse(scene));
+}
+
+void check_instance_limits(const SceneCounts& c, std::uint64_t memory_limit) {
+    const std::uint64_t limit = raster::resolve_memory_limit(memory_limit);
+    const std::uint64_t need =
+        add(multiply(c.instances, kBytesPerInstance), multiply(c.path_nodes, kBytesPerPathNode));
+    if (c.instances > kMaxInstances || need > limit)
+        throw Error("scene: its shared subtrees multiply into " + count_text(c.instances) +
+                    " instances (" + count_text(c.triangles) + " triangles, paths of " +
+                    count_text(c.path_nodes) + " nodes in all), which need about " +
+                    raster::format_bytes(need) + "; the limit is " +
+                    (c.instances > kMaxInstances ? count_text(kMaxInstances) + " instances and "
+                                                 : std::string()) +
+                    raster::format_bytes(limit) + " of memory");
+}
+
 void for_each_instance(
     const Scene& scene,
-    const std::function<void(const std::vector<NodeId>&, MeshId, const Transform&)>& visit) {
-    std::vector<std::uint8_t> on_path(scene.nodes.size(), 0);
+    const std::function<void(const std::vector<NodeId>&, MeshId, const Transform&)>& visit,
+    std::uint64_t memory_limit) {
+    const Analysis analysis = analyse(scene);
+    check_instance_limits(count(scene, analysis), memory_limit);
+
+    struct Frame {
+        NodeId node;
+        std::size_t next_child;
+        glm::mat4
+            world;  // a plain matrix: the inverse and normal matrix are only needed for meshes
+    };
     std::vector<Frame> stack;
     std::vector<NodeId> path;
-
     const auto enter = [&](NodeId id, const glm::mat4& parent_world) {
-        if (id >= scene.nodes.size())
-            throw Error("scene: node " + std::to_string(id) + " does not exist (" +
-                        std::to_string(scene.nodes.size()) + " nodes)");
-        if (on_path[id]) {
-            std::vector<NodeId> cycle = path;
-            cycle.push_back(id);
-            throw Error("scene: node cycle: " + path_string(scene, cycle) +
-                        " (a node is its own ancestor)");
-        }
         const Node& node = scene.nodes[id];
         const glm::mat4 world_matrix = parent_world * node.local.parent_from_local();
-        on_path[id] = 1;
         path.push_back(id);
         if (!node.meshes.empty()) {
+            check_world(scene, path, world_matrix);
             const Transform world(world_matrix);
-            for (const MeshId mesh : node.meshes) {
-                if (mesh >= scene.meshes.size())
-                    throw Error("scene: node '" + path_string(scene, path) + "' uses mesh " +
-                                std::to_string(mesh) + " of " +
-                                std::to_string(scene.meshes.size()));
-                visit(path, mesh, world);
-            }
+            for (const MeshId mesh : node.meshes) visit(path, mesh, world);
         }
         stack.push_back(Frame{id, 0, world_matrix});
     };
-
+    // The analysis found no cycle and no index out of range among the reachable nodes.
     for (const NodeId root : scene.roots) {
+        if (!analysis.has_mesh[root]) continue;
         enter(root, glm::mat4(1.0f));
         while (!stack.empty()) {
             Frame& top = stack.back();
             const Node& node = scene.nodes[top.node];
             if (top.next_child < node.children.size()) {
                 const NodeId child = node.children[top.next_child++];
+                if (!analysis.has_mesh[child]) continue;
                 const glm::mat4 world = top.world;  // `top` may move when the stack grows
                 enter(child, world);
             } else {
-                on_path[top.node] = 0;
                 path.pop_back();
                 stack.pop_back();
             }
