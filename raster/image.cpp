@@ -38,10 +38,63 @@ std::vector<std::uint8_t> encode_png(const Image& image) {
     return bytes;
 }
 
+namespace {
+
+std::uint32_t big_endian_u32(const std::uint8_t* p) {
+    return std::uint32_t(p[0]) << 24 | std::uint32_t(p[1]) << 16 | std::uint32_t(p[2]) << 8 | p[3];
+}
+
+// Walks the chunks up to IEND. A chunk that runs past the end of the file makes it unreadable
+// (IEND cannot follow), and is refused here: stb_image would first allocate the length the chunk
+// claims, up to 4 GiB, for a file of a few bytes. Returns the file without its empty IDAT
+// chunks, or an empty vector when it has none: stb_image copies the data of the first IDAT
+// chunk into a buffer it has not allocated yet when that chunk is empty (memcpy to a null
+// pointer: undefined behaviour), and an empty chunk holds no image data.
+std::vector<std::uint8_t> checked_chunks(std::span<const std::uint8_t> png,
+                                         const std::string& where) {
+    std::vector<std::size_t> empty;  // offsets of the empty IDAT chunks
+    std::size_t at = 8;
+    while (at < png.size()) {
+        if (png.size() - at < 12)
+            throw Error(where + ": cannot read image: truncated PNG (a chunk at byte " +
+                        std::to_string(at) + " is cut short)");
+        const std::uint32_t length = big_endian_u32(&png[at]);
+        const std::string type(reinterpret_cast<const char*>(&png[at + 4]), 4);
+        if (length > png.size() - at - 12)
+            throw Error(where + ": cannot read image: truncated PNG (chunk " + std::to_string(at) +
+                        " claims " + std::to_string(length) + " bytes, " +
+                        std::to_string(png.size() - at - 12) + " follow)");
+        if (length == 0 && type == "IDAT") empty.push_back(at);
+        at += 12 + std::size_t(length);
+        if (type == "IEND") break;
+    }
+    if (empty.empty()) return {};
+    std::vector<std::uint8_t> out;
+    out.reserve(png.size() - 12 * empty.size());
+    std::size_t from = 0;
+    for (const std::size_t chunk : empty) {
+        out.insert(out.end(), png.begin() + from, png.begin() + chunk);
+        from = chunk + 12;
+    }
+    out.insert(out.end(), png.begin() + from, png.end());
+    return out;
+}
+
+}  // namespace
+
 Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where) {
     // stb_image takes the length as an int.
     if (bytes.size() > std::size_t(std::numeric_limits<int>::max()))
         throw Error(where + ": cannot read image: the file is larger than 2 GiB");
+    // PNG only, although stb_image reads more: its other decoders accept files far shorter than
+    // the image they claim (a 66-byte TGA header makes an 8224 x 8224 image of zeros), and
+    // goldens and renders are PNGs.
+    static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (bytes.size() < sizeof kSignature ||
+        std::memcmp(bytes.data(), kSignature, sizeof kSignature) != 0)
+        throw Error(where + ": cannot read image: not a PNG file");
+    const std::vector<std::uint8_t> cleaned = checked_chunks(bytes, where);
+    if (!cleaned.empty()) bytes = cleaned;
     const int length = static_cast<int>(bytes.size());
     // The size from the header first, so that a file claiming a huge image is refused before
     // stb_image allocates for it.

@@ -36,8 +36,9 @@ inline std::uint8_t to_byte(float v) {
 // Encodes the image as PNG into memory.
 std::vector<std::uint8_t> encode_png(const Image& image);
 
-// Reads a PNG (or any image stb_image reads) as 8-bit RGB. Throws baryon::Error naming the path,
-// also for images wider or taller than kMaxImageDimension (checked before decoding).
+// Reads a PNG (any bit depth, palette, grey or alpha, which is dropped) as 8-bit RGB. Throws
+// baryon::Error naming the path for anything else, also for other image formats and for images
+// wider or taller than kMaxImageDimension (checked before decoding).
 Image read_png(const std::filesystem::path& path);
 // The same for a file already in memory; `where` names it in messages.
 Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where);

@@ -317,6 +317,35 @@ raster::Material to_material(const tinyobj::material_t& m, const std::string& wh
     return material;
 }
 
+// The .mtl files an OBJ names, looked up beside it. tinyobjloader's own reader opens whatever
+// the name leads to, so "mtllib ../../dev/zero" or a named pipe would never finish reading;
+// only regular files are read here (and the folder is not split at ':' as tinyobjloader's is).
+class MaterialFiles : public tinyobj::MaterialReader {
+  public:
+    explicit MaterialFiles(fs::path folder) : folder_(std::move(folder)) {}
+
+    bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* names, std::string* warn,
+                    std::string* err) override {
+        const fs::path file = folder_ / name;
+        std::error_code ec;
+        const fs::file_status status = fs::status(file, ec);
+        const auto skip = [&](const char* why) {
+            if (warn) *warn += "material library '" + name + "' " + why + "\n";
+            return false;
+        };
+        if (status.type() == fs::file_type::not_found) return skip("not found");
+        if (!fs::is_regular_file(status)) return skip("is not a regular file");
+        std::ifstream in(file, std::ios::binary);
+        if (!in) return skip("cannot be opened");
+        tinyobj::LoadMtl(names, materials, &in, warn, err);
+        return true;
+    }
+
+  private:
+    fs::path folder_;
+};
+
 struct Corner {
     int position;
     int normal;  // -1: none
@@ -335,23 +364,23 @@ Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warn
     check_openable(path, where);
     const TextFacts facts = scan_text(path, where);
 
-    tinyobj::ObjReaderConfig config;
-    config.triangulate = true;
-    config.vertex_color = true;
-    // Beware: tinyobjloader splits this at ':' into several folders.
-    config.mtl_search_path = path.parent_path().string();
-    tinyobj::ObjReader reader;
-    if (!reader.ParseFromFile(path.string(), config)) {
-        const std::vector<std::string> errors = message_lines(reader.Error());
-        if (errors.empty() || errors.front().starts_with("Cannot open file"))
-            throw Error(where + ": cannot open");
-        throw Error(where + ": " + joined(errors, "; "));
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
+    std::string tinyobj_warnings, tinyobj_errors;
+    {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw Error(where + ": cannot open");
+        MaterialFiles material_files(path.parent_path());
+        const bool ok =
+            tinyobj::LoadObj(&attrib, &shapes, &materials, &tinyobj_warnings, &tinyobj_errors, &in,
+                             &material_files, /*triangulate=*/true, /*vertex colours=*/true);
+        if (!ok) {
+            const std::vector<std::string> errors = message_lines(tinyobj_errors);
+            throw Error(where + ": " + (errors.empty() ? "cannot read" : joined(errors, "; ")));
+        }
     }
-
-    const tinyobj::attrib_t& attrib = reader.GetAttrib();
-    const std::vector<tinyobj::shape_t>& shapes = reader.GetShapes();
-    const std::vector<tinyobj::material_t>& materials = reader.GetMaterials();
-    const TinyobjNotes notes = sort_notes(reader.Warning() + "\n" + reader.Error());
+    const TinyobjNotes notes = sort_notes(tinyobj_warnings + "\n" + tinyobj_errors);
 
     const std::size_t num_positions = attrib.vertices.size() / 3;
     const std::size_t num_normals = attrib.normals.size() / 3;

@@ -8,13 +8,13 @@
 #include <cstdlib>
 #include <span>
 
+#include "fuzz_targets.h"
 #include "raster/compare.h"
 #include "raster/error.h"
 #include "raster/image.h"
 
-using baryon::raster::Image;
-
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+int baryon::fuzz::png_input(const std::uint8_t* data, std::size_t size) {
+    using baryon::raster::Image;
     if (size < 1) return 0;
     const float threshold = float(data[0]) / 255.0f;
     Image expected;
@@ -49,3 +49,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     return 0;
 }
+
+#ifndef BARYON_FUZZ_NO_MAIN
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    return baryon::fuzz::png_input(data, size);
+}
+#endif

@@ -6,49 +6,49 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "fuzz_targets.h"
 #include "fuzz_values.h"
 #include "raster/error.h"
 #include "raster/rasterizer.h"
 #include "raster/triangle_soup.h"
 
+namespace baryon::fuzz {
 namespace {
 
-using baryon::fuzz::any_float;
-using baryon::fuzz::any_vec3;
-using baryon::raster::TriangleSoup;
+using raster::TriangleSoup;
 
-TriangleSoup any_soup(FuzzedDataProvider& in) {
+TriangleSoup any_soup(Bytes& in) {
     TriangleSoup soup;
-    const std::size_t vertices = in.ConsumeIntegralInRange<std::size_t>(0, 24);
-    const std::size_t triangles = in.ConsumeIntegralInRange<std::size_t>(0, 24);
+    const std::size_t vertices = in.in_range<std::size_t>(0, 24);
+    const std::size_t triangles = in.in_range<std::size_t>(0, 24);
     for (std::size_t i = 0; i < vertices; ++i) soup.positions.push_back(any_vec3(in));
-    if (in.ConsumeBool())
+    if (in.boolean())
         for (std::size_t i = 0; i < vertices; ++i) soup.normals.push_back(any_vec3(in));
-    if (in.ConsumeBool())
+    if (in.boolean())
         for (std::size_t i = 0; i < vertices; ++i) soup.colors.push_back(any_vec3(in));
-    const std::size_t materials = in.ConsumeIntegralInRange<std::size_t>(0, 3);
+    const std::size_t materials = in.in_range<std::size_t>(0, 3);
     for (std::size_t m = 0; m < materials; ++m) {
-        baryon::raster::Material material;
+        raster::Material material;
         material.base_color = any_vec3(in);
         material.specular = any_float(in);
         material.shininess = any_float(in);
         soup.materials.push_back(material);
     }
     // Indices mostly in range, so that the fuzzer gets past validate().
-    const bool wild = in.ConsumeProbability<float>() < 0.05f;
+    const bool wild = in.probability() < 0.05f;
     for (std::size_t t = 0; t < triangles; ++t) {
         glm::uvec3 tri;
         for (int k = 0; k < 3; ++k) {
-            const auto index = in.ConsumeIntegral<std::uint32_t>();
+            const auto index = in.integral<std::uint32_t>();
             tri[k] = wild || vertices == 0 ? index : index % vertices;
         }
         soup.triangles.push_back(tri);
-        soup.object_ids.push_back(in.ConsumeIntegral<std::uint8_t>());
-        const auto material = in.ConsumeIntegral<std::uint32_t>();
+        soup.object_ids.push_back(in.integral<std::uint8_t>());
+        const auto material = in.integral<std::uint32_t>();
         soup.material_ids.push_back(wild || materials == 0 ? material % 4 : material % materials);
     }
     // vertex_materials when the soup allows them (no vertex shared across materials).
-    if (in.ConsumeBool() && !soup.triangles.empty()) {
+    if (in.boolean() && !soup.triangles.empty()) {
         soup.vertex_materials.assign(vertices, 0);
         for (std::size_t t = 0; t < soup.triangles.size(); ++t)
             for (int k = 0; k < 3; ++k)
@@ -59,17 +59,18 @@ TriangleSoup any_soup(FuzzedDataProvider& in) {
 }
 
 }  // namespace
+}  // namespace baryon::fuzz
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    FuzzedDataProvider in(data, size);
+int baryon::fuzz::rasterizer_input(const std::uint8_t* data, std::size_t size) {
+    Bytes in(data, size);
     // One renderer per thread count for the whole run, as an application keeps one: frames
     // must not leak into each other through the buffers it reuses.
     static baryon::raster::Renderer one(1), two(2);
-    baryon::raster::Renderer& renderer = in.ConsumeBool() ? one : two;
+    baryon::raster::Renderer& renderer = in.boolean() ? one : two;
     const baryon::raster::Camera camera = baryon::fuzz::any_camera(in);
     const baryon::raster::Lighting lighting = baryon::fuzz::any_lighting(in);
     const baryon::raster::RenderOptions options = baryon::fuzz::any_options(in);
-    const TriangleSoup soup = any_soup(in);
+    const raster::TriangleSoup soup = any_soup(in);
     baryon::raster::Image image;
     try {
         renderer.render(soup, camera, lighting, options, image);
@@ -87,3 +88,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     baryon::raster::visible_depth_range(vis, camera, near_depth, far_depth);
     return 0;
 }
+
+#ifndef BARYON_FUZZ_NO_MAIN
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    return baryon::fuzz::rasterizer_input(data, size);
+}
+#endif

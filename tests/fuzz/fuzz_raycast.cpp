@@ -9,6 +9,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <optional>
 
+#include "fuzz_targets.h"
 #include "fuzz_values.h"
 #include "raster/crosscheck.h"
 #include "raster/error.h"
@@ -18,42 +19,44 @@
 #include "scenegraph/raycast_renderer.h"
 #include "scenegraph/scene.h"
 
+namespace baryon::fuzz {
 namespace {
 
-using baryon::fuzz::any_float;
-using baryon::fuzz::any_vec3;
-using namespace baryon::scene;
+using scene::LocalTransform;
+using scene::Mesh;
+using scene::Node;
+using scene::NodeId;
+using scene::Scene;
 
-Mesh any_mesh(FuzzedDataProvider& in) {
+Mesh any_mesh(Bytes& in) {
     Mesh mesh;
-    const std::size_t vertices = in.ConsumeIntegralInRange<std::size_t>(0, 16);
-    const std::size_t triangles = in.ConsumeIntegralInRange<std::size_t>(0, 16);
+    const std::size_t vertices = in.in_range<std::size_t>(0, 16);
+    const std::size_t triangles = in.in_range<std::size_t>(0, 16);
     for (std::size_t i = 0; i < vertices; ++i) mesh.positions.push_back(any_vec3(in));
-    if (in.ConsumeBool())
+    if (in.boolean())
         for (std::size_t i = 0; i < vertices; ++i) mesh.normals.push_back(any_vec3(in));
-    const bool wild = in.ConsumeProbability<float>() < 0.05f;
+    const bool wild = in.probability() < 0.05f;
     for (std::size_t t = 0; t < triangles; ++t) {
         glm::uvec3 tri;
         for (int k = 0; k < 3; ++k) {
-            const auto index = in.ConsumeIntegral<std::uint32_t>();
+            const auto index = in.integral<std::uint32_t>();
             tri[k] = wild || vertices == 0 ? index : index % vertices;
         }
         mesh.triangles.push_back(tri);
     }
-    mesh.material = in.ConsumeIntegralInRange<std::uint32_t>(0, 2);
+    mesh.material = in.in_range<std::uint32_t>(0, 2);
     return mesh;
 }
 
-LocalTransform any_transform(FuzzedDataProvider& in) {
-    switch (in.ConsumeIntegralInRange<int>(0, 2)) {
+LocalTransform any_transform(Bytes& in) {
+    switch (in.in_range<int>(0, 2)) {
         case 0:
             return {};
         case 1: {
             glm::mat4 m(1.0f);
-            const int entries = in.ConsumeIntegralInRange<int>(0, 16);
+            const int entries = in.in_range<int>(0, 16);
             for (int e = 0; e < entries; ++e)
-                m[in.ConsumeIntegralInRange<int>(0, 3)][in.ConsumeIntegralInRange<int>(0, 3)] =
-                    any_float(in);
+                m[in.in_range<int>(0, 3)][in.in_range<int>(0, 3)] = any_float(in);
             return LocalTransform::from_matrix(m);
         }
         default: {
@@ -65,37 +68,39 @@ LocalTransform any_transform(FuzzedDataProvider& in) {
     }
 }
 
-Scene any_scene(FuzzedDataProvider& in) {
+Scene any_scene(Bytes& in) {
     Scene scene;
-    const std::size_t meshes = in.ConsumeIntegralInRange<std::size_t>(1, 3);
+    const std::size_t meshes = in.in_range<std::size_t>(1, 3);
     for (std::size_t m = 0; m < meshes; ++m) scene.meshes.push_back(any_mesh(in));
-    scene.materials.resize(in.ConsumeIntegralInRange<std::size_t>(0, 2));
-    const std::size_t nodes = in.ConsumeIntegralInRange<std::size_t>(1, 6);
+    scene.materials.resize(in.in_range<std::size_t>(0, 2));
+    const std::size_t nodes = in.in_range<std::size_t>(1, 6);
     scene.nodes.resize(nodes);
     for (std::size_t n = 0; n < nodes; ++n) {
         Node& node = scene.nodes[n];
-        node.name = "n" + std::to_string(n);
+        node.name = "n";
+        node.name += std::to_string(n);  // append: GCC 12 warns falsely on "n" + string
         node.local = any_transform(in);
         // Children mostly later nodes (a tree or a DAG), sometimes any node (maybe a cycle).
-        const int children = in.ConsumeIntegralInRange<int>(0, 3);
+        const int children = in.in_range<int>(0, 3);
         for (int c = 0; c < children; ++c) {
-            const auto child = in.ConsumeIntegralInRange<std::uint32_t>(0, nodes);
-            if (in.ConsumeProbability<float>() < 0.05f || child > n) node.children.push_back(child);
+            const auto child = in.in_range<std::uint32_t>(0, nodes);
+            if (in.probability() < 0.05f || child > n) node.children.push_back(child);
         }
-        const int instances = in.ConsumeIntegralInRange<int>(0, 2);
+        const int instances = in.in_range<int>(0, 2);
         for (int i = 0; i < instances; ++i)
-            node.meshes.push_back(in.ConsumeIntegralInRange<std::uint32_t>(0, meshes));
+            node.meshes.push_back(in.in_range<std::uint32_t>(0, meshes));
     }
     scene.roots.push_back(0);
-    if (nodes > 1 && in.ConsumeBool())
-        scene.roots.push_back(in.ConsumeIntegralInRange<NodeId>(1, nodes));
+    if (nodes > 1 && in.boolean()) scene.roots.push_back(in.in_range<NodeId>(1, nodes));
     return scene;
 }
 
 }  // namespace
+}  // namespace baryon::fuzz
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    FuzzedDataProvider in(data, size);
+int baryon::fuzz::raycast_input(const std::uint8_t* data, std::size_t size) {
+    using namespace baryon::scene;
+    Bytes in(data, size);
     const Scene scene = any_scene(in);
     const baryon::raster::Camera camera = baryon::fuzz::any_camera(in);
     const baryon::raster::Lighting lighting = baryon::fuzz::any_lighting(in);
@@ -106,17 +111,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const RaycastScene rays(scene);
 
         // Picking: a few rays, anywhere.
-        for (int r = in.ConsumeIntegralInRange<int>(0, 3); r > 0; --r) {
+        for (int r = in.in_range<int>(0, 3); r > 0; --r) {
             Ray ray;
             ray.origin = any_vec3(in);
             ray.direction = any_vec3(in);
-            ray.t_min = in.ConsumeBool() ? 0.0f : any_float(in);
-            ray.t_max = in.ConsumeBool() ? INFINITY : any_float(in);
+            ray.t_min = in.boolean() ? 0.0f : any_float(in);
+            ray.t_max = in.boolean() ? INFINITY : any_float(in);
             const std::optional<Hit> hit = rays.raycast(ray);
             if (hit && hit->object >= rays.instance_count()) std::abort();
             (void)rays.raycast_all(ray);
         }
-        if (in.ConsumeBool()) {
+        if (in.boolean()) {
             const float px = any_float(in);
             (void)rays.raycast(pixel_ray(camera, options.width, options.height, px, any_float(in)));
         }
@@ -132,3 +137,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     return 0;
 }
+
+#ifndef BARYON_FUZZ_NO_MAIN
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    return baryon::fuzz::raycast_input(data, size);
+}
+#endif

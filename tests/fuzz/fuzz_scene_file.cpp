@@ -10,17 +10,15 @@
 #include <vector>
 
 #include "fuzz_support.h"
+#include "fuzz_targets.h"
 #include "raster/error.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/load.h"
 
-#ifndef BARYON_FUZZ_EXTENSION
-#error "BARYON_FUZZ_EXTENSION must name the scene file's extension"
-#endif
-
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+int baryon::fuzz::scene_file_input(const char* extension, const std::uint8_t* data,
+                                   std::size_t size) {
     const auto& dir = baryon::fuzz::scratch();
-    const auto file = dir.write(std::string("input") + BARYON_FUZZ_EXTENSION,
+    const auto file = dir.write(std::string("input") + extension,
                                 std::string_view(reinterpret_cast<const char*>(data), size));
     std::vector<std::string> warnings;
     try {
@@ -32,3 +30,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     return 0;
 }
+
+#ifndef BARYON_FUZZ_NO_MAIN
+#ifndef BARYON_FUZZ_EXTENSION
+#error "BARYON_FUZZ_EXTENSION must name the scene file's extension"
+#endif
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    return baryon::fuzz::scene_file_input(BARYON_FUZZ_EXTENSION, data, size);
+}
+#endif

@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -19,8 +20,9 @@ namespace baryon::fuzz {
 class ScratchDir {
   public:
     ScratchDir() {
-        path_ =
-            std::filesystem::temp_directory_path() / ("baryon_fuzz_" + std::to_string(::getpid()));
+        static std::atomic<unsigned> counter{0};
+        path_ = std::filesystem::temp_directory_path() /
+                ("baryon_fuzz_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
         std::filesystem::remove_all(path_);
         std::filesystem::create_directories(path_);
         write_neighbours();
