@@ -68,9 +68,11 @@ bool tile_may_overlap(const ScreenTriangle& t, int x0, int y0, int x1, int y1) {
 }
 
 // Appends `s` to the bin of every tile it may cover.
-void bin_triangle(Chunk& chunk, const SnappedTriangle& s, int tiles_x, int width, int height) {
+void bin_triangle(Chunk& chunk, SnappedTriangle s, int tiles_x, int width, int height) {
     const int tx0 = s.min_x / kTileSize, tx1 = s.max_x / kTileSize;
     const int ty0 = s.min_y / kTileSize, ty1 = s.max_y / kTileSize;
+    // A triangle with a one-pixel box is resolved here: dropped if it misses the pixel centre.
+    if (s.min_x == s.max_x && s.min_y == s.max_y && !resolve_single_pixel(s)) return;
     ++chunk.triangles;
     if (tx0 == tx1 && ty0 == ty1) {
         chunk.bins[std::size_t(ty0) * tiles_x + tx0].push_back(s);
@@ -291,6 +293,14 @@ void Renderer::Impl::rasterize_tile(std::size_t tile, std::size_t chunk_count,
     // set them up. With a strict less-than, equal depths keep the earlier triangle.
     for (std::size_t c = 0; c < chunk_count; ++c) {
         for (const SnappedTriangle& snapped : chunks[c].bins[tile]) {
+            if (snapped.single_pixel) {
+                const int p = (snapped.min_y - rect.y) * kTileSize + (snapped.min_x - rect.x);
+                if (snapped.z[0] < buffer.depth[p]) {
+                    buffer.depth[p] = snapped.z[0];
+                    buffer.triangle[p] = snapped.source;
+                }
+                continue;
+            }
             ScreenTriangle s;
             expand_triangle(snapped, s);
             rasterize_in_tile(s, snapped.source, rect.x, rect.y, rect.z, rect.w, buffer);

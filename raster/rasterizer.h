@@ -39,7 +39,8 @@ struct VisibilityBuffer {
 struct FrameStats {
     double vertex_ms = 0, setup_ms = 0, raster_shade_ms = 0, total_ms = 0;
     std::size_t input_triangles = 0;
-    std::size_t raster_triangles = 0;  // after clipping and culling, as set up
+    std::size_t raster_triangles = 0;  // binned: after clipping, culling and dropping triangles
+                                       // that miss every pixel centre
 };
 
 // Owns the worker threads and the per-frame buffers, so that rendering many frames allocates

@@ -70,6 +70,18 @@ void expand_triangle(const SnappedTriangle& t, ScreenTriangle& out) {
     out.z_dy = float(dzdy);
 }
 
+bool resolve_single_pixel(SnappedTriangle& snapped) {
+    ScreenTriangle t;
+    expand_triangle(snapped, t);
+    const std::int64_t px = pixel_centre(t.min_x), py = pixel_centre(t.min_y);
+    if ((t.edge[0].at(px, py) | t.edge[1].at(px, py) | t.edge[2].at(px, py)) < 0) return false;
+    // The same arithmetic as for_each_covered_pixel() at the box's corner.
+    const float z_row = t.z_origin + t.z_dy * 0.0f;
+    snapped.z[0] = z_row + t.z_dx * 0.0f;
+    snapped.single_pixel = true;
+    return true;
+}
+
 bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
                     ScreenTriangle& out) {
     SnappedTriangle snapped;

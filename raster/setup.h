@@ -43,6 +43,9 @@ struct SnappedTriangle {
     std::int16_t min_x, min_y, max_x, max_y;  // inclusive, inside the viewport
     std::uint32_t source;                     // the soup triangle it came from
     bool back_facing;
+    // Set by resolve_single_pixel(): the box is one pixel, which the triangle covers, at the
+    // depth z[0]; the tile then needs one depth test and no edges.
+    bool single_pixel;
 };
 
 // The fixed-point coordinate of the centre of pixel `i`.
@@ -105,6 +108,7 @@ inline bool accept_snapped(const std::int32_t x[3], const std::int32_t y[3], con
     out.max_x = std::int16_t(max_x);
     out.max_y = std::int16_t(max_y);
     out.back_facing = back_facing;
+    out.single_pixel = false;
     return true;
 }
 
@@ -121,6 +125,12 @@ bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_
 bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
                    SnappedTriangle& out);
 void expand_triangle(const SnappedTriangle& snapped, ScreenTriangle& out);
+
+// For a triangle whose box is a single pixel (most triangles smaller than a pixel that are not
+// dropped outright): false when it does not cover that pixel's centre, so it need not be binned
+// at all; otherwise marks it single_pixel with its depth there, exactly as
+// for_each_covered_pixel() would give it.
+bool resolve_single_pixel(SnappedTriangle& snapped);
 
 // Calls visit(x, y, depth) for every pixel of the rectangle [x0, x1) x [y0, y1) whose centre the
 // triangle covers. The same function serves the renderer and the coverage tests.

@@ -128,3 +128,36 @@ TEST_CASE("a frame drawn without keeping visibility is the same image") {
         CHECK((streaming.visibility().width == 0) == (mode != ShadingMode::depth));
     }
 }
+
+TEST_CASE("a triangle with a one-pixel box is resolved in setup exactly as the loop draws it") {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> position(2.0f, 30.0f), offset(-0.7f, 0.7f), depth(0, 1);
+    int single = 0, kept = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const glm::vec2 c(position(rng), position(rng));
+        glm::vec3 screen[3];
+        for (auto& v : screen) v = glm::vec3(c.x + offset(rng), c.y + offset(rng), depth(rng));
+        SnappedTriangle s;
+        if (!snap_triangle(screen, 32, 32, false, s)) continue;
+        if (s.min_x != s.max_x || s.min_y != s.max_y) continue;
+        ++single;
+        ScreenTriangle t;
+        expand_triangle(s, t);
+        int covered = 0;
+        float z_loop = 0.0f;
+        for_each_covered_pixel(t, 0, 0, 32, 32, [&](int, int, float z) {
+            ++covered;
+            z_loop = z;
+        });
+        const bool resolved = resolve_single_pixel(s);
+        REQUIRE(resolved == (covered == 1));
+        if (resolved) {
+            ++kept;
+            REQUIRE(s.single_pixel);
+            REQUIRE(std::memcmp(&s.z[0], &z_loop, sizeof z_loop) == 0);
+        }
+    }
+    CHECK(single > 1000);
+    CHECK(kept > 100);
+    CHECK(kept < single);  // both outcomes were seen
+}
