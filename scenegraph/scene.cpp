@@ -1,6 +1,7 @@
 #include "scenegraph/scene.h"
 
 #include <algorithm>
+#include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -137,7 +138,14 @@ raster::Camera camera_from_node(const Scene& scene, const CameraNode& c, const g
     const std::string label = "camera '" + c.name + "'";
     const auto path = find_path(scene, c.node);
     if (!path) throw Error(label + ": its node is not reachable from the scene's roots");
-    const Transform world(path->world_from_node);
+    const glm::mat4& m = path->world_from_node;
+    // As for_each_instance: a last row off by rounding only counts as affine.
+    if (std::abs(m[0][3]) > 1e-6f || std::abs(m[1][3]) > 1e-6f || std::abs(m[2][3]) > 1e-6f ||
+        std::abs(m[3][3] - 1.0f) > 1e-6f)
+        throw Error(label +
+                    ": its node's world transform is projective (its last row is not 0, 0, "
+                    "0, 1), so it gives no eye position or view direction");
+    const Transform world(m);
     if (world.is_singular()) throw Error(label + ": its node's transform is singular");
     raster::Camera camera;
     camera.eye = world.point(glm::vec3(0.0f));
