@@ -25,7 +25,10 @@ bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_b
     return accept_snapped(x, y, z, width, height, cull_backfaces, out);
 }
 
-void expand_triangle(const SnappedTriangle& t, ScreenTriangle& out) {
+namespace {
+
+// expand_triangle() in two parts: the edge functions, then the depth plane (which needs them).
+void expand_edges(const SnappedTriangle& t, ScreenTriangle& out) {
     const std::int64_t x[3] = {t.x[0], t.x[1], t.x[2]}, y[3] = {t.y[0], t.y[1], t.y[2]};
     const std::int64_t signed_area2 = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
     out.back_facing = t.back_facing;
@@ -52,7 +55,9 @@ void expand_triangle(const SnappedTriangle& t, ScreenTriangle& out) {
         out.bias[order[k]] = is_top_left(dx, dy) ? 0 : 1;
         e.c -= out.bias[order[k]];
     }
+}
 
+void expand_depth(const SnappedTriangle& t, ScreenTriangle& out) {
     // Depth is affine in screen space: z = sum_i z_i * E_i / area2 (unbiased E). Its plane is
     // evaluated in double and stored relative to the bounding box corner.
     const double inv_area = 1.0 / double(out.area2);
@@ -70,11 +75,19 @@ void expand_triangle(const SnappedTriangle& t, ScreenTriangle& out) {
     out.z_dy = float(dzdy);
 }
 
+}  // namespace
+
+void expand_triangle(const SnappedTriangle& t, ScreenTriangle& out) {
+    expand_edges(t, out);
+    expand_depth(t, out);
+}
+
 bool resolve_single_pixel(SnappedTriangle& snapped) {
     ScreenTriangle t;
-    expand_triangle(snapped, t);
+    expand_edges(snapped, t);
     const std::int64_t px = pixel_centre(t.min_x), py = pixel_centre(t.min_y);
     if ((t.edge[0].at(px, py) | t.edge[1].at(px, py) | t.edge[2].at(px, py)) < 0) return false;
+    expand_depth(snapped, t);
     // The same arithmetic as for_each_covered_pixel() at the box's corner.
     const float z_row = t.z_origin + t.z_dy * 0.0f;
     snapped.z[0] = z_row + t.z_dx * 0.0f;
