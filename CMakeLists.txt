@@ -54,6 +54,7 @@ add_library(baryon_raster STATIC
   raster/crosscheck.cpp
   raster/image.cpp
   raster/lighting.cpp
+  raster/memory.cpp
   raster/panels.cpp
   raster/parallel.cpp
   raster/rasterizer.cpp

@@ -232,6 +232,8 @@ int render_command(const std::vector<std::string>& argv) {
                          std::to_string(raster::kMaxImageDimension) + " pixels");
 
     raster::Renderer renderer(options.threads);
+    // The frame's visibility buffer is only read by the cross-check.
+    renderer.set_keep_visibility(r.crosscheck);
     raster::Image image;
     std::optional<scene::RaycastScene> rays;
     raster::VisibilityBuffer ray_visibility;

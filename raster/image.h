@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "raster/memory.h"
+
 namespace baryon::raster {
 
 struct Image {
@@ -16,7 +18,9 @@ struct Image {
     std::vector<std::uint8_t> pixels;  // width * height * 3, row-major from the top
 
     Image() = default;
-    Image(int w, int h) : width(w), height(h), pixels(std::size_t(w) * h * 3, 0) {}
+    Image(int w, int h) : width(w), height(h) {
+        resize_for_writing(pixels, std::size_t(w) * std::size_t(h) * 3);
+    }
 
     std::uint8_t* at(int x, int y) { return &pixels[(std::size_t(y) * width + x) * 3]; }
     const std::uint8_t* at(int x, int y) const { return &pixels[(std::size_t(y) * width + x) * 3]; }

@@ -10,6 +10,7 @@
 #include "raster/barycentric.h"
 #include "raster/clip.h"
 #include "raster/error.h"
+#include "raster/memory.h"
 #include "raster/parallel.h"
 #include "raster/setup.h"
 #include "raster/shading.h"
@@ -152,8 +153,8 @@ struct Renderer::Impl {
 void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world,
                                   const Viewport& viewport, const ClipVolume& volume) {
     const std::size_t n = soup.positions.size();
-    clip.resize(n);
-    screen.resize(n);
+    resize_for_writing(clip, n);
+    resize_for_writing(screen, n);
     for_each_vertex(n, [&](std::size_t i) {
         const glm::vec4 c = clip_from_world * glm::vec4(soup.positions[i], 1.0f);
         clip[i] = c;
@@ -349,8 +350,8 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     const bool keep_visibility = r.keep_visibility || depth_view;
     r.visibility.width = keep_visibility ? width : 0;
     r.visibility.height = keep_visibility ? height : 0;
-    r.visibility.depth.resize(keep_visibility ? pixels : 0);
-    r.visibility.triangle.resize(keep_visibility ? pixels : 0);
+    resize_for_writing(r.visibility.depth, keep_visibility ? pixels : 0);
+    resize_for_writing(r.visibility.triangle, keep_visibility ? pixels : 0);
     r.tile_buffers.resize(std::size_t(r.pool.size()));
 
     ShadingInputs in(soup, camera, lighting);
@@ -365,21 +366,21 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     const auto setup_start = Clock::now();
     const std::size_t triangles = soup.triangles.size();
     // Only triangles that were set up are shaded, and setup writes their entries: no clearing.
-    r.back_facing.resize(triangles);
+    resize_for_writing(r.back_facing, triangles);
     // Gouraud lights each vertex once, from the front and from behind, when every vertex has
     // one material (and a normal of its own); otherwise each corner is lit in setup.
     r.vertex_lit.clear();
     if (options.shading == ShadingMode::gouraud && !soup.vertex_materials.empty() &&
         !soup.normals.empty()) {
         const std::size_t n = soup.positions.size();
-        r.vertex_lit.resize(n * 2);
+        resize_for_writing(r.vertex_lit, n * 2);
         r.for_each_vertex(n, [&](std::size_t v) {
             const Material& m = in.material_by_id(soup.vertex_materials[v]);
             light_vertex_two_sided(in, static_cast<std::uint32_t>(v), m, r.vertex_lit[2 * v],
                                    r.vertex_lit[2 * v + 1]);
         });
     } else if (needs_triangle_lighting(options.shading)) {
-        r.lit.resize(triangles * 3);
+        resize_for_writing(r.lit, triangles * 3);
     }
     r.column_ndc.resize(std::size_t(width));
     for (int x = 0; x < width; ++x)

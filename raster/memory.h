@@ -1,0 +1,33 @@
+// Large buffers and the cost of first touching them. Every page of a new buffer costs a fault
+// the first time it is written, and on some virtual machines a fault costs ten microseconds or
+// more: 64 MB first touched in 4 KiB pages took 0.8 s on the machine this was measured on, in
+// 2 MiB pages 15-20 ms. Buffers the renderer fills at once (the image, the per-vertex and
+// per-triangle arrays) are therefore reserved first and advised to use transparent huge pages
+// before anything is written to them. The advice is only that: where the kernel has no huge
+// pages to give, nothing changes.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace baryon::raster {
+
+// Asks for transparent huge pages on the whole 2 MiB pages inside [data, data + bytes).
+void advise_huge_pages(const void* data, std::size_t bytes);
+
+// v.reserve(n), the new block advised as above before any element is written to it.
+template <class T>
+void reserve_for_writing(std::vector<T>& v, std::size_t n) {
+    if (v.capacity() >= n) return;
+    v.reserve(n);
+    advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+}
+
+// v.resize(n) after reserve_for_writing(v, n).
+template <class T>
+void resize_for_writing(std::vector<T>& v, std::size_t n) {
+    reserve_for_writing(v, n);
+    v.resize(n);
+}
+
+}  // namespace baryon::raster
