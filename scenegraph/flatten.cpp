@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "raster/error.h"
+#include "raster/memory.h"
 #include "raster/render_options.h"
 #include "scenegraph/traverse.h"
 
@@ -126,13 +127,13 @@ Flattened flatten(const Scene& scene, std::uint64_t memory_limit) {
     Flattened out;
     out.soup.materials = scene.materials;
     out.instances.reserve(counts.instances);
-    out.soup.positions.reserve(counts.vertices);
-    out.soup.normals.reserve(counts.vertices);
-    if (with_colors) out.soup.colors.reserve(counts.vertices);
-    out.soup.vertex_materials.reserve(counts.vertices);
-    out.soup.triangles.reserve(counts.triangles);
-    out.soup.object_ids.reserve(counts.triangles);
-    out.soup.material_ids.reserve(counts.triangles);
+    raster::reserve_for_writing(out.soup.positions, counts.vertices);
+    raster::reserve_for_writing(out.soup.normals, counts.vertices);
+    if (with_colors) raster::reserve_for_writing(out.soup.colors, counts.vertices);
+    raster::reserve_for_writing(out.soup.vertex_materials, counts.vertices);
+    raster::reserve_for_writing(out.soup.triangles, counts.triangles);
+    raster::reserve_for_writing(out.soup.object_ids, counts.triangles);
+    raster::reserve_for_writing(out.soup.material_ids, counts.triangles);
     for_each_instance(
         scene,
         [&](const std::vector<NodeId>& path, MeshId mesh, const Transform& world) {
