@@ -23,6 +23,7 @@ SCENE, describes the built-in robot arm scene. A node that appears under several
 listed in full once and marked "(shared)" where it appears again.
 
   --scene N     glTF: describe the file's scene N
+  --memory-limit SIZE   memory the flattened scene may need (default: half the physical memory)
   --json        print one JSON object instead (nodes as a flat list with child ids)
   -h, --help    show this text
 
@@ -33,7 +34,9 @@ Exit status: 0 on success, 1 on bad input, 2 on bad usage.
 constexpr std::size_t kMaxIndent = 40;
 
 std::string vec(const glm::vec3& v) {
-    return "(" + vec_text(v) + ")";
+    std::string out = "(";
+    out.append(vec_text(v)).append(")");
+    return out;
 }
 
 std::string camera_line(const scene::Scene& s, const scene::CameraNode& c) {
@@ -61,7 +64,7 @@ int info_command(const std::vector<std::string>& argv) {
         } else if (flag == "--json") {
             args.no_value(flag);
             json = true;
-        } else if (flag == "--scene") {
+        } else if (flag == "--scene" || flag == "--memory-limit") {
             parse_scene_flag(flag, args, flags);
         } else if (!flag.empty() && flag[0] == '-') {
             throw UsageError("info: unknown option '" + flag + "' (see baryon info --help)");
@@ -70,7 +73,7 @@ int info_command(const std::vector<std::string>& argv) {
         }
     }
     check_scene_flags(flags);
-    const PreparedScene p = prepare(flags, raster::RenderOptions{});
+    const PreparedScene p = prepare(flags, raster::RenderOptions{}, 0);  // no image
     for (const std::string& w : p.warnings) std::cerr << "baryon: warning: " << w << '\n';
     const scene::Scene& s = p.scene;
     const std::vector<scene::OutlineEntry> tree = scene::outline(s);

@@ -143,8 +143,9 @@ const scene::CameraNode& find_camera(const scene::Scene& s, const std::string& w
 namespace {
 std::uint64_t image_memory_for(int width, int height, int panels) {
     // Panels side by side: each panel's own image, then the composed one and its PNG.
+    if (panels <= 0) return 0;  // no image is made (info)
     const std::uint64_t one = raster::image_memory(width, height);
-    if (panels <= 1) return one;
+    if (panels == 1) return one;
     return one * std::uint64_t(panels) +
            std::uint64_t(width) * std::uint64_t(height) * 3u * std::uint64_t(panels);
 }

@@ -63,7 +63,7 @@ struct PreparedScene {
 // then the camera flags. `base` carries the command's other render options (threads, culling).
 // Before flattening, the image (`panels` of them side by side) is checked against the memory
 // limit: a UsageError when --size asked for it, a baryon::Error naming the file when the scene
-// did; then flatten() gets what is left of the limit.
+// did; then flatten() gets what is left of the limit. `panels` 0: no image is made (info).
 PreparedScene prepare(const SceneFlags& flags, const raster::RenderOptions& base, int panels = 1);
 
 }  // namespace baryon::cli

@@ -181,10 +181,11 @@ void check_instance_limits(const SceneCounts& c, std::uint64_t memory_limit) {
     const std::uint64_t need =
         add(multiply(c.instances, kBytesPerInstance), multiply(c.path_nodes, kBytesPerPathNode));
     if (c.instances > kMaxInstances || need > limit)
-        throw Error("scene: its shared subtrees multiply into " + count_text(c.instances) +
-                    " instances (" + count_text(c.triangles) + " triangles, paths of " +
-                    count_text(c.path_nodes) + " nodes in all), which need about " +
-                    raster::format_bytes(need) + "; the limit is " +
+        throw Error("scene: it has " + count_text(c.instances) +
+                    " instances, one per path from a root to a mesh (" + count_text(c.triangles) +
+                    " triangles, paths of " + count_text(c.path_nodes) +
+                    " nodes in all), which need about " + raster::format_bytes(need) +
+                    "; the limit is " +
                     (c.instances > kMaxInstances ? count_text(kMaxInstances) + " instances and "
                                                  : std::string()) +
                     raster::format_bytes(limit) + " of memory");

@@ -333,7 +333,8 @@ TEST_CASE("a scene file whose shared subtrees multiply into 2^60 instances exits
     const baryon::test::Run r =
         baryon::test::run_baryon(std::string("render ") + scene.string() + " -o " + out);
     CHECK(r.code == 1);
-    CHECK(contains(r.err, "dag.json: its shared subtrees multiply into 1152921504606846976"));
+    CHECK(contains(r.err,
+                   "dag.json: it has 1152921504606846976 (about 2^60.0) instances, one per path"));
     CHECK_FALSE(std::filesystem::exists(out));
     CHECK(baryon::test::run_baryon(std::string("info ") + scene.string()).code == 1);
 }
