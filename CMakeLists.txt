@@ -60,6 +60,7 @@ add_library(baryon_raster STATIC
   raster/rasterizer.cpp
   raster/render_options.cpp
   raster/setup.cpp
+  raster/shade_run.cpp
   raster/tile_raster.cpp
   raster/shading.cpp
   raster/triangle_soup.cpp

@@ -13,6 +13,7 @@
 #include "raster/memory.h"
 #include "raster/parallel.h"
 #include "raster/setup.h"
+#include "raster/shade_run.h"
 #include "raster/shading.h"
 #include "raster/tile_raster.h"
 
@@ -248,41 +249,58 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     HomogeneousEdges edges{};
     glm::vec3 gathered[3];
     const glm::vec3* corners = gathered;
+    const auto select = [&](std::uint32_t t) {
+        if (t == current) return;
+        current = t;
+        const glm::uvec3 idx = soup.triangles[t];
+        edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
+        if constexpr (mode == ShadingMode::flat || mode == ShadingMode::gouraud) {
+            if (mode == ShadingMode::gouraud && vertex_lighting) {
+                for (int k = 0; k < 3; ++k)
+                    gathered[k] = vertex_lit[std::size_t(idx[k]) * 2 + back_facing[t]];
+                corners = gathered;
+            } else {
+                corners = &lit[std::size_t(t) * 3];
+            }
+        }
+    };
     for (int y = y0; y < y1; ++y) {
         const float ndc_y = 1.0f - (float(y) + 0.5f) / half_h;
-        for (int x = x0; x < x1; ++x) {
+        const std::uint32_t* row = ids + std::size_t(y - y0) * stride;
+        for (int x = x0; x < x1;) {
             std::uint8_t* px = out.at(x, y);
-            const std::uint32_t t = ids[std::size_t(y - y0) * stride + std::size_t(x - x0)];
+            const std::uint32_t t = row[x - x0];
             if (t == kNoTriangle) {
                 px[0] = background[0];
                 px[1] = background[1];
                 px[2] = background[2];
+                ++x;
                 continue;
             }
             if constexpr (mode == ShadingMode::flat && !wireframe) {
                 write_color(px, lit[std::size_t(t) * 3]);
+                ++x;
                 continue;
             }
-            if (t != current) {
-                current = t;
-                const glm::uvec3 idx = soup.triangles[t];
-                edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
-                if constexpr (mode == ShadingMode::flat || mode == ShadingMode::gouraud) {
-                    if (mode == ShadingMode::gouraud && vertex_lighting) {
-                        for (int k = 0; k < 3; ++k)
-                            gathered[k] = vertex_lit[std::size_t(idx[k]) * 2 + back_facing[t]];
-                        corners = gathered;
-                    } else {
-                        corners = &lit[std::size_t(t) * 3];
-                    }
+            if constexpr (mode == ShadingMode::gouraud && !wireframe) {
+                // Eight pixels of one triangle in a row are shaded together.
+                if (x + kShadeRun <= x1 &&
+                    std::all_of(row + (x - x0) + 1, row + (x - x0) + kShadeRun,
+                                [t](std::uint32_t u) { return u == t; })) {
+                    select(t);
+                    shade_gouraud_run(edges, corners, &column_ndc[std::size_t(x)], ndc_y, px);
+                    x += kShadeRun;
+                    continue;
                 }
             }
+            select(t);
             const glm::vec3 q(column_ndc[std::size_t(x)], ndc_y, 1.0f);
             const glm::vec3 b = perspective_barycentric(edges, q);
             glm::vec3 color = shade<mode>(in, t, b, back_facing[t], corners);
             if constexpr (wireframe)
                 color = overlay_wireframe(color, edges, q, half_w, half_h, options.wireframe_color);
             write_color(px, color);
+            ++x;
         }
     }
 }

@@ -9,6 +9,8 @@
 #include "golden_scenes.h"
 #include "raster/lighting.h"
 #include "raster/rasterizer.h"
+#include "raster/shade_run.h"
+#include "raster/shading.h"
 #include "raster/tile_raster.h"
 
 using namespace baryon;
@@ -160,4 +162,38 @@ TEST_CASE("a triangle with a one-pixel box is resolved in setup exactly as the l
     CHECK(single > 1000);
     CHECK(kept > 100);
     CHECK(kept < single);  // both outcomes were seen
+}
+
+TEST_CASE("eight pixels shaded together give the bytes of eight pixels shaded alone") {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-1.5f, 1.5f), w(0.3f, 4.0f), colour(-0.2f, 1.3f);
+    TriangleSoup soup;
+    soup.positions = {glm::vec3(0.0f), glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f)};
+    soup.triangles = {glm::uvec3(0, 1, 2)};
+    soup.object_ids = {0};
+    soup.material_ids = {0};
+    const ShadingInputs in(soup, Camera{}, Lighting::default_lighting());
+    int lit_pixels = 0;
+    for (int run = 0; run < 3000; ++run) {
+        const glm::vec4 c[3] = {{u(rng), u(rng), u(rng), w(rng)},
+                                {u(rng), u(rng), u(rng), w(rng)},
+                                {u(rng), u(rng), u(rng), w(rng)}};
+        const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
+        const glm::vec3 corners[3] = {{colour(rng), colour(rng), colour(rng)},
+                                      {colour(rng), colour(rng), colour(rng)},
+                                      {colour(rng), colour(rng), colour(rng)}};
+        float ndc_x[kShadeRun];
+        const float start = u(rng), step = 0.01f * w(rng);
+        for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
+        const float ndc_y = u(rng);
+        std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
+        shade_gouraud_run(edges, corners, ndc_x, ndc_y, together);
+        for (int i = 0; i < kShadeRun; ++i) {
+            const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
+            write_color(alone + 3 * i, shade<ShadingMode::gouraud>(in, 0, b, false, corners));
+            lit_pixels += alone[3 * i] > 0 && alone[3 * i] < 255;
+        }
+        REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
+    }
+    CHECK(lit_pixels > 1000);  // not only clamped values were compared
 }
