@@ -15,6 +15,8 @@
 int main(int argc, char** argv) {
     using namespace baryon;
     const std::string out = argc > 1 ? argv[1] : "instancing.png";
+    // Interrupted while writing: no partial PNG is left behind.
+    raster::remove_partial_outputs_on_signals();
     try {
         scene::Scene s;
         raster::Material gold;

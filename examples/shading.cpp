@@ -20,6 +20,8 @@
 int main(int argc, char** argv) {
     using namespace baryon;
     const std::string out = argc > 1 ? argv[1] : "shading.png";
+    // Interrupted while writing: no partial PNG is left behind.
+    raster::remove_partial_outputs_on_signals();
     try {
         raster::Material clay;
         clay.base_color = {0.85f, 0.35f, 0.2f};
