@@ -53,9 +53,49 @@ struct ScreenVertex {
 constexpr unsigned kUnsnapped = 0x40;
 
 // What one setup task produced: for each tile, the triangles touching it, in triangle order.
+// A tile's bin is a chain of fixed-size blocks in one arena per chunk, so binning allocates
+// nothing once the arena has grown to a frame's size, and the arena's pages are advised to be
+// huge before the first frame writes them.
+struct BinBlock {
+    static constexpr std::uint32_t kCapacity = 30;
+    SnappedTriangle triangles[kCapacity];
+    std::uint32_t count = 0;
+    std::uint32_t next = 0;  // the following block of the same tile, or kNoBlock
+};
+constexpr std::uint32_t kNoBlock = 0xffffffffu;
+
 struct Chunk {
-    std::vector<std::vector<SnappedTriangle>> bins;
-    std::size_t triangles = 0;  // set up and binned (a clipped triangle counts once per piece)
+    std::vector<BinBlock> blocks;
+    std::vector<std::uint32_t> first, last;  // per tile: its bin's first and last block
+    std::size_t triangles = 0;               // binned (a clipped triangle counts once per piece)
+
+    void clear(std::size_t tiles, std::size_t expected_triangles) {
+        first.assign(tiles, kNoBlock);
+        last.assign(tiles, kNoBlock);
+        blocks.clear();
+        // Most triangles land in one tile, and each touched tile starts a block.
+        reserve_for_writing(blocks, expected_triangles / BinBlock::kCapacity + tiles + 1);
+        triangles = 0;
+    }
+    bool empty(std::size_t tile) const { return first[tile] == kNoBlock; }
+    void push(std::size_t tile, const SnappedTriangle& s) {
+        std::uint32_t b = last[tile];
+        if (b == kNoBlock || blocks[b].count == BinBlock::kCapacity) {
+            const auto fresh = static_cast<std::uint32_t>(blocks.size());
+            blocks.emplace_back();
+            blocks.back().next = kNoBlock;
+            (b == kNoBlock ? first[tile] : blocks[b].next) = fresh;
+            last[tile] = b = fresh;
+        }
+        BinBlock& block = blocks[b];
+        block.triangles[block.count++] = s;
+    }
+    // f(triangle) for the tile's triangles in the order they were binned.
+    template <class F>
+    void for_each(std::size_t tile, F&& f) const {
+        for (std::uint32_t b = first[tile]; b != kNoBlock; b = blocks[b].next)
+            for (std::uint32_t i = 0; i < blocks[b].count; ++i) f(blocks[b].triangles[i]);
+    }
 };
 
 // False when the tile's rectangle [x0, x1) x [y0, y1) lies wholly outside one of the
@@ -77,7 +117,7 @@ void bin_triangle(Chunk& chunk, SnappedTriangle s, int tiles_x, int width, int h
     if (s.min_x == s.max_x && s.min_y == s.max_y && !resolve_single_pixel(s)) return;
     ++chunk.triangles;
     if (tx0 == tx1 && ty0 == ty1) {
-        chunk.bins[std::size_t(ty0) * tiles_x + tx0].push_back(s);
+        chunk.push(std::size_t(ty0) * tiles_x + tx0, s);
         return;
     }
     // A triangle spanning a few tiles goes to each of them; a larger one skips the tiles of its
@@ -91,7 +131,7 @@ void bin_triangle(Chunk& chunk, SnappedTriangle s, int tiles_x, int width, int h
                                                 std::min(width, (tx + 1) * kTileSize),
                                                 std::min(height, (ty + 1) * kTileSize)))
                 continue;
-            chunk.bins[std::size_t(ty) * tiles_x + tx].push_back(s);
+            chunk.push(std::size_t(ty) * tiles_x + tx, s);
         }
 }
 
@@ -201,9 +241,9 @@ bool Renderer::Impl::setup_clipped(Chunk& chunk, std::uint32_t t, unsigned codes
 void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t last,
                                  const ShadingInputs& in, const RenderOptions& options,
                                  const ClipVolume& volume, int tiles_x) {
-    chunk.triangles = 0;
-    for (auto& bin : chunk.bins) bin.clear();
     const int width = options.width, height = options.height;
+    chunk.clear(std::size_t(tiles_x) * std::size_t((height + kTileSize - 1) / kTileSize),
+                last - first);
     const bool triangle_lighting = needs_triangle_lighting(options.shading) && vertex_lit.empty();
     const ScreenVertex* vertices = screen.data();
 
@@ -311,19 +351,19 @@ void Renderer::Impl::rasterize_tile(std::size_t tile, std::size_t chunk_count,
     // Chunks in order, triangles in order within each: the submission order, whichever thread
     // set them up. With a strict less-than, equal depths keep the earlier triangle.
     for (std::size_t c = 0; c < chunk_count; ++c) {
-        for (const SnappedTriangle& snapped : chunks[c].bins[tile]) {
+        chunks[c].for_each(tile, [&](const SnappedTriangle& snapped) {
             if (snapped.single_pixel) {
                 const int p = (snapped.min_y - rect.y) * kTileSize + (snapped.min_x - rect.x);
                 if (snapped.z[0] < buffer.depth[p]) {
                     buffer.depth[p] = snapped.z[0];
                     buffer.triangle[p] = snapped.source;
                 }
-                continue;
+                return;
             }
             ScreenTriangle s;
             expand_triangle(snapped, s);
             rasterize_in_tile(s, snapped.source, rect.x, rect.y, rect.z, rect.w, buffer);
-        }
+        });
     }
 }
 
@@ -410,7 +450,6 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
         std::max(kMinChunkTriangles, (triangles + 4 * r.pool.size() - 1) / (4 * r.pool.size()));
     const std::size_t chunk_count = (triangles + per_chunk - 1) / per_chunk;
     if (r.chunks.size() < chunk_count) r.chunks.resize(chunk_count);
-    for (std::size_t c = 0; c < chunk_count; ++c) r.chunks[c].bins.resize(tiles);
     r.pool.parallel_for(chunk_count, [&](std::size_t c) {
         r.setup_chunk(r.chunks[c], c * per_chunk, std::min(triangles, (c + 1) * per_chunk), in,
                       options, volume, tiles_x);
@@ -432,7 +471,7 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     for (int i = 1; i < kTileSize; ++i) std::copy_n(background_row, 3, background_row + i * 3);
     const auto tile_is_empty = [&](std::size_t tile) {
         for (std::size_t c = 0; c < chunk_count; ++c)
-            if (!r.chunks[c].bins[tile].empty()) return false;
+            if (!r.chunks[c].empty(tile)) return false;
         return true;
     };
     const auto fill_background = [&](const glm::ivec4& rect) {
