@@ -18,6 +18,7 @@ using Floats = float __attribute__((vector_size(kBlock * sizeof(float))));
 // by its spread across the block, (|A| + |B|) * 7 with A, B its steps per pixel. Below this
 // slope (|a| + |b| in sub-pixel units, about 4096 pixels of edge) that spread fits in 32 bits
 // and the vector lanes are exact; steeper edges are drawn by the reference loop.
+constexpr int kSmallBox = 6;
 constexpr std::int64_t kMaxVectorSlope = std::int64_t{1} << 20;
 static_assert(kMaxVectorSlope * kSubpixelScale * (kBlock - 1) < (std::int64_t{1} << 31));
 
@@ -109,6 +110,11 @@ void rasterize_in_tile(const ScreenTriangle& t, std::uint32_t id, int x0, int y0
     const int bx0 = std::max(x0, t.min_x), by0 = std::max(y0, t.min_y);
     const int bx1 = std::min(x1 - 1, t.max_x), by1 = std::min(y1 - 1, t.max_y);
     if (bx0 > bx1 || by0 > by1) return;
+    // A box of a few pixels is cheaper to walk one pixel at a time than to set up as a block.
+    if ((bx1 - bx0 + 1) * (by1 - by0 + 1) <= kSmallBox) {
+        rasterize_in_tile_reference(t, id, x0, y0, x1, y1, tile);
+        return;
+    }
     for (const EdgeFunction& e : t.edge) {
         if (std::abs(e.a) + std::abs(e.b) >= kMaxVectorSlope) {
             rasterize_in_tile_reference(t, id, x0, y0, x1, y1, tile);
