@@ -95,7 +95,7 @@ int pick_command(const std::vector<std::string>& argv) {
     if (pixel.has_value() == ray.has_value())
         throw UsageError("pick: give exactly one of --pixel X,Y and --ray OX,OY,OZ,DX,DY,DZ");
 
-    const PreparedScene p = prepare(flags, raster::RenderOptions{});
+    const PreparedScene p = prepare(flags, raster::RenderOptions{}, 0);  // one ray, no image
     for (const std::string& w : p.warnings) std::cerr << "baryon: warning: " << w << '\n';
     if (pixel) {
         const raster::RenderOptions& o = p.options;
