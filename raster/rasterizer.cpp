@@ -64,20 +64,27 @@ struct BinBlock {
 };
 constexpr std::uint32_t kNoBlock = 0xffffffffu;
 
+// A triangle whose box spans more tiles than this is kept once, in its chunk's list of large
+// triangles, which every tile reads, instead of once per tile: binning memory then stays within
+// kMaxBinnedTiles records per triangle however large the triangles and the image are.
+constexpr int kMaxBinnedTiles = 16;
+
 struct Chunk {
     std::vector<BinBlock> blocks;
     std::vector<std::uint32_t> first, last;  // per tile: its bin's first and last block
+    std::vector<SnappedTriangle> large;      // in triangle order
     std::size_t triangles = 0;               // binned (a clipped triangle counts once per piece)
 
     void clear(std::size_t tiles, std::size_t expected_triangles) {
         first.assign(tiles, kNoBlock);
         last.assign(tiles, kNoBlock);
         blocks.clear();
+        large.clear();
         // Most triangles land in one tile, and each touched tile starts a block.
         reserve_for_writing(blocks, expected_triangles / BinBlock::kCapacity + tiles + 1);
         triangles = 0;
     }
-    bool empty(std::size_t tile) const { return first[tile] == kNoBlock; }
+    bool empty(std::size_t tile) const { return first[tile] == kNoBlock && large.empty(); }
     void push(std::size_t tile, const SnappedTriangle& s) {
         std::uint32_t b = last[tile];
         if (b == kNoBlock || blocks[b].count == BinBlock::kCapacity) {
@@ -120,8 +127,12 @@ void bin_triangle(Chunk& chunk, SnappedTriangle s, int tiles_x, int width, int h
         chunk.push(std::size_t(ty0) * tiles_x + tx0, s);
         return;
     }
-    // A triangle spanning a few tiles goes to each of them; a larger one skips the tiles of its
-    // box that one of its edges rules out (a long diagonal sliver touches few of its box's tiles).
+    if ((tx1 - tx0 + 1) * (ty1 - ty0 + 1) > kMaxBinnedTiles) {
+        chunk.large.push_back(s);
+        return;
+    }
+    // A triangle spanning a few tiles goes to each of them; one spanning more skips the tiles
+    // of its box that one of its edges rules out (a diagonal sliver touches few of them).
     const bool test_tiles = (tx1 - tx0 + 1) * (ty1 - ty0 + 1) > 4;
     ScreenTriangle edges;
     if (test_tiles) expand_triangle(s, edges);
@@ -167,12 +178,18 @@ struct Renderer::Impl {
     std::vector<std::uint8_t> back_facing;  // per soup triangle, from its screen orientation
     std::vector<float> column_ndc;          // per pixel column, its centre's x in NDC
 
-    // f(v) for every vertex index in [0, n), in blocks spread over the pool.
+    // f(begin, end) for blocks of vertex indices covering [0, n), spread over the pool.
+    template <class F>
+    void for_each_vertex_block(std::size_t n, F&& f) {
+        pool.parallel_for((n + kVertexBlock - 1) / kVertexBlock, [&](std::size_t b) {
+            f(b * kVertexBlock, std::min(n, (b + 1) * kVertexBlock));
+        });
+    }
+    // f(v) for every vertex index in [0, n).
     template <class F>
     void for_each_vertex(std::size_t n, F&& f) {
-        pool.parallel_for((n + kVertexBlock - 1) / kVertexBlock, [&](std::size_t b) {
-            const std::size_t end = std::min(n, (b + 1) * kVertexBlock);
-            for (std::size_t v = b * kVertexBlock; v < end; ++v) f(v);
+        for_each_vertex_block(n, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t v = begin; v < end; ++v) f(v);
         });
     }
     void vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world,
@@ -350,8 +367,21 @@ void Renderer::Impl::rasterize_tile(std::size_t tile, std::size_t chunk_count,
     buffer.clear(kNoTriangle);
     // Chunks in order, triangles in order within each: the submission order, whichever thread
     // set them up. With a strict less-than, equal depths keep the earlier triangle.
+    // Each chunk's binned and large triangles are merged by triangle index.
     for (std::size_t c = 0; c < chunk_count; ++c) {
+        const std::vector<SnappedTriangle>& large = chunks[c].large;
+        std::size_t next_large = 0;
+        const auto draw_large_before = [&](std::uint32_t source) {
+            for (; next_large < large.size() && large[next_large].source < source; ++next_large) {
+                ScreenTriangle s;
+                expand_triangle(large[next_large], s);
+                if (tile_may_overlap(s, rect.x, rect.y, rect.z, rect.w))
+                    rasterize_in_tile(s, large[next_large].source, rect.x, rect.y, rect.z, rect.w,
+                                      buffer);
+            }
+        };
         chunks[c].for_each(tile, [&](const SnappedTriangle& snapped) {
+            draw_large_before(snapped.source);
             if (snapped.single_pixel) {
                 const int p = (snapped.min_y - rect.y) * kTileSize + (snapped.min_x - rect.x);
                 if (snapped.z[0] < buffer.depth[p]) {
@@ -364,6 +394,7 @@ void Renderer::Impl::rasterize_tile(std::size_t tile, std::size_t chunk_count,
             expand_triangle(snapped, s);
             rasterize_in_tile(s, snapped.source, rect.x, rect.y, rect.z, rect.w, buffer);
         });
+        draw_large_before(kNoTriangle);
     }
 }
 
@@ -432,10 +463,25 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
         !soup.normals.empty()) {
         const std::size_t n = soup.positions.size();
         resize_for_writing(r.vertex_lit, n * 2);
-        r.for_each_vertex(n, [&](std::size_t v) {
-            const Material& m = in.material_by_id(soup.vertex_materials[v]);
-            light_vertex_two_sided(in, static_cast<std::uint32_t>(v), m, r.vertex_lit[2 * v],
-                                   r.vertex_lit[2 * v + 1]);
+        const glm::vec3 orthographic_view = -in.forward;
+        r.for_each_vertex_block(n, [&](std::size_t begin, std::size_t end) {
+            std::size_t v = begin;
+            // Eight vertices of one material at a time, the rest one by one.
+            for (; v + kShadeRun <= end; v += kShadeRun) {
+                const std::uint32_t* ids = &soup.vertex_materials[v];
+                if (!std::all_of(ids + 1, ids + kShadeRun,
+                                 [&](std::uint32_t id) { return id == ids[0]; }))
+                    break;
+                light_vertices_two_sided(
+                    in.material_by_id(ids[0]), in.lighting, &soup.positions[v], &soup.normals[v],
+                    soup.colors.empty() ? nullptr : &soup.colors[v], in.eye,
+                    in.orthographic ? &orthographic_view : nullptr, &r.vertex_lit[2 * v]);
+            }
+            for (; v < end; ++v) {
+                const Material& m = in.material_by_id(soup.vertex_materials[v]);
+                light_vertex_two_sided(in, static_cast<std::uint32_t>(v), m, r.vertex_lit[2 * v],
+                                       r.vertex_lit[2 * v + 1]);
+            }
         });
     } else if (needs_triangle_lighting(options.shading)) {
         resize_for_writing(r.lit, triangles * 3);

@@ -1,5 +1,6 @@
 #include "raster/shade_run.h"
 
+#include <cmath>
 #include <cstring>
 
 namespace baryon::raster {
@@ -46,6 +47,96 @@ __attribute__((target_clones("avx2", "default"))) void shade_gouraud_run(
         out[3 * i + 0] = std::uint8_t(bytes[0][i]);
         out[3 * i + 1] = std::uint8_t(bytes[1][i]);
         out[3 * i + 2] = std::uint8_t(bytes[2][i]);
+    }
+}
+
+namespace {
+
+struct Vec3s {
+    Floats x, y, z;
+};
+
+}  // namespace
+
+__attribute__((target_clones("avx2", "default"))) void light_vertices_two_sided(
+    const Material& m, const Lighting& lighting, const glm::vec3* p, const glm::vec3* n,
+    const glm::vec3* colors, const glm::vec3& eye, const glm::vec3* to_eye, glm::vec3* out) {
+    // The eight vertices' vectors, one component per vector register.
+    float lanes[3][3][kShadeRun];
+    for (int i = 0; i < kShadeRun; ++i)
+        for (int c = 0; c < 3; ++c) {
+            lanes[0][c][i] = n[i][c];
+            lanes[1][c][i] = colors ? colors[i][c] : 1.0f;
+            lanes[2][c][i] = p[i][c];
+        }
+    Vec3s normal, tint, position;
+    std::memcpy(&normal.x, lanes[0][0], sizeof(Floats));
+    std::memcpy(&normal.y, lanes[0][1], sizeof(Floats));
+    std::memcpy(&normal.z, lanes[0][2], sizeof(Floats));
+    std::memcpy(&tint.x, lanes[1][0], sizeof(Floats));
+    std::memcpy(&tint.y, lanes[1][1], sizeof(Floats));
+    std::memcpy(&tint.z, lanes[1][2], sizeof(Floats));
+    std::memcpy(&position.x, lanes[2][0], sizeof(Floats));
+    std::memcpy(&position.y, lanes[2][1], sizeof(Floats));
+    std::memcpy(&position.z, lanes[2][2], sizeof(Floats));
+    const Vec3s albedo{m.base_color.x * tint.x, m.base_color.y * tint.y, m.base_color.z * tint.z};
+    // glm::normalize(x) is x * (1 / sqrt(dot(x, x))), the dot summed left to right.
+    Vec3s view;
+    if (to_eye) {
+        view = {Floats{} + to_eye->x, Floats{} + to_eye->y, Floats{} + to_eye->z};
+    } else {
+        const Floats dx = eye.x - position.x, dy = eye.y - position.y, dz = eye.z - position.z;
+        Floats length = (dx * dx + dy * dy) + dz * dz;
+        for (int i = 0; i < kShadeRun; ++i) length[i] = std::sqrt(length[i]);
+        const Floats inverse = 1.0f / length;
+        view = {dx * inverse, dy * inverse, dz * inverse};
+    }
+    Vec3s diffuse[2], highlight[2];
+    for (int side = 0; side < 2; ++side) {
+        diffuse[side] = {Floats{} + lighting.ambient.x, Floats{} + lighting.ambient.y,
+                         Floats{} + lighting.ambient.z};
+        highlight[side] = {Floats{}, Floats{}, Floats{}};
+    }
+    for (const DirectionalLight& light : lighting.lights) {
+        const glm::vec3 l = light.direction;
+        const Floats n_dot_l = (normal.x * l.x + normal.y * l.y) + normal.z * l.z;
+        const Lanes nan = n_dot_l != n_dot_l;
+        const Lanes front = n_dot_l > 0.0f, back = n_dot_l < 0.0f;
+        // A NaN lights both sides with NaN, as blinn_phong() does.
+        const Lanes lit[2] = {front | nan, back | nan};
+        const Floats facing_dot_l[2] = {n_dot_l, nan ? n_dot_l : -n_dot_l};
+        for (int side = 0; side < 2; ++side) {
+            Vec3s& d = diffuse[side];
+            d.x = lit[side] ? d.x + light.color.x * facing_dot_l[side] : d.x;
+            d.y = lit[side] ? d.y + light.color.y * facing_dot_l[side] : d.y;
+            d.z = lit[side] ? d.z + light.color.z * facing_dot_l[side] : d.z;
+        }
+        if (!(m.specular > 0.0f)) continue;
+        const Floats hx = l.x + view.x, hy = l.y + view.y, hz = l.z + view.z;
+        Floats length = (hx * hx + hy * hy) + hz * hz;
+        for (int i = 0; i < kShadeRun; ++i) length[i] = std::sqrt(length[i]);
+        const Floats inverse = 1.0f / length;
+        const Floats n_dot_h =
+            (normal.x * (hx * inverse) + normal.y * (hy * inverse)) + normal.z * (hz * inverse);
+        // The highlight's power is taken one lane at a time, only where it is used.
+        for (int i = 0; i < kShadeRun; ++i) {
+            for (int side = 0; side < 2; ++side) {
+                if (!(side == 0 ? front[i] : back[i])) continue;
+                const float facing_dot_h = side == 0 ? n_dot_h[i] : -n_dot_h[i];
+                if (!(facing_dot_h > 0.0f)) continue;
+                const float power = std::pow(facing_dot_h, m.shininess);
+                Vec3s& h = highlight[side];
+                h.x[i] += light.color.x * power;
+                h.y[i] += light.color.y * power;
+                h.z[i] += light.color.z * power;
+            }
+        }
+    }
+    for (int side = 0; side < 2; ++side) {
+        const Floats r = albedo.x * diffuse[side].x + m.specular * highlight[side].x;
+        const Floats g = albedo.y * diffuse[side].y + m.specular * highlight[side].y;
+        const Floats b = albedo.z * diffuse[side].z + m.specular * highlight[side].z;
+        for (int i = 0; i < kShadeRun; ++i) out[2 * i + side] = glm::vec3(r[i], g[i], b[i]);
     }
 }
 

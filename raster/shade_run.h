@@ -8,6 +8,8 @@
 #include <glm/vec3.hpp>
 
 #include "raster/barycentric.h"
+#include "raster/lighting.h"
+#include "raster/material.h"
 
 namespace baryon::raster {
 
@@ -17,5 +19,13 @@ constexpr int kShadeRun = 8;
 // `corners`: the triangle's three lit corners. Writes 8 RGB pixels to `out`.
 void shade_gouraud_run(const HomogeneousEdges& edges, const glm::vec3 corners[3],
                        const float* ndc_x, float ndc_y, std::uint8_t* out);
+
+// blinn_phong_two_sided() for eight vertices of one material at once, bit for bit: positions
+// p, unit normals n and vertex colours (null: white) of vertices [0, 8), `to_eye` the constant
+// direction towards the eye of an orthographic camera or null for a perspective one at `eye`.
+// Writes front and back for vertex i to out[2 i] and out[2 i + 1].
+void light_vertices_two_sided(const Material& m, const Lighting& lighting, const glm::vec3* p,
+                              const glm::vec3* n, const glm::vec3* colors, const glm::vec3& eye,
+                              const glm::vec3* to_eye, glm::vec3* out);
 
 }  // namespace baryon::raster

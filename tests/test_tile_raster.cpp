@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <random>
+#include <set>
 
 #include "golden_scenes.h"
 #include "raster/lighting.h"
@@ -196,4 +197,93 @@ TEST_CASE("eight pixels shaded together give the bytes of eight pixels shaded al
         REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
     }
     CHECK(lit_pixels > 1000);  // not only clamped values were compared
+}
+
+TEST_CASE("large triangles kept outside the bins still draw in triangle order") {
+    // Triangles of every size, some covering the whole image (kept in the chunk's list of large
+    // triangles, not in the tiles' bins), many overlapping at nearly equal depths. Each is
+    // rendered alone to learn its coverage and depths; together, every pixel must show the
+    // first triangle, in soup order, whose depth there is strictly the smallest.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> centre(-1.2f, 1.2f), depth(-0.2f, 0.2f);
+    const float sizes[] = {0.02f, 0.2f, 3.0f};
+    TriangleSoup soup;
+    for (int i = 0; i < 60; ++i) {
+        const float size = sizes[i % 3];
+        std::uniform_real_distribution<float> offset(-size, size);
+        const glm::vec2 c(centre(rng), centre(rng));
+        const float z = (i % 4 == 0) ? 0.0f : depth(rng);  // a quarter share one plane
+        for (int k = 0; k < 3; ++k)
+            soup.positions.push_back(glm::vec3(c.x + offset(rng), c.y + offset(rng), z));
+        soup.triangles.push_back(glm::uvec3(3 * i, 3 * i + 1, 3 * i + 2));
+    }
+    soup.object_ids.assign(soup.triangles.size(), 0);
+    soup.material_ids.assign(soup.triangles.size(), 0);
+    Camera camera;
+    camera.projection = Projection::orthographic;
+    camera.eye = {0.0f, 0.0f, 5.0f};
+    camera.ortho_height = 2.0f;
+    RenderOptions options;
+    options.width = 640;
+    options.height = 480;
+    options.shading = ShadingMode::unlit;
+    Renderer renderer(2);
+    Image image;
+
+    const std::size_t pixels = std::size_t(options.width) * options.height;
+    std::vector<float> best_depth(pixels, INFINITY);
+    std::vector<std::uint32_t> expected(pixels, kNoTriangle);
+    for (std::uint32_t t = 0; t < soup.triangles.size(); ++t) {
+        TriangleSoup alone = soup;
+        alone.triangles = {soup.triangles[t]};
+        alone.object_ids = {0};
+        alone.material_ids = {0};
+        renderer.render(alone, camera, Lighting::default_lighting(), options, image);
+        const VisibilityBuffer& v = renderer.visibility();
+        for (std::size_t p = 0; p < pixels; ++p)
+            if (v.triangle[p] != kNoTriangle && v.depth[p] < best_depth[p]) {
+                best_depth[p] = v.depth[p];
+                expected[p] = t;
+            }
+    }
+    renderer.render(soup, camera, Lighting::default_lighting(), options, image);
+    CHECK(renderer.visibility().triangle == expected);
+    std::set<std::uint32_t> shown(expected.begin(), expected.end());
+    CHECK(shown.size() > 10);  // many triangles take part, large and small
+}
+
+TEST_CASE("eight vertices lit together give the bits of eight vertices lit alone") {
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    Lighting lighting;
+    lighting.lights = {{{0.4f, 0.8f, 0.45f}, {1.0f, 0.9f, 0.8f}},
+                       {{-0.7f, 0.1f, -0.2f}, {0.3f, 0.3f, 0.6f}}};
+    lighting = normalized(lighting);
+    Material m;
+    m.base_color = {0.8f, 0.4f, 0.2f};
+    m.specular = 0.5f;
+    m.shininess = 29.0f;
+    const glm::vec3 eye(0.3f, 1.5f, 4.0f), ortho_view = glm::normalize(glm::vec3(0.1f, 0.2f, 1.0f));
+    for (int round = 0; round < 500; ++round) {
+        glm::vec3 p[kShadeRun], n[kShadeRun], colors[kShadeRun], together[2 * kShadeRun];
+        for (int i = 0; i < kShadeRun; ++i) {
+            p[i] = 3.0f * glm::vec3(u(rng), u(rng), u(rng));
+            n[i] = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+            colors[i] = glm::vec3(0.5f + 0.5f * u(rng), 1.0f, 0.5f + 0.5f * u(rng));
+        }
+        if (round % 10 == 0) n[3] = glm::vec3(NAN);   // a broken normal
+        if (round % 10 == 1) n[5] = glm::vec3(0.0f);  // lit by neither side
+        const bool orthographic = round % 2 == 1;
+        const bool tinted = round % 3 != 0;
+        light_vertices_two_sided(m, lighting, p, n, tinted ? colors : nullptr, eye,
+                                 orthographic ? &ortho_view : nullptr, together);
+        for (int i = 0; i < kShadeRun; ++i) {
+            const glm::vec3 view = orthographic ? ortho_view : glm::normalize(eye - p[i]);
+            const glm::vec3 albedo = m.base_color * (tinted ? colors[i] : glm::vec3(1.0f));
+            glm::vec3 front, back;
+            blinn_phong_two_sided(m, albedo, n[i], view, lighting, front, back);
+            REQUIRE(std::memcmp(&front, &together[2 * i], sizeof front) == 0);
+            REQUIRE(std::memcmp(&back, &together[2 * i + 1], sizeof back) == 0);
+        }
+    }
 }
