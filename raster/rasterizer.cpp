@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
@@ -167,7 +168,8 @@ struct Renderer::Impl {
     ThreadPool pool;
     bool keep_visibility = true;
     VisibilityBuffer visibility;
-    std::vector<TileBuffer> tile_buffers;  // one per thread
+    std::vector<TileBuffer> tile_buffers;      // one per thread
+    std::vector<std::exception_ptr> failures;  // validate_soup(): per block
     FrameStats stats;
     const glm::uvec3* soup_triangles = nullptr;
     std::vector<glm::vec4> clip;
@@ -192,6 +194,7 @@ struct Renderer::Impl {
             for (std::size_t v = begin; v < end; ++v) f(v);
         });
     }
+    void validate_soup(const TriangleSoup& soup);
     void vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world,
                       const Viewport& viewport, const ClipVolume& volume);
     void setup_chunk(Chunk& chunk, std::size_t first, std::size_t last, const ShadingInputs& in,
@@ -207,6 +210,27 @@ struct Renderer::Impl {
     void shade_tile(const ShadingInputs& in, const RenderOptions& options, const std::uint32_t* ids,
                     std::size_t stride, const glm::ivec4& rect, Image& out) const;
 };
+
+// validate() spread over the pool. Each block records its first failure; the first failing
+// block's is thrown, so the message is the one validate() would give.
+void Renderer::Impl::validate_soup(const TriangleSoup& soup) {
+    validate_sizes(soup);
+    const auto check = [&](std::size_t n,
+                           void (*part)(const TriangleSoup&, std::size_t, std::size_t)) {
+        failures.assign((n + kVertexBlock - 1) / kVertexBlock, nullptr);
+        pool.parallel_for(failures.size(), [&](std::size_t b) {
+            try {
+                part(soup, b * kVertexBlock, std::min(n, (b + 1) * kVertexBlock));
+            } catch (...) {
+                failures[b] = std::current_exception();
+            }
+        });
+        for (const std::exception_ptr& failure : failures)
+            if (failure) std::rethrow_exception(failure);
+    };
+    check(soup.positions.size(), validate_vertices);
+    check(soup.triangles.size(), validate_triangles);
+}
 
 void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world,
                                   const Viewport& viewport, const ClipVolume& volume) {
@@ -428,8 +452,8 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
                       const RenderOptions& options, Image& out) {
     check_options(options);
     check_camera(camera);
-    validate(soup);
     Impl& r = *impl_;
+    r.validate_soup(soup);
     const auto start = Clock::now();
     const int width = options.width, height = options.height;
     const std::size_t pixels = std::size_t(width) * height;

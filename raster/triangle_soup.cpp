@@ -8,7 +8,7 @@
 
 namespace baryon::raster {
 
-void validate(const TriangleSoup& soup) {
+void validate_sizes(const TriangleSoup& soup) {
     const std::size_t n = soup.positions.size();
     const std::size_t t = soup.triangles.size();
     if (!soup.normals.empty() && soup.normals.size() != n)
@@ -19,15 +19,27 @@ void validate(const TriangleSoup& soup) {
                     std::to_string(n) + " positions");
     if (soup.object_ids.size() != t || soup.material_ids.size() != t)
         throw Error("triangle soup: object and material ids must be given for every triangle");
-    for (std::size_t i = 0; i < n; ++i) {
-        const glm::vec3& p = soup.positions[i];
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-            throw Error("triangle soup: position " + std::to_string(i) + " is not finite");
-    }
     if (!soup.vertex_materials.empty() && soup.vertex_materials.size() != n)
         throw Error("triangle soup: " + std::to_string(soup.vertex_materials.size()) +
                     " vertex materials for " + std::to_string(n) + " positions");
-    for (std::size_t i = 0; i < t; ++i) {
+}
+
+void validate_vertices(const TriangleSoup& soup, std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i) {
+        const glm::vec3& p = soup.positions[i];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            throw Error("triangle soup: position " + std::to_string(i) + " is not finite");
+        if (!soup.vertex_materials.empty() && !soup.materials.empty() &&
+            soup.vertex_materials[i] >= soup.materials.size())
+            throw Error("triangle soup: vertex " + std::to_string(i) + " has material " +
+                        std::to_string(soup.vertex_materials[i]) + " of " +
+                        std::to_string(soup.materials.size()));
+    }
+}
+
+void validate_triangles(const TriangleSoup& soup, std::size_t first, std::size_t last) {
+    const std::size_t n = soup.positions.size();
+    for (std::size_t i = first; i < last; ++i) {
         for (int k = 0; k < 3; ++k)
             if (soup.triangles[i][k] >= n)
                 throw Error("triangle soup: triangle " + std::to_string(i) + " uses vertex " +
@@ -44,6 +56,12 @@ void validate(const TriangleSoup& soup) {
                         std::to_string(soup.material_ids[i]) + " of " +
                         std::to_string(soup.materials.size()));
     }
+}
+
+void validate(const TriangleSoup& soup) {
+    validate_sizes(soup);
+    validate_vertices(soup, 0, soup.positions.size());
+    validate_triangles(soup, 0, soup.triangles.size());
 }
 
 Bounds bounds(const TriangleSoup& soup) {

@@ -38,6 +38,11 @@ struct TriangleSoup {
 // Throws baryon::Error when the soup is not self-consistent (array sizes, indices out of range,
 // material ids without a material, non-finite positions). The rasterizer trusts a checked soup.
 void validate(const TriangleSoup& soup);
+// validate() in parts, for callers that spread the work: the array sizes (first), then any
+// ranges of vertices and of triangles (vertices before triangles, for validate()'s messages).
+void validate_sizes(const TriangleSoup& soup);
+void validate_vertices(const TriangleSoup& soup, std::size_t first, std::size_t last);
+void validate_triangles(const TriangleSoup& soup, std::size_t first, std::size_t last);
 
 // The axis-aligned box around every vertex; an empty soup gives the unit cube around the origin.
 struct Bounds {

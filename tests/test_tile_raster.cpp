@@ -8,6 +8,7 @@
 #include <set>
 
 #include "golden_scenes.h"
+#include "raster/error.h"
 #include "raster/lighting.h"
 #include "raster/rasterizer.h"
 #include "raster/shade_run.h"
@@ -286,4 +287,49 @@ TEST_CASE("eight vertices lit together give the bits of eight vertices lit alone
             REQUIRE(std::memcmp(&back, &together[2 * i + 1], sizeof back) == 0);
         }
     }
+}
+
+TEST_CASE("the renderer's parallel soup check refuses what validate() refuses, with its message") {
+    // Large enough for many blocks, with a fault late in the vertices and one early in the
+    // triangles: the vertex fault is the one reported, as validate() reports it.
+    TriangleSoup soup;
+    const std::size_t n = 200000;
+    for (std::size_t i = 0; i < n; ++i) soup.positions.push_back(glm::vec3(float(i % 7), 0, 0));
+    for (std::size_t i = 0; i + 2 < n; i += 3)
+        soup.triangles.push_back(glm::uvec3(i, i + 1, i + 2));
+    soup.object_ids.assign(soup.triangles.size(), 0);
+    soup.material_ids.assign(soup.triangles.size(), 0);
+    soup.materials = {Material{}};
+    soup.vertex_materials.assign(n, 0);
+    RenderOptions options;
+    options.width = 32;
+    options.height = 32;
+    Renderer renderer(2);
+    Image image;
+    const auto message_of = [&](const auto& f) -> std::string {
+        try {
+            f();
+        } catch (const baryon::Error& e) {
+            return e.what();
+        }
+        return "";
+    };
+    const auto both = [&] {
+        const std::string serial = message_of([&] { validate(soup); });
+        const std::string parallel = message_of(
+            [&] { renderer.render(soup, Camera{}, Lighting::default_lighting(), options, image); });
+        CHECK(serial == parallel);
+        return serial;
+    };
+    CHECK(both().empty());
+    soup.triangles[10].y = std::uint32_t(n);
+    soup.positions[n - 5].x = NAN;
+    CHECK(both().find("position 199995") != std::string::npos);
+    soup.positions[n - 5].x = 0.0f;
+    CHECK(both().find("triangle 10 uses vertex 200000") != std::string::npos);
+    soup.triangles[10].y = 31;
+    // A vertex no triangle uses still may not name a material that does not exist.
+    soup.positions.push_back(glm::vec3(0.0f));
+    soup.vertex_materials.push_back(3);
+    CHECK(both().find("vertex 200000 has material 3 of 1") != std::string::npos);
 }
