@@ -54,9 +54,12 @@ std::uint32_t sah_split(std::vector<std::uint32_t>& order, std::uint32_t begin, 
     const float extent = centroid_box.hi[axis] - lo;
     if (!(extent > 0.0f)) return end;
     const float scale = float(kBins) / extent;
+    // Clamped before the conversion: a centroid extent that overflows to infinity (scale 0, and
+    // inf * 0) or is denormal (scale infinite) makes the product NaN or infinite, which no int
+    // can hold. NaN goes to the first bin.
     const auto bin_of = [&](std::uint32_t item) {
-        const int b = static_cast<int>((centroids[item][axis] - lo) * scale);
-        return std::clamp(b, 0, kBins - 1);
+        const float b = (centroids[item][axis] - lo) * scale;
+        return static_cast<int>(b >= 0.0f ? std::min(b, float(kBins - 1)) : 0.0f);
     };
     std::uint32_t counts[kBins] = {};
     Aabb bounds[kBins];
