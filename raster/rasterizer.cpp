@@ -330,11 +330,24 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     HomogeneousEdges edges{};
     glm::vec3 gathered[3];
     const glm::vec3* corners = gathered;
+    PhongTriangle phong;
+    const glm::vec3 orthographic_view = -in.forward;
     const auto select = [&](std::uint32_t t) {
         if (t == current) return;
         current = t;
         const glm::uvec3 idx = soup.triangles[t];
         edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
+        if constexpr (mode == ShadingMode::phong) {
+            phong.has_normals = !soup.normals.empty();
+            phong.has_colors = !soup.colors.empty();
+            for (int k = 0; k < 3; ++k) {
+                phong.position[k] = soup.positions[idx[k]];
+                if (phong.has_normals) phong.normal[k] = soup.normals[idx[k]];
+                if (phong.has_colors) phong.color[k] = soup.colors[idx[k]];
+            }
+            phong.back_facing = back_facing[t] != 0;
+            phong.material = &in.material(t);
+        }
         if constexpr (mode == ShadingMode::flat || mode == ShadingMode::gouraud) {
             if (mode == ShadingMode::gouraud && vertex_lighting) {
                 for (int k = 0; k < 3; ++k)
@@ -363,13 +376,20 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                 ++x;
                 continue;
             }
-            if constexpr (mode == ShadingMode::gouraud && !wireframe) {
+            if constexpr ((mode == ShadingMode::gouraud || mode == ShadingMode::phong) &&
+                          !wireframe) {
                 // Eight pixels of one triangle in a row are shaded together.
                 if (x + kShadeRun <= x1 &&
                     std::all_of(row + (x - x0) + 1, row + (x - x0) + kShadeRun,
                                 [t](std::uint32_t u) { return u == t; })) {
                     select(t);
-                    shade_gouraud_run(edges, corners, &column_ndc[std::size_t(x)], ndc_y, px);
+                    const float* ndc_x = &column_ndc[std::size_t(x)];
+                    if constexpr (mode == ShadingMode::gouraud)
+                        shade_gouraud_run(edges, corners, ndc_x, ndc_y, px);
+                    else
+                        shade_phong_run(edges, phong, in.lighting, in.eye,
+                                        in.orthographic ? &orthographic_view : nullptr, ndc_x,
+                                        ndc_y, px);
                     x += kShadeRun;
                     continue;
                 }

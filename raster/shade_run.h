@@ -20,6 +20,22 @@ constexpr int kShadeRun = 8;
 void shade_gouraud_run(const HomogeneousEdges& edges, const glm::vec3 corners[3],
                        const float* ndc_x, float ndc_y, std::uint8_t* out);
 
+// What shade<phong>() reads of one triangle, gathered once for its runs of pixels.
+struct PhongTriangle {
+    glm::vec3 position[3];
+    glm::vec3 normal[3];  // rendering normals, when has_normals
+    glm::vec3 color[3];   // vertex colours, when has_colors
+    bool has_normals = false, has_colors = false;
+    bool back_facing = false;
+    const Material* material = nullptr;
+};
+
+// Phong shading of eight pixels of one row that show the same triangle, byte-identical to
+// shade<phong>() and write_color() on each. `to_eye` as for light_vertices_two_sided().
+void shade_phong_run(const HomogeneousEdges& edges, const PhongTriangle& triangle,
+                     const Lighting& lighting, const glm::vec3& eye, const glm::vec3* to_eye,
+                     const float* ndc_x, float ndc_y, std::uint8_t* out);
+
 // blinn_phong_two_sided() for eight vertices of one material at once, bit for bit: positions
 // p, unit normals n and vertex colours (null: white) of vertices [0, 8), `to_eye` the constant
 // direction towards the eye of an orthographic camera or null for a perspective one at `eye`.

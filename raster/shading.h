@@ -22,6 +22,14 @@
 
 namespace baryon::raster {
 
+// (p2 - p1) x (p3 - p1), normalised; +z for a triangle without area.
+inline glm::vec3 unit_geometric_normal(const glm::vec3& p1, const glm::vec3& p2,
+                                       const glm::vec3& p3) {
+    const glm::vec3 n = glm::cross(p2 - p1, p3 - p1);
+    const float length = glm::length(n);
+    return length > 0.0f ? n / length : glm::vec3(0.0f, 0.0f, 1.0f);
+}
+
 // Everything shading reads, gathered once per frame.
 struct ShadingInputs {
     const TriangleSoup* soup = nullptr;
@@ -52,10 +60,8 @@ struct ShadingInputs {
         return soup->colors.empty() ? glm::vec3(1.0f) : soup->colors[v];
     }
     glm::vec3 geometric_normal(const glm::uvec3& idx) const {
-        const glm::vec3& p1 = soup->positions[idx.x];
-        const glm::vec3 n = glm::cross(soup->positions[idx.y] - p1, soup->positions[idx.z] - p1);
-        const float length = glm::length(n);
-        return length > 0.0f ? n / length : glm::vec3(0.0f, 0.0f, 1.0f);
+        return unit_geometric_normal(soup->positions[idx.x], soup->positions[idx.y],
+                                     soup->positions[idx.z]);
     }
     template <class T>
     T interpolate(const std::vector<T>& attribute, const glm::uvec3& idx,

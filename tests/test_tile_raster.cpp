@@ -333,3 +333,69 @@ TEST_CASE("the renderer's parallel soup check refuses what validate() refuses, w
     soup.vertex_materials.push_back(3);
     CHECK(both().find("vertex 200000 has material 3 of 1") != std::string::npos);
 }
+
+TEST_CASE("eight pixels shaded together in phong give the bytes of eight pixels shaded alone") {
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), w(0.5f, 3.0f);
+    Lighting lighting;
+    lighting.lights = {{{0.4f, 0.8f, 0.45f}, {1.0f, 0.9f, 0.8f}},
+                       {{-0.6f, 0.2f, 0.7f}, {0.4f, 0.4f, 0.7f}}};
+    int lit_pixels = 0;
+    for (int round = 0; round < 1200; ++round) {
+        TriangleSoup soup;
+        for (int k = 0; k < 3; ++k)
+            soup.positions.push_back(2.0f * glm::vec3(u(rng), u(rng), u(rng)));
+        const bool normals = round % 5 != 0, colors = round % 3 == 0;
+        if (normals) {
+            for (int k = 0; k < 3; ++k)
+                soup.normals.push_back(glm::normalize(glm::vec3(u(rng), u(rng), u(rng))));
+            if (round % 7 == 1) soup.normals = {{0, 0, 1}, {0, 0, -1}, {0, 0, 1}};  // may vanish
+        }
+        if (colors)
+            for (int k = 0; k < 3; ++k)
+                soup.colors.push_back(glm::vec3(0.5f + 0.5f * u(rng), 0.8f, 0.5f + 0.5f * u(rng)));
+        soup.triangles = {glm::uvec3(0, 1, 2)};
+        soup.object_ids = {0};
+        soup.material_ids = {0};
+        Material m;
+        m.base_color = {0.9f, 0.5f, 0.3f};
+        m.specular = round % 4 == 0 ? 0.0f : 0.6f;
+        m.shininess = 20.0f + 10.0f * w(rng);
+        soup.materials = {m};
+        Camera camera;
+        camera.eye = {u(rng), u(rng), 5.0f};
+        if (round % 2 == 1) camera.projection = Projection::orthographic;
+        const ShadingInputs in(soup, camera, lighting);
+
+        const glm::vec4 c[3] = {{u(rng), u(rng), u(rng), w(rng)},
+                                {u(rng), u(rng), u(rng), w(rng)},
+                                {u(rng), u(rng), u(rng), w(rng)}};
+        const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
+        PhongTriangle t;
+        t.has_normals = normals;
+        t.has_colors = colors;
+        for (int k = 0; k < 3; ++k) {
+            t.position[k] = soup.positions[k];
+            if (normals) t.normal[k] = soup.normals[k];
+            if (colors) t.color[k] = soup.colors[k];
+        }
+        t.back_facing = round % 3 == 1;
+        t.material = &soup.materials[0];
+        const glm::vec3 view = -in.forward;
+        float ndc_x[kShadeRun];
+        const float start = u(rng), step = 0.02f * w(rng);
+        for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
+        const float ndc_y = u(rng);
+        std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
+        shade_phong_run(edges, t, in.lighting, in.eye, in.orthographic ? &view : nullptr, ndc_x,
+                        ndc_y, together);
+        for (int i = 0; i < kShadeRun; ++i) {
+            const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
+            write_color(alone + 3 * i, shade<ShadingMode::phong>(in, 0, b, t.back_facing, nullptr));
+            lit_pixels += alone[3 * i] > 0 && alone[3 * i] < 255;
+        }
+        CAPTURE(round);
+        REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
+    }
+    CHECK(lit_pixels > 1000);
+}
