@@ -70,7 +70,9 @@ constexpr std::uint32_t kNoBlock = 0xffffffffu;
 // kMaxBinnedTiles records per triangle however large the triangles and the image are.
 constexpr int kMaxBinnedTiles = 16;
 
-struct Chunk {
+// Each chunk is written by its own thread, a triangle at a time: aligned so that no two share a
+// cache line (falsely shared, they made two threads no faster than one).
+struct alignas(128) Chunk {
     std::vector<BinBlock> blocks;
     std::vector<std::uint32_t> first, last;  // per tile: its bin's first and last block
     std::vector<SnappedTriangle> large;      // in triangle order
