@@ -45,6 +45,14 @@ struct TilePair {
     }
 };
 
+// Two coloured lights from different sides, so that both sides of a surface get light.
+Lighting two_lights() {
+    Lighting lighting;
+    lighting.lights = {{{0.4f, 0.8f, 0.45f}, {1.0f, 0.9f, 0.8f}},
+                       {{-0.7f, 0.1f, -0.2f}, {0.3f, 0.3f, 0.6f}}};
+    return normalized(lighting);
+}
+
 }  // namespace
 
 TEST_CASE("the block rasterizer matches the reference pixel for pixel, depth for depth") {
@@ -93,10 +101,7 @@ TEST_CASE("steep edges beyond the vector range fall back to the reference and st
 TEST_CASE("two-sided lighting equals lighting each side alone, bit for bit") {
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-    Lighting lighting;
-    lighting.lights = {{{0.4f, 0.8f, 0.45f}, {1.0f, 0.9f, 0.8f}},
-                       {{-0.7f, 0.1f, -0.2f}, {0.3f, 0.3f, 0.6f}}};
-    lighting = normalized(lighting);
+    const Lighting lighting = two_lights();
     Material m;
     m.specular = 0.6f;
     m.shininess = 37.0f;
@@ -256,10 +261,7 @@ TEST_CASE("large triangles kept outside the bins still draw in triangle order") 
 TEST_CASE("eight vertices lit together give the bits of eight vertices lit alone") {
     std::mt19937 rng(9);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-    Lighting lighting;
-    lighting.lights = {{{0.4f, 0.8f, 0.45f}, {1.0f, 0.9f, 0.8f}},
-                       {{-0.7f, 0.1f, -0.2f}, {0.3f, 0.3f, 0.6f}}};
-    lighting = normalized(lighting);
+    const Lighting lighting = two_lights();
     Material m;
     m.base_color = {0.8f, 0.4f, 0.2f};
     m.specular = 0.5f;
