@@ -639,3 +639,22 @@ TEST_CASE("every json block of docs/scene-format.md is a complete scene that loa
     CHECK(!inside);
     CHECK(count >= 10);
 }
+
+TEST_CASE("files that include one another by many ways are refused after bounded work") {
+    // level0 includes level1 twice (under two spellings), level1 includes level2 twice, and so
+    // on: 2^24 reads of the last file if nothing bounded them.
+    const TempDir dir;
+    constexpr int kLevels = 24;
+    for (int k = 0; k < kLevels; ++k) {
+        const std::string next = "level" + std::to_string(k + 1) + ".json";
+        dir.write("level" + std::to_string(k) + ".json",
+                  scene_text(R"("meshes": {"a": {"file": ")" + next + R"("}, "b": {"file": "./)" +
+                             next + R"("}}, "nodes": [{"meshes": ["a", "b"]}])"));
+    }
+    dir.write("level" + std::to_string(kLevels) + ".json",
+              scene_text(R"("meshes": {"box": {"cube": {}}}, "nodes": [{"meshes": ["box"]}])"));
+    const std::string message = error_of([&] { load_json_scene(dir.path() / "level0.json"); });
+    CHECK(contains(message, "inclusions of JSON scene files in one load"));
+    // Two ways to the same file are fine in themselves.
+    CHECK_NOTHROW(load_json_scene(dir.path() / ("level" + std::to_string(kLevels - 2) + ".json")));
+}

@@ -41,6 +41,18 @@ struct OpenFile {
     std::string label;  // as given, for messages
 };
 
+// What one load has read from included JSON scene files so far, shared by every level of
+// includes. Each inclusion is a copy, so files that include the same file by several ways
+// (a includes b and c, both include d, and so on down) would grow exponentially with the depth;
+// the total is bounded instead.
+constexpr std::uint64_t kMaxIncludedElements = std::uint64_t{1} << 28;
+constexpr std::uint64_t kMaxIncludedFiles = 4096;
+struct Includes {
+    std::vector<OpenFile> chain;
+    std::uint64_t files = 0;     // JSON scene files read for includes
+    std::uint64_t elements = 0;  // nodes, vertices and triangles of every included scene
+};
+
 // ---- JSON paths --------------------------------------------------------------------------
 
 bool is_plain_key(const std::string& key) {
@@ -197,8 +209,12 @@ const Json* member(const Json& object, const char* key) {
 
 class Loader {
   public:
-    Loader(const fs::path& path, std::vector<OpenFile>& chain, std::vector<std::string>* warnings)
-        : path_(path), file_(path.string()), chain_(chain), warnings_(warnings) {}
+    Loader(const fs::path& path, Includes& includes, std::vector<std::string>* warnings)
+        : path_(path),
+          file_(path.string()),
+          includes_(includes),
+          chain_(includes.chain),
+          warnings_(warnings) {}
 
     Scene load();
 
@@ -258,6 +274,7 @@ class Loader {
 
     fs::path path_;
     std::string file_;
+    Includes& includes_;
     std::vector<OpenFile>& chain_;
     std::vector<std::string>* warnings_;
 
@@ -800,13 +817,27 @@ Scene Loader::read_file_mesh(const Json& j, const Where& w) {
         std::vector<OpenFile>& chain;
         ~Opened() { chain.pop_back(); }
     };
+    if (++includes_.files > kMaxIncludedFiles)
+        fail(w, "more than " + std::to_string(kMaxIncludedFiles) +
+                    " inclusions of JSON scene files in one load (each inclusion is read anew: "
+                    "files that include one another by many ways multiply)");
     chain_.push_back({identity, resolved.string()});
     const Opened opened{chain_};
+    Scene included;
     try {
-        return Loader(resolved, chain_, warnings_).load();
+        included = Loader(resolved, includes_, warnings_).load();
     } catch (const Error& e) {
         fail(w, e.what());
     }
+    includes_.elements += included.nodes.size();
+    for (const Mesh& mesh : included.meshes)
+        includes_.elements += mesh.positions.size() + mesh.triangles.size();
+    if (includes_.elements > kMaxIncludedElements)
+        fail(w, "the JSON scene files included by this load hold more than " +
+                    std::to_string(kMaxIncludedElements) +
+                    " nodes, vertices and triangles in all (each inclusion is a copy: files "
+                    "that include one another by many ways multiply)");
+    return included;
 }
 
 // ---- nodes ----------------------------------------------------------------------------------
@@ -1054,8 +1085,9 @@ Scene load_json_scene(const std::filesystem::path& path, std::vector<std::string
     std::error_code ec;
     fs::path identity = fs::weakly_canonical(path, ec);
     if (ec) identity = path.lexically_normal();
-    std::vector<OpenFile> chain{{identity, path.string()}};
-    return Loader(path, chain, warnings).load();
+    Includes includes;
+    includes.chain = {{identity, path.string()}};
+    return Loader(path, includes, warnings).load();
 }
 
 }  // namespace baryon::scene
