@@ -119,11 +119,12 @@ bool tile_may_overlap(const ScreenTriangle& t, int x0, int y0, int x1, int y1) {
     return true;
 }
 
-// Appends `s` to the bin of every tile it may cover.
+// Bins `s`: to its one tile, to each tile it may cover when it spans a few, or to the chunk's
+// list of large triangles; a triangle with a one-pixel box that misses the pixel's centre is
+// dropped instead.
 void bin_triangle(Chunk& chunk, SnappedTriangle s, int tiles_x, int width, int height) {
     const int tx0 = s.min_x / kTileSize, tx1 = s.max_x / kTileSize;
     const int ty0 = s.min_y / kTileSize, ty1 = s.max_y / kTileSize;
-    // A triangle with a one-pixel box is resolved here: dropped if it misses the pixel centre.
     if (s.min_x == s.max_x && s.min_y == s.max_y && !resolve_single_pixel(s)) return;
     ++chunk.triangles;
     if (tx0 == tx1 && ty0 == ty1) {
