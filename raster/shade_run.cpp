@@ -12,14 +12,11 @@ namespace {
 using Floats = float __attribute__((vector_size(kShadeRun * sizeof(float))));
 using Lanes = std::int32_t __attribute__((vector_size(kShadeRun * sizeof(std::int32_t))));
 
-}  // namespace
-
-namespace {
-
 struct Vec3s {
     Floats x, y, z;
 };
 
+// The helpers are inlined into each clone, so that each is compiled for that clone's target.
 #define BARYON_INLINE inline __attribute__((always_inline))
 
 // perspective_barycentric() in eight lanes, the same operations in the same order.
