@@ -124,14 +124,17 @@ Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where) 
     int w = 0, h = 0, channels = 0;
     if (!stbi_info_from_memory(bytes.data(), length, &w, &h, &channels))
         throw Error(where + ": cannot read image: " + stbi_failure_reason());
-    if (w <= 0 || h <= 0 || w > kMaxImageDimension || h > kMaxImageDimension)
+    const auto size_in_range = [&] {
+        return w > 0 && h > 0 && w <= kMaxImageDimension && h <= kMaxImageDimension;
+    };
+    if (!size_in_range())
         throw Error(where + ": cannot read image: its size " + std::to_string(w) + "x" +
                     std::to_string(h) + " is outside 1.." + std::to_string(kMaxImageDimension) +
                     " in width or height");
     unsigned char* data = stbi_load_from_memory(bytes.data(), length, &w, &h, &channels, 3);
     if (!data) throw Error(where + ": cannot read image: " + stbi_failure_reason());
     // The decoder's own size, checked again: the header pass and the decoder are separate code.
-    if (w <= 0 || h <= 0 || w > kMaxImageDimension || h > kMaxImageDimension) {
+    if (!size_in_range()) {
         stbi_image_free(data);
         throw Error(where + ": cannot read image: the decoder reports a size of " +
                     std::to_string(w) + "x" + std::to_string(h));

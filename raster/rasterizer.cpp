@@ -131,15 +131,16 @@ void bin_triangle(Chunk& chunk, SnappedTriangle s, int tiles_x, int width, int h
         chunk.push(std::size_t(ty0) * tiles_x + tx0, s);
         return;
     }
-    if ((tx1 - tx0 + 1) * (ty1 - ty0 + 1) > kMaxBinnedTiles) {
+    const int box_tiles = (tx1 - tx0 + 1) * (ty1 - ty0 + 1);
+    if (box_tiles > kMaxBinnedTiles) {
         chunk.large.push_back(s);
         return;
     }
     // A triangle spanning a few tiles goes to each of them; one spanning more skips the tiles
     // of its box that one of its edges rules out (a diagonal sliver touches few of them).
-    const bool test_tiles = (tx1 - tx0 + 1) * (ty1 - ty0 + 1) > 4;
+    const bool test_tiles = box_tiles > 4;
     ScreenTriangle edges;
-    if (test_tiles) expand_triangle(s, edges);
+    if (test_tiles) expand_edges(s, edges);
     for (int ty = ty0; ty <= ty1; ++ty)
         for (int tx = tx0; tx <= tx1; ++tx) {
             if (test_tiles && !tile_may_overlap(edges, tx * kTileSize, ty * kTileSize,
@@ -174,7 +175,6 @@ struct Renderer::Impl {
     std::vector<TileBuffer> tile_buffers;      // one per thread
     std::vector<std::exception_ptr> failures;  // validate_soup(): per block
     FrameStats stats;
-    const glm::uvec3* soup_triangles = nullptr;
     std::vector<glm::vec4> clip;
     std::vector<ScreenVertex> screen;
     std::vector<Chunk> chunks;
@@ -198,12 +198,13 @@ struct Renderer::Impl {
         });
     }
     void validate_soup(const TriangleSoup& soup);
+    void light_vertices(const ShadingInputs& in);
     void vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world,
                       const Viewport& viewport, const ClipVolume& volume);
     void setup_chunk(Chunk& chunk, std::size_t first, std::size_t last, const ShadingInputs& in,
                      const RenderOptions& options, const ClipVolume& volume, int tiles_x);
-    bool setup_clipped(Chunk& chunk, std::uint32_t t, unsigned codes, const RenderOptions& options,
-                       const ClipVolume& volume, int tiles_x);
+    bool setup_clipped(Chunk& chunk, std::uint32_t t, const glm::uvec3& idx, unsigned codes,
+                       const RenderOptions& options, const ClipVolume& volume, int tiles_x);
     void rasterize_tile(std::size_t tile, std::size_t chunk_count, const glm::ivec4& rect,
                         TileBuffer& buffer) const;
     void store_visibility(const TileBuffer& buffer, const glm::ivec4& rect);
@@ -235,6 +236,33 @@ void Renderer::Impl::validate_soup(const TriangleSoup& soup) {
     check(soup.triangles.size(), validate_triangles);
 }
 
+// Gouraud's light at every vertex, front and back, into vertex_lit: eight vertices of one
+// material at a time, the rest one by one.
+void Renderer::Impl::light_vertices(const ShadingInputs& in) {
+    const TriangleSoup& soup = *in.soup;
+    const std::size_t n = soup.positions.size();
+    resize_for_writing(vertex_lit, n * 2);
+    const glm::vec3 orthographic_view = -in.forward;
+    for_each_vertex_block(n, [&](std::size_t begin, std::size_t end) {
+        std::size_t v = begin;
+        for (; v + kShadeRun <= end; v += kShadeRun) {
+            const std::uint32_t* ids = &soup.vertex_materials[v];
+            if (!std::all_of(ids + 1, ids + kShadeRun,
+                             [&](std::uint32_t id) { return id == ids[0]; }))
+                break;
+            light_vertices_two_sided(
+                in.material_by_id(ids[0]), in.lighting, &soup.positions[v], &soup.normals[v],
+                soup.colors.empty() ? nullptr : &soup.colors[v], in.eye,
+                in.orthographic ? &orthographic_view : nullptr, &vertex_lit[2 * v]);
+        }
+        for (; v < end; ++v) {
+            const Material& m = in.material_by_id(soup.vertex_materials[v]);
+            light_vertex_two_sided(in, static_cast<std::uint32_t>(v), m, vertex_lit[2 * v],
+                                   vertex_lit[2 * v + 1]);
+        }
+    });
+}
+
 void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world,
                                   const Viewport& viewport, const ClipVolume& volume) {
     const std::size_t n = soup.positions.size();
@@ -253,12 +281,11 @@ void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& cli
 }
 
 // A triangle crossing a plane: clipped in homogeneous space, then set up as a fan.
-bool Renderer::Impl::setup_clipped(Chunk& chunk, std::uint32_t t, unsigned codes,
-                                   const RenderOptions& options, const ClipVolume& volume,
-                                   int tiles_x) {
+bool Renderer::Impl::setup_clipped(Chunk& chunk, std::uint32_t t, const glm::uvec3& idx,
+                                   unsigned codes, const RenderOptions& options,
+                                   const ClipVolume& volume, int tiles_x) {
     const int width = options.width, height = options.height;
     const Viewport viewport{float(width), float(height)};
-    const glm::uvec3 idx = soup_triangles[t];
     const glm::vec4 corners[3] = {clip[idx.x], clip[idx.y], clip[idx.z]};
     glm::vec4 polygon[kMaxClippedVertices];
     int count = 3;
@@ -290,6 +317,7 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
                 last - first);
     const bool triangle_lighting = needs_triangle_lighting(options.shading) && vertex_lit.empty();
     const ScreenVertex* vertices = screen.data();
+    const glm::uvec3* soup_triangles = in.soup->triangles.data();
 
     for (std::size_t t = first; t < last; ++t) {
         const glm::uvec3 idx = soup_triangles[t];
@@ -310,8 +338,8 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
                 any = true;
             }
         } else {
-            any =
-                setup_clipped(chunk, source, v0.code | v1.code | v2.code, options, volume, tiles_x);
+            any = setup_clipped(chunk, source, idx, v0.code | v1.code | v2.code, options, volume,
+                                tiles_x);
         }
         if (any && triangle_lighting)
             light_triangle(in, source, options.shading, back_facing[t], &lit[t * 3]);
@@ -334,6 +362,8 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     glm::vec3 gathered[3];
     const glm::vec3* corners = gathered;
     PhongTriangle phong;
+    phong.has_normals = !soup.normals.empty();
+    phong.has_colors = !soup.colors.empty();
     const glm::vec3 orthographic_view = -in.forward;
     const auto select = [&](std::uint32_t t) {
         if (t == current) return;
@@ -341,8 +371,6 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
         const glm::uvec3 idx = soup.triangles[t];
         edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
         if constexpr (mode == ShadingMode::phong) {
-            phong.has_normals = !soup.normals.empty();
-            phong.has_colors = !soup.colors.empty();
             for (int k = 0; k < 3; ++k) {
                 phong.position[k] = soup.positions[idx[k]];
                 if (phong.has_normals) phong.normal[k] = soup.normals[idx[k]];
@@ -421,10 +449,11 @@ void Renderer::Impl::rasterize_tile(std::size_t tile, std::size_t chunk_count,
         const auto draw_large_before = [&](std::uint32_t source) {
             for (; next_large < large.size() && large[next_large].source < source; ++next_large) {
                 ScreenTriangle s;
-                expand_triangle(large[next_large], s);
-                if (tile_may_overlap(s, rect.x, rect.y, rect.z, rect.w))
-                    rasterize_in_tile(s, large[next_large].source, rect.x, rect.y, rect.z, rect.w,
-                                      buffer);
+                expand_edges(large[next_large], s);
+                if (!tile_may_overlap(s, rect.x, rect.y, rect.z, rect.w)) continue;
+                expand_depth(large[next_large], s);
+                rasterize_in_tile(s, large[next_large].source, rect.x, rect.y, rect.z, rect.w,
+                                  buffer);
             }
         };
         chunks[c].for_each(tile, [&](const SnappedTriangle& snapped) {
@@ -494,7 +523,6 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     const Viewport viewport{float(width), float(height)};
     const ClipVolume volume{1.0f + 2.0f * kGuardBandPixels / viewport.width,
                             1.0f + 2.0f * kGuardBandPixels / viewport.height};
-    r.soup_triangles = soup.triangles.data();
     r.vertex_stage(soup, camera.clip_from_world(viewport.width / viewport.height), viewport,
                    volume);
     r.stats.vertex_ms = ms_since(start);
@@ -508,28 +536,7 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     r.vertex_lit.clear();
     if (options.shading == ShadingMode::gouraud && !soup.vertex_materials.empty() &&
         !soup.normals.empty()) {
-        const std::size_t n = soup.positions.size();
-        resize_for_writing(r.vertex_lit, n * 2);
-        const glm::vec3 orthographic_view = -in.forward;
-        r.for_each_vertex_block(n, [&](std::size_t begin, std::size_t end) {
-            std::size_t v = begin;
-            // Eight vertices of one material at a time, the rest one by one.
-            for (; v + kShadeRun <= end; v += kShadeRun) {
-                const std::uint32_t* ids = &soup.vertex_materials[v];
-                if (!std::all_of(ids + 1, ids + kShadeRun,
-                                 [&](std::uint32_t id) { return id == ids[0]; }))
-                    break;
-                light_vertices_two_sided(
-                    in.material_by_id(ids[0]), in.lighting, &soup.positions[v], &soup.normals[v],
-                    soup.colors.empty() ? nullptr : &soup.colors[v], in.eye,
-                    in.orthographic ? &orthographic_view : nullptr, &r.vertex_lit[2 * v]);
-            }
-            for (; v < end; ++v) {
-                const Material& m = in.material_by_id(soup.vertex_materials[v]);
-                light_vertex_two_sided(in, static_cast<std::uint32_t>(v), m, r.vertex_lit[2 * v],
-                                       r.vertex_lit[2 * v + 1]);
-            }
-        });
+        r.light_vertices(in);
     } else if (needs_triangle_lighting(options.shading)) {
         resize_for_writing(r.lit, triangles * 3);
     }

@@ -25,9 +25,6 @@ bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_b
     return accept_snapped(x, y, z, width, height, cull_backfaces, out);
 }
 
-namespace {
-
-// expand_triangle() in two parts: the edge functions, then the depth plane (which needs them).
 void expand_edges(const SnappedTriangle& t, ScreenTriangle& out) {
     const std::int64_t x[3] = {t.x[0], t.x[1], t.x[2]}, y[3] = {t.y[0], t.y[1], t.y[2]};
     const std::int64_t signed_area2 = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
@@ -74,8 +71,6 @@ void expand_depth(const SnappedTriangle& t, ScreenTriangle& out) {
     out.z_dx = float(dzdx);
     out.z_dy = float(dzdy);
 }
-
-}  // namespace
 
 void expand_triangle(const SnappedTriangle& t, ScreenTriangle& out) {
     expand_edges(t, out);

@@ -125,6 +125,10 @@ bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_
 bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
                    SnappedTriangle& out);
 void expand_triangle(const SnappedTriangle& snapped, ScreenTriangle& out);
+// expand_triangle() in its two parts, for callers that may not need the depth plane: the edge
+// functions (with area, box and facing), then the depth plane, which needs them.
+void expand_edges(const SnappedTriangle& snapped, ScreenTriangle& out);
+void expand_depth(const SnappedTriangle& snapped, ScreenTriangle& out);
 
 // For a triangle whose box is a single pixel (most triangles smaller than a pixel that are not
 // dropped outright): false when it does not cover that pixel's centre, so it need not be binned
