@@ -14,6 +14,8 @@ struct Material {
     glm::vec3 base_color{0.8f, 0.8f, 0.8f};
     float specular = 0.25f;   // strength of the white Blinn-Phong highlight
     float shininess = 32.0f;  // Blinn-Phong exponent
+    // Drawn as base colour x vertex colour in every lit mode, never lit (helper geometry).
+    bool unlit = false;
 };
 
 // Values a user forces onto every material of a scene (the CLI's --color, --specular,

@@ -31,6 +31,9 @@ struct LocalTransform {
     glm::vec3 translation{0.0f};
     glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // w, x, y, z
     glm::vec3 scale{1.0f};
+    // The rotation as the file wrote it, axis (x, y, z) and angle in degrees (w), when it was
+    // given as axis + angle; only for echoing it back (`info`), `rotation` is what is applied.
+    std::optional<glm::vec4> authored_axis_angle;
 
     glm::mat4 parent_from_local() const;
 
@@ -44,6 +47,10 @@ struct Node {
     LocalTransform local;
     std::vector<NodeId> children;
     std::vector<MeshId> meshes;
+    // Draws every mesh instance at or below this node with this material instead of the mesh's
+    // own (the nearest such node on the path wins), so one stored mesh can appear in several
+    // colours.
+    std::optional<std::uint32_t> material;
 };
 
 // A camera that lives in the graph (glTF's camera nodes): it looks down the node's -Z with +Y up,

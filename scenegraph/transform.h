@@ -10,6 +10,12 @@
 
 namespace baryon::scene {
 
+// How flatten() and the ray caster carry rendering normals into world space. inverse_transpose
+// is right (M_L^-T, as sign(det) * cof(M_L)); direction moves them by M_L like directions, the
+// lecture's mistake (they stop being perpendicular under a non-uniform scale); none leaves the
+// model-space normals as they are.
+enum class NormalTransform { inverse_transpose, direction, none };
+
 class Transform {
   public:
     Transform();  // identity
