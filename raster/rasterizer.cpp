@@ -210,6 +210,18 @@ struct Renderer::Impl {
     void store_visibility(const TileBuffer& buffer, const glm::ivec4& rect);
     // Shades [x0, x1) x [y0, y1) from `ids`, the visible triangle of pixel (x0, y0), whose
     // rows are `stride` apart.
+    // One pixel of an unlit material's triangle t in a lit mode: as the unlit mode shades it.
+    template <bool wireframe>
+    void shade_unlit_pixel(const ShadingInputs& in, const RenderOptions& options, std::uint32_t t,
+                           const HomogeneousEdges& edges, int x, float ndc_y, float half_w,
+                           float half_h, std::uint8_t* px) const {
+        const glm::vec3 q(column_ndc[std::size_t(x)], ndc_y, 1.0f);
+        glm::vec3 color =
+            shade<ShadingMode::unlit>(in, t, perspective_barycentric(edges, q), false, nullptr);
+        if constexpr (wireframe)
+            color = overlay_wireframe(color, edges, q, half_w, half_h, options.wireframe_color);
+        write_color(px, color);
+    }
     template <ShadingMode mode, bool wireframe>
     void shade_tile(const ShadingInputs& in, const RenderOptions& options, const std::uint32_t* ids,
                     std::size_t stride, const glm::ivec4& rect, Image& out) const;
@@ -358,6 +370,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     const bool vertex_lighting = !vertex_lit.empty();
     // Neighbouring pixels mostly show the same triangle: its edges and lit corners are kept.
     std::uint32_t current = kNoTriangle;
+    bool current_unlit = false;  // the current triangle's material is unlit (lit modes only)
     HomogeneousEdges edges{};
     glm::vec3 gathered[3];
     const glm::vec3* corners = gathered;
@@ -370,6 +383,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
         current = t;
         const glm::uvec3 idx = soup.triangles[t];
         edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
+        if constexpr (is_lit_mode(mode)) current_unlit = in.is_unlit(t);
         if constexpr (mode == ShadingMode::phong) {
             for (int k = 0; k < 3; ++k) {
                 phong.position[k] = soup.positions[idx[k]];
@@ -401,6 +415,19 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                 px[2] = background[2];
                 ++x;
                 continue;
+            }
+            if constexpr (is_lit_mode(mode)) {
+                // Checked once per triangle (select() keeps it), and only when a material is
+                // unlit: scenes without one run the loop below as before.
+                if (in.any_unlit) {
+                    select(t);
+                    if (current_unlit) {
+                        shade_unlit_pixel<wireframe>(in, options, t, edges, x, ndc_y, half_w,
+                                                     half_h, px);
+                        ++x;
+                        continue;
+                    }
+                }
             }
             if constexpr (mode == ShadingMode::flat && !wireframe) {
                 write_color(px, lit[std::size_t(t) * 3]);

@@ -1,5 +1,7 @@
 #include "raster/shading.h"
 
+#include <algorithm>
+
 namespace baryon::raster {
 
 namespace {
@@ -10,6 +12,8 @@ ShadingInputs::ShadingInputs(const TriangleSoup& s, const Camera& camera, const 
     : soup(&s),
       materials(s.materials.empty() ? &kDefaultMaterial : s.materials.data()),
       single_material(s.materials.empty()),
+      any_unlit(std::any_of(s.materials.begin(), s.materials.end(),
+                            [](const Material& m) { return m.unlit; })),
       lighting(normalized(l)),
       eye(camera.eye),
       forward(glm::normalize(camera.target - camera.eye)),

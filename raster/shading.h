@@ -35,6 +35,9 @@ struct ShadingInputs {
     const TriangleSoup* soup = nullptr;
     const Material* materials = nullptr;  // soup->materials, or one default material
     bool single_material = true;
+    // Some material is unlit: only then do the lit modes look for triangles to leave unlit, once
+    // per triangle (see is_unlit()).
+    bool any_unlit = false;
     Lighting lighting;  // normalized()
     glm::vec3 eye{0.0f};
     glm::vec3 forward{0.0f, 0.0f, -1.0f};  // unit viewing direction
@@ -53,6 +56,8 @@ struct ShadingInputs {
     const Material& material_by_id(std::uint32_t id) const {
         return single_material ? materials[0] : materials[id];
     }
+    // Triangle t's material is unlit: the lit modes draw it as the unlit mode does.
+    bool is_unlit(std::uint32_t t) const { return any_unlit && material(t).unlit; }
     glm::vec3 to_eye(const glm::vec3& p) const {
         return orthographic ? -forward : glm::normalize(eye - p);
     }
@@ -191,6 +196,13 @@ inline void write_color(std::uint8_t* out, const glm::vec3& c) {
 
 inline bool needs_triangle_lighting(ShadingMode mode) {
     return mode == ShadingMode::flat || mode == ShadingMode::gouraud;
+}
+
+// The modes that light (flat, Gouraud, Phong): in these an unlit material's triangles are drawn
+// with shade<ShadingMode::unlit>(), base colour x vertex colour; the teaching views and the
+// unlit mode itself show every triangle alike.
+constexpr bool is_lit_mode(ShadingMode mode) {
+    return mode == ShadingMode::flat || mode == ShadingMode::gouraud || mode == ShadingMode::phong;
 }
 
 }  // namespace baryon::raster

@@ -77,9 +77,9 @@ void check_flatten_limits(const SceneCounts& c, std::uint64_t memory_limit) {
                     raster::format_bytes(limit));
 }
 
-void append_instance(const Scene& scene, const Mesh& mesh, const std::vector<glm::vec3>& normals,
-                     const Transform& world, bool with_colors, std::uint32_t object,
-                     Flattened& out) {
+void append_instance(const Mesh& mesh, std::uint32_t material,
+                     const std::vector<glm::vec3>& normals, const Transform& world,
+                     bool with_colors, std::uint32_t object, Flattened& out) {
     raster::TriangleSoup& soup = out.soup;
     const auto base = static_cast<std::uint32_t>(soup.positions.size());
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
@@ -94,8 +94,8 @@ void append_instance(const Scene& scene, const Mesh& mesh, const std::vector<glm
             soup.colors.push_back(mesh.colors.empty() ? glm::vec3(1.0f) : mesh.colors[i]);
     }
     const bool mirror = world.flips_handedness();
-    const std::uint32_t material = scene.materials.empty() ? 0 : mesh.material;
-    // Every vertex of an instance belongs to its mesh's one material.
+    // Every vertex of an instance belongs to its one material (the mesh's, or its path's
+    // override): vertices are written per instance, so instances in several colours share none.
     soup.vertex_materials.insert(soup.vertex_materials.end(), mesh.positions.size(), material);
     for (const glm::uvec3& t : mesh.triangles) {
         const glm::uvec3 w = t + glm::uvec3(base);
@@ -139,8 +139,8 @@ Flattened flatten(const Scene& scene, std::uint64_t memory_limit) {
         [&](const std::vector<NodeId>& path, MeshId mesh, const Transform& world) {
             const auto object = static_cast<std::uint32_t>(out.instances.size());
             const auto first = static_cast<std::uint32_t>(out.soup.triangles.size());
-            append_instance(scene, scene.meshes[mesh], normals_of(mesh), world, with_colors, object,
-                            out);
+            append_instance(scene.meshes[mesh], instance_material(scene, path, mesh),
+                            normals_of(mesh), world, with_colors, object, out);
             out.instances.push_back(
                 Instance{path, mesh, world, first,
                          static_cast<std::uint32_t>(out.soup.triangles.size() - first)});

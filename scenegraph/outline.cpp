@@ -95,7 +95,13 @@ std::string describe(const LocalTransform& local) {
         add(format("T(%g, %g, %g)", local.translation.x, local.translation.y, local.translation.z));
     const glm::quat q = glm::normalize(local.rotation);
     const float angle = 2.0f * std::acos(std::fmin(1.0f, std::fabs(q.w)));
-    if (angle > 1e-6f) {
+    if (const auto& given = local.authored_axis_angle) {
+        // As it was written (270 deg about +y stays that, not 90 deg about -y).
+        const glm::vec4 a = *given + glm::vec4(0.0f);  // no "-0" in the text
+        char buffer[160];
+        std::snprintf(buffer, sizeof buffer, "R(%g deg about %g, %g, %g)", a.w, a.x, a.y, a.z);
+        add(buffer);
+    } else if (angle > 1e-6f) {
         glm::vec3 axis(q.x, q.y, q.z);
         axis /= glm::length(axis);
         if (q.w < 0.0f) axis = -axis;

@@ -44,10 +44,6 @@ glm::vec3 unit_or(const glm::vec3& v, const glm::vec3& fallback) {
     return length > 0.0f && std::isfinite(length) ? v / length : fallback;
 }
 
-std::uint32_t material_of(const Scene& scene, const Mesh& mesh) {
-    return scene.materials.empty() ? 0 : mesh.material;
-}
-
 // Everything a Hit says beyond (object, triangle, barycentric, t), brought back to world space.
 void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
                   const Transform& world_from_model, const Ray& ray, Hit& hit) {
@@ -227,7 +223,7 @@ Hit RaycastScene::Impl::to_hit(const Candidate& c, const Ray& ray, bool with_pat
     hit.triangle = c.hit.triangle;
     hit.barycentric = c.hit.barycentric;
     hit.t = c.hit.t;
-    hit.material = material_of(*scene, mesh);
+    hit.material = instance_material(*scene, instance.path, instance.mesh);
     complete_hit(mesh, meshes[instance.mesh].normals, instance.world_from_model, ray, hit);
     return hit;
 }
@@ -307,7 +303,7 @@ std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray) {
             if (mesh.normals.empty() && computed[mesh_id].empty())
                 computed[mesh_id] = area_weighted_normals(mesh);
             best->path_names = path_string(scene, path);
-            best->material = material_of(scene, mesh);
+            best->material = instance_material(scene, path, mesh_id);
             complete_hit(mesh, mesh.normals.empty() ? computed[mesh_id] : mesh.normals, world, ray,
                          *best);
         });

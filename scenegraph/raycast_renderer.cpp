@@ -123,12 +123,18 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
                         raster::write_color(px, options.background);
                         continue;
                     }
-                    glm::vec3 corners[3];
-                    if (raster::needs_triangle_lighting(options.shading))
-                        raster::light_triangle(in, h.triangle, options.shading, h.back_facing,
-                                               corners);
-                    glm::vec3 color = raster::shade<mode.value>(in, h.triangle, h.barycentric,
-                                                                h.back_facing, corners);
+                    glm::vec3 color;
+                    if (raster::is_lit_mode(mode.value) && in.is_unlit(h.triangle)) {
+                        color = raster::shade<raster::ShadingMode::unlit>(
+                            in, h.triangle, h.barycentric, h.back_facing, nullptr);
+                    } else {
+                        glm::vec3 corners[3];
+                        if (raster::needs_triangle_lighting(options.shading))
+                            raster::light_triangle(in, h.triangle, options.shading, h.back_facing,
+                                                   corners);
+                        color = raster::shade<mode.value>(in, h.triangle, h.barycentric,
+                                                          h.back_facing, corners);
+                    }
                     if (options.wireframe) {
                         const glm::uvec3 idx = soup.triangles[h.triangle];
                         const raster::HomogeneousEdges edges = raster::homogeneous_edges(

@@ -36,7 +36,7 @@ NodeId Scene::add_node(std::string name, const LocalTransform& local,
     const auto id = static_cast<NodeId>(nodes.size());
     if (parent && *parent >= nodes.size())
         throw Error("add_node: parent " + std::to_string(*parent) + " does not exist");
-    nodes.push_back(Node{std::move(name), local, {}, {}});
+    nodes.push_back(Node{std::move(name), local, {}, {}, {}});
     if (parent)
         nodes[*parent].children.push_back(id);
     else
@@ -85,6 +85,8 @@ NodeId Scene::append(const Scene& other, std::string name) {
     for (Node node : other.nodes) {
         for (NodeId& c : node.children) c += node_base;
         for (MeshId& m : node.meshes) m += mesh_base;
+        // An override names one of other's materials (which other then has: it is not empty).
+        if (node.material) node.material = material_base + *node.material;
         nodes.push_back(std::move(node));
     }
     for (CameraNode camera : other.cameras) {
@@ -92,7 +94,7 @@ NodeId Scene::append(const Scene& other, std::string name) {
         cameras.push_back(std::move(camera));
     }
     const auto group = static_cast<NodeId>(nodes.size());
-    nodes.push_back(Node{std::move(name), {}, {}, {}});
+    nodes.push_back(Node{std::move(name), {}, {}, {}, {}});
     for (NodeId r : other.roots) nodes[group].children.push_back(r + node_base);
     return group;
 }

@@ -159,6 +159,20 @@ void check_scene_meshes(const Scene& scene) {
                         std::to_string(mesh.material) + " of " +
                         std::to_string(scene.materials.size()));
     }
+    for (NodeId id = 0; id < scene.nodes.size(); ++id) {
+        const Node& node = scene.nodes[id];
+        if (node.material && *node.material >= scene.materials.size())
+            throw Error("scene: node '" +
+                        (node.name.empty() ? "#" + std::to_string(id) : node.name) +
+                        "' draws its subtree with material " + std::to_string(*node.material) +
+                        " of " + std::to_string(scene.materials.size()));
+    }
+}
+
+std::uint32_t instance_material(const Scene& scene, const std::vector<NodeId>& path, MeshId mesh) {
+    for (auto it = path.rbegin(); it != path.rend(); ++it)
+        if (scene.nodes[*it].material) return *scene.nodes[*it].material;
+    return scene.materials.empty() ? 0 : scene.meshes[mesh].material;
 }
 
 std::string count_text(std::uint64_t n) {

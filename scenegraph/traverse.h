@@ -20,7 +20,13 @@ namespace baryon::scene {
 
 // Every mesh valid (check_mesh) and its material index in range: the checks flatten() and the
 // ray caster both make before they walk, so that both refuse the same scenes with one message.
+// Node material overrides are checked too.
 void check_scene_meshes(const Scene& scene);
+
+// The material an instance is drawn with: that of the nearest node on its path (the node holding
+// the mesh first) that overrides it (Node::material), else the mesh's own; 0 when the scene has
+// no materials. `path` as for_each_instance gives it, checked by check_scene_meshes().
+std::uint32_t instance_material(const Scene& scene, const std::vector<NodeId>& path, MeshId mesh);
 
 // What walking `scene` would produce, counted without producing it. The number of paths from the
 // roots to each node is found by dynamic programming over the graph in topological order (each

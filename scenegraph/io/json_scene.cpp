@@ -67,7 +67,12 @@ std::string quote(const std::string& text) {
 
 // `.key`, or `["odd key"]` for keys that would not read back unambiguously.
 std::string key_step(const std::string& key) {
-    return is_plain_key(key) ? "." + key : "[" + quote(key) + "]";
+    if (is_plain_key(key)) return "." + key;
+    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) about "[" + quote(key).
+    std::string step = "[";
+    step += quote(key);
+    step += ']';
+    return step;
 }
 
 // Keys that carry notes for people: skipped everywhere, never an error.
@@ -84,7 +89,7 @@ struct Child {
 // A named mesh: a primitive until a node uses it, or a loaded file until a node uses it.
 struct MeshEntry {
     std::string name;
-    std::optional<Mesh> mesh;   // a primitive, with its material
+    std::optional<Mesh> mesh;   // a primitive or inline data, with its material
     std::optional<Scene> file;  // a loaded file, until it is appended
     std::optional<MeshId> id;   // once stored
     std::optional<NodeId> group;
@@ -95,6 +100,7 @@ struct Record {
     std::uint32_t index;   // in "nodes", or in the parent's "children"
     std::vector<MeshEntry*> meshes;
     std::vector<Child> children;
+    std::optional<std::uint32_t> material;  // the node's "material": its subtree's override
 };
 
 // The JSON path of a node: built only when a message needs it, since an inline hierarchy may be
@@ -263,6 +269,10 @@ class Loader {
     void read_meshes(const Json& j, const Where& w);
     void read_mesh(const std::string& name, const Json& j, const Where& w);
     Mesh read_primitive(const std::string& shape, const Json& j, const Where& w) const;
+    Mesh read_inline_mesh(const Json& j, const Where& w) const;
+    std::vector<glm::vec3> per_vertex(const Json& j, const Where& w, std::size_t vertices,
+                                      const char* what) const;
+    std::uint32_t material_named(const Json& j, const Where& w) const;
     Scene read_file_mesh(const Json& j, const Where& w);
     void read_nodes(const Json& j, const Where& w);
     void read_node(std::uint32_t r, std::vector<std::uint32_t>& stack);
@@ -659,7 +669,7 @@ void Loader::read_materials(const Json& j, const Where& w) {
     for (const auto& [name, value] : j.items()) {
         if (is_note(name)) continue;
         const Where mw = w.key(name);
-        check_object(value, mw, {"color", "specular", "shininess"});
+        check_object(value, mw, {"color", "specular", "shininess", "unlit"});
         raster::Material m;
         m.name = name;
         if (const Json* v = member(value, "color")) m.base_color = color(*v, mw.key("color"));
@@ -667,8 +677,16 @@ void Loader::read_materials(const Json& j, const Where& w) {
             m.specular = non_negative(*v, mw.key("specular"));
         if (const Json* v = member(value, "shininess"))
             m.shininess = non_negative(*v, mw.key("shininess"));
+        if (const Json* v = member(value, "unlit")) m.unlit = boolean(*v, mw.key("unlit"));
         materials_[name] = scene_.add_material(std::move(m));
     }
+}
+
+std::uint32_t Loader::material_named(const Json& j, const Where& w) const {
+    const std::string& m = string(j, w);
+    const auto it = materials_.find(m);
+    if (it == materials_.end()) fail(w, "no material named " + quote(m));
+    return it->second;
 }
 
 std::uint32_t Loader::default_material() {
@@ -678,7 +696,9 @@ std::uint32_t Loader::default_material() {
 
 // ---- meshes ---------------------------------------------------------------------------------
 
-constexpr const char* kShapes[] = {"cube", "sphere", "cylinder", "cone", "plane", "torus", "file"};
+// "vertices" stands for a mesh given inline, with its "triangles" (and "normals", "colors").
+constexpr const char* kShapes[] = {"cube",  "sphere", "cylinder", "cone",
+                                   "plane", "torus",  "file",     "vertices"};
 
 void Loader::read_meshes(const Json& j, const Where& w) {
     expect_object(j, w, "an object of named meshes");
@@ -687,10 +707,10 @@ void Loader::read_meshes(const Json& j, const Where& w) {
 }
 
 void Loader::read_mesh(const std::string& name, const Json& j, const Where& w) {
-    check_object(
-        j, w,
-        {"cube", "sphere", "cylinder", "cone", "plane", "torus", "file", "material", "faceted"},
-        "a mesh (an object)");
+    check_object(j, w,
+                 {"cube", "sphere", "cylinder", "cone", "plane", "torus", "file", "vertices",
+                  "triangles", "normals", "colors", "material", "faceted"},
+                 "a mesh (an object)");
     const char* shape = nullptr;
     for (const char* s : kShapes) {
         if (!member(j, s)) continue;
@@ -702,15 +722,17 @@ void Loader::read_mesh(const std::string& name, const Json& j, const Where& w) {
     if (!shape)
         fail(w,
              "a mesh needs one of \"cube\", \"sphere\", \"cylinder\", \"cone\", \"plane\", "
-             "\"torus\" or \"file\"");
+             "\"torus\", \"file\" or \"vertices\" (with \"triangles\")");
+    const bool inline_data = std::string(shape) == "vertices";
+    for (const char* key : {"triangles", "normals", "colors"})
+        if (!inline_data && member(j, key))
+            fail(w.key(key),
+                 std::string("\"") + key +
+                     "\" belongs to a mesh given inline, with \"vertices\", not to a \"" + shape +
+                     "\" mesh");
 
     std::optional<std::uint32_t> material;
-    if (const Json* v = member(j, "material")) {
-        const std::string& m = string(*v, w.key("material"));
-        const auto it = materials_.find(m);
-        if (it == materials_.end()) fail(w.key("material"), "no material named " + quote(m));
-        material = it->second;
-    }
+    if (const Json* v = member(j, "material")) material = material_named(*v, w.key("material"));
     const bool facets = member(j, "faceted") && boolean(*member(j, "faceted"), w.key("faceted"));
 
     MeshEntry entry;
@@ -721,12 +743,14 @@ void Loader::read_mesh(const std::string& name, const Json& j, const Where& w) {
             // The file's own materials give way to the one named here.
             loaded.materials = {scene_.materials[*material]};
             for (Mesh& m : loaded.meshes) m.material = 0;
+            for (Node& n : loaded.nodes) n.material.reset();
         }
         if (facets)
             for (Mesh& m : loaded.meshes) m = faceted(m);
         entry.file = std::move(loaded);
     } else {
-        Mesh mesh = read_primitive(shape, *member(j, shape), w.key(shape));
+        Mesh mesh = inline_data ? read_inline_mesh(j, w)
+                                : read_primitive(shape, *member(j, shape), w.key(shape));
         if (facets) mesh = faceted(mesh);
         mesh.name = name;
         mesh.material = material ? *material : default_material();
@@ -784,6 +808,76 @@ Mesh Loader::read_primitive(const std::string& shape, const Json& j, const Where
     const float major = size("major_radius", 1.0f), minor = size("minor_radius", 0.25f);
     const int segments = count("segments", 48), rings = count("rings", 24);
     return make([&] { return make_torus(major, minor, segments, rings); });
+}
+
+// One triple per vertex ("normals", "colors"): as many as there are vertices, each checked.
+std::vector<glm::vec3> Loader::per_vertex(const Json& j, const Where& w, std::size_t vertices,
+                                          const char* what) const {
+    const Json& list = array(j, w, "an array of [x, y, z] triples, one per vertex");
+    if (list.size() != vertices)
+        fail(w, "expected " + std::to_string(vertices) + " " + what + " (one per vertex), got " +
+                    std::to_string(list.size()));
+    std::vector<glm::vec3> out;
+    out.reserve(list.size());
+    for (std::size_t i = 0; i < list.size(); ++i) out.push_back(vec3(list[i], w.at(i)));
+    return out;
+}
+
+// A mesh written out in the file: every number and index is checked where it stands, so a
+// message names the very element. Its arrays are no larger than the parsed document that
+// holds them; the flattened scene is checked against the memory limit as every scene is.
+Mesh Loader::read_inline_mesh(const Json& j, const Where& w) const {
+    const Json* triangles = member(j, "triangles");
+    if (!triangles)
+        fail(w, "a mesh given by \"vertices\" needs \"triangles\" (triples of vertex indices)");
+    const Where vw = w.key("vertices"), tw = w.key("triangles");
+    const Json& vertices = array(*member(j, "vertices"), vw, "an array of [x, y, z] positions");
+    // Indices are 32-bit; int is what integer() reads them as.
+    if (vertices.size() > std::size_t(std::numeric_limits<int>::max()))
+        fail(vw, "more than " + std::to_string(std::numeric_limits<int>::max()) + " vertices");
+    Mesh mesh;
+    mesh.positions.reserve(vertices.size());
+    for (std::size_t i = 0; i < vertices.size(); ++i)
+        mesh.positions.push_back(vec3(vertices[i], vw.at(i)));
+
+    const Json& list = array(*triangles, tw, "an array of [i, j, k] vertex index triples");
+    mesh.triangles.reserve(list.size());
+    const std::size_t n = mesh.positions.size();
+    for (std::size_t t = 0; t < list.size(); ++t) {
+        const Json& tri = list[t];
+        const Where at = tw.at(t);
+        if (!tri.is_array() || tri.size() != 3)
+            fail(at, "expected an array of 3 vertex indices, got " +
+                         (tri.is_array() ? "an array of " + std::to_string(tri.size())
+                                         : describe(tri)));
+        glm::uvec3 corners;
+        for (int k = 0; k < 3; ++k) {
+            if (n == 0) fail(at.at(k), "a vertex index, but the mesh has no vertices");
+            corners[k] =
+                static_cast<std::uint32_t>(integer(tri[k], at.at(k), 0, std::int64_t(n) - 1));
+        }
+        mesh.triangles.push_back(corners);
+    }
+    if (const Json* v = member(j, "normals")) {
+        mesh.normals = per_vertex(*v, w.key("normals"), n, "normals");
+        for (std::size_t i = 0; i < n; ++i) {
+            // In double, as an axis is: a tiny normal normalises instead of underflowing.
+            const glm::dvec3 d(mesh.normals[i]);
+            const double length = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+            if (!(length > 0.0)) fail(w.key("normals").at(i), "a normal must not be [0, 0, 0]");
+            mesh.normals[i] = glm::vec3(d / length);
+        }
+    }
+    if (const Json* v = member(j, "colors")) {
+        const Where cw = w.key("colors");
+        mesh.colors = per_vertex(*v, cw, n, "colours");
+        for (std::size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 3; ++c)
+                if (mesh.colors[i][c] < 0.0f)
+                    fail(cw.at(i).at(std::size_t(c)),
+                         "a colour component must be >= 0, got " + number_text(mesh.colors[i][c]));
+    }
+    return mesh;
 }
 
 Scene Loader::read_file_mesh(const Json& j, const Where& w) {
@@ -908,7 +1002,7 @@ void Loader::read_nodes(const Json& j, const Where& w) {
     const Json& list = array(j, w, "an array of nodes");
     if (list.size() >= kTopLevel) fail(w, "too many nodes");
     for (std::size_t i = 0; i < list.size(); ++i)
-        records_.push_back(Record{&list[i], kTopLevel, static_cast<std::uint32_t>(i), {}, {}});
+        records_.push_back(Record{&list[i], kTopLevel, static_cast<std::uint32_t>(i), {}, {}, {}});
 
     // Every node, inline ones included, in document order, with an explicit stack: a file may
     // nest inline children 100 000 levels deep.
@@ -943,6 +1037,7 @@ void Loader::read_nodes(const Json& j, const Where& w) {
         if (const Json* name = member(node, "name"))
             scene_.nodes[r].name = name->get<std::string>();
         scene_.nodes[r].local = read_transform(node, Where(&records_, r));
+        scene_.nodes[r].material = records_[r].material;
     }
     reject_cycles();
     attach_meshes();
@@ -953,10 +1048,12 @@ void Loader::read_nodes(const Json& j, const Where& w) {
 void Loader::read_node(std::uint32_t r, std::vector<std::uint32_t>& stack) {
     const Where w(&records_, r);
     const Json& j = *records_[r].json;
-    check_object(
-        j, w,
-        {"name", "translate", "rotate", "euler", "scale", "matrix", "mesh", "meshes", "children"},
-        "a node (an object)");
+    check_object(j, w,
+                 {"name", "translate", "rotate", "euler", "scale", "matrix", "mesh", "meshes",
+                  "children", "material"},
+                 "a node (an object)");
+    if (const Json* v = member(j, "material"))
+        records_[r].material = material_named(*v, w.key("material"));
     if (const Json* v = member(j, "name")) {
         const std::string& name = string(*v, w.key("name"));
         if (name.empty()) fail(w.key("name"), "a node name must not be empty");
@@ -989,7 +1086,7 @@ void Loader::read_node(std::uint32_t r, std::vector<std::uint32_t>& stack) {
             } else if (c.is_object()) {
                 if (records_.size() >= kTopLevel - 1) fail(cw.at(i), "too many nodes");
                 const auto id = static_cast<std::uint32_t>(records_.size());
-                records_.push_back(Record{&c, r, index, {}, {}});
+                records_.push_back(Record{&c, r, index, {}, {}, {}});
                 records_[r].children.push_back(Child{index, nullptr, id});
             } else {
                 fail(cw.at(i),

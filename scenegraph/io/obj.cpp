@@ -17,6 +17,8 @@
 #include <glm/geometric.hpp>
 #include <map>
 #include <optional>
+#include <set>
+#include <sstream>
 #include <string_view>
 #include <system_error>
 #include <unordered_map>
@@ -299,9 +301,12 @@ glm::vec3 mtl_color(const tinyobj::real_t (&c)[3], const std::string& where,
     return v;
 }
 
-raster::Material to_material(const tinyobj::material_t& m, const std::string& where) {
+// `unlit`: the names of the materials whose .mtl block says "illum 0" (colour, no lighting).
+raster::Material to_material(const tinyobj::material_t& m, const std::string& where,
+                             const std::set<std::string>& unlit) {
     raster::Material material;
     material.name = m.name;
+    material.unlit = unlit.count(m.name) != 0;
     material.base_color = clamp_unit(mtl_color(m.diffuse, where, m.name, "Kd"));
     const glm::vec3 ks = mtl_color(m.specular, where, m.name, "Ks");
     const auto ns = static_cast<float>(m.shininess);
@@ -338,12 +343,51 @@ class MaterialFiles : public tinyobj::MaterialReader {
         if (!fs::is_regular_file(status)) return skip("is not a regular file");
         std::ifstream in(file, std::ios::binary);
         if (!in) return skip("cannot be opened");
-        tinyobj::LoadMtl(names, materials, &in, warn, err);
+        // Read once: scanned here for what tinyobjloader does not tell, then parsed by it.
+        const std::string text{std::istreambuf_iterator<char>(in),
+                               std::istreambuf_iterator<char>()};
+        note_illumination(text);
+        std::istringstream mtl(text);
+        tinyobj::LoadMtl(names, materials, &mtl, warn, err);
         return true;
     }
 
+    // Materials whose block's last "illum" is 0.
+    const std::set<std::string>& unlit() const { return unlit_; }
+
   private:
+    // tinyobjloader starts every material at illum 0, so its value cannot tell "illum 0" from no
+    // illum line: the lines are read here as its parser reads them (trailing blanks and CR
+    // trimmed, leading blanks skipped, the name the rest of the "newmtl" line).
+    void note_illumination(const std::string& text) {
+        std::istringstream lines(text);
+        std::string line, current;
+        const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+        while (std::getline(lines, line)) {
+            while (!line.empty() && (blank(line.back()) || line.back() == '\r')) line.pop_back();
+            std::size_t start = 0;
+            while (start < line.size() && blank(line[start])) ++start;
+            const std::string_view token = std::string_view(line).substr(start);
+            if (token.size() > 6 && token.starts_with("newmtl") && blank(token[6])) {
+                current = std::string(token.substr(7));
+            } else if (token.size() > 5 && token.starts_with("illum") && blank(token[5])) {
+                std::size_t at = 6;
+                while (at < token.size() && blank(token[at])) ++at;
+                // The integer 0 ("0", "00", "+0"), up to the end or a blank.
+                std::string_view value = token.substr(at);
+                value = value.substr(0, std::min(value.find_first_of(" \t"), value.size()));
+                if (!value.empty() && (value[0] == '+' || value[0] == '-')) value.remove_prefix(1);
+                const bool zero = !value.empty() && value.find_first_not_of('0') == value.npos;
+                if (zero)
+                    unlit_.insert(current);
+                else
+                    unlit_.erase(current);
+            }
+        }
+    }
+
     fs::path folder_;
+    std::set<std::string> unlit_;
 };
 
 struct Corner {
@@ -368,6 +412,7 @@ Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warn
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
     std::string tinyobj_warnings, tinyobj_errors;
+    std::set<std::string> unlit_materials;
     {
         std::ifstream in(path, std::ios::binary);
         if (!in) throw Error(where + ": cannot open");
@@ -379,6 +424,7 @@ Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warn
             const std::vector<std::string> errors = message_lines(tinyobj_errors);
             throw Error(where + ": " + (errors.empty() ? "cannot read" : joined(errors, "; ")));
         }
+        unlit_materials = material_files.unlit();
     }
     const TinyobjNotes notes = sort_notes(tinyobj_warnings + "\n" + tinyobj_errors);
 
@@ -512,9 +558,10 @@ Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warn
     const std::string stem = path.stem().string();
     const NodeId root = scene.add_node(stem);
     for (const Group& group : groups) {
-        raster::Material material = group.material_id < 0
-                                        ? raster::Material{}
-                                        : to_material(materials[group.material_id], where);
+        raster::Material material =
+            group.material_id < 0
+                ? raster::Material{}
+                : to_material(materials[group.material_id], where, unlit_materials);
         Mesh mesh;
         mesh.name = stem + "/" + material.name;
 
