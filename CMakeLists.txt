@@ -84,6 +84,7 @@ add_library(baryon_scenegraph STATIC
   scenegraph/primitives.cpp
   scenegraph/raycast.cpp
   scenegraph/raycast_renderer.cpp
+  scenegraph/pose.cpp
   scenegraph/scene.cpp
   scenegraph/transform.cpp
   scenegraph/traverse.cpp

@@ -24,6 +24,9 @@ listed in full once and marked "(shared)" where it appears again.
 
   --scene N     glTF: describe the file's scene N
   --memory-limit SIZE   memory the flattened scene may need (default: half the physical memory)
+  --set PATH.PROPERTY=VALUES  pose a node first, as for render (see baryon render --help);
+                repeatable; a rotation set so is printed as given
+  --arm YAW,SHOULDER,ELBOW  pose the built-in robot arm first, as for render
   --json        print one JSON object instead (nodes as a flat list with child ids)
   -h, --help    show this text
 
@@ -64,7 +67,8 @@ int info_command(const std::vector<std::string>& argv) {
         } else if (flag == "--json") {
             args.no_value(flag);
             json = true;
-        } else if (flag == "--scene" || flag == "--memory-limit") {
+        } else if (flag == "--scene" || flag == "--memory-limit" || flag == "--set" ||
+                   flag == "--arm") {
             parse_scene_flag(flag, args, flags);
         } else if (!flag.empty() && flag[0] == '-') {
             throw UsageError("info: unknown option '" + flag + "' (see baryon info --help)");

@@ -28,7 +28,22 @@ const char* const kSceneFlagsHelp =
   --color R,G,B           base colour for every material
   --specular S            specular strength for every material
   --shininess N           Blinn-Phong exponent for every material
-  --arm YAW,SHOULDER,ELBOW  joint angles in degrees for the built-in robot arm
+  --arm YAW,SHOULDER,ELBOW  joint angles in degrees for the built-in robot arm (default
+                          35,30,75): a positive YAW turns the base counter-clockwise seen from
+                          above (about +y), a positive SHOULDER tilts the lower arm down from
+                          vertical towards the base's +x, a positive ELBOW bends the upper arm
+                          further the same way (both clockwise about +z, seen from +z)
+  --set PATH.translate=X,Y,Z, --set PATH.rotate=AX,AY,AZ,DEG, --set PATH.scale=X,Y,Z,
+  --set PATH.matrix=m00,m01,m02,m03,m10,...,m33
+                          replace one property of a node's local transform, as glTF does
+                          (translation, rotation about the axis AX,AY,AZ by DEG degrees, and
+                          scale are separate; matrix, row-major (row by row, translation in
+                          m03,m13,m23, last row 0,0,0,1), replaces the whole transform; on a
+                          matrix node translate/rotate/scale need it to be T*R*S); repeatable,
+                          applied in order after --arm, for every scene format (OBJ: its root).
+                          PATH: a node name, or names joined by '/' as pick prints them
+                          (robot/base/lower_arm; a leading '/' starts at a root; #ID an unnamed
+                          node); the property is after the last '.', so names may hold dots
   --memory-limit SIZE     memory the image and the flattened scene may need, e.g. 2G or 512M
                           (default: half of the physical memory); larger ones are refused
 )";
@@ -97,12 +112,73 @@ bool parse_scene_flag(const std::string& flag, Args& args, SceneFlags& f) {
     } else if (flag == "--memory-limit") {
         f.memory_limit = parse_bytes(flag, args.value(flag));
     } else if (flag == "--arm") {
-        const glm::vec3 a = parse_vec3(flag, args.value(flag));
+        const std::string text = args.value(flag);
+        if (std::count(text.begin(), text.end(), ',') != 2)
+            throw UsageError("--arm: expected YAW,SHOULDER,ELBOW (degrees), got '" + text + "'");
+        const glm::vec3 a = parse_vec3("--arm YAW,SHOULDER,ELBOW", text);
         f.pose = scene::RobotArmPose{a.x, a.y, a.z};
+    } else if (flag == "--set") {
+        const std::string text = args.value(flag);
+        f.sets.push_back(parse_set(flag, text));
+        f.set_texts.push_back(text);
     } else {
         return false;
     }
     return true;
+}
+
+scene::PoseOverride parse_set(const std::string& flag, const std::string& text) {
+    const std::string usage =
+        " (expected PATH.translate=X,Y,Z, PATH.rotate=AX,AY,AZ,DEG, PATH.scale=X,Y,Z or "
+        "PATH.matrix=m00,...,m33)";
+    const std::size_t equals = text.rfind('=');
+    const std::size_t dot = equals == std::string::npos ? equals : text.rfind('.', equals);
+    if (dot == std::string::npos || dot == 0)
+        throw UsageError(flag + ": '" + text + "' names no node and property" + usage);
+    scene::PoseOverride pose;
+    pose.path = text.substr(0, dot);
+    const std::string property = text.substr(dot + 1, equals - dot - 1);
+    const std::string values = text.substr(equals + 1);
+    const std::string where = flag + " " + text.substr(0, equals);
+    // Numbers separated by commas, exactly `n` of them.
+    const auto numbers = [&](std::size_t n, const char* form) {
+        std::vector<float> out;
+        std::size_t start = 0;
+        for (;;) {
+            const std::size_t comma = values.find(',', start);
+            out.push_back(parse_float(where, values.substr(start, comma - start)));
+            if (comma == std::string::npos) break;
+            start = comma + 1;
+            if (out.size() > n) break;
+        }
+        if (out.size() != n)
+            throw UsageError(where + ": expected " + form + ", got '" + values + "'");
+        return out;
+    };
+    if (property == "translate" || property == "scale") {
+        const std::vector<float> v = numbers(3, "X,Y,Z");
+        pose.property =
+            property == "translate" ? scene::PoseProperty::translate : scene::PoseProperty::scale;
+        pose.vector = glm::vec3(v[0], v[1], v[2]);
+    } else if (property == "rotate") {
+        const std::vector<float> v = numbers(4, "AX,AY,AZ,DEG (an axis and an angle in degrees)");
+        if (v[0] == 0.0f && v[1] == 0.0f && v[2] == 0.0f)
+            throw UsageError(where + ": the rotation axis must not be 0,0,0");
+        pose.property = scene::PoseProperty::rotate;
+        pose.axis_angle = glm::vec4(v[0], v[1], v[2], v[3]);
+    } else if (property == "matrix") {
+        const std::vector<float> v = numbers(16, "16 numbers, row-major (m00,m01,...,m33)");
+        if (v[12] != 0.0f || v[13] != 0.0f || v[14] != 0.0f || v[15] != 1.0f)
+            throw UsageError(where + ": the last row (m30,m31,m32,m33) must be 0,0,0,1");
+        pose.property = scene::PoseProperty::matrix;
+        for (int row = 0; row < 4; ++row)
+            for (int column = 0; column < 4; ++column)
+                pose.matrix[column][row] = v[std::size_t(row * 4 + column)];
+    } else {
+        throw UsageError(flag + ": unknown property '" + property + "' in '" + text +
+                         "' (translate, rotate, scale or matrix)");
+    }
+    return pose;
 }
 
 void set_scene_path(const std::string& arg, SceneFlags& f) {
@@ -166,6 +242,13 @@ PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base, in
         p.scene = scene::load_scene(*f.scene_path, scene::LoadOptions{f.gltf_scene}, &p.warnings);
     else
         p.scene = scene::make_default_scene(f.pose.value_or(scene::RobotArmPose{}));
+    for (std::size_t i = 0; i < f.sets.size(); ++i) {
+        try {
+            scene::apply_pose(p.scene, f.sets[i]);
+        } catch (const scene::PoseError& e) {
+            throw UsageError("--set " + f.set_texts[i] + ": " + file + ": " + e.what());
+        }
+    }
     p.load_ms = ms_since(load_start);
 
     p.options = base;

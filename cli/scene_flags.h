@@ -15,6 +15,7 @@
 #include "raster/render_options.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"
+#include "scenegraph/pose.h"
 #include "scenegraph/scene.h"
 
 namespace baryon::cli {
@@ -28,6 +29,10 @@ struct SceneFlags {
     std::vector<raster::DirectionalLight> lights;
     std::optional<float> ambient;
     std::optional<scene::RobotArmPose> pose;
+    // --set PATH.PROPERTY=VALUES, in the order given (a later one wins), with each flag's text
+    // for messages.
+    std::vector<scene::PoseOverride> sets;
+    std::vector<std::string> set_texts;
     // Image flags given on the command line; where not given, the scene file's defaults apply.
     std::optional<int> width, height;
     std::optional<raster::ShadingMode> shading;
@@ -58,12 +63,17 @@ struct PreparedScene {
     double load_ms = 0, flatten_ms = 0;
 };
 
-// Loads (or builds) the scene, flattens it, applies the material and light overrides, and
-// chooses the camera: --camera's node, else the scene's camera, else one framing the scene;
-// then the camera flags. `base` carries the command's other render options (threads, culling).
-// Before flattening, the image (`panels` of them side by side) is checked against the memory
-// limit: a UsageError when --size asked for it, a baryon::Error naming the file when the scene
-// did; then flatten() gets what is left of the limit. `panels` 0: no image is made (info).
+// --set's value, "PATH.PROPERTY=VALUES": the property after the last '.' before the last '=',
+// so node names may hold '.' (and '/': see scene::find_nodes()).
+scene::PoseOverride parse_set(const std::string& flag, const std::string& text);
+
+// Loads (or builds) the scene, poses it (--arm when it builds the robot arm, then each --set in
+// order: a PoseError is a UsageError naming the flag), flattens it, applies the material and light
+// overrides, and chooses the camera: --camera's node, else the scene's camera, else one framing the
+// scene; then the camera flags. `base` carries the command's other render options (threads,
+// culling). Before flattening, the image (`panels` of them side by side) is checked against the
+// memory limit: a UsageError when --size asked for it, a baryon::Error naming the file when the
+// scene did; then flatten() gets what is left of the limit. `panels` 0: no image is made (info).
 PreparedScene prepare(const SceneFlags& flags, const raster::RenderOptions& base, int panels = 1);
 
 }  // namespace baryon::cli
