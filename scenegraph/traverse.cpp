@@ -161,11 +161,18 @@ void check_scene_meshes(const Scene& scene) {
     }
     for (NodeId id = 0; id < scene.nodes.size(); ++id) {
         const Node& node = scene.nodes[id];
-        if (node.material && *node.material >= scene.materials.size())
-            throw Error("scene: node '" +
-                        (node.name.empty() ? "#" + std::to_string(id) : node.name) +
-                        "' draws its subtree with material " + std::to_string(*node.material) +
-                        " of " + std::to_string(scene.materials.size()));
+        if (!node.material || *node.material < scene.materials.size()) continue;
+        // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) about "..." + string&&.
+        std::string message = "scene: node '";
+        if (node.name.empty()) {
+            message += '#';
+            message += std::to_string(id);
+        } else {
+            message += node.name;
+        }
+        message += "' draws its subtree with material " + std::to_string(*node.material) + " of " +
+                   std::to_string(scene.materials.size());
+        throw Error(message);
     }
 }
 
