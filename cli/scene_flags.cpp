@@ -30,9 +30,10 @@ const char* const kSceneFlagsHelp =
   --shininess N           Blinn-Phong exponent for every material
   --arm YAW,SHOULDER,ELBOW  joint angles in degrees for the built-in robot arm (default
                           35,30,75): a positive YAW turns the base counter-clockwise seen from
-                          above (about +y), a positive SHOULDER tilts the lower arm down from
+                          above (about +y), a positive SHOULDER tilts the lower arm from
                           vertical towards the base's +x, a positive ELBOW bends the upper arm
-                          further the same way (both clockwise about +z, seen from +z)
+                          further the same way (both clockwise about the joint's +z, seen
+                          from +z)
   --set PATH.translate=X,Y,Z, --set PATH.rotate=AX,AY,AZ,DEG, --set PATH.scale=X,Y,Z,
   --set PATH.matrix=m00,m01,m02,m03,m10,...,m33
                           replace one property of a node's local transform, as glTF does
