@@ -15,11 +15,12 @@ namespace baryon::cli {
 
 namespace {
 
-const char* const kInfoHelp = R"help(usage: baryon info [SCENE] [--scene N] [--json]
+const char* const kInfoHelp =
+    R"help(usage: baryon info [SCENE] [--scene N] [--set PATH.PROPERTY=VALUES]... [--json]
 
-Prints SCENE's node tree (names, local transforms, mesh instances with triangle counts), the
-meshes stored versus the instances drawn, the world bounds, the cameras and the lights. Without
-SCENE, describes the built-in robot arm scene. A node that appears under several parents is
+Prints SCENE's node tree (names, local transforms, material overrides, mesh instances with
+triangle counts), the meshes stored versus the instances drawn, the world bounds, the cameras
+and the lights. Without SCENE, describes the built-in robot arm scene. A node that appears under several parents is
 listed in full once and marked "(shared)" where it appears again.
 
   --scene N     glTF: describe the file's scene N
@@ -113,7 +114,10 @@ int info_command(const std::vector<std::string>& argv) {
                              {"depth", e.depth},
                              {"local", scene::describe(n.local)},
                              {"children", n.children},
-                             {"meshes", meshes}});
+                             {"meshes", meshes},
+                             {"material", n.material && *n.material < s.materials.size()
+                                              ? nlohmann::json(s.materials[*n.material].name)
+                                              : nlohmann::json()}});
         }
         out["nodes"] = std::move(nodes);
         nlohmann::json meshes = nlohmann::json::array();
@@ -187,6 +191,9 @@ int info_command(const std::vector<std::string>& argv) {
         } else {
             const std::string local = scene::describe(n.local);
             if (local != "identity") line += "  " + local;
+            // An override recolours the subtree; the meshes below stay the ones counted.
+            if (n.material && *n.material < s.materials.size())
+                line += "  (subtree material '" + s.materials[*n.material].name + "')";
             for (const scene::MeshId m : n.meshes)
                 line += "  [mesh '" + s.meshes[m].name + "', " +
                         std::to_string(s.meshes[m].triangle_count()) + " triangles]";

@@ -127,6 +127,15 @@ TEST_CASE(
     REQUIRE(info.code == 0);
     CHECK(info.out.find("\"meshes_stored\": 1") != std::string::npos);
     CHECK(info.out.find("\"instances_drawn\": 7") != std::string::npos);
+    const auto tree =
+        test::run_baryon("info " + (kSource / "examples/scenes/node_materials.json").string());
+    CHECK(tree.out.find("gold_group  T(3, 0, 0)  (subtree material 'gold')") != std::string::npos);
+    const auto pick =
+        test::run_baryon("pick " + (kSource / "examples/scenes/node_materials.json").string() +
+                         " --ray 3.55,10,0,0,-1,0 --json");
+    REQUIRE(pick.code == 0);
+    CHECK(pick.out.find("\"material\": \"blue\"") != std::string::npos);
+    CHECK(pick.out.find("gold_group/top") != std::string::npos);
 }
 
 TEST_CASE("node materials survive a file include, and give way to the include's own material") {
