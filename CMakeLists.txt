@@ -87,6 +87,8 @@ add_library(baryon_scenegraph STATIC
   scenegraph/scene.cpp
   scenegraph/transform.cpp
   scenegraph/traverse.cpp
+  scenegraph/triangle_intersect.cpp
+  scenegraph/world_matrices.cpp
 )
 add_library(baryon::scenegraph ALIAS baryon_scenegraph)
 target_link_libraries(baryon_scenegraph PUBLIC baryon_raster

@@ -10,6 +10,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/report.h"
 #include "cli/scene_flags.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/raycast.h"
@@ -149,7 +150,7 @@ int bench_command(const std::vector<std::string>& argv) {
     }
     out["peak_rss_mb"] = double(usage.ru_maxrss) / 1024.0;
     if (json) {
-        std::cout << out.dump() << '\n';
+        std::cout << json_text(out, -1) << '\n';
     } else {
         for (const auto& [key, value] : out.items()) std::cout << key << ": " << value << '\n';
     }

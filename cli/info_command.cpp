@@ -10,21 +10,35 @@
 #include "cli/report.h"
 #include "cli/scene_flags.h"
 #include "scenegraph/outline.h"
+#include "scenegraph/world_matrices.h"
 
 namespace baryon::cli {
 
 namespace {
 
-const char* const kInfoHelp = R"help(usage: baryon info [SCENE] [--scene N] [--json]
+const char* const kInfoHelp = R"help(usage: baryon info [SCENE] [--scene N] [--world] [--json]
 
 Prints SCENE's node tree (names, local transforms, mesh instances with triangle counts), the
 meshes stored versus the instances drawn, the world bounds, the cameras and the lights. Without
 SCENE, describes the built-in robot arm scene. A node that appears under several parents is
-listed in full once and marked "(shared)" where it appears again.
+listed in full once and marked "(shared)" where it appears again. A rotation the scene file
+wrote as axis and angle is shown as written.
 
   --scene N     glTF: describe the file's scene N
   --memory-limit SIZE   memory the flattened scene may need (default: half the physical memory)
-  --json        print one JSON object instead (nodes as a flat list with child ids)
+  --world       also print, for every node, the lecture's matrices: its local matrix, its world
+                matrix M (the product of the local matrices from the root), M^-1, the normal
+                matrix M_L^-T (the inverse transpose of M's linear part itself; M^-1 and M_L^-T
+                are "singular" when M cannot be inverted), det(M_L) and whether M mirrors
+                (det < 0). Rows are printed as rows: translation in the last column. A node
+                under several parents gets the matrices of the first path that reaches it, as
+                the tree lists it. Text rounds to 6 digits and shows float noise below 1e-6 of a
+                matrix's largest entry as 0; --json has every float as computed.
+  --json        print one JSON object instead (nodes as a flat list with child ids); with
+                --world each node has local_matrix, world_matrix, world_inverse, normal_matrix
+                (3x3; both null when M is singular), determinant, mirrors, parent (the node the
+                matrices were taken through, null for a root) and shared, every matrix a list of
+                rows
   -h, --help    show this text
 
 Exit status: 0 on success, 1 on bad input, 2 on bad usage.
@@ -50,11 +64,89 @@ std::string camera_line(const scene::Scene& s, const scene::CameraNode& c) {
     return "'" + c.name + "' on node '" + s.nodes[c.node].name + "': " + buffer;
 }
 
+std::string node_label(const scene::Scene& s, scene::NodeId id) {
+    const std::string& name = s.nodes[id].name;
+    if (!name.empty()) return name;
+    std::string label = "#";
+    label += std::to_string(id);
+    return label;
+}
+
+using Block = std::pair<std::string, std::vector<std::string>>;  // a title and its lines
+
+std::size_t block_width(const Block& block) {
+    std::size_t w = block.first.size();
+    for (const std::string& l : block.second) w = std::max(w, l.size());
+    return w;
+}
+
+// Blocks of lines side by side under their titles, the columns `width` wide (at least).
+void print_side_by_side(const std::vector<Block>& blocks, std::vector<std::size_t> width,
+                        const std::string& indent) {
+    std::size_t rows = 0;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+        width[b] = std::max(width[b], block_width(blocks[b]));
+        rows = std::max(rows, blocks[b].second.size());
+    }
+    for (std::size_t r = 0; r <= rows; ++r) {
+        std::string line = indent;
+        for (std::size_t b = 0; b < blocks.size(); ++b) {
+            const std::string cell = r == 0                            ? blocks[b].first
+                                     : r - 1 < blocks[b].second.size() ? blocks[b].second[r - 1]
+                                                                       : std::string();
+            line += cell;
+            if (b + 1 < blocks.size()) line += std::string(width[b] + 4 - cell.size(), ' ');
+        }
+        while (!line.empty() && line.back() == ' ') line.pop_back();
+        std::cout << line << '\n';
+    }
+}
+
+std::vector<std::string> singular_lines() {
+    return {"(singular: M has no inverse)"};
+}
+
+// The --world section: per node the four matrices as aligned blocks, two side by side.
+void print_world_matrices(const scene::Scene& s, const std::vector<scene::NodeMatrices>& nodes) {
+    std::cout << "world matrices (rows as rows, translation in the last column; M = M_parent * "
+                 "local):\n";
+    for (const scene::NodeMatrices& m : nodes) {
+        std::string head = "  " + node_label(s, m.node) + " (node " + std::to_string(m.node);
+        if (m.parent) head += ", under '" + node_label(s, *m.parent) + "'";
+        if (m.shared) head += ", shared: matrices along the first path";
+        head += "): det(M_L) = " + num_text(m.determinant) +
+                (m.mirrors ? ", mirrors (det < 0)" : ", does not mirror");
+        std::cout << head << '\n';
+        const std::vector<Block> top = {{"local (parent from node)", matrix_lines(m.local)},
+                                        {"M (world from node)", matrix_lines(m.world)}};
+        const std::vector<Block> bottom = {
+            {"M^-1 (node from world)",
+             m.world_inverse ? matrix_lines(*m.world_inverse) : singular_lines()},
+            {"M_L^-T (normals)",
+             m.normal_matrix ? matrix_lines(*m.normal_matrix) : singular_lines()}};
+        // One left column for both rows of blocks, so that M and M_L^-T line up.
+        const std::size_t left = std::max(block_width(top[0]), block_width(bottom[0]));
+        print_side_by_side(top, {left, 0}, "    ");
+        print_side_by_side(bottom, {left, 0}, "    ");
+    }
+}
+
+nlohmann::json json_world(const scene::NodeMatrices& m) {
+    return {{"parent", m.parent ? nlohmann::json(*m.parent) : nlohmann::json()},
+            {"shared", m.shared},
+            {"local_matrix", json_matrix(m.local)},
+            {"world_matrix", json_matrix(m.world)},
+            {"world_inverse", m.world_inverse ? json_matrix(*m.world_inverse) : nlohmann::json()},
+            {"normal_matrix", m.normal_matrix ? json_matrix(*m.normal_matrix) : nlohmann::json()},
+            {"determinant", m.determinant},
+            {"mirrors", m.mirrors}};
+}
+
 }  // namespace
 
 int info_command(const std::vector<std::string>& argv) {
     SceneFlags flags;
-    bool json = false;
+    bool json = false, world = false;
     Args args(argv);
     while (!args.done()) {
         const std::string flag = args.next();
@@ -64,6 +156,9 @@ int info_command(const std::vector<std::string>& argv) {
         } else if (flag == "--json") {
             args.no_value(flag);
             json = true;
+        } else if (flag == "--world") {
+            args.no_value(flag);
+            world = true;
         } else if (flag == "--scene" || flag == "--memory-limit") {
             parse_scene_flag(flag, args, flags);
         } else if (!flag.empty() && flag[0] == '-') {
@@ -83,6 +178,8 @@ int info_command(const std::vector<std::string>& argv) {
     for (const scene::OutlineEntry& e : tree) depth = std::max(depth, e.depth + 1);
     const raster::Bounds box = raster::bounds(p.flat.soup);
     const std::string file = flags.scene_path ? flags.scene_path->string() : "(built-in scene)";
+    const std::vector<scene::NodeMatrices> matrices =
+        world ? scene::world_matrices(s, tree) : std::vector<scene::NodeMatrices>{};
 
     if (json) {
         nlohmann::json out;
@@ -96,6 +193,7 @@ int info_command(const std::vector<std::string>& argv) {
         out["triangles_drawn"] = p.flat.soup.triangle_count();
         out["bounds"] = {{"min", json_vec(box.lo)}, {"max", json_vec(box.hi)}};
         nlohmann::json nodes = nlohmann::json::array();
+        std::size_t listed = 0;  // world_matrices() has one entry per full outline entry
         for (const scene::OutlineEntry& e : tree) {
             if (e.repeated) continue;
             const scene::Node& n = s.nodes[e.node];
@@ -104,12 +202,15 @@ int info_command(const std::vector<std::string>& argv) {
                 meshes.push_back({{"mesh", m},
                                   {"name", s.meshes[m].name},
                                   {"triangles", s.meshes[m].triangle_count()}});
-            nodes.push_back({{"id", e.node},
-                             {"name", n.name},
-                             {"depth", e.depth},
-                             {"local", scene::describe(n.local)},
-                             {"children", n.children},
-                             {"meshes", meshes}});
+            nlohmann::json node = {{"id", e.node},           {"name", n.name},
+                                   {"depth", e.depth},       {"local", scene::describe(n.local)},
+                                   {"children", n.children}, {"meshes", meshes}};
+            if (const auto written = scene::authored_rotation(n.local))
+                node["rotation_as_written"] = {{"axis", json_vec(glm::vec3(*written))},
+                                               {"degrees", written->w}};
+            if (world) node.update(json_world(matrices[listed]));
+            ++listed;
+            nodes.push_back(std::move(node));
         }
         out["nodes"] = std::move(nodes);
         nlohmann::json meshes = nlohmann::json::array();
@@ -141,7 +242,7 @@ int info_command(const std::vector<std::string>& argv) {
             {"eye", json_vec(p.camera.eye)}, {"target", json_vec(p.camera.target)},
             {"up", json_vec(p.camera.up)},   {"fov_degrees", p.camera.fov_y_degrees},
             {"near", p.camera.near},         {"far", p.camera.far}};
-        std::cout << out.dump(2) << '\n';
+        std::cout << json_text(std::move(out)) << '\n';
         return 0;
     }
 
@@ -189,6 +290,7 @@ int info_command(const std::vector<std::string>& argv) {
         }
         std::cout << line << '\n';
     }
+    if (world) print_world_matrices(s, matrices);
     return 0;
 }
 

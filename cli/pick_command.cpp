@@ -130,7 +130,7 @@ int pick_command(const std::vector<std::string>& argv) {
             if (!s.materials.empty() && hit->material < s.materials.size())
                 out["material"] = s.materials[hit->material].name;
         }
-        std::cout << out.dump(2) << '\n';
+        std::cout << json_text(std::move(out)) << '\n';
         return 0;
     }
     std::cout << "ray: from " << vec(ray->origin) << " along " << vec(ray->direction) << '\n';

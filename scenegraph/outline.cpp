@@ -44,9 +44,10 @@ std::vector<OutlineEntry> outline(const Scene& scene) {
 }
 
 namespace {
+// "-0" never reaches the text: x + 0 turns -0 into +0 and leaves every other value as it is.
 std::string format(const char* pattern, float a, float b, float c) {
     char buffer[128];
-    std::snprintf(buffer, sizeof buffer, pattern, a, b, c);
+    std::snprintf(buffer, sizeof buffer, pattern, a + 0.0f, b + 0.0f, c + 0.0f);
     return buffer;
 }
 }  // namespace
@@ -71,7 +72,42 @@ std::optional<LocalTransform> as_trs(const glm::mat4& m) {
     return LocalTransform::from_trs(glm::vec3(m[3]), glm::quat_cast(r), s);
 }
 
+// "R(270 deg about 0, 1, 0)", or "" for no rotation. A rotation the file wrote as axis and angle
+// is echoed as written (270 deg about +y stays that, not 90 deg about -y), as long as it is still
+// the rotation applied (a pose may have replaced it since).
+std::string rotation_text(const LocalTransform& local) {
+    if (const auto written = authored_rotation(local)) {
+        char buffer[160];
+        std::snprintf(buffer, sizeof buffer, "R(%g deg about %g, %g, %g)", written->w + 0.0f,
+                      written->x + 0.0f, written->y + 0.0f, written->z + 0.0f);
+        return buffer;
+    }
+    const glm::quat q = glm::normalize(local.rotation);
+    const float angle = 2.0f * std::acos(std::fmin(1.0f, std::fabs(q.w)));
+    if (!(angle > 1e-6f)) return "";
+    glm::vec3 axis(q.x, q.y, q.z);
+    axis /= glm::length(axis);
+    if (q.w < 0.0f) axis = -axis;
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer, "R(%g deg about %g, %g, %g)", glm::degrees(angle),
+                  axis.x + 0.0f, axis.y + 0.0f, axis.z + 0.0f);
+    return buffer;
+}
+
 }  // namespace
+
+std::optional<glm::vec4> authored_rotation(const LocalTransform& local) {
+    if (local.matrix || !local.authored_axis_angle) return std::nullopt;
+    const glm::vec4& w = *local.authored_axis_angle;
+    const glm::vec3 axis(w);
+    const float length = glm::length(axis);
+    if (!(length > 0.0f) || !std::isfinite(w.w)) return std::nullopt;
+    const glm::quat written = glm::angleAxis(glm::radians(w.w), axis / length);
+    // q and -q are one rotation.
+    if (std::abs(glm::dot(written, glm::normalize(local.rotation))) < 1.0f - 1e-6f)
+        return std::nullopt;
+    return w;
+}
 
 std::string describe(const LocalTransform& local) {
     if (local.matrix) {
@@ -93,18 +129,7 @@ std::string describe(const LocalTransform& local) {
     };
     if (local.translation != glm::vec3(0.0f))
         add(format("T(%g, %g, %g)", local.translation.x, local.translation.y, local.translation.z));
-    const glm::quat q = glm::normalize(local.rotation);
-    const float angle = 2.0f * std::acos(std::fmin(1.0f, std::fabs(q.w)));
-    if (angle > 1e-6f) {
-        glm::vec3 axis(q.x, q.y, q.z);
-        axis /= glm::length(axis);
-        if (q.w < 0.0f) axis = -axis;
-        axis += glm::vec3(0.0f);  // no "-0" in the text
-        char buffer[160];
-        std::snprintf(buffer, sizeof buffer, "R(%g deg about %g, %g, %g)", glm::degrees(angle),
-                      axis.x, axis.y, axis.z);
-        add(buffer);
-    }
+    if (const std::string r = rotation_text(local); !r.empty()) add(r);
     // Scales within float rounding of 1 (as decomposed matrices give) count as no scale.
     if (glm::any(glm::greaterThan(glm::abs(local.scale - 1.0f), glm::vec3(1e-5f))))
         add(format("S(%g, %g, %g)", local.scale.x, local.scale.y, local.scale.z));

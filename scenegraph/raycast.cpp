@@ -48,6 +48,25 @@ std::uint32_t material_of(const Scene& scene, const Mesh& mesh) {
     return scene.materials.empty() ? 0 : mesh.material;
 }
 
+// A rendering normal in world space, as flatten() writes it: by M_L^-T, renormalised.
+glm::vec3 world_vertex_normal(const Transform& world_from_model, const glm::vec3& n) {
+    return unit_or(world_from_model.normal(n), glm::vec3(0, 0, 1));
+}
+
+HitSteps hit_steps(const Mesh& mesh, std::span<const glm::vec3> normals,
+                   const Transform& world_from_model, const Hit& hit) {
+    HitSteps steps;
+    const glm::uvec3& tri = mesh.triangles[hit.triangle];
+    steps.blended_normal = glm::vec3(0.0f);
+    for (int k = 0; k < 3; ++k) {
+        steps.corners_model[k] = mesh.positions[tri[k]];
+        steps.corners_world[k] = world_from_model.point(steps.corners_model[k]);
+        steps.vertex_normals_world[k] = world_vertex_normal(world_from_model, normals[tri[k]]);
+        steps.blended_normal += hit.barycentric[k] * steps.vertex_normals_world[k];
+    }
+    return steps;
+}
+
 // Everything a Hit says beyond (object, triangle, barycentric, t), brought back to world space.
 void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
                   const Transform& world_from_model, const Ray& ray, Hit& hit) {
@@ -61,10 +80,10 @@ void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
     // mirrors included, so the model-space winding is used as it is.
     const glm::vec3 model_geometric = glm::cross(p1 - p0, p2 - p0);
     hit.geometric_normal = unit_or(world_from_model.normal(model_geometric), glm::vec3(0, 0, 1));
-    const glm::vec3& b = hit.barycentric;
-    const glm::vec3 model_shading =
-        b.x * normals[tri.x] + b.y * normals[tri.y] + b.z * normals[tri.z];
-    hit.shading_normal = unit_or(world_from_model.normal(model_shading), hit.geometric_normal);
+    // The world vertex normals blended, as the rasterizer blends flatten()'s: so a pick reports
+    // the normal the image is shaded with.
+    hit.shading_normal = unit_or(hit_steps(mesh, normals, world_from_model, hit).blended_normal,
+                                 hit.geometric_normal);
 }
 
 struct MeshRecord {
@@ -257,6 +276,53 @@ std::optional<RaycastScene::FastHit> RaycastScene::intersect(const Ray& ray) con
     if (!impl_->nearest(ray, best)) return std::nullopt;
     return FastHit{impl_->instances[best.instance].object, best.hit.triangle, best.hit.barycentric,
                    best.hit.t};
+}
+
+std::vector<InstanceTrace> RaycastScene::trace(const Ray& ray) const {
+    std::vector<InstanceTrace> out;
+    if (!usable(ray)) return out;
+    const Impl& impl = *impl_;
+    const PreparedRay world(ray.origin, ray.direction);
+    for (std::uint32_t index = 0; index < impl.instances.size(); ++index) {
+        const InstanceRecord& instance = impl.instances[index];
+        const MeshRecord& record = impl.meshes[instance.mesh];
+        const Aabb box = world_bounds(record.bvh->bounds(), instance.world_from_model.matrix());
+        float box_t;
+        if (!ray_box(world, box.lo, box.hi, ray.t_min, ray.t_max, box_t)) continue;
+        InstanceTrace entry;
+        entry.object = instance.object;
+        entry.path = instance.path;
+        entry.path_names = path_string(*impl.scene, instance.path);
+        entry.mesh = instance.mesh;
+        entry.world_from_model = instance.world_from_model;
+        entry.box_t = box_t;
+        const PreparedRay model = model_ray(instance.world_from_model, ray);
+        for (int a = 0; a < 3; ++a) {
+            entry.model_origin[a] = model.origin[a];
+            entry.model_direction[a] = model.direction[a];
+        }
+        entry.model_direction_length = glm::length(entry.model_direction);
+        TriangleHit hit;
+        if (record.bvh->intersect(model, ray.t_min, ray.t_max, hit)) {
+            entry.hit = impl.to_hit(Candidate{index, hit}, ray, true);
+            entry.steps = hit_steps(impl.scene->meshes[instance.mesh], record.normals,
+                                    instance.world_from_model, *entry.hit);
+            entry.model_point = entry.model_origin + hit.t * entry.model_direction;
+            entry.model_distance = hit.t * entry.model_direction_length;
+        }
+        out.push_back(std::move(entry));
+    }
+    // The nearest hit as raycast() chooses it: the lowest t, at equal t the lower object.
+    InstanceTrace* nearest = nullptr;
+    for (InstanceTrace& entry : out)
+        if (entry.hit && (!nearest || entry.hit->t < nearest->hit->t ||
+                          (entry.hit->t == nearest->hit->t && entry.object < nearest->object)))
+            nearest = &entry;
+    if (nearest) nearest->nearest = true;
+    std::stable_sort(out.begin(), out.end(), [](const InstanceTrace& a, const InstanceTrace& b) {
+        return a.box_t != b.box_t ? a.box_t < b.box_t : a.object < b.object;
+    });
+    return out;
 }
 
 const std::vector<SkippedInstance>& RaycastScene::skipped() const {

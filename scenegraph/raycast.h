@@ -45,6 +45,38 @@ struct Hit {
     std::uint32_t material = 0;
 };
 
+// The steps from a model-space hit to its world-space shading normal, in the lecture's order
+// (`pick --trace` prints them): the triangle's corners in both spaces, the rendering normals at
+// its corners brought to world space, and their barycentric blend before normalising.
+struct HitSteps {
+    glm::vec3 corners_model[3];  // the mesh triangle's corners 0, 1, 2
+    glm::vec3 corners_world[3];  // M p
+    // Each corner's model-space rendering normal by M_L^-T (Transform::normal), renormalised:
+    // exactly the normals flatten() writes, so the blend below is what the rasterizer shades.
+    glm::vec3 vertex_normals_world[3];
+    // alpha n1 + beta n2 + gamma n3, before normalising; Hit::shading_normal is it normalised.
+    glm::vec3 blended_normal;
+};
+
+// One instance whose world box a ray entered, and what the ray did there (RaycastScene::trace).
+struct InstanceTrace {
+    std::uint32_t object = 0;  // flatten()'s object id
+    std::vector<NodeId> path;
+    std::string path_names;
+    MeshId mesh = 0;
+    Transform world_from_model;  // M
+    float box_t = 0.0f;          // where the ray enters the instance's world box (clipped to t_min)
+    glm::vec3 model_origin{0.0f};     // M^-1 o
+    glm::vec3 model_direction{0.0f};  // M_L^-1 d, not renormalised: t is the same in both spaces
+    float model_direction_length = 0.0f;  // |M_L^-1 d|
+    // The nearest hit on this instance alone (t within the ray's range), with its steps.
+    std::optional<Hit> hit;
+    std::optional<HitSteps> steps;
+    glm::vec3 model_point{0.0f};  // with a hit: M^-1 o + t M_L^-1 d, the hit in model space
+    float model_distance = 0.0f;  // with a hit: t |M_L^-1 d|, the distance in model units
+    bool nearest = false;         // this hit is the scene's nearest one, raycast()'s
+};
+
 // A per-mesh bounding volume hierarchy in model space (binned SAH), with a watertight
 // ray/triangle test: a ray through an edge or vertex shared by triangles of a closed mesh hits
 // exactly one of them.
@@ -73,6 +105,11 @@ class RaycastScene {
     std::optional<Hit> raycast(const Ray& ray) const;
     // Every hit along the ray, sorted by t (ties by object, then triangle).
     std::vector<Hit> raycast_all(const Ray& ray) const;
+    // Every hittable instance whose world box the ray enters within [t_min, t_max], by the t at
+    // which it enters (ties by object), each with the ray in its model space and its own nearest
+    // hit; the one holding raycast()'s hit is marked `nearest`. For explaining one ray: it tests
+    // every instance's box, without the top-level hierarchy.
+    std::vector<InstanceTrace> trace(const Ray& ray) const;
 
     // The same as raycast() but without filling the path (cheap: for rendering many rays).
     // Allocates nothing.

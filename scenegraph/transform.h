@@ -6,6 +6,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
+#include <glm/matrix.hpp>
 #include <glm/vec3.hpp>
 
 namespace baryon::scene {
@@ -34,6 +35,9 @@ class Transform {
     // M_L^-T as sign(det M_L) * cof(M_L): equal to the inverse transpose up to a positive
     // factor, and still defined when M_L is singular.
     const glm::mat3& normal_matrix() const { return normal_; }
+    // M_L^-T itself, (M_L^-1)^T, as the lecture writes it (for printing; normal() uses the
+    // cofactor form); only meaningful when !is_singular().
+    glm::mat3 inverse_transpose() const { return glm::transpose(glm::mat3(m_inv_)); }
 
     glm::vec3 point(const glm::vec3& p) const { return glm::vec3(m_ * glm::vec4(p, 1.0f)); }
     glm::vec3 direction(const glm::vec3& v) const { return glm::mat3(m_) * v; }

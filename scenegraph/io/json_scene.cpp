@@ -885,7 +885,10 @@ LocalTransform Loader::read_transform(const Json& j, const Where& w) const {
         const double length = std::sqrt(double(a.x) * a.x + double(a.y) * a.y + double(a.z) * a.z);
         if (!(length > 0.0)) fail(rw.key("axis"), "the axis must not be [0, 0, 0]");
         const glm::vec3 unit(float(a.x / length), float(a.y / length), float(a.z / length));
-        local.rotation = glm::angleAxis(glm::radians(number(*degrees, rw.key("degrees"))), unit);
+        const float angle = number(*degrees, rw.key("degrees"));
+        local.rotation = glm::angleAxis(glm::radians(angle), unit);
+        // Kept as written, so that `info` echoes "270 deg about 0, 1, 0" and not its equivalent.
+        local.authored_axis_angle = glm::vec4(a, angle);
     }
     if (euler) {
         const glm::vec3 e = glm::radians(vec3(*euler, w.key("euler")));
