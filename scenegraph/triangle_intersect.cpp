@@ -12,6 +12,7 @@ TriangleTest triangle_test(const Ray& ray, const glm::vec3& p1_, const glm::vec3
 
     // Plane p = PlaneContaining(tgl): the points q with n . q = n . p1, for the normal n.
     const glm::dvec3 n = glm::cross(p2 - p1, p3 - p1);
+    test.normal = n;
     const double n_dot_n = glm::dot(n, n);  // (twice the triangle's area) squared
     if (!(n_dot_n > 0.0)) {
         test.degenerate = true;

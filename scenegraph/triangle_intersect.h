@@ -17,6 +17,7 @@ namespace baryon::scene {
 struct TriangleTest {
     bool degenerate = false;  // the corners are collinear: the triangle spans no plane
     bool parallel = false;    // the ray runs parallel to the plane: it never meets it at one t
+    glm::dvec3 normal{0.0};   // n = (p2 - p1) x (p3 - p1), the plane's normal (not unit)
     double t = 0.0;           // where the ray meets the plane: r(t) = o + t d is on it
     glm::dvec3 point{0.0};    // r(t)
     // Signed (alpha, beta, gamma) of r(t): r(t) = alpha p1 + beta p2 + gamma p3, summing to 1.
