@@ -17,6 +17,8 @@
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/primitives.h"
+#include "scenegraph/raycast.h"
+#include "scenegraph/raycast_renderer.h"
 
 using namespace baryon;
 using raster::ShadingMode;
@@ -144,4 +146,157 @@ TEST_CASE("a golden comparison fails for a perturbed image") {
     CHECK(raster::within(raster::compare(phong, nudged, kTolerance.threshold), kTolerance));
     for (int i = 0; i < 200; ++i) nudged.at(i, 96)[1] ^= 0x40;
     CHECK_FALSE(raster::within(raster::compare(phong, nudged, kTolerance.threshold), kTolerance));
+}
+
+namespace {
+
+// The shared-edge picture: two triangles of a square, split along its diagonal, with the
+// square's corners on pixel centres of an 8x8 image, so that the diagonal and all four sides
+// run through pixel centres. Which pixels each triangle gets is decided by the rasterizer's
+// top-left rule and by the ray caster's watertight tie-break, each triangle alone.
+constexpr int kEdgeImage = 8;
+// Screen (x right, y down) to world (x right, y up) for the camera below: world y = 8 - row.
+const glm::vec3 kTopLeft(1.5f, 6.5f, 0), kTopRight(6.5f, 6.5f, 0), kBottomRight(6.5f, 1.5f, 0),
+    kBottomLeft(1.5f, 1.5f, 0);
+
+raster::Camera edge_camera() {
+    raster::Camera c;
+    c.eye = glm::vec3(4, 4, 10);
+    c.target = glm::vec3(4, 4, 0);
+    c.projection = raster::Projection::orthographic;
+    c.ortho_height = 8.0f;
+    c.near = 1.0f;
+    c.far = 20.0f;
+    return c;
+}
+
+// Per pixel: 1 where the triangle (a, b, c) covers the pixel centre.
+using Mask = std::vector<std::uint8_t>;
+
+Mask raster_mask(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+    raster::TriangleSoup soup;
+    soup.positions = {a, b, c};
+    soup.triangles = {glm::uvec3(0, 1, 2)};
+    soup.object_ids = {0};
+    soup.material_ids = {0};
+    raster::Renderer renderer(1);
+    raster::Image image;
+    renderer.render(soup, edge_camera(), raster::Lighting::default_lighting(),
+                    options(ShadingMode::unlit, kEdgeImage, kEdgeImage), image);
+    Mask mask(kEdgeImage * kEdgeImage);
+    for (int y = 0; y < kEdgeImage; ++y)
+        for (int x = 0; x < kEdgeImage; ++x)
+            mask[y * kEdgeImage + x] =
+                renderer.visibility().triangle_at(x, y) != raster::kNoTriangle;
+    return mask;
+}
+
+Mask raycast_mask(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+    scene::Scene s;
+    scene::Mesh mesh;
+    mesh.positions = {a, b, c};
+    mesh.triangles = {glm::uvec3(0, 1, 2)};
+    s.add_instance(s.add_node("triangle"), s.add_mesh(mesh));
+    const scene::RaycastScene rays(s);
+    const scene::PixelRays pixels(edge_camera(), kEdgeImage, kEdgeImage);
+    Mask mask(kEdgeImage * kEdgeImage);
+    for (int y = 0; y < kEdgeImage; ++y)
+        for (int x = 0; x < kEdgeImage; ++x)
+            mask[y * kEdgeImage + x] = rays.intersect(pixels.ray(x + 0.5f, y + 0.5f)).has_value();
+    return mask;
+}
+
+// The two masks magnified: each pixel a 32x32 cell in the colour of the triangle that owns its
+// centre (orange: the upper right one, blue: the lower left one; light grey: neither; red:
+// both, which must never happen), a grid between cells, the triangles' edges as dark lines and
+// every pixel centre as a dot (white where it lies on an edge, so the decided ones stand out).
+raster::Image edge_diagram(const Mask& upper, const Mask& lower) {
+    constexpr int kCell = 32;
+    const int size = kEdgeImage * kCell;
+    raster::Image image(size, size);
+    const auto paint = [&](int x, int y, glm::vec3 colour) {
+        if (x < 0 || y < 0 || x >= size || y >= size) return;
+        std::uint8_t* p = image.at(x, y);
+        for (int k = 0; k < 3; ++k) p[k] = std::uint8_t(colour[k] * 255.0f + 0.5f);
+    };
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const int i = (y / kCell) * kEdgeImage + x / kCell;
+            const glm::vec3 colour = upper[i] && lower[i] ? glm::vec3(0.9f, 0.1f, 0.1f)
+                                     : upper[i]           ? glm::vec3(0.95f, 0.6f, 0.2f)
+                                     : lower[i]           ? glm::vec3(0.3f, 0.55f, 0.9f)
+                                                          : glm::vec3(0.88f);
+            const bool grid = x % kCell == 0 || y % kCell == 0;
+            paint(x, y, grid ? colour * 0.8f : colour);
+        }
+    // Screen coordinates (pixels, y down) to the picture's.
+    const auto segment = [&](glm::vec2 from, glm::vec2 to) {
+        for (int s = 0; s <= 4 * size; ++s) {
+            const glm::vec2 p = (from + (to - from) * (float(s) / float(4 * size))) * float(kCell);
+            for (int dy = -1; dy <= 0; ++dy)
+                for (int dx = -1; dx <= 0; ++dx)
+                    paint(int(p.x) + dx, int(p.y) + dy, glm::vec3(0.15f));
+        }
+    };
+    const glm::vec2 tl(1.5f, 1.5f), tr(6.5f, 1.5f), br(6.5f, 6.5f), bl(1.5f, 6.5f);
+    segment(tl, tr);
+    segment(tr, br);
+    segment(br, bl);
+    segment(bl, tl);
+    segment(tl, br);
+    for (int cy = 0; cy < kEdgeImage; ++cy)
+        for (int cx = 0; cx < kEdgeImage; ++cx) {
+            const bool inside_box = cx >= 1 && cx <= 6 && cy >= 1 && cy <= 6;
+            const bool on_edge =
+                inside_box && (cx == 1 || cx == 6 || cy == 1 || cy == 6 || cx == cy);
+            const int px = cx * kCell + kCell / 2, py = cy * kCell + kCell / 2;
+            const int r = on_edge ? 4 : 2;
+            for (int dy = -r; dy <= r; ++dy)
+                for (int dx = -r; dx <= r; ++dx)
+                    if (dx * dx + dy * dy <= r * r)
+                        paint(px + dx, py + dy,
+                              on_edge && dx * dx + dy * dy >= (r - 1) * (r - 1) ? glm::vec3(0.1f)
+                              : on_edge                                         ? glm::vec3(1.0f)
+                                                                                : glm::vec3(0.2f));
+        }
+    return image;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "shared edge pixels are covered exactly once, by the top-left rule and by the ray caster") {
+    // The upper right and the lower left triangle of the square, both counter-clockwise.
+    const Mask raster_upper = raster_mask(kTopLeft, kBottomRight, kTopRight);
+    const Mask raster_lower = raster_mask(kTopLeft, kBottomLeft, kBottomRight);
+    const Mask ray_upper = raycast_mask(kTopLeft, kBottomRight, kTopRight);
+    const Mask ray_lower = raycast_mask(kTopLeft, kBottomLeft, kBottomRight);
+    int diagonal_raster_upper = 0, diagonal_ray_upper = 0;
+    for (int y = 0; y < kEdgeImage; ++y)
+        for (int x = 0; x < kEdgeImage; ++x) {
+            CAPTURE(x);
+            CAPTURE(y);
+            const int i = y * kEdgeImage + x;
+            // Never both; every centre strictly inside the square (the diagonal's too) by one.
+            CHECK_FALSE((raster_upper[i] && raster_lower[i]));
+            CHECK_FALSE((ray_upper[i] && ray_lower[i]));
+            if (x > 1 && x < 6 && y > 1 && y < 6) {
+                CHECK(raster_upper[i] + raster_lower[i] == 1);
+                CHECK(ray_upper[i] + ray_lower[i] == 1);
+            }
+            if (x == y && x > 1 && x < 6) {
+                diagonal_raster_upper += raster_upper[i];
+                diagonal_ray_upper += ray_upper[i];
+            }
+            // The top-left rule: centres on the square's top and left sides are in, centres on
+            // its bottom and right sides are out (corners shared with them too).
+            const bool in_square = x >= 1 && x <= 6 && y >= 1 && y <= 6;
+            if (in_square && (x == 6 || y == 6)) CHECK(raster_upper[i] + raster_lower[i] == 0);
+            if (in_square && x < 6 && y < 6) CHECK(raster_upper[i] + raster_lower[i] == 1);
+        }
+    // The diagonal goes wholly to one side under each rule (which side is the rule's choice).
+    CHECK((diagonal_raster_upper == 0 || diagonal_raster_upper == 4));
+    CHECK((diagonal_ray_upper == 0 || diagonal_ray_upper == 4));
+    check_golden("teach_shared_edge_raster", edge_diagram(raster_upper, raster_lower));
+    check_golden("teach_shared_edge_raycast", edge_diagram(ray_upper, ray_lower));
 }
