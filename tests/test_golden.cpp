@@ -206,12 +206,12 @@ Mask raycast_mask(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
     return mask;
 }
 
-// The two masks magnified: each pixel a 32x32 cell in the colour of the triangle that owns its
+// The two masks magnified: each pixel a 40x40 cell in the colour of the triangle that owns its
 // centre (orange: the upper right one, blue: the lower left one; light grey: neither; red:
 // both, which must never happen), a grid between cells, the triangles' edges as dark lines and
 // every pixel centre as a dot (white where it lies on an edge, so the decided ones stand out).
 raster::Image edge_diagram(const Mask& upper, const Mask& lower) {
-    constexpr int kCell = 32;
+    constexpr int kCell = 40;
     const int size = kEdgeImage * kCell;
     raster::Image image(size, size);
     const auto paint = [&](int x, int y, glm::vec3 colour) {
@@ -293,10 +293,21 @@ TEST_CASE(
             const bool in_square = x >= 1 && x <= 6 && y >= 1 && y <= 6;
             if (in_square && (x == 6 || y == 6)) CHECK(raster_upper[i] + raster_lower[i] == 0);
             if (in_square && x < 6 && y < 6) CHECK(raster_upper[i] + raster_lower[i] == 1);
+            // The ray caster, looking down -z here: as if the ray moved up and to the right, so
+            // the bottom and left sides are in, the top and right ones out.
+            if (in_square && (y == 1 || x == 6)) CHECK(ray_upper[i] + ray_lower[i] == 0);
+            if (in_square && x < 6 && y > 1) CHECK(ray_upper[i] + ray_lower[i] == 1);
         }
     // The diagonal goes wholly to one side under each rule (which side is the rule's choice).
     CHECK((diagonal_raster_upper == 0 || diagonal_raster_upper == 4));
     CHECK((diagonal_ray_upper == 0 || diagonal_ray_upper == 4));
-    check_golden("teach_shared_edge_raster", edge_diagram(raster_upper, raster_lower));
-    check_golden("teach_shared_edge_raycast", edge_diagram(ray_upper, ray_lower));
+    // Labelled in the rows outside the square, which hold no decision.
+    raster::Image raster_panel = edge_diagram(raster_upper, raster_lower);
+    raster::Image ray_panel = edge_diagram(ray_upper, ray_lower);
+    raster::draw_label(raster_panel, 6, 294, "top and left sides in");
+    raster::draw_label(ray_panel, 6, 294, "bottom and left sides in");
+    check_golden("teach_shared_edge",
+                 raster::compose_panels({raster_panel, ray_panel},
+                                        {"rasterizer: top-left rule", "ray caster: watertight"}, 2,
+                                        8, glm::vec3(1.0f)));
 }
