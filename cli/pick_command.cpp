@@ -337,6 +337,76 @@ void print_trace(const scene::Scene& s, const scene::Ray& ray,
               << vec(h.geometric_normal) << '\n';
 }
 
+// The nearest hit (and with --trace the traced instances) as one JSON object.
+void print_hit_json(const scene::Scene& s, const scene::Ray& ray,
+                    const std::optional<scene::Hit>& hit, const std::string& distance_from,
+                    bool trace, const std::vector<scene::InstanceTrace>& traced) {
+    nlohmann::json out;
+    out["hit"] = hit.has_value();
+    out["ray"] = {{"origin", json_vec(ray.origin)}, {"direction", json_vec(ray.direction)}};
+    out["distance_from"] = distance_from;
+    if (hit) {
+        out["node"] = hit->path_names;
+        out["mesh"] = s.meshes[hit->mesh].name;
+        out["mesh_index"] = hit->mesh;
+        out["object"] = hit->object;
+        out["triangle"] = hit->triangle;
+        out["barycentric"] = json_vec(hit->barycentric);
+        out["t"] = hit->t;
+        out["distance"] = hit->distance;
+        out["position"] = json_vec(hit->position);
+        out["normal"] = json_vec(hit->geometric_normal);
+        out["shading_normal"] = json_vec(hit->shading_normal);
+        if (!s.materials.empty() && hit->material < s.materials.size())
+            out["material"] = s.materials[hit->material].name;
+    }
+    if (trace) {
+        nlohmann::json instances = nlohmann::json::array();
+        for (const scene::InstanceTrace& e : traced) {
+            nlohmann::json entry = json_trace(s, e);
+            if (e.nearest)
+                for (const char* key :
+                     {"model_origin", "model_direction", "model_direction_length", "model_point",
+                      "model_distance", "world_distance", "corners_model", "corners_world",
+                      "vertex_normals_world", "blended_normal"})
+                    out[key] = entry[key];
+            instances.push_back(std::move(entry));
+        }
+        out["instances"] = std::move(instances);
+    }
+    std::cout << json_text(std::move(out)) << '\n';
+}
+
+// The nearest hit as text, then with --trace the worked example.
+void print_hit_text(const scene::Scene& s, const scene::Ray& ray,
+                    const std::optional<scene::Hit>& hit, const std::string& distance_from,
+                    bool pixel, bool trace, const std::vector<scene::InstanceTrace>& traced) {
+    std::cout << "ray: from " << vec(ray.origin) << " along " << vec(ray.direction) << '\n';
+    if (pixel)
+        std::cout << (distance_from == "eye"
+                          ? "camera: perspective: the ray starts at the eye with a unit "
+                            "direction, so t is the distance from the eye\n"
+                          : "camera: orthographic: the ray starts on the near plane and its "
+                            "direction reaches the far plane, so t is 0 at the near plane and 1 "
+                            "at the far plane, and distance is measured from the near plane "
+                            "(view depth = near + distance)\n");
+    if (!hit) {
+        std::cout << "hit: nothing\n";
+        if (trace) print_trace(s, ray, traced);
+        return;
+    }
+    std::cout << "hit: " << hit->path_names << '\n'
+              << "mesh: '" << s.meshes[hit->mesh].name << "' (mesh " << hit->mesh << "), triangle "
+              << hit->triangle << ", object " << hit->object << '\n'
+              << "barycentric: " << vec(hit->barycentric) << '\n'
+              << "t: " << num_text(hit->t) << ", distance: " << num_text(hit->distance)
+              << (distance_from == "ray origin" ? "" : " (from the " + distance_from + ")") << '\n'
+              << "position: " << vec(hit->position) << '\n'
+              << "geometric normal: " << vec(hit->geometric_normal) << '\n'
+              << "shading normal: " << vec(hit->shading_normal) << '\n';
+    if (trace) print_trace(s, ray, traced);
+}
+
 }  // namespace
 
 int pick_command(const std::vector<std::string>& argv) {
@@ -410,67 +480,10 @@ int pick_command(const std::vector<std::string>& argv) {
         trace ? rays.trace(*ray) : std::vector<scene::InstanceTrace>{};
     const scene::Scene& s = p.scene;
 
-    if (json) {
-        nlohmann::json out;
-        out["hit"] = hit.has_value();
-        out["ray"] = {{"origin", json_vec(ray->origin)}, {"direction", json_vec(ray->direction)}};
-        out["distance_from"] = distance_from;
-        if (hit) {
-            out["node"] = hit->path_names;
-            out["mesh"] = s.meshes[hit->mesh].name;
-            out["mesh_index"] = hit->mesh;
-            out["object"] = hit->object;
-            out["triangle"] = hit->triangle;
-            out["barycentric"] = json_vec(hit->barycentric);
-            out["t"] = hit->t;
-            out["distance"] = hit->distance;
-            out["position"] = json_vec(hit->position);
-            out["normal"] = json_vec(hit->geometric_normal);
-            out["shading_normal"] = json_vec(hit->shading_normal);
-            if (!s.materials.empty() && hit->material < s.materials.size())
-                out["material"] = s.materials[hit->material].name;
-        }
-        if (trace) {
-            nlohmann::json instances = nlohmann::json::array();
-            for (const scene::InstanceTrace& e : traced) {
-                nlohmann::json entry = json_trace(s, e);
-                if (e.nearest)
-                    for (const char* key :
-                         {"model_origin", "model_direction", "model_direction_length",
-                          "model_point", "model_distance", "world_distance", "corners_model",
-                          "corners_world", "vertex_normals_world", "blended_normal"})
-                        out[key] = entry[key];
-                instances.push_back(std::move(entry));
-            }
-            out["instances"] = std::move(instances);
-        }
-        std::cout << json_text(std::move(out)) << '\n';
-        return 0;
-    }
-    std::cout << "ray: from " << vec(ray->origin) << " along " << vec(ray->direction) << '\n';
-    if (pixel)
-        std::cout << (distance_from == "eye"
-                          ? "camera: perspective: the ray starts at the eye with a unit "
-                            "direction, so t is the distance from the eye\n"
-                          : "camera: orthographic: the ray starts on the near plane and its "
-                            "direction reaches the far plane, so t is 0 at the near plane and 1 "
-                            "at the far plane, and distance is measured from the near plane "
-                            "(view depth = near + distance)\n");
-    if (!hit) {
-        std::cout << "hit: nothing\n";
-        if (trace) print_trace(s, *ray, traced);
-        return 0;
-    }
-    std::cout << "hit: " << hit->path_names << '\n'
-              << "mesh: '" << s.meshes[hit->mesh].name << "' (mesh " << hit->mesh << "), triangle "
-              << hit->triangle << ", object " << hit->object << '\n'
-              << "barycentric: " << vec(hit->barycentric) << '\n'
-              << "t: " << num_text(hit->t) << ", distance: " << num_text(hit->distance)
-              << (distance_from == "ray origin" ? "" : " (from the " + distance_from + ")") << '\n'
-              << "position: " << vec(hit->position) << '\n'
-              << "geometric normal: " << vec(hit->geometric_normal) << '\n'
-              << "shading normal: " << vec(hit->shading_normal) << '\n';
-    if (trace) print_trace(s, *ray, traced);
+    if (json)
+        print_hit_json(s, *ray, hit, distance_from, trace, traced);
+    else
+        print_hit_text(s, *ray, hit, distance_from, pixel.has_value(), trace, traced);
     return 0;
 }
 
