@@ -301,7 +301,12 @@ void print_trace(const scene::Scene& s, const scene::Ray& ray,
     for (const scene::InstanceTrace& e : traced)
         if (e.nearest) hit = &e;
     std::cout << "trace: the ray enters the world boxes of " << traced.size() << " instance"
-              << (traced.size() == 1 ? "" : "s") << '\n';
+              << (traced.size() == 1 ? "" : "s") << (traced.empty() ? "" : ", in this order:")
+              << '\n';
+    for (const scene::InstanceTrace& e : traced)
+        std::cout << "   " << e.path_names << ": box entered at t = " << num_text(e.box_t)
+                  << (e.hit ? ", its mesh hit at t = " + num_text(e.hit->t) : ", its mesh missed")
+                  << (e.nearest ? " (the nearest hit)" : "") << '\n';
     if (!hit) return;
     const scene::HitSteps& st = *hit->steps;
     const scene::Hit& h = *hit->hit;

@@ -116,8 +116,8 @@ std::string describe(const LocalTransform& local) {
         std::string out = "matrix [";
         for (int r = 0; r < 4; ++r) {
             char row[160];
-            std::snprintf(row, sizeof row, "%s[%g, %g, %g, %g]", r ? ", " : "", m[0][r], m[1][r],
-                          m[2][r], m[3][r]);
+            std::snprintf(row, sizeof row, "%s[%g, %g, %g, %g]", r ? ", " : "", m[0][r] + 0.0f,
+                          m[1][r] + 0.0f, m[2][r] + 0.0f, m[3][r] + 0.0f);
             out += row;
         }
         return out + "]";

@@ -200,3 +200,22 @@ TEST_CASE("info --world prints the matrices as rows, as text blocks and as JSON"
           std::string::npos);
     CHECK(run_baryon("info --world=yes").code == 2);
 }
+
+TEST_CASE("info --world --json of a chain 3000 deep multiplies all the way down") {
+    std::string json = R"({"baryon": 1, "meshes": {"box": {"cube": {}}}, "nodes": [)";
+    const int depth = 3000;
+    for (int i = 0; i < depth; ++i) {
+        json += "{\"name\": \"n" + std::to_string(i) + "\", \"translate\": [0.5, 0, 0]";
+        json += i + 1 < depth ? ", \"children\": [\"n" + std::to_string(i + 1) + "\"]}, "
+                              : ", \"mesh\": \"box\"}";
+    }
+    const Run r =
+        run_baryon("info " + write_file("chain.json", json + "]}").string() + " --world --json");
+    REQUIRE(r.code == 0);
+    const nlohmann::json doc = nlohmann::json::parse(r.out);
+    const nlohmann::json& last = doc["nodes"].back();
+    CHECK(last["depth"] == depth - 1);
+    CHECK(last["world_matrix"][0][3] == 1500.0);
+    CHECK(last["world_inverse"][0][3] == -1500.0);
+    CHECK(last["parent"] == depth - 2);
+}
