@@ -53,6 +53,7 @@ add_library(baryon_raster STATIC
   raster/compare.cpp
   raster/crosscheck.cpp
   raster/image.cpp
+  raster/output_file.cpp
   raster/lighting.cpp
   raster/memory.cpp
   raster/panels.cpp
@@ -79,6 +80,7 @@ add_library(baryon_scenegraph STATIC
   scenegraph/io/json_scene.cpp
   scenegraph/io/load.cpp
   scenegraph/io/obj.cpp
+  scenegraph/io/obj_writer.cpp
   scenegraph/mesh.cpp
   scenegraph/outline.cpp
   scenegraph/primitives.cpp
@@ -96,6 +98,8 @@ add_executable(baryon
   cli/args.cpp
   cli/bench_command.cpp
   cli/compare_command.cpp
+  cli/compare_flag.cpp
+  cli/flatten_command.cpp
   cli/info_command.cpp
   cli/main.cpp
   cli/pick_command.cpp

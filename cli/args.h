@@ -30,6 +30,8 @@ class Args {
     explicit Args(std::vector<std::string> args) : args_(std::move(args)) {}
 
     bool done() const { return index_ >= args_.size(); }
+    // How many arguments have been taken so far (a flag and its value count as two).
+    std::size_t position() const { return index_; }
     // The next argument; for "--flag=value", only "--flag" (the value is kept for value()).
     std::string next();
     // The value of the flag just returned by next(): the "=value" part, or the next argument.

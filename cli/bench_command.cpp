@@ -99,7 +99,7 @@ int bench_command(const std::vector<std::string>& argv) {
     double bvh_ms = 0.0;
     if (raycast) {
         const auto start = std::chrono::steady_clock::now();
-        rays.emplace(p.scene);
+        rays.emplace(p.scene, p.normal_transform);
         bvh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                      .count();
     }

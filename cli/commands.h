@@ -20,6 +20,9 @@ int info_command(const std::vector<std::string>& args);
 // Casts one ray (through a pixel, or given) and reports the nearest hit.
 int pick_command(const std::vector<std::string>& args);
 
+// Writes the flattened scene as a world-space OBJ and its MTL.
+int flatten_command(const std::vector<std::string>& args);
+
 // Renders frames of a scene and reports how long they take.
 int bench_command(const std::vector<std::string>& args);
 

@@ -21,12 +21,13 @@ commands:
   render [SCENE]    render SCENE (.obj, .gltf, .glb, .json) or the built-in robot arm scene
   info [SCENE]      print SCENE's node tree, meshes, instances, bounds, cameras and lights
   pick [SCENE] --pixel X,Y | --ray O,D   what the ray through a pixel (or a given ray) hits
+  flatten [SCENE] -o WORLD.obj   write the flattened scene as a world-space OBJ + MTL
   bench SCENE       render frames of SCENE (or builtin:sphere:N, builtin:grid:N) and time them
   compare A.png B.png   compare two images: metrics, a diff image, exit 1 when they differ
   help              show this text
 
 options:
-  --help            show this text; 'baryon render --help' for the render options
+  --help            show this text; 'baryon COMMAND --help' for a command's options
   --version         print the version
 
 Exit status: 0 on success, 1 on bad input, 2 on bad usage.
@@ -47,6 +48,7 @@ int run(const std::vector<std::string>& args) {
     if (args[0] == "info") return baryon::cli::info_command(rest);
     if (args[0] == "pick") return baryon::cli::pick_command(rest);
     if (args[0] == "bench") return baryon::cli::bench_command(rest);
+    if (args[0] == "flatten") return baryon::cli::flatten_command(rest);
     throw baryon::cli::UsageError("unknown command '" + args[0] + "' (see baryon --help)");
 }
 

@@ -107,7 +107,7 @@ int pick_command(const std::vector<std::string>& argv) {
         ray = scene::pixel_ray(p.camera, o.width, o.height, std::floor(pixel->x) + 0.5f,
                                std::floor(pixel->y) + 0.5f);
     }
-    const scene::RaycastScene rays(p.scene);
+    const scene::RaycastScene rays(p.scene, p.normal_transform);
     const std::optional<scene::Hit> hit = rays.raycast(*ray);
     const scene::Scene& s = p.scene;
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -5,6 +6,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/compare_flag.h"
 #include "cli/scene_flags.h"
 #include "raster/compare.h"
 #include "raster/crosscheck.h"
@@ -30,8 +32,16 @@ built-in robot arm scene. Colours are linear components in 0..1.
   --background R,G,B      background colour (default: 0.08,0.09,0.11, or the scene file's)
   --wireframe             draw triangle edges over any mode, about one pixel wide
   --wireframe-color R,G,B colour of the wireframe (default: 0,0,0)
-  --compare-shading M,M.. render the same view in each listed mode, side by side in one
-                          labelled image (each panel --size)
+  --compare FLAG=V1,V2,.. render the same view once per value of one render flag and put the
+                          panels side by side in one image, each labelled FLAG=VALUE (each
+                          panel --size), e.g. normal-transform=direction,inverse-transpose,
+                          shading=flat,gouraud,phong, renderer=raster,raycast, fov=30,60,
+                          background=0,0,0,1,1,1 (a value of X,Y,Z takes three numbers);
+                          a switch as wireframe=off,on. Every flag below can be compared
+                          except -o, --size, the --compare, --reference, --crosscheck,
+                          --threads, --stats and --memory-limit flags; each panel is the
+                          command line with --FLAG VALUE in place of the flag's own uses
+  --compare-shading M,M.. short for --compare shading=M,M,..; panels labelled with the mode only
   --reference GOLDEN.png  compare the render with GOLDEN.png; when they differ, write the
                           difference image beside the output (OUT.diff.png) and exit 1
   --reference-threshold T largest channel difference (0..1) a pixel may have and still match
@@ -58,8 +68,14 @@ namespace {
 struct RenderRequest {
     SceneFlags scene;
     std::filesystem::path output = "render.png";
-    raster::RenderOptions options;  // threads, culling, wireframe; the rest comes from `scene`
-    std::vector<raster::ShadingMode> compare_shading;
+    raster::RenderOptions options;       // threads, culling, wireframe; the rest comes from `scene`
+    std::optional<std::string> compare;  // "FLAG=V1,V2,..." of --compare (or --compare-shading)
+    bool compare_labels_values = false;  // --compare-shading: a panel is labelled "flat", not
+                                         // "shading=flat"
+    std::vector<ArgSpan> spans;          // what each argument was taken as, for --compare
+    // The arguments that decide what is loaded and flattened (the scene, and the scene flags
+    // that are not view flags): command lines with the same key share one prepared scene.
+    std::vector<std::string> scene_key;
     std::optional<std::filesystem::path> reference;
     float reference_threshold = 2.0f / 255.0f;
     bool raycast = false;
@@ -69,73 +85,96 @@ struct RenderRequest {
     bool stats = false;
 };
 
+// Takes `flag` (and its value) from `args` into `r`; true when it is a scene flag (or the scene).
+bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r);
+
+// The scene flags that only choose how the loaded, flattened scene is seen: panels that differ
+// in nothing else share one load and flatten.
+const char* const kViewFlags[] = {"--camera",       "--size",      "--eye",     "--target",
+                                  "--up",           "--fov",       "--near",    "--far",
+                                  "--orthographic", "--light",     "--ambient", "--color",
+                                  "--specular",     "--shininess", "--shading", "--background"};
+
+bool is_view_flag(const std::string& flag) {
+    for (const char* view : kViewFlags)
+        if (flag == view) return true;
+    return false;
+}
+
 RenderRequest parse_render_args(const std::vector<std::string>& argv) {
     RenderRequest r;
     Args args(argv);
     while (!args.done()) {
+        const std::size_t first = args.position();
         const std::string flag = args.next();
-        if (parse_scene_flag(flag, args, r.scene)) continue;
-        if (flag == "-h" || flag == "--help") {
-            r.help = true;
-        } else if (flag == "-o" || flag == "--output") {
-            r.output = args.value(flag);
-            if (r.output.empty()) throw UsageError(flag + " needs a file name");
-        } else if (flag == "--wireframe") {
-            args.no_value(flag);
-            r.options.wireframe = true;
-        } else if (flag == "--wireframe-color") {
-            r.options.wireframe_color = parse_vec3(flag, args.value(flag));
-        } else if (flag == "--compare-shading") {
-            std::string list = args.value(flag);
-            r.compare_shading.clear();
-            for (std::size_t start = 0;;) {
-                const std::size_t comma = list.find(',', start);
-                r.compare_shading.push_back(parse_mode(flag, list.substr(start, comma - start)));
-                if (comma == std::string::npos) break;
-                start = comma + 1;
-            }
-            if (r.compare_shading.size() > 16) throw UsageError(flag + ": at most 16 modes");
-        } else if (flag == "--reference") {
-            r.reference = args.value(flag);
-        } else if (flag == "--reference-threshold") {
-            r.reference_threshold = parse_float(flag, args.value(flag));
-            if (r.reference_threshold < 0.0f || r.reference_threshold > 1.0f)
-                throw UsageError(flag + " must be between 0 and 1");
-        } else if (flag == "--renderer") {
-            const std::string name = args.value(flag);
-            if (name != "raster" && name != "raycast")
-                throw UsageError("--renderer: unknown renderer '" + name + "' (raster, raycast)");
-            r.raycast = name == "raycast";
-        } else if (flag == "--crosscheck") {
-            args.no_value(flag);
-            r.crosscheck = true;
-        } else if (flag == "--crosscheck-threshold") {
-            r.crosscheck_threshold = parse_float(flag, args.value(flag));
-            if (r.crosscheck_threshold < 0.0 || r.crosscheck_threshold > 1.0)
-                throw UsageError(flag + " must be between 0 and 1");
-        } else if (flag == "--cull-backfaces") {
-            args.no_value(flag);
-            r.options.cull_backfaces = true;
-        } else if (flag == "--threads") {
-            r.options.threads = parse_int(flag, args.value(flag));
-            if (r.options.threads < 1 || r.options.threads > 256)
-                throw UsageError("--threads must be between 1 and 256");
-        } else if (flag == "--stats") {
-            args.no_value(flag);
-            r.stats = true;
-        } else if (!flag.empty() && flag[0] == '-') {
-            throw UsageError("render: unknown option '" + flag + "' (see baryon render --help)");
-        } else {
-            set_scene_path(flag, r.scene);
-        }
+        const bool scene_flag = parse_render_flag(flag, args, r);
+        const bool positional = flag.empty() || flag[0] != '-';
+        r.spans.push_back(
+            ArgSpan{positional ? std::string() : flag, first, args.position() - first});
+        if (scene_flag && !is_view_flag(flag))
+            r.scene_key.insert(r.scene_key.end(), argv.begin() + std::ptrdiff_t(first),
+                               argv.begin() + std::ptrdiff_t(args.position()));
     }
     check_scene_flags(r.scene);
-    if (r.crosscheck && (!r.compare_shading.empty() || r.reference))
-        throw UsageError(
-            "--crosscheck writes its own image: not with --compare-shading or --reference");
+    if (r.crosscheck && (r.compare || r.reference))
+        throw UsageError("--crosscheck writes its own image: not with --compare or --reference");
     if (r.options.cull_backfaces && (r.raycast || r.crosscheck))
         throw UsageError("--cull-backfaces applies to the rasterizer only");
     return r;
+}
+
+bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r) {
+    if (parse_scene_flag(flag, args, r.scene)) return true;
+    if (flag == "-h" || flag == "--help") {
+        r.help = true;
+    } else if (flag == "-o" || flag == "--output") {
+        r.output = args.value(flag);
+        if (r.output.empty()) throw UsageError(flag + " needs a file name");
+    } else if (flag == "--wireframe") {
+        args.no_value(flag);
+        r.options.wireframe = true;
+    } else if (flag == "--wireframe-color") {
+        r.options.wireframe_color = parse_vec3(flag, args.value(flag));
+    } else if (flag == "--compare" || flag == "--compare-shading") {
+        const std::string value = args.value(flag);
+        if (r.compare) throw UsageError(flag + ": give one --compare or --compare-shading");
+        r.compare_labels_values = flag == "--compare-shading";
+        r.compare = r.compare_labels_values ? "shading=" + value : value;
+    } else if (flag == "--reference") {
+        r.reference = args.value(flag);
+    } else if (flag == "--reference-threshold") {
+        r.reference_threshold = parse_float(flag, args.value(flag));
+        if (r.reference_threshold < 0.0f || r.reference_threshold > 1.0f)
+            throw UsageError(flag + " must be between 0 and 1");
+    } else if (flag == "--renderer") {
+        const std::string name = args.value(flag);
+        if (name != "raster" && name != "raycast")
+            throw UsageError("--renderer: unknown renderer '" + name + "' (raster, raycast)");
+        r.raycast = name == "raycast";
+    } else if (flag == "--crosscheck") {
+        args.no_value(flag);
+        r.crosscheck = true;
+    } else if (flag == "--crosscheck-threshold") {
+        r.crosscheck_threshold = parse_float(flag, args.value(flag));
+        if (r.crosscheck_threshold < 0.0 || r.crosscheck_threshold > 1.0)
+            throw UsageError(flag + " must be between 0 and 1");
+    } else if (flag == "--cull-backfaces") {
+        args.no_value(flag);
+        r.options.cull_backfaces = true;
+    } else if (flag == "--threads") {
+        r.options.threads = parse_int(flag, args.value(flag));
+        if (r.options.threads < 1 || r.options.threads > 256)
+            throw UsageError("--threads must be between 1 and 256");
+    } else if (flag == "--stats") {
+        args.no_value(flag);
+        r.stats = true;
+    } else if (!flag.empty() && flag[0] == '-') {
+        throw UsageError("render: unknown option '" + flag + "' (see baryon render --help)");
+    } else {
+        set_scene_path(flag, r.scene);
+        return true;
+    }
+    return false;
 }
 
 // Where --reference writes the difference image: OUT.diff.png beside OUT.png.
@@ -180,7 +219,7 @@ int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const Ren
                    raster::PngOutput& output) {
     raster::Image raster_image, ray_image;
     renderer.render(p.flat.soup, p.camera, p.lighting, p.options, raster_image);
-    const scene::RaycastScene rays(p.scene);
+    const scene::RaycastScene rays(p.scene, p.normal_transform);
     for (const scene::SkippedInstance& s : rays.skipped())
         std::cerr << "baryon: warning: ray caster skips " << path_string(p.scene, s.path) << ": "
                   << s.reason << '\n';
@@ -199,16 +238,132 @@ int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const Ren
     return pass ? 0 : 1;
 }
 
+std::string render_help() {
+    std::string help = kRenderHelp;
+    help.replace(help.find("%SCENE_FLAGS%"), 13, kSceneFlagsHelp);
+    return help;
+}
+
+// What renders a prepared scene: the rasterizer, and the ray caster, built on first use for the
+// scene it was built from.
+struct Renderers {
+    explicit Renderers(int threads) : raster(threads) {}
+    raster::Renderer raster;
+    std::optional<scene::RaycastScene> rays;
+    raster::VisibilityBuffer ray_visibility;
+};
+
+// One image of one command line's view of a prepared scene: what `render` writes, and what each
+// `--compare` panel is. (Overlays of a view are drawn here, into `into`, once there are any.)
+void render_view(const RenderRequest& r, const PreparedScene& p, Renderers& renderers,
+                 raster::Image& into) {
+    if (r.raycast) {
+        if (!renderers.rays) renderers.rays.emplace(p.scene, p.normal_transform);
+        scene::render_raycast(*renderers.rays, p.flat, p.camera, p.lighting, p.options, into,
+                              renderers.ray_visibility);
+    } else {
+        renderers.raster.render(p.flat.soup, p.camera, p.lighting, p.options, into);
+    }
+}
+
+// One --compare panel: its own parsed command line and its label.
+struct Panel {
+    RenderRequest request;
+    std::string label;
+};
+
+// The render flags a panel may vary: every flag of the help text but the ones that name files,
+// choose what is compared or only change how the run reports.
+std::vector<std::string> comparable_flags() {
+    static const char* const kNot[] = {"-h",
+                                       "--help",
+                                       "-o",
+                                       "--output",
+                                       "--compare",
+                                       "--compare-shading",
+                                       "--reference",
+                                       "--reference-threshold",
+                                       "--crosscheck",
+                                       "--crosscheck-threshold",
+                                       "--threads",
+                                       "--stats",
+                                       "--memory-limit",
+                                       "--size"};
+    std::vector<std::string> flags;
+    for (const std::string& flag : flags_in_help(render_help()))
+        if (flag.rfind("--", 0) == 0 &&
+            std::find(std::begin(kNot), std::end(kNot), flag) == std::end(kNot))
+            flags.push_back(flag);
+    return flags;
+}
+
+// --compare: one panel per value, each the command line with that value, parsed as any
+// command line is. Empty without --compare.
+std::vector<Panel> plan_panels(const std::vector<std::string>& argv, const RenderRequest& r) {
+    if (!r.compare) return {};
+    const SpanParser spans = [](const std::vector<std::string>& a) {
+        return parse_render_args(a).spans;
+    };
+    std::vector<Panel> panels;
+    for (PanelArgs& args : expand_compare(argv, *r.compare, comparable_flags(),
+                                          {"--compare", "--compare-shading"}, spans)) {
+        RenderRequest panel = parse_render_args(args.argv);
+        // --compare-shading labels a panel with its mode alone, as it always has.
+        std::string label = r.compare_labels_values && panel.scene.shading
+                                ? raster::to_string(*panel.scene.shading)
+                                : args.flag.substr(2) + "=" + args.value;
+        panels.push_back(Panel{std::move(panel), std::move(label)});
+    }
+    return panels;
+}
+
+// Renders every panel, loading and flattening the scene again only where a panel's scene flags
+// differ from the one before, and puts them side by side.
+raster::Image render_panels(const std::vector<Panel>& panels, std::optional<PreparedScene>& p,
+                            std::optional<Renderers>& renderers) {
+    const int count = int(panels.size());
+    std::vector<raster::Image> images(panels.size());
+    std::vector<std::string> labels;
+    const std::vector<std::string>* loaded_key = nullptr;
+    for (std::size_t i = 0; i < panels.size(); ++i) {
+        const RenderRequest& panel = panels[i].request;
+        if (!loaded_key || *loaded_key != panel.scene_key) {
+            if (renderers) renderers->rays.reset();  // it refers to the scene about to go
+            p.reset();
+            p = load_and_flatten(panel.scene, panel.options, count);
+            for (const std::string& w : p->warnings) std::cerr << "baryon: warning: " << w << '\n';
+            loaded_key = &panel.scene_key;
+            if (!renderers) {
+                renderers.emplace(p->options.threads);
+                renderers->raster.set_keep_visibility(false);
+            }
+        }
+        set_view(panel.scene, panel.options, *p);
+        const raster::RenderOptions& o = p->options;
+        if (std::int64_t(o.width) * count + 2 * (count + 1) > raster::kMaxImageDimension)
+            throw UsageError("--compare: " + std::to_string(count) + " panels of width " +
+                             std::to_string(o.width) + " exceed the image limit of " +
+                             std::to_string(raster::kMaxImageDimension) + " pixels");
+        if (i > 0 && (o.width != images[0].width || o.height != images[0].height))
+            throw UsageError("--compare: the panels differ in size (" +
+                             std::to_string(images[0].width) + "x" +
+                             std::to_string(images[0].height) + " and " + std::to_string(o.width) +
+                             "x" + std::to_string(o.height) + "); give --size");
+        render_view(panel, *p, *renderers, images[i]);
+        labels.push_back(panels[i].label);
+    }
+    return raster::compose_panels(images, labels, count);
+}
+
 }  // namespace
 
 int render_command(const std::vector<std::string>& argv) {
     const RenderRequest r = parse_render_args(argv);
     if (r.help) {
-        std::string help = kRenderHelp;
-        help.replace(help.find("%SCENE_FLAGS%"), 13, kSceneFlagsHelp);
-        std::cout << help;
+        std::cout << render_help();
         return 0;
     }
+    const std::vector<Panel> panels = plan_panels(argv, r);
     // Never over an input: the scene, the golden, or (for the difference image) either of them.
     std::vector<std::filesystem::path> inputs;
     if (r.scene.scene_path && !scene::is_builtin_scene(r.scene.scene_path->string()))
@@ -220,57 +375,33 @@ int render_command(const std::vector<std::string>& argv) {
     // The output's temporary file is made now, so that an unwritable or missing folder is
     // reported before the render, and a render that is interrupted leaves nothing behind.
     raster::PngOutput output(r.output);
-    PreparedScene p = prepare(r.scene, r.options, std::max<int>(1, int(r.compare_shading.size())));
-    for (const std::string& w : p.warnings) std::cerr << "baryon: warning: " << w << '\n';
-    const raster::RenderOptions& options = p.options;
-    if (!r.compare_shading.empty() &&
-        std::int64_t(options.width) * std::int64_t(r.compare_shading.size()) >
-            raster::kMaxImageDimension)
-        throw UsageError("--compare-shading: " + std::to_string(r.compare_shading.size()) +
-                         " panels of width " + std::to_string(options.width) +
-                         " exceed the image limit of " +
-                         std::to_string(raster::kMaxImageDimension) + " pixels");
-
-    raster::Renderer renderer(options.threads);
-    // The frame's visibility buffer is only read by the cross-check.
-    renderer.set_keep_visibility(r.crosscheck);
+    std::optional<PreparedScene> p;
+    std::optional<Renderers> renderers;
     raster::Image image;
-    std::optional<scene::RaycastScene> rays;
-    raster::VisibilityBuffer ray_visibility;
-    const auto render_one = [&](const raster::RenderOptions& o, raster::Image& into) {
-        if (r.raycast) {
-            if (!rays) rays.emplace(p.scene);
-            scene::render_raycast(*rays, p.flat, p.camera, p.lighting, o, into, ray_visibility);
-        } else {
-            renderer.render(p.flat.soup, p.camera, p.lighting, o, into);
-        }
-    };
-    if (r.crosscheck) return run_crosscheck(p, renderer, r, output);
-    if (r.compare_shading.empty()) {
-        render_one(options, image);
+    if (panels.empty()) {
+        p = prepare(r.scene, r.options);
+        for (const std::string& w : p->warnings) std::cerr << "baryon: warning: " << w << '\n';
+        renderers.emplace(p->options.threads);
+        // The frame's visibility buffer is only read by the cross-check.
+        renderers->raster.set_keep_visibility(r.crosscheck);
+        if (r.crosscheck) return run_crosscheck(*p, renderers->raster, r, output);
+        render_view(r, *p, *renderers, image);
     } else {
-        std::vector<raster::Image> panels(r.compare_shading.size());
-        std::vector<std::string> labels;
-        raster::RenderOptions panel = options;
-        for (std::size_t i = 0; i < panels.size(); ++i) {
-            panel.shading = r.compare_shading[i];
-            render_one(panel, panels[i]);
-            labels.push_back(raster::to_string(panel.shading));
-        }
-        image = raster::compose_panels(panels, labels, int(panels.size()));
+        image = render_panels(panels, p, renderers);
     }
     using Clock = std::chrono::steady_clock;
     const auto png_start = Clock::now();
     output.commit(image);
     if (r.stats) {
-        const raster::FrameStats& f = renderer.stats();
+        const raster::FrameStats& f = renderers->raster.stats();
+        const raster::RenderOptions& options = p->options;
         std::fprintf(stderr,
                      "baryon: %zu triangles (%zu set up), %dx%d %s, %d threads: load %.1f ms, "
                      "flatten %.1f ms, render %.1f ms (vertex %.1f, setup %.1f, raster+shade "
                      "%.1f), png %.1f ms\n",
                      f.input_triangles, f.raster_triangles, options.width, options.height,
-                     raster::to_string(options.shading), renderer.threads(), p.load_ms,
-                     p.flatten_ms, f.total_ms, f.vertex_ms, f.setup_ms, f.raster_shade_ms,
+                     raster::to_string(options.shading), renderers->raster.threads(), p->load_ms,
+                     p->flatten_ms, f.total_ms, f.vertex_ms, f.setup_ms, f.raster_shade_ms,
                      std::chrono::duration<double, std::milli>(Clock::now() - png_start).count());
     }
     if (r.reference) return check_reference(image, *r.reference, r.reference_threshold, r.output);

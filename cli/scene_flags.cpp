@@ -29,6 +29,11 @@ const char* const kSceneFlagsHelp =
   --specular S            specular strength for every material
   --shininess N           Blinn-Phong exponent for every material
   --arm YAW,SHOULDER,ELBOW  joint angles in degrees for the built-in robot arm
+  --normal-transform HOW  how rendering normals reach world space: inverse-transpose (default,
+                          right: M_L^-T, as sign(det) cof(M_L)), direction (moved by M_L like
+                          directions: the classic mistake, no longer perpendicular to a
+                          non-uniformly scaled surface), none (model-space normals untouched);
+                          the geometric normal (flat shading, facing) is never changed
   --memory-limit SIZE     memory the image and the flattened scene may need, e.g. 2G or 512M
                           (default: half of the physical memory); larger ones are refused
 )";
@@ -96,6 +101,13 @@ bool parse_scene_flag(const std::string& flag, Args& args, SceneFlags& f) {
         f.materials.shininess = non_negative(flag, parse_float(flag, args.value(flag)));
     } else if (flag == "--memory-limit") {
         f.memory_limit = parse_bytes(flag, args.value(flag));
+    } else if (flag == "--normal-transform") {
+        const std::string name = args.value(flag);
+        const auto how = scene::parse_normal_transform(name);
+        if (!how)
+            throw UsageError(flag + ": unknown normal transform '" + name +
+                             "' (inverse-transpose, direction, none)");
+        f.normal_transform = *how;
     } else if (flag == "--arm") {
         const glm::vec3 a = parse_vec3(flag, args.value(flag));
         f.pose = scene::RobotArmPose{a.x, a.y, a.z};
@@ -152,14 +164,38 @@ std::uint64_t image_memory_for(int width, int height, int panels) {
 
 }  // namespace
 
-PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base, int panels) {
+namespace {
+
+// Size, shading and background: the flags, else the scene file's, else `base`; a camera that
+// asks for an aspect ratio gets it when no size was given.
+raster::RenderOptions image_options(const SceneFlags& f, const raster::RenderOptions& base,
+                                    const scene::Scene& s, const scene::CameraNode* camera_node) {
+    raster::RenderOptions o = base;
+    const scene::RenderDefaults& d = s.defaults;
+    o.width = f.width.value_or(d.width.value_or(base.width));
+    o.height = f.height.value_or(d.height.value_or(base.height));
+    o.shading = f.shading.value_or(d.shading.value_or(base.shading));
+    o.background = f.background.value_or(d.background.value_or(base.background));
+    if (camera_node && camera_node->aspect && !f.height && !d.height && *camera_node->aspect > 0.0f)
+        o.height = std::clamp(int(std::lround(float(o.width) / *camera_node->aspect)), 1,
+                              raster::kMaxImageDimension);
+    return o;
+}
+
+std::string scene_name(const SceneFlags& f) {
+    return f.scene_path ? f.scene_path->string() : "built-in scene";
+}
+
+}  // namespace
+
+PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions& base, int panels) {
     using Clock = std::chrono::steady_clock;
     const auto ms_since = [](Clock::time_point t) {
         return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
     };
     PreparedScene p;
     const auto load_start = Clock::now();
-    const std::string file = f.scene_path ? f.scene_path->string() : "built-in scene";
+    const std::string file = scene_name(f);
     if (f.scene_path && scene::is_builtin_scene(f.scene_path->string()))
         p.scene = scene::make_builtin_scene(f.scene_path->string());
     else if (f.scene_path)
@@ -168,19 +204,9 @@ PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base, in
         p.scene = scene::make_default_scene(f.pose.value_or(scene::RobotArmPose{}));
     p.load_ms = ms_since(load_start);
 
-    p.options = base;
-    const scene::RenderDefaults& d = p.scene.defaults;
-    p.options.width = f.width.value_or(d.width.value_or(base.width));
-    p.options.height = f.height.value_or(d.height.value_or(base.height));
-    p.options.shading = f.shading.value_or(d.shading.value_or(base.shading));
-    p.options.background = f.background.value_or(d.background.value_or(base.background));
     const scene::CameraNode* camera_node =
         f.camera_node ? &find_camera(p.scene, *f.camera_node, file) : nullptr;
-    // A camera that asks for an aspect ratio gets it when the size was not given.
-    if (camera_node && camera_node->aspect && !f.height && !d.height && *camera_node->aspect > 0.0f)
-        p.options.height =
-            std::clamp(int(std::lround(float(p.options.width) / *camera_node->aspect)), 1,
-                       raster::kMaxImageDimension);
+    p.options = image_options(f, base, p.scene, camera_node);
 
     // The image first, before anything is allocated for the scene: all of it must fit.
     const std::uint64_t limit = raster::resolve_memory_limit(f.memory_limit.value_or(0));
@@ -198,7 +224,8 @@ PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base, in
     }
     const auto flatten_start = Clock::now();
     try {
-        p.flat = scene::flatten(p.scene, limit - image_bytes);
+        p.flat =
+            scene::flatten(p.scene, scene::FlattenOptions{limit - image_bytes, f.normal_transform});
     } catch (const Error& e) {
         // flatten() speaks of "scene: ..."; the user knows it by its file.
         std::string message = e.what();
@@ -206,6 +233,19 @@ PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base, in
         throw Error(file + ": " + message);
     }
     p.flatten_ms = ms_since(flatten_start);
+    p.normal_transform = f.normal_transform;
+    p.flattened_materials = p.flat.soup.materials;
+    return p;
+}
+
+void set_view(const SceneFlags& f, const raster::RenderOptions& base, PreparedScene& p) {
+    const std::string file = scene_name(f);
+    const scene::CameraNode* camera_node =
+        f.camera_node ? &find_camera(p.scene, *f.camera_node, file) : nullptr;
+    const std::uint64_t limit = p.options.memory_limit;
+    p.options = image_options(f, base, p.scene, camera_node);
+    p.options.memory_limit = limit;
+    p.flat.soup.materials = p.flattened_materials;
     f.materials.apply(p.flat.soup.materials);
 
     p.lighting = p.scene.lighting.value_or(raster::Lighting::default_lighting());
@@ -217,6 +257,11 @@ PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base, in
     if (camera_node) scene_camera = scene::camera_from_node(p.scene, *camera_node, box.lo, box.hi);
     const float aspect = float(p.options.width) / float(p.options.height);
     p.camera = raster::choose_camera(scene_camera, box.lo, box.hi, aspect, f.camera);
+}
+
+PreparedScene prepare(const SceneFlags& f, const raster::RenderOptions& base, int panels) {
+    PreparedScene p = load_and_flatten(f, base, panels);
+    set_view(f, base, p);
     return p;
 }
 

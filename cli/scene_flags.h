@@ -33,6 +33,8 @@ struct SceneFlags {
     std::optional<raster::ShadingMode> shading;
     std::optional<glm::vec3> background;
     std::optional<std::uint64_t> memory_limit;  // --memory-limit, bytes
+    // --normal-transform: how flatten() and the ray caster move rendering normals.
+    scene::NormalTransform normal_transform = scene::NormalTransform::inverse_transpose;
 };
 
 // The option lines for --help, shared by the commands that take these flags.
@@ -56,6 +58,10 @@ struct PreparedScene {
         options;  // size, shading, background: flags, else the scene's, else defaults
     std::vector<std::string> warnings;
     double load_ms = 0, flatten_ms = 0;
+    // What `flat` was made with; a RaycastScene of `scene` takes the same.
+    scene::NormalTransform normal_transform = scene::NormalTransform::inverse_transpose;
+    // The soup's materials before the --color/--specular/--shininess overrides.
+    std::vector<raster::Material> flattened_materials;
 };
 
 // Loads (or builds) the scene, flattens it, applies the material and light overrides, and
@@ -65,5 +71,13 @@ struct PreparedScene {
 // limit: a UsageError when --size asked for it, a baryon::Error naming the file when the scene
 // did; then flatten() gets what is left of the limit. `panels` 0: no image is made (info).
 PreparedScene prepare(const SceneFlags& flags, const raster::RenderOptions& base, int panels = 1);
+
+// prepare() in its two halves, for views that share one loaded scene (`render --compare`):
+// load_and_flatten() loads, checks the image memory and flattens (what the scene flags that are
+// not view flags decide); set_view() then sets the image options, the material and light
+// overrides and the camera from `flags`, and may be called again with other view flags.
+PreparedScene load_and_flatten(const SceneFlags& flags, const raster::RenderOptions& base,
+                               int panels = 1);
+void set_view(const SceneFlags& flags, const raster::RenderOptions& base, PreparedScene& p);
 
 }  // namespace baryon::cli

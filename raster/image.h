@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "raster/memory.h"
+#include "raster/output_file.h"
 
 namespace baryon::raster {
 
@@ -47,46 +48,27 @@ Image read_png(const std::filesystem::path& path);
 // The same for a file already in memory; `where` names it in messages.
 Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where);
 
-// A PNG file that appears at its path whole or not at all. The constructor creates a temporary
-// file beside the target at once (so a missing or unwritable folder is reported before any long
-// work); commit() writes the PNG into it, flushes it to disk and renames it over the target.
-// Until then the target is untouched: an exception, a destructor that runs before commit(), or
-// SIGINT/SIGTERM/SIGHUP with remove_partial_outputs_on_signals() installed, removes the
-// temporary file and leaves whatever was at the target before.
+// A PNG file that appears at its path whole or not at all: an OutputFile (see there) that
+// commit() encodes the image into.
 class PngOutput {
   public:
     // Throws baryon::Error naming the path when the folder is missing, the target is a folder,
     // or the temporary file cannot be created.
     explicit PngOutput(std::filesystem::path path);
-    ~PngOutput();
-    PngOutput(const PngOutput&) = delete;
-    PngOutput& operator=(const PngOutput&) = delete;
 
     // Throws baryon::Error naming the path when writing fails (a full disk, a file size limit)
     // or the rename does; the temporary file is removed first. At most once.
     void commit(const Image& image);
 
-    const std::filesystem::path& path() const { return path_; }
-    const std::filesystem::path& temporary_path() const { return temp_; }
+    const std::filesystem::path& path() const { return file_.path(); }
+    const std::filesystem::path& temporary_path() const { return file_.temporary_path(); }
 
   private:
-    void discard() noexcept;
-
-    std::filesystem::path path_;
-    std::filesystem::path temp_;
-    int fd_ = -1;
-    int slot_ = -1;  // the entry that lets a signal handler find temp_, or -1
-    bool done_ = false;
+    OutputFile file_;
 };
 
 // PngOutput(path).commit(image): the PNG written to a temporary file beside `path` and renamed
 // into place, so a failure never leaves a partial or stale file behind.
 void write_png(const Image& image, const std::filesystem::path& path);
-
-// Installs handlers for SIGINT, SIGTERM and SIGHUP (unless the signal is ignored, as under
-// nohup) that remove the temporary file of every PngOutput not yet committed and then end the
-// process by the same signal, so the caller sees the usual status (130 for SIGINT, 143 for
-// SIGTERM). For programs; the library never installs handlers by itself.
-void remove_partial_outputs_on_signals();
 
 }  // namespace baryon::raster

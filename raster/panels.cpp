@@ -32,6 +32,15 @@ struct FontVertex {
     unsigned char color[4];
 };
 
+// Twice the font's size, or its own size when a label would not fit on its panel that way (a
+// long "normal-transform=inverse-transpose" on a narrow panel).
+int label_scale(const std::string& text, int panel_width) {
+    std::vector<char> chars(text.begin(), text.end());
+    chars.push_back('\0');
+    const int width = stb_easy_font_width(chars.data());
+    return 4 + 2 * width + 8 <= panel_width ? 2 : 1;
+}
+
 }  // namespace
 
 void draw_label(Image& image, int x, int y, const std::string& text, int scale,
@@ -74,7 +83,8 @@ Image compose_panels(const std::vector<Image>& panels, const std::vector<std::st
         const int oy = gap + int(i / columns) * (h + gap);
         for (int y = 0; y < h; ++y)
             std::copy_n(panels[i].at(0, y), std::size_t(w) * 3, out.at(ox, oy + y));
-        if (i < labels.size()) draw_label(out, ox + 4, oy + 4, labels[i]);
+        if (i < labels.size())
+            draw_label(out, ox + 4, oy + 4, labels[i], label_scale(labels[i], w));
     }
     return out;
 }

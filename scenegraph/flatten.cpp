@@ -78,13 +78,15 @@ void check_flatten_limits(const SceneCounts& c, std::uint64_t memory_limit) {
 }
 
 void append_instance(const Scene& scene, const Mesh& mesh, const std::vector<glm::vec3>& normals,
-                     const Transform& world, bool with_colors, std::uint32_t object,
-                     Flattened& out) {
+                     const Transform& world, NormalTransform how, bool with_colors,
+                     std::uint32_t object, Flattened& out) {
     raster::TriangleSoup& soup = out.soup;
     const auto base = static_cast<std::uint32_t>(soup.positions.size());
+    // Chosen once per instance, so the vertex loop is the same for every choice.
+    const glm::mat3 normal_matrix = rendering_normal_matrix(world, how);
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
         soup.positions.push_back(world.point(mesh.positions[i]));
-        const glm::vec3 n = world.normal(normals[i]);
+        const glm::vec3 n = normal_matrix * normals[i];
         const float length = glm::length(n);
         // A singular M_L can collapse a normal; its triangles have no area and are never drawn,
         // but the soup still gets a unit vector rather than a NaN.
@@ -107,7 +109,8 @@ void append_instance(const Scene& scene, const Mesh& mesh, const std::vector<glm
 
 }  // namespace
 
-Flattened flatten(const Scene& scene, std::uint64_t memory_limit) {
+Flattened flatten(const Scene& scene, const FlattenOptions& options) {
+    const std::uint64_t memory_limit = options.memory_limit;
     check_scene_meshes(scene);
     const SceneCounts counts = count_instances(scene);
     check_flatten_limits(counts, memory_limit);
@@ -139,8 +142,8 @@ Flattened flatten(const Scene& scene, std::uint64_t memory_limit) {
         [&](const std::vector<NodeId>& path, MeshId mesh, const Transform& world) {
             const auto object = static_cast<std::uint32_t>(out.instances.size());
             const auto first = static_cast<std::uint32_t>(out.soup.triangles.size());
-            append_instance(scene, scene.meshes[mesh], normals_of(mesh), world, with_colors, object,
-                            out);
+            append_instance(scene, scene.meshes[mesh], normals_of(mesh), world, options.normals,
+                            with_colors, object, out);
             out.instances.push_back(
                 Instance{path, mesh, world, first,
                          static_cast<std::uint32_t>(out.soup.triangles.size() - first)});

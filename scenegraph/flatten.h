@@ -15,6 +15,15 @@
 
 namespace baryon::scene {
 
+struct FlattenOptions {
+    // The flattened scene (and a render of it) may need at most this many bytes
+    // (0: raster::default_memory_limit()).
+    std::uint64_t memory_limit = 0;
+    // How rendering normals reach world space; the geometric normal is the triangle's own and
+    // never depends on it. inverse_transpose is the right one; the others are for teaching.
+    NormalTransform normals = NormalTransform::inverse_transpose;
+};
+
 // One drawn instance: the soup's object id indexes this list.
 struct Instance {
     std::vector<NodeId> path;  // from the root to the node holding the mesh
@@ -34,9 +43,13 @@ struct Flattened {
 // an instance's world transform cannot be drawn (see for_each_instance), and, before anything
 // is allocated, when what it would write does not fit: more than 2^32 - 1 vertices or 2^32 - 2
 // triangles (the soup's 32-bit indices), or more memory than `memory_limit` bytes
-// (0: raster::default_memory_limit()) by raster::kBytesPerVertex and kBytesPerTriangle and the
-// walk's kBytesPerInstance and kBytesPerPathNode.
-Flattened flatten(const Scene& scene, std::uint64_t memory_limit = 0);
+// (options.memory_limit) by raster::kBytesPerVertex and kBytesPerTriangle and the walk's
+// kBytesPerInstance and kBytesPerPathNode. Rendering normals go through
+// rendering_normal_matrix(M, options.normals) and are renormalised.
+Flattened flatten(const Scene& scene, const FlattenOptions& options);
+inline Flattened flatten(const Scene& scene, std::uint64_t memory_limit = 0) {
+    return flatten(scene, FlattenOptions{memory_limit});
+}
 
 // The memory flatten() and a render of its soup need for `counts`, in bytes (saturating).
 std::uint64_t flattened_memory(const SceneCounts& counts);

@@ -50,7 +50,8 @@ std::uint32_t material_of(const Scene& scene, const Mesh& mesh) {
 
 // Everything a Hit says beyond (object, triangle, barycentric, t), brought back to world space.
 void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
-                  const Transform& world_from_model, const Ray& ray, Hit& hit) {
+                  const Transform& world_from_model, NormalTransform how, const Ray& ray,
+                  Hit& hit) {
     hit.position = ray.origin + hit.t * ray.direction;
     hit.distance = hit.t * glm::length(ray.direction);
     const glm::uvec3& tri = mesh.triangles[hit.triangle];
@@ -64,7 +65,9 @@ void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
     const glm::vec3& b = hit.barycentric;
     const glm::vec3 model_shading =
         b.x * normals[tri.x] + b.y * normals[tri.y] + b.z * normals[tri.z];
-    hit.shading_normal = unit_or(world_from_model.normal(model_shading), hit.geometric_normal);
+    // The geometric normal is the triangle's own; only the rendering normal follows `how`.
+    hit.shading_normal = unit_or(rendering_normal_matrix(world_from_model, how) * model_shading,
+                                 hit.geometric_normal);
 }
 
 struct MeshRecord {
@@ -94,6 +97,7 @@ struct RaycastScene::Impl {
     Bvh top;                                // over the instances' world boxes
     std::vector<SkippedInstance> skipped;
     std::size_t instance_total = 0;
+    NormalTransform normals = NormalTransform::inverse_transpose;
 
     bool nearest(const Ray& ray, Candidate& best) const;
     void all(const Ray& ray, std::vector<Candidate>& out) const;
@@ -124,10 +128,12 @@ Aabb world_bounds(const Aabb& model, const glm::mat4& m) {
 
 }  // namespace
 
-RaycastScene::RaycastScene(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+RaycastScene::RaycastScene(const Scene& scene, NormalTransform normals)
+    : impl_(std::make_unique<Impl>()) {
     check_scene_meshes(scene);
     Impl& impl = *impl_;
     impl.scene = &scene;
+    impl.normals = normals;
     impl.meshes.resize(scene.meshes.size());
     std::vector<Aabb> boxes;
     std::uint32_t object = 0;
@@ -228,7 +234,7 @@ Hit RaycastScene::Impl::to_hit(const Candidate& c, const Ray& ray, bool with_pat
     hit.barycentric = c.hit.barycentric;
     hit.t = c.hit.t;
     hit.material = material_of(*scene, mesh);
-    complete_hit(mesh, meshes[instance.mesh].normals, instance.world_from_model, ray, hit);
+    complete_hit(mesh, meshes[instance.mesh].normals, instance.world_from_model, normals, ray, hit);
     return hit;
 }
 
@@ -271,7 +277,8 @@ const Scene& RaycastScene::scene() const {
     return *impl_->scene;
 }
 
-std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray) {
+std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray,
+                                       NormalTransform normals) {
     check_scene_meshes(scene);
     std::optional<Hit> best;
     std::uint32_t object = 0;
@@ -308,8 +315,8 @@ std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray) {
                 computed[mesh_id] = area_weighted_normals(mesh);
             best->path_names = path_string(scene, path);
             best->material = material_of(scene, mesh);
-            complete_hit(mesh, mesh.normals.empty() ? computed[mesh_id] : mesh.normals, world, ray,
-                         *best);
+            complete_hit(mesh, mesh.normals.empty() ? computed[mesh_id] : mesh.normals, world,
+                         normals, ray, *best);
         });
     return best;
 }

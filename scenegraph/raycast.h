@@ -41,7 +41,9 @@ struct Hit {
     float distance = 0.0f;        // world units from the origin: t * |direction|
     glm::vec3 position{0.0f};     // world space
     glm::vec3 geometric_normal{0.0f};  // world, unit, outward (mirrors accounted for)
-    glm::vec3 shading_normal{0.0f};    // world, unit: interpolated rendering normal via M_L^-T
+    // World, unit: the interpolated rendering normal, brought to world space by the scene's
+    // NormalTransform (M_L^-T unless asked otherwise).
+    glm::vec3 shading_normal{0.0f};
     std::uint32_t material = 0;
 };
 
@@ -60,8 +62,10 @@ class RaycastScene {
   public:
     // Builds one BVH per mesh that some node instances, and the top-level structure. Throws
     // baryon::Error as flatten() does (cycles, bad indices). Keeps a reference to `scene`,
-    // which must outlive this object.
-    explicit RaycastScene(const Scene& scene);
+    // which must outlive this object. `normals` moves the hits' shading normals as flatten()'s
+    // FlattenOptions::normals moves the soup's (the geometric normal never depends on it).
+    explicit RaycastScene(const Scene& scene,
+                          NormalTransform normals = NormalTransform::inverse_transpose);
     ~RaycastScene();
     RaycastScene(RaycastScene&&) noexcept;
     RaycastScene& operator=(RaycastScene&&) noexcept;
@@ -97,6 +101,8 @@ class RaycastScene {
 
 // Brute force: every triangle of every instance, no BVH. The reference the BVH is tested
 // against; O(triangles) per ray.
-std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray);
+std::optional<Hit> raycast_brute_force(
+    const Scene& scene, const Ray& ray,
+    NormalTransform normals = NormalTransform::inverse_transpose);
 
 }  // namespace baryon::scene

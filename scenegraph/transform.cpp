@@ -14,6 +14,25 @@ glm::mat3 cofactor(const glm::mat3& a) {
     return glm::mat3(glm::cross(a[1], a[2]), glm::cross(a[2], a[0]), glm::cross(a[0], a[1]));
 }
 
+const char* to_string(NormalTransform how) {
+    switch (how) {
+        case NormalTransform::direction:
+            return "direction";
+        case NormalTransform::none:
+            return "none";
+        case NormalTransform::inverse_transpose:
+            break;
+    }
+    return "inverse-transpose";
+}
+
+std::optional<NormalTransform> parse_normal_transform(std::string_view name) {
+    for (const NormalTransform how :
+         {NormalTransform::inverse_transpose, NormalTransform::direction, NormalTransform::none})
+        if (name == to_string(how)) return how;
+    return std::nullopt;
+}
+
 Transform::Transform() : Transform(glm::mat4(1.0f)) {}
 
 Transform::Transform(const glm::mat4& matrix) : m_(matrix) {

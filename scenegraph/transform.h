@@ -7,6 +7,8 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <optional>
+#include <string_view>
 
 namespace baryon::scene {
 
@@ -15,6 +17,10 @@ namespace baryon::scene {
 // lecture's mistake (they stop being perpendicular under a non-uniform scale); none leaves the
 // model-space normals as they are.
 enum class NormalTransform { inverse_transpose, direction, none };
+
+// "inverse-transpose", "direction", "none": the names the command line uses.
+const char* to_string(NormalTransform how);
+std::optional<NormalTransform> parse_normal_transform(std::string_view name);
 
 class Transform {
   public:
@@ -58,6 +64,21 @@ class Transform {
     float det_;
     bool singular_;
 };
+
+// The matrix that carries rendering normals into world space by `how`: normal_matrix()
+// (M_L^-T up to a positive factor), linear() (M_L, the lecture's mistake), or the identity
+// (model-space normals as they are). Not unit: callers renormalise what it gives.
+inline glm::mat3 rendering_normal_matrix(const Transform& world_from_model, NormalTransform how) {
+    switch (how) {
+        case NormalTransform::direction:
+            return world_from_model.linear();
+        case NormalTransform::none:
+            return glm::mat3(1.0f);
+        case NormalTransform::inverse_transpose:
+            break;
+    }
+    return world_from_model.normal_matrix();
+}
 
 // cof(A): the matrix whose columns are a1 x a2, a2 x a0, a0 x a1 for the columns a0, a1, a2 of
 // A; equals det(A) * A^-T whenever A is invertible.

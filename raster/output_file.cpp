@@ -1,0 +1,187 @@
+#include "raster/output_file.h"
+
+#include <fcntl.h>
+#include <limits.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <system_error>
+
+#include "raster/error.h"
+
+namespace baryon::raster {
+
+namespace {
+
+// The temporary files of the OutputFiles not yet committed, where a signal handler can find
+// them. A handler may only read lock-free atomics and plain memory, so each path is copied into
+// a fixed slot: state 0 is free, 1 claimed (its path being written or cleared), 2 ready.
+// Process-wide by necessity (a signal belongs to the process); nothing else is kept here.
+constexpr int kPendingSlots = 64;
+struct PendingFile {
+    std::atomic<int> state{0};
+    char path[PATH_MAX];
+};
+static_assert(std::atomic<int>::is_always_lock_free);
+PendingFile g_pending[kPendingSlots];
+
+// -1 when every slot is taken (more than kPendingSlots outputs open at once) or the path is too
+// long: that output is then still whole-or-nothing, only not removed on a signal.
+int claim_slot(const std::string& path) {
+    if (path.size() >= PATH_MAX) return -1;
+    for (int i = 0; i < kPendingSlots; ++i) {
+        int expected = 0;
+        if (g_pending[i].state.compare_exchange_strong(expected, 1)) {
+            std::memcpy(g_pending[i].path, path.c_str(), path.size() + 1);
+            g_pending[i].state.store(2);
+            return i;
+        }
+    }
+    return -1;
+}
+
+void release_slot(int slot) {
+    if (slot >= 0) g_pending[slot].state.store(0);
+}
+
+// Only async-signal-safe calls: unlink, sigprocmask, raise, _exit.
+extern "C" void remove_partial_outputs_and_reraise(int signal_number) {
+    for (PendingFile& f : g_pending)
+        if (f.state.load() == 2) ::unlink(f.path);
+    // SA_RESETHAND restored the default action; the signal is blocked while its handler runs, so
+    // unblock it after raising it: the process then ends by it, as if no handler had been there.
+    ::raise(signal_number);
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, signal_number);
+    ::sigprocmask(SIG_UNBLOCK, &set, nullptr);
+    ::_exit(128 + signal_number);
+}
+
+std::string system_error(int error) {
+    return std::strerror(error);
+}
+
+}  // namespace
+
+OutputFile::OutputFile(std::filesystem::path path) : path_(std::move(path)) {
+    const std::string where = path_.string();
+    if (path_.filename().empty() || path_.filename() == "." || path_.filename() == "..")
+        throw Error(where + ": cannot write: not a file name");
+    std::filesystem::path dir = path_.parent_path();
+    if (dir.empty()) dir = ".";
+    std::error_code ec;
+    const std::filesystem::file_status folder = std::filesystem::status(dir, ec);
+    if (!std::filesystem::exists(folder))
+        throw Error(where + ": cannot write: folder " + dir.string() + " does not exist");
+    if (!std::filesystem::is_directory(folder))
+        throw Error(where + ": cannot write: " + dir.string() + " is not a folder");
+    if (std::filesystem::is_directory(path_, ec))
+        throw Error(where + ": cannot write: it is a folder");
+
+    // A hidden name beside the target, so that the rename stays within one file system; made
+    // absolute so that a signal handler finds it whatever the working folder is by then.
+    std::random_device entropy;
+    for (int attempt = 0; attempt < 16 && fd_ < 0; ++attempt) {
+        std::string name = ".";
+        name += path_.filename().string();
+        name += '.';
+        name += std::to_string(entropy());
+        name += ".tmp";
+        temp_ = std::filesystem::absolute(dir / name, ec);
+        if (ec) temp_ = dir / name;
+        slot_ = claim_slot(temp_.string());
+        fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd_ >= 0) break;
+        const int error = errno;
+        release_slot(slot_);
+        slot_ = -1;
+        if (error != EEXIST)
+            throw Error(where + ": cannot write into folder " + dir.string() + ": " +
+                        system_error(error));
+    }
+    if (fd_ < 0) throw Error(where + ": cannot write: no free temporary file name");
+}
+
+OutputFile::~OutputFile() {
+    discard();
+}
+
+void OutputFile::discard() noexcept {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    if (!done_ && !temp_.empty()) ::unlink(temp_.c_str());
+    release_slot(slot_);
+    slot_ = -1;
+    done_ = true;
+}
+
+void OutputFile::fail(int error) {
+    discard();
+    throw Error(path_.string() + ": cannot write: " + system_error(error));
+}
+
+void OutputFile::append(std::span<const std::uint8_t> bytes) {
+    if (done_ || fd_ < 0)
+        throw Error(path_.string() + ": the output was already written or abandoned");
+    // write(2) rather than stdio, so that the error (ENOSPC for a full disk, EFBIG past a file
+    // size limit) is the one of the failing call.
+    const std::uint8_t* data = bytes.data();
+    std::size_t left = bytes.size();
+    while (left > 0) {
+        const ssize_t n = ::write(fd_, data, left);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) fail(n < 0 ? errno : EIO);
+        data += n;
+        left -= std::size_t(n);
+    }
+}
+
+void OutputFile::append(std::string_view text) {
+    append(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()),
+                                         text.size()));
+}
+
+void OutputFile::finish() {
+    if (done_) throw Error(path_.string() + ": the output was already written or abandoned");
+    if (fd_ < 0) return;  // finished already
+    // On disk before the rename, so that a crash of the machine cannot leave an empty file under
+    // the target's name. File systems that cannot sync (EINVAL) are taken as they are.
+    if (::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS) fail(errno);
+    const int closed = ::close(fd_);
+    fd_ = -1;
+    if (closed != 0) fail(errno);
+}
+
+void OutputFile::commit() {
+    finish();
+    if (std::rename(temp_.c_str(), path_.c_str()) != 0) fail(errno);
+    done_ = true;
+    release_slot(slot_);
+    slot_ = -1;
+}
+
+void remove_partial_outputs_on_signals() {
+    for (const int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+        struct sigaction old {};
+        if (::sigaction(signal_number, nullptr, &old) != 0) continue;
+        if (!(old.sa_flags & SA_SIGINFO) && old.sa_handler == SIG_IGN) continue;
+        struct sigaction action {};
+        action.sa_handler = remove_partial_outputs_and_reraise;
+        sigemptyset(&action.sa_mask);
+        // The other two wait while one is handled, so the handler never runs twice at once.
+        sigaddset(&action.sa_mask, SIGINT);
+        sigaddset(&action.sa_mask, SIGTERM);
+        sigaddset(&action.sa_mask, SIGHUP);
+        action.sa_flags = SA_RESETHAND;
+        ::sigaction(signal_number, &action, nullptr);
+    }
+}
+
+}  // namespace baryon::raster

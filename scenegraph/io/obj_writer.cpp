@@ -1,0 +1,199 @@
+#include "scenegraph/io/obj_writer.h"
+
+#include <algorithm>
+#include <charconv>
+#include <map>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "raster/error.h"
+
+namespace baryon::scene {
+
+namespace {
+
+constexpr std::size_t kChunk = std::size_t(1) << 20;
+
+// Text collected up to kChunk, then handed to the sink.
+class Buffered {
+  public:
+    explicit Buffered(const TextSink& sink) : sink_(sink) { text_.reserve(kChunk + 4096); }
+    ~Buffered() = default;
+
+    Buffered& operator<<(std::string_view s) {
+        text_ += s;
+        if (text_.size() >= kChunk) flush();
+        return *this;
+    }
+    Buffered& operator<<(char c) {
+        text_ += c;
+        return *this;
+    }
+    Buffered& operator<<(std::size_t n) {
+        char buffer[24];
+        const auto end = std::to_chars(buffer, buffer + sizeof buffer, n).ptr;
+        return *this << std::string_view(buffer, std::size_t(end - buffer));
+    }
+    Buffered& operator<<(float x) {
+        char buffer[32];
+        return *this << std::string_view(buffer, float_chars(x, buffer));
+    }
+    Buffered& operator<<(const glm::vec3& v) { return *this << v.x << ' ' << v.y << ' ' << v.z; }
+
+    void flush() {
+        if (!text_.empty()) sink_(text_);
+        text_.clear();
+    }
+
+    static std::size_t float_chars(float x, char* buffer) {
+        if (x == 0.0f) x = 0.0f;  // -0 reads as 0: "no printed number reads -0"
+        return std::size_t(std::to_chars(buffer, buffer + 32, x).ptr - buffer);
+    }
+
+  private:
+    const TextSink& sink_;
+    std::string text_;
+};
+
+// A name `usemtl` and `newmtl` read as one word: blanks and control characters become '_'.
+std::string word(std::string_view name, std::string_view fallback) {
+    std::string out(name.empty() ? fallback : name);
+    for (char& c : out)
+        if (static_cast<unsigned char>(c) <= ' ' || c == '\x7f') c = '_';
+    return out;
+}
+
+// A node path on an `o` line: anything but a line break is fine there.
+std::string line_text(std::string text) {
+    for (char& c : text)
+        if (c == '\n' || c == '\r' || c == '\0') c = '_';
+    return text;
+}
+
+// The MTL names of the soup's material runs: a material's own name for its first run, then
+// "name.2", "name.3", ..., always different from every other name written.
+class RunNames {
+  public:
+    explicit RunNames(const std::vector<raster::Material>& materials) {
+        for (std::size_t i = 0; i < materials.size(); ++i)
+            base_.push_back(word(materials[i].name, "material_" + std::to_string(i)));
+    }
+
+    std::string next(std::uint32_t material) {
+        const std::string& base = base_[material];
+        std::string name = base;
+        for (int k = 2; taken_.count(name); ++k) name = base + "." + std::to_string(k);
+        taken_.insert(name);
+        return name;
+    }
+
+  private:
+    std::vector<std::string> base_;
+    std::set<std::string> taken_;
+};
+
+void write_material(Buffered& mtl, const std::string& name, const raster::Material& m,
+                    const std::string& first_name) {
+    if (name != first_name)
+        mtl << "# " << name << " is " << first_name
+            << " again: a new name keeps the draw order (faces are read grouped by name)\n";
+    mtl << "newmtl " << name << '\n';
+    mtl << "Kd " << m.base_color << '\n';
+    mtl << "Ks " << glm::vec3(m.specular) << '\n';
+    mtl << "Ns " << m.shininess << '\n';
+    // illum 0: colour only, no lighting; 2: diffuse and highlight.
+    mtl << "illum " << (m.unlit ? "0" : "2") << "\n\n";
+}
+
+}  // namespace
+
+std::string float_text(float x) {
+    char buffer[32];
+    return std::string(buffer, Buffered::float_chars(x, buffer));
+}
+
+ObjWriteSummary write_obj(const Scene& scene, const Flattened& flat, const ObjWriteOptions& options,
+                          const TextSink& obj_sink, const TextSink& mtl_sink) {
+    const raster::TriangleSoup& soup = flat.soup;
+    raster::validate_sizes(soup);
+    const std::vector<raster::Material> materials =
+        soup.materials.empty() ? std::vector<raster::Material>{raster::Material{}} : soup.materials;
+    const bool with_normals = !soup.normals.empty();
+    const bool with_colors = !soup.colors.empty();
+
+    Buffered obj(obj_sink), mtl(mtl_sink);
+    if (!options.comment.empty())
+        for (Buffered* out : {&obj, &mtl})
+            for (std::size_t start = 0; start <= options.comment.size();) {
+                const std::size_t end =
+                    std::min(options.comment.find('\n', start), options.comment.size());
+                *out << "# " << line_text(options.comment.substr(start, end - start)) << '\n';
+                start = end + 1;
+            }
+    if (options.mtl_file_name.empty() || word(options.mtl_file_name, "") != options.mtl_file_name)
+        throw Error(options.mtl_file_name +
+                    ": an OBJ's mtllib cannot name a file with blanks or control characters");
+    obj << "mtllib " << options.mtl_file_name << '\n';
+
+    ObjWriteSummary summary;
+    RunNames names(materials);
+    std::map<std::uint32_t, std::string> first_name;  // material -> the name of its first run
+    std::optional<std::uint32_t> current;             // the material of the run being written
+    std::string run;
+    for (const Instance& instance : flat.instances) {
+        if (instance.triangle_count == 0) continue;
+        const std::size_t first = instance.first_triangle, last = first + instance.triangle_count;
+        if (last > soup.triangles.size())
+            throw Error("flattened scene: instance triangles out of range");
+        // The instance's vertices: flatten() writes them as one block, [lo, hi].
+        std::uint32_t lo = ~0u, hi = 0;
+        for (std::size_t t = first; t < last; ++t)
+            for (int k = 0; k < 3; ++k) {
+                lo = std::min(lo, soup.triangles[t][k]);
+                hi = std::max(hi, soup.triangles[t][k]);
+            }
+        if (hi >= soup.positions.size()) throw Error("flattened scene: vertex index out of range");
+        obj << "o " << line_text(path_string(scene, instance.path)) << '\n';
+        bool name_written = false;
+        const std::size_t base = summary.vertices + 1 - lo;  // OBJ indices start at 1
+        for (std::uint32_t i = lo; i <= hi; ++i) {
+            obj << "v " << soup.positions[i];
+            if (with_colors) obj << ' ' << soup.colors[i];
+            obj << '\n';
+        }
+        if (with_normals)
+            for (std::uint32_t i = lo; i <= hi; ++i) obj << "vn " << soup.normals[i] << '\n';
+        summary.vertices += hi - lo + 1;
+        for (std::size_t t = first; t < last; ++t) {
+            const std::uint32_t material = soup.materials.empty() ? 0 : soup.material_ids[t];
+            if (material >= materials.size())
+                throw Error("flattened scene: material id out of range");
+            if (!current || *current != material) {
+                current = material;
+                run = names.next(material);
+                const auto it = first_name.try_emplace(material, run).first;
+                write_material(mtl, run, materials[material], it->second);
+                ++summary.materials;
+                name_written = false;
+            }
+            // Every group names its material, so that each reads on its own.
+            if (!name_written) obj << "usemtl " << run << '\n';
+            name_written = true;
+            obj << 'f';
+            for (int k = 0; k < 3; ++k) {
+                const std::size_t index = base + soup.triangles[t][k];
+                obj << ' ' << index;
+                if (with_normals) obj << "//" << index;
+            }
+            obj << '\n';
+        }
+        summary.triangles += instance.triangle_count;
+        ++summary.instances;
+    }
+    obj.flush();
+    mtl.flush();
+    return summary;
+}
+
+}  // namespace baryon::scene
