@@ -32,13 +32,16 @@ struct FontVertex {
     unsigned char color[4];
 };
 
-// Twice the font's size, or its own size when a label would not fit on its panel that way (a
-// long "normal-transform=inverse-transpose" on a narrow panel).
-int label_scale(const std::string& text, int panel_width) {
-    std::vector<char> chars(text.begin(), text.end());
-    chars.push_back('\0');
-    const int width = stb_easy_font_width(chars.data());
-    return 4 + 2 * width + 8 <= panel_width ? 2 : 1;
+// Twice the font's size, or its own size when some label would not fit on its panel that way (a
+// long "normal-transform=inverse-transpose" on a narrow panel): one size for all, so that the
+// panels read alike.
+int label_scale(const std::vector<std::string>& labels, int panel_width) {
+    for (const std::string& text : labels) {
+        std::vector<char> chars(text.begin(), text.end());
+        chars.push_back('\0');
+        if (4 + 2 * stb_easy_font_width(chars.data()) + 8 > panel_width) return 1;
+    }
+    return 2;
 }
 
 }  // namespace
@@ -78,13 +81,13 @@ Image compose_panels(const std::vector<Image>& panels, const std::vector<std::st
     const int rows = (int(panels.size()) + columns - 1) / columns;
     Image out(columns * w + (columns + 1) * gap, rows * h + (rows + 1) * gap);
     fill_rect(out, 0, 0, out.width, out.height, border, 1.0f);
+    const int scale = label_scale(labels, w);
     for (std::size_t i = 0; i < panels.size(); ++i) {
         const int ox = gap + int(i % columns) * (w + gap);
         const int oy = gap + int(i / columns) * (h + gap);
         for (int y = 0; y < h; ++y)
             std::copy_n(panels[i].at(0, y), std::size_t(w) * 3, out.at(ox, oy + y));
-        if (i < labels.size())
-            draw_label(out, ox + 4, oy + 4, labels[i], label_scale(labels[i], w));
+        if (i < labels.size()) draw_label(out, ox + 4, oy + 4, labels[i], scale);
     }
     return out;
 }

@@ -17,8 +17,8 @@ void draw_label(Image& image, int x, int y, const std::string& text, int scale =
                 const glm::vec3& color = glm::vec3(1.0f));
 
 // Panels (all the same size) in rows of `columns`, separated by a `gap`-pixel border of
-// `border` colour, with labels[i] drawn on panels[i] (an empty label draws nothing; one too long
-// for its panel at the usual size is drawn at half the size).
+// `border` colour, with labels[i] drawn on panels[i] (an empty label draws nothing; when one is
+// too long for its panel at the usual size, all are drawn at half the size).
 // Throws baryon::Error when the panels differ in size or there are none.
 Image compose_panels(const std::vector<Image>& panels, const std::vector<std::string>& labels,
                      int columns, int gap = 2, const glm::vec3& border = glm::vec3(0.0f));

@@ -16,6 +16,7 @@
 #include "raster/rasterizer.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"
+#include "scenegraph/io/load.h"
 #include "scenegraph/primitives.h"
 
 using namespace baryon;
@@ -131,6 +132,36 @@ TEST_CASE("golden: the teaching views") {
         labels.push_back(raster::to_string(mode));
     }
     check_golden("teach_compare_shading", raster::compose_panels(panels, labels, 3));
+}
+
+namespace {
+
+// The lecture's normal-transform picture, from the scene file the README's command renders: the
+// same ellipsoid with its normals moved as directions (wrong) and by the inverse transpose.
+raster::Image ellipsoid_panels(std::initializer_list<scene::NormalTransform> hows) {
+    const scene::Scene s =
+        scene::load_scene(fs::path(BARYON_SOURCE_DIR) / "examples/scenes/ellipsoid.json");
+    std::vector<raster::Image> panels;
+    std::vector<std::string> labels;
+    for (const scene::NormalTransform how : hows) {
+        GoldenScene g{
+            {}, scene::flatten(s, scene::FlattenOptions{0, how}).soup, *s.camera, *s.lighting};
+        panels.push_back(render(g, options(ShadingMode::phong, 400, 300)));
+        labels.push_back(std::string("normal-transform=") + scene::to_string(how));
+    }
+    return raster::compose_panels(panels, labels, int(panels.size()));
+}
+
+}  // namespace
+
+TEST_CASE("golden: an ellipsoid's normals moved as directions beside the inverse transpose") {
+    check_golden("teach_normal_transform",
+                 ellipsoid_panels({scene::NormalTransform::direction,
+                                   scene::NormalTransform::inverse_transpose}));
+}
+
+TEST_CASE("golden: an ellipsoid's normals left in model space (normal-transform none)") {
+    check_golden("teach_normal_transform_none", ellipsoid_panels({scene::NormalTransform::none}));
 }
 
 TEST_CASE("a golden comparison fails for a perturbed image") {
