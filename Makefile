@@ -25,6 +25,7 @@ gallery: build
 	$(BUILD)/baryon render --size 640x480 --shading barycentric -o docs/barycentric.png
 	$(BUILD)/baryon render --size 640x480 --wireframe -o docs/wireframe.png
 	$(BUILD)/baryon render --size 320x240 --compare-shading flat,gouraud,phong,normal -o docs/compare-shading.png
+	$(BUILD)/baryon render examples/scenes/ellipsoid.json --compare normal-transform=direction,inverse-transpose,none -o docs/normal-transform.png
 
 deps:
 	@tools/install-deps

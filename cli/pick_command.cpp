@@ -24,7 +24,8 @@ Casts one ray into SCENE (or the built-in scene) through the scene graph and rep
 nearest hit: the node path (names from the root), the mesh and triangle, the barycentric
 coordinates (alpha, beta, gamma) of the hit in that triangle, the ray parameter t and the
 distance in world units, the world position, the geometric normal and the interpolated
-shading normal (both unit, world space), or that nothing was hit.
+shading normal (both unit, world space; the shading normal moved as --normal-transform says,
+the geometric normal always the triangle's own), or that nothing was hit.
 
   --pixel X,Y             the ray through the centre of pixel (X, Y) of the image `render` would
                           make with the same flags (row 0 at the top); t is then the distance
