@@ -325,13 +325,18 @@ raster::Image render_panels(const std::vector<Panel>& panels, std::optional<Prep
     std::vector<raster::Image> images(panels.size());
     std::vector<std::string> labels;
     const std::vector<std::string>* loaded_key = nullptr;
+    std::vector<std::string> warned;  // each warning once, however often the scene is loaded
     for (std::size_t i = 0; i < panels.size(); ++i) {
         const RenderRequest& panel = panels[i].request;
         if (!loaded_key || *loaded_key != panel.scene_key) {
             if (renderers) renderers->rays.reset();  // it refers to the scene about to go
             p.reset();
             p = load_and_flatten(panel.scene, panel.options, count);
-            for (const std::string& w : p->warnings) std::cerr << "baryon: warning: " << w << '\n';
+            for (const std::string& w : p->warnings)
+                if (std::find(warned.begin(), warned.end(), w) == warned.end()) {
+                    std::cerr << "baryon: warning: " << w << '\n';
+                    warned.push_back(w);
+                }
             loaded_key = &panel.scene_key;
             if (!renderers) {
                 renderers.emplace(p->options.threads);

@@ -156,7 +156,7 @@ ObjWriteSummary write_obj(const Scene& scene, const Flattened& flat, const ObjWr
         if (hi >= soup.positions.size()) throw Error("flattened scene: vertex index out of range");
         obj << "o " << line_text(path_string(scene, instance.path)) << '\n';
         bool name_written = false;
-        const std::size_t base = summary.vertices + 1 - lo;  // OBJ indices start at 1
+        const std::size_t written = summary.vertices;  // before this instance's
         for (std::uint32_t i = lo; i <= hi; ++i) {
             obj << "v " << soup.positions[i];
             if (with_colors) obj << ' ' << soup.colors[i];
@@ -182,7 +182,8 @@ ObjWriteSummary write_obj(const Scene& scene, const Flattened& flat, const ObjWr
             name_written = true;
             obj << 'f';
             for (int k = 0; k < 3; ++k) {
-                const std::size_t index = base + soup.triangles[t][k];
+                // OBJ indices count every vertex written so far, from 1.
+                const std::size_t index = written + 1 + (soup.triangles[t][k] - lo);
                 obj << ' ' << index;
                 if (with_normals) obj << "//" << index;
             }
