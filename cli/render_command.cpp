@@ -37,10 +37,10 @@ built-in robot arm scene. Colours are linear components in 0..1.
                           panel --size), e.g. normal-transform=direction,inverse-transpose,
                           shading=flat,gouraud,phong, renderer=raster,raycast, fov=30,60,
                           background=0,0,0,1,1,1 (a value of X,Y,Z takes three numbers);
-                          a switch as wireframe=off,on. Every flag below can be compared
-                          except -o, --size, the --compare, --reference, --crosscheck,
-                          --threads, --stats and --memory-limit flags; each panel is the
-                          command line with --FLAG VALUE in place of the flag's own uses
+                          a switch as wireframe=off,on. Every flag of this help but -o,
+                          --size, the --compare, --reference, --crosscheck, --threads,
+                          --stats and --memory-limit flags can be compared; each panel is
+                          the command line with --FLAG VALUE in place of the flag's own uses
   --compare-shading M,M.. short for --compare shading=M,M,..; panels labelled with the mode only
   --reference GOLDEN.png  compare the render with GOLDEN.png; when they differ, write the
                           difference image beside the output (OUT.diff.png) and exit 1

@@ -5,8 +5,8 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <glm/geometric.hpp>
 #include <random>
 #include <sstream>
