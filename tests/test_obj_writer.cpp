@@ -99,6 +99,48 @@ Scene test_scene(const TempDir& dir) {
     return load_scene(dir.write("scene.json", kScene));
 }
 
+// A glTF file (and its .bin) with one mesh under three nodes, one of them mirrored, a second
+// mesh with another material between them, and a parent node over two of them. No normals: the
+// loader computes flat ones, as the specification asks.
+Scene test_gltf(const TempDir& dir) {
+    const float positions[12] = {1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1};
+    const std::uint16_t indices[12] = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
+    std::string bin(reinterpret_cast<const char*>(positions), sizeof positions);
+    bin.append(reinterpret_cast<const char*>(indices), sizeof indices);
+    dir.write("tetra.bin", bin);
+    return load_scene(dir.write("scene.gltf", R"({
+  "asset": {"version": "2.0"},
+  "scene": 0,
+  "scenes": [{"nodes": [0, 3, 4]}],
+  "nodes": [
+    {"name": "group", "translation": [0, 0.5, 0], "children": [1, 2]},
+    {"name": "left", "translation": [-1, 0, 0], "scale": [0.5, 0.8, 0.5], "mesh": 0},
+    {"name": "mirrored", "translation": [1, 0, 0], "scale": [-0.6, 0.6, 0.6], "mesh": 0},
+    {"name": "other", "translation": [0, 0, -1.2], "rotation": [0, 0.3826834, 0, 0.9238795],
+     "mesh": 1},
+    {"name": "again", "translation": [0, 1.4, 0.5], "scale": [0.4, 0.4, 0.4], "mesh": 0}
+  ],
+  "meshes": [
+    {"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]},
+    {"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 1}]}
+  ],
+  "materials": [
+    {"pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.3, 0.2, 1], "roughnessFactor": 0.6}},
+    {"pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.5, 0.9, 1], "roughnessFactor": 0.3}}
+  ],
+  "buffers": [{"byteLength": 72, "uri": "tetra.bin"}],
+  "bufferViews": [
+    {"buffer": 0, "byteOffset": 0, "byteLength": 48, "target": 34962},
+    {"buffer": 0, "byteOffset": 48, "byteLength": 24, "target": 34963}
+  ],
+  "accessors": [
+    {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+     "min": [-1, -1, -1], "max": [1, 1, 1]},
+    {"bufferView": 1, "componentType": 5123, "count": 12, "type": "SCALAR"}
+  ]
+})"));
+}
+
 raster::Camera camera_for_test() {
     raster::Camera c;
     c.eye = {3.5f, 3.2f, 5.0f};
@@ -306,6 +348,25 @@ TEST_CASE(
     check_same_soup(wrong.soup, wrong_back.soup);
     check_same_pictures(wrong.soup, wrong_back.soup, camera_for_test(),
                         raster::Lighting::default_lighting());
+}
+
+TEST_CASE(
+    "obj writer: a glTF scene with a mesh under three nodes, one mirrored, gives the same "
+    "picture through its world.obj") {
+    TempDir dir;
+    const Scene s = test_gltf(dir);
+    const Flattened flat = flatten(s);
+    REQUIRE(flat.instances.size() == 4);
+    const fs::path obj = write_files(s, flat, dir, "world");
+    const Flattened back = flatten(load_obj(obj));
+    check_same_soup(flat.soup, back.soup);
+    check_same_pictures(flat.soup, back.soup, camera_for_test(),
+                        raster::Lighting::default_lighting());
+    // The last instance's material came back after the other one: a second name for it.
+    const std::string text = baryon::test::read_text(obj);
+    CHECK(text.find("o group/mirrored\n") != std::string::npos);
+    CHECK(text.find("o again\n") != std::string::npos);
+    CHECK(text.find(".2\nf ") != std::string::npos);
 }
 
 TEST_CASE("baryon flatten writes world.obj and world.mtl that render as the scene itself") {
