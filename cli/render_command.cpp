@@ -27,6 +27,10 @@ built-in robot arm scene. Colours are linear components in 0..1.
                           or a teaching view: barycentric (alpha, beta, gamma as R, G, B),
                           normal (world-space rendering normal as RGB), depth (linear depth as
                           grey, near = white)
+  --depth-range NEAR,FAR  the depth view's grey ramp, linear in view depth (distance from the
+                          eye along the viewing axis): white at NEAR, black at FAR, clamped
+                          outside; 0 <= NEAR < FAR (default: the nearest and farthest visible
+                          depth)
   --background R,G,B      background colour (default: 0.08,0.09,0.11, or the scene file's)
   --wireframe             draw triangle edges over any mode, about one pixel wide
   --wireframe-color R,G,B colour of the wireframe (default: 0,0,0)
@@ -69,6 +73,18 @@ struct RenderRequest {
     bool stats = false;
 };
 
+// --depth-range NEAR,FAR: two finite view depths, 0 <= NEAR < FAR.
+raster::DepthRange parse_depth_range(const std::string& flag, const std::string& text) {
+    const std::size_t comma = text.find(',');
+    if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
+        throw UsageError(flag + ": expected NEAR,FAR, got '" + text + "'");
+    const raster::DepthRange range{parse_float(flag, text.substr(0, comma)),
+                                   parse_float(flag, text.substr(comma + 1))};
+    if (range.near < 0.0f || !(range.far > range.near))
+        throw UsageError(flag + ": " + text + " is not 0 <= NEAR < FAR");
+    return range;
+}
+
 RenderRequest parse_render_args(const std::vector<std::string>& argv) {
     RenderRequest r;
     Args args(argv);
@@ -83,6 +99,8 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
         } else if (flag == "--wireframe") {
             args.no_value(flag);
             r.options.wireframe = true;
+        } else if (flag == "--depth-range") {
+            r.options.depth_range = parse_depth_range(flag, args.value(flag));
         } else if (flag == "--wireframe-color") {
             r.options.wireframe_color = parse_vec3(flag, args.value(flag));
         } else if (flag == "--compare-shading") {

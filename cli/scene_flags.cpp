@@ -21,6 +21,9 @@ const char* const kSceneFlagsHelp =
   --fov DEG               vertical field of view in degrees (default: 45)
   --near N, --far F       clipping distances (default: fitted around the scene)
   --orthographic          orthographic instead of perspective projection
+  --perspective           perspective projection even when the scene's camera is orthographic:
+                          its eye and target stay, the field of view is --fov (default: 45),
+                          near/far are refitted unless given
   --light X,Y,Z           a white directional light, given as the direction towards it in
                           world space; repeat for more lights (default: the scene's lights, or
                           one light towards 0.4,0.8,0.45)
@@ -79,9 +82,14 @@ bool parse_scene_flag(const std::string& flag, Args& args, SceneFlags& f) {
         f.camera.near = parse_float(flag, args.value(flag));
     } else if (flag == "--far") {
         f.camera.far = parse_float(flag, args.value(flag));
-    } else if (flag == "--orthographic") {
+    } else if (flag == "--orthographic" || flag == "--perspective") {
         args.no_value(flag);
-        f.camera.projection = raster::Projection::orthographic;
+        const raster::Projection projection = flag == "--orthographic"
+                                                  ? raster::Projection::orthographic
+                                                  : raster::Projection::perspective;
+        if (f.camera.projection && *f.camera.projection != projection)
+            throw UsageError("--orthographic and --perspective exclude each other");
+        f.camera.projection = projection;
     } else if (flag == "--light") {
         const glm::vec3 d = parse_vec3(flag, args.value(flag));
         if (d == glm::vec3(0.0f)) throw UsageError("--light: direction must not be 0,0,0");

@@ -2,19 +2,42 @@
 // rotation and non-uniform scale (the normals go through M_L^-T), every seventh one mirrored.
 // Prints how many triangles are stored and how many are rendered.
 //
-//   example_instancing [OUT.png]       (default: instancing.png)
+//   example_instancing [OUT.png] [--size WxH] [camera flags]     (see --help)
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string>
 
+#include "examples/example_args.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/primitives.h"
 
+namespace {
+const char* const kUsage = R"(usage: example_instancing [OUT.png] [options]
+
+One torus mesh stored once and drawn by 400 nodes on a spiral, each with its own rotation and
+non-uniform scale, every seventh one mirrored. Writes OUT.png (default: instancing.png); the
+camera frames the spiral unless moved.
+
+%COMMON%)";
+}  // namespace
+
 int main(int argc, char** argv) {
     using namespace baryon;
-    const std::string out = argc > 1 ? argv[1] : "instancing.png";
+    std::string out = "instancing.png";
+    bool out_given = false;
+    example::CommonFlags flags;
+    flags.width = 800;
+    flags.height = 600;
+    if (const auto status = example::parse_example_args(
+            argc, argv, kUsage, flags, [&](const std::string& arg, example::ArgCursor&) {
+                if (out_given || arg.empty() || arg[0] == '-') return false;
+                out = arg;
+                out_given = true;
+                return true;
+            }))
+        return *status;
     // Interrupted while writing: no partial PNG is left behind.
     raster::remove_partial_outputs_on_signals();
     try {
@@ -45,10 +68,13 @@ int main(int argc, char** argv) {
                     flat.soup.triangle_count());
 
         raster::RenderOptions options;
-        options.width = 800;
-        options.height = 600;
+        options.width = flags.width;
+        options.height = flags.height;
         const raster::Bounds box = raster::bounds(flat.soup);
-        const raster::Camera camera = raster::frame_bounds(box.lo, box.hi, 800.0f / 600.0f);
+        // No camera of its own: one framing the spiral, then what the flags changed.
+        const raster::Camera camera =
+            raster::choose_camera(std::nullopt, box.lo, box.hi,
+                                  float(options.width) / float(options.height), flags.camera);
         raster::write_png(
             raster::render(flat.soup, camera, raster::Lighting::default_lighting(), options), out);
         std::printf("%s\n", out.c_str());

@@ -6,20 +6,41 @@
 // interpolates the rendering normals themselves and lights every pixel: the coarse sphere's
 // outline is still polygonal, but its surface looks round.
 //
-//   example_shading [OUT.png]          (default: shading.png)
+//   example_shading [OUT.png] [--size WxH] [camera flags]        (see --help)
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <vector>
 
+#include "examples/example_args.h"
 #include "raster/panels.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/primitives.h"
 
+namespace {
+const char* const kUsage = R"(usage: example_shading [OUT.png] [options]
+
+Flat, Gouraud and Phong shading of a coarse and a fine sphere, in one labelled grid of six
+panels. Writes OUT.png (default: shading.png); --size is the size of each panel.
+
+%COMMON%)";
+}  // namespace
+
 int main(int argc, char** argv) {
     using namespace baryon;
-    const std::string out = argc > 1 ? argv[1] : "shading.png";
+    std::string out = "shading.png";
+    bool out_given = false;
+    example::CommonFlags flags;
+    flags.width = flags.height = 240;
+    if (const auto status = example::parse_example_args(
+            argc, argv, kUsage, flags, [&](const std::string& arg, example::ArgCursor&) {
+                if (out_given || arg.empty() || arg[0] == '-') return false;
+                out = arg;
+                out_given = true;
+                return true;
+            }))
+        return *status;
     // Interrupted while writing: no partial PNG is left behind.
     raster::remove_partial_outputs_on_signals();
     try {
@@ -27,12 +48,18 @@ int main(int argc, char** argv) {
         clay.base_color = {0.85f, 0.35f, 0.2f};
         clay.specular = 0.7f;
         clay.shininess = 30.0f;
-        raster::Camera camera;
-        camera.eye = {0.0f, 0.6f, 3.2f};
-        camera.near = 1.0f;
-        camera.far = 6.0f;
+        raster::Camera view;
+        view.eye = {0.0f, 0.6f, 3.2f};
+        view.near = 1.0f;
+        view.far = 6.0f;
         raster::RenderOptions options;
-        options.width = options.height = 240;
+        options.width = flags.width;
+        options.height = flags.height;
+        // The flags change the example's camera; near/far are refitted around the unit sphere
+        // when the eye or target moves.
+        const raster::Camera camera =
+            raster::choose_camera(view, glm::vec3(-1.0f), glm::vec3(1.0f),
+                                  float(options.width) / float(options.height), flags.camera);
 
         raster::Renderer renderer;
         std::vector<raster::Image> panels;

@@ -105,6 +105,11 @@ Camera choose_camera(const std::optional<Camera>& scene_camera, const glm::vec3&
     if (o.up) camera.up = *o.up;
     if (o.fov_y_degrees) camera.fov_y_degrees = *o.fov_y_degrees;
     if (o.projection) camera.projection = *o.projection;
+    if (camera.projection == Projection::perspective && base.projection != camera.projection) {
+        // An orthographic camera's field of view shaped nothing it showed, so it is not kept:
+        // the perspective view gets the one asked for, else the usual 45 degrees.
+        camera.fov_y_degrees = o.fov_y_degrees.value_or(Camera{}.fov_y_degrees);
+    }
     if (camera.projection == Projection::orthographic && base.projection != camera.projection) {
         // Show as much as the perspective view showed at the target's distance.
         const float distance = glm::length(camera.target - camera.eye);

@@ -52,9 +52,10 @@ struct CameraOverrides {
 };
 
 // The camera a render uses: the scene's own camera if it has one, otherwise one that frames the
-// box [lo, hi]; then the overrides. When the eye or target moved and near/far were not given,
-// near/far are refitted around the box from the new eye. An orthographic camera without a
-// scene camera is sized to show the box.
+// box [lo, hi]; then the overrides. When the eye, target or projection changed and near/far
+// were not given, near/far are refitted around the box from the eye. A camera made
+// orthographic shows what the perspective view showed at the target's distance; a camera made
+// perspective keeps its eye and target and gets fov_y_degrees, else 45 degrees.
 Camera choose_camera(const std::optional<Camera>& scene_camera, const glm::vec3& lo,
                      const glm::vec3& hi, float aspect, const CameraOverrides& overrides);
 

@@ -510,8 +510,9 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     const int width = options.width, height = options.height;
     const std::size_t pixels = std::size_t(width) * height;
     if (out.width != width || out.height != height) out = Image(width, height);
-    // The depth view reads the whole frame's visibility before it shades.
-    const bool depth_view = options.shading == ShadingMode::depth;
+    // The depth view reads the whole frame's visibility before it shades, unless its range is
+    // given.
+    const bool depth_view = options.shading == ShadingMode::depth && !options.depth_range;
     const bool keep_visibility = r.keep_visibility || depth_view;
     r.visibility.width = keep_visibility ? width : 0;
     r.visibility.height = keep_visibility ? height : 0;
@@ -520,6 +521,7 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     r.tile_buffers.resize(std::size_t(r.pool.size()));
 
     ShadingInputs in(soup, camera, lighting);
+    if (options.depth_range) in.set_depth_range(*options.depth_range);
     const Viewport viewport{float(width), float(height)};
     const ClipVolume volume{1.0f + 2.0f * kGuardBandPixels / viewport.width,
                             1.0f + 2.0f * kGuardBandPixels / viewport.height};

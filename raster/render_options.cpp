@@ -104,6 +104,11 @@ void check_options(const RenderOptions& o) {
     for (int i = 0; i < 3; ++i)
         if (!std::isfinite(o.background[i]) || !std::isfinite(o.wireframe_color[i]))
             throw Error("background and wireframe colours must be finite");
+    if (const std::optional<DepthRange>& r = o.depth_range;
+        r &&
+        !(std::isfinite(r->near) && std::isfinite(r->far) && r->near >= 0.0f && r->far > r->near))
+        throw Error("depth range " + std::to_string(r->near) + ".." + std::to_string(r->far) +
+                    " is not 0 <= near < far");
 }
 
 }  // namespace baryon::raster

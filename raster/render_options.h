@@ -13,7 +13,7 @@ namespace baryon::raster {
 // unlit: base colour times interpolated vertex colours.
 // Teaching views: barycentric shows (alpha, beta, gamma) as (R, G, B); normal shows the
 // world-space rendering normal as n * 0.5 + 0.5; depth shows linear view depth as grey,
-// white at the near plane and black at the far plane.
+// white at the nearest and black at the farthest visible depth (or RenderOptions::depth_range).
 enum class ShadingMode { flat, gouraud, phong, unlit, barycentric, normal, depth };
 
 // Every mode, in the order above.
@@ -48,6 +48,12 @@ std::uint64_t image_memory(int width, int height);
 // "1.5 GiB", "512 MiB", "300 bytes".
 std::string format_bytes(std::uint64_t bytes);
 
+// A range of view depths (distance from the eye along the viewing axis), near < far.
+struct DepthRange {
+    float near = 0.0f;
+    float far = 1.0f;
+};
+
 struct RenderOptions {
     int width = 800;
     int height = 600;
@@ -58,6 +64,10 @@ struct RenderOptions {
     // half a pixel of an edge of its own triangle, measured in screen space.
     bool wireframe = false;
     glm::vec3 wireframe_color{0.0f, 0.0f, 0.0f};
+    // The depth view's grey ramp, linear in view depth: white at near, black at far, clamped
+    // outside. Unset: the frame's nearest and farthest covered pixel, so the ramp spans what is
+    // seen (a large ground plane then sets the far end and flattens the contrast of the rest).
+    std::optional<DepthRange> depth_range;
     int threads = 0;  // <= 0: one per hardware thread; the image is the same for any count
     // Bytes the render may use; 0: default_memory_limit(). An image whose image_memory() is
     // larger is refused before anything is allocated.
@@ -65,7 +75,8 @@ struct RenderOptions {
 };
 
 // Throws baryon::Error for sizes outside 1..kMaxImageDimension, an image that needs more than
-// the memory limit, or a non-finite background.
+// the memory limit, a non-finite background, or a depth range that is not 0 <= near < far.
+// Everything finite.
 void check_options(const RenderOptions& options);
 
 }  // namespace baryon::raster

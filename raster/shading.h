@@ -43,9 +43,14 @@ struct ShadingInputs {
     float depth_near = 0.1f, depth_far = 100.0f;
 
     ShadingInputs() = default;
-    // The depth range starts as the camera's near..far; renderers narrow it to the depths
-    // that are actually visible, so that the grey ramp spans the picture.
+    // The depth range starts as the camera's near..far; renderers set it to the options'
+    // depth_range, or narrow it to the depths that are actually visible, so that the grey ramp
+    // spans the picture.
     ShadingInputs(const TriangleSoup& soup, const Camera& camera, const Lighting& lighting);
+    void set_depth_range(const DepthRange& range) {
+        depth_near = range.near;
+        depth_far = range.far;
+    }
 
     const Material& material(std::uint32_t t) const {
         return single_material ? materials[0] : materials[soup->material_ids[t]];

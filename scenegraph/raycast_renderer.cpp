@@ -109,7 +109,9 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
 
     // Pass 2: shade each pixel with the rasterizer's shading code.
     raster::ShadingInputs in(soup, camera, lighting);
-    if (options.shading == raster::ShadingMode::depth)
+    if (options.depth_range)
+        in.set_depth_range(*options.depth_range);
+    else if (options.shading == raster::ShadingMode::depth)
         raster::visible_depth_range(vis, camera, in.depth_near, in.depth_far);
     const float half_w = 0.5f * float(width), half_h = 0.5f * float(height);
     raster::dispatch(options.shading, [&](auto mode) {

@@ -9,6 +9,12 @@ target_compile_definitions(baryon_tests PRIVATE
   BARYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BARYON_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(baryon_tests baryon)
+# The examples' command lines are tested like the CLI's (tests/test_examples.cpp).
+if(BARYON_BUILD_EXAMPLES)
+  target_compile_definitions(baryon_tests PRIVATE
+    BARYON_EXAMPLE_DIR="$<TARGET_FILE_DIR:example_shading>")
+  add_dependencies(baryon_tests example_robot_arm example_instancing example_shading)
+endif()
 doctest_discover_tests(baryon_tests)
 
 # Smoke tests: every example runs and writes its pictures.

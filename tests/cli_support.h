@@ -42,14 +42,18 @@ struct Run {
     std::string err;
 };
 
-// Runs `baryon ARGS` through the shell.
-inline Run run_baryon(const std::string& args) {
+// Runs `PROGRAM ARGS` through the shell.
+inline Run run_program(const std::string& program, const std::string& args) {
     const fs::path out = scratch("stdout.txt");
     const fs::path err = scratch("stderr.txt");
-    const std::string command =
-        std::string(BARYON_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const std::string command = program + " " + args + " >" + out.string() + " 2>" + err.string();
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, read_text(out), read_text(err)};
+}
+
+// Runs `baryon ARGS` through the shell.
+inline Run run_baryon(const std::string& args) {
+    return run_program(BARYON_EXE, args);
 }
 
 }  // namespace baryon::test

@@ -133,6 +133,14 @@ TEST_CASE("golden: the teaching views") {
     check_golden("teach_compare_shading", raster::compose_panels(panels, labels, 3));
 }
 
+TEST_CASE("golden: the depth view with a chosen range") {
+    // teach_depth's view with a range chosen around the arm and the tori, so that the ground
+    // plane's far end no longer flattens their greys.
+    raster::RenderOptions ranged = options(ShadingMode::depth);
+    ranged.depth_range = raster::DepthRange{6.0f, 13.0f};
+    check_golden("teach_depth_range", render(default_scene(), ranged));
+}
+
 TEST_CASE("a golden comparison fails for a perturbed image") {
     // The check itself must be able to fail: a render with one mode swapped is not its golden.
     const GoldenScene coarse = sphere(12, 6);
