@@ -34,6 +34,8 @@ built-in robot arm scene. Colours are linear components in 0..1.
   --background R,G,B      background colour (default: 0.08,0.09,0.11, or the scene file's)
   --wireframe             draw triangle edges over any mode, about one pixel wide
   --wireframe-color R,G,B colour of the wireframe (default: 0,0,0)
+  --zoom N                magnify the finished image N times (1..64), each pixel an N x N
+                          block, so single pixels and the edge rules show on a slide
   --compare-shading M,M.. render the same view in each listed mode, side by side in one
                           labelled image (each panel --size)
   --reference GOLDEN.png  compare the render with GOLDEN.png; when they differ, write the
@@ -71,6 +73,7 @@ struct RenderRequest {
     double crosscheck_threshold = 0.999;
     bool help = false;
     bool stats = false;
+    int zoom = 1;
 };
 
 // --depth-range NEAR,FAR: two finite view depths, 0 <= NEAR < FAR.
@@ -99,6 +102,9 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
         } else if (flag == "--wireframe") {
             args.no_value(flag);
             r.options.wireframe = true;
+        } else if (flag == "--zoom") {
+            r.zoom = parse_int(flag, args.value(flag));
+            if (r.zoom < 1 || r.zoom > 64) throw UsageError("--zoom must be between 1 and 64");
         } else if (flag == "--depth-range") {
             r.options.depth_range = parse_depth_range(flag, args.value(flag));
         } else if (flag == "--wireframe-color") {
@@ -192,6 +198,11 @@ int check_reference(const raster::Image& image, const std::filesystem::path& gol
     return 1;
 }
 
+// The image as written: magnified by --zoom.
+raster::Image zoomed(raster::Image image, int zoom) {
+    return zoom > 1 ? raster::magnify(image, zoom) : image;
+}
+
 // --crosscheck: both renderers, then the per-pixel comparison; the disagreement image is the
 // output.
 int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const RenderRequest& r,
@@ -206,7 +217,7 @@ int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const Ren
     scene::render_raycast(rays, p.flat, p.camera, p.lighting, p.options, ray_image, ray_visibility);
     const raster::Crosscheck c =
         raster::crosscheck(renderer.visibility(), ray_visibility, p.flat.soup, p.camera);
-    output.commit(c.disagreement);
+    output.commit(zoomed(c.disagreement, r.zoom));
     const bool pass = c.agreement >= r.crosscheck_threshold;
     std::printf(
         "crosscheck: %zu covered pixels; same triangle %.4f%% (%zu), same object %.4f%% (%zu); "
@@ -249,6 +260,18 @@ int render_command(const std::vector<std::string>& argv) {
                          " exceed the image limit of " +
                          std::to_string(raster::kMaxImageDimension) + " pixels");
 
+    // --zoom: the magnified image must fit the image limit and, beside the render, the memory.
+    const std::int64_t panels = std::max<std::int64_t>(1, std::int64_t(r.compare_shading.size()));
+    if (r.zoom > 1 &&
+        (std::int64_t(options.width) * panels * r.zoom > raster::kMaxImageDimension ||
+         std::int64_t(options.height) * r.zoom > raster::kMaxImageDimension ||
+         raster::image_memory(int(options.width * panels), options.height) * (1 + r.zoom * r.zoom) >
+             options.memory_limit))
+        throw UsageError("--zoom " + std::to_string(r.zoom) +
+                         ": the magnified image is larger "
+                         "than the image limit of " +
+                         std::to_string(raster::kMaxImageDimension) +
+                         " pixels a side or than the memory limit (--memory-limit)");
     raster::Renderer renderer(options.threads);
     // The frame's visibility buffer is only read by the cross-check.
     renderer.set_keep_visibility(r.crosscheck);
@@ -279,6 +302,7 @@ int render_command(const std::vector<std::string>& argv) {
     }
     using Clock = std::chrono::steady_clock;
     const auto png_start = Clock::now();
+    if (r.zoom > 1) image = raster::magnify(image, r.zoom);
     output.commit(image);
     if (r.stats) {
         const raster::FrameStats& f = renderer.stats();

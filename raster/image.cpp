@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -43,6 +44,22 @@ void choose_png_settings() {
 }
 
 }  // namespace
+
+Image magnify(const Image& image, int factor) {
+    if (factor < 1 || std::int64_t(image.width) * factor > kMaxImageDimension ||
+        std::int64_t(image.height) * factor > kMaxImageDimension)
+        throw Error("magnify: " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                    " by " + std::to_string(factor) + " is outside 1x1 .. " +
+                    std::to_string(kMaxImageDimension) + "x" + std::to_string(kMaxImageDimension));
+    Image out(image.width * factor, image.height * factor);
+    for (int y = 0; y < out.height; ++y) {
+        std::uint8_t* row = out.at(0, y);
+        for (int x = 0; x < image.width; ++x)
+            for (int i = 0; i < factor; ++i)
+                std::copy_n(image.at(x, y / factor), 3, row + (std::size_t(x) * factor + i) * 3);
+    }
+    return out;
+}
 
 std::vector<std::uint8_t> encode_png(const Image& image) {
     choose_png_settings();

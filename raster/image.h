@@ -37,6 +37,11 @@ inline std::uint8_t to_byte(float v) {
     return static_cast<std::uint8_t>(v * 255.0f + 0.5f);
 }
 
+// The image `factor` times as wide and as tall, each pixel a factor x factor block (nearest
+// neighbour, no smoothing): single pixels become visible on a slide. Throws baryon::Error for a
+// factor below 1 or a result larger than kMaxImageDimension.
+Image magnify(const Image& image, int factor);
+
 // Encodes the image as PNG into memory.
 std::vector<std::uint8_t> encode_png(const Image& image);
 
