@@ -86,6 +86,17 @@ int baryon::fuzz::rasterizer_input(const std::uint8_t* data, std::size_t size) {
         if (t != baryon::raster::kNoTriangle && t >= soup.triangle_count()) std::abort();
     float near_depth = 0.0f, far_depth = 0.0f;
     baryon::raster::visible_depth_range(vis, camera, near_depth, far_depth);
+    // Then a chosen depth range (read last, so that earlier inputs keep their meaning): any two
+    // floats, refused by check_options() unless 0 <= near < far.
+    if (in.boolean()) {
+        baryon::raster::RenderOptions ranged = options;
+        ranged.depth_range = baryon::raster::DepthRange{any_float(in), any_float(in)};
+        try {
+            renderer.render(soup, camera, lighting, ranged, image);
+        } catch (const baryon::Error&) {
+            return 0;
+        }
+    }
     return 0;
 }
 
