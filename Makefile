@@ -37,7 +37,7 @@ ARM_VIEW := --size 640x480 --eye 4.5,4,10 --target -0.6,1.6,-0.2
 save = > $(1).tmp && mv $(1).tmp $(1)
 EDGE := $(SCENES)/shared_edge.obj --size 16x16 --orthographic --eye 8,8,5 --target 8,8,0 --zoom 24
 
-lecture-gallery:
+lecture-gallery: build
 	@mkdir -p $(LECTURE)
 # 1. Scene graphs and instancing
 	$(BUILD)/example_instancing $(LECTURE)/instancing.png --size 960x540 --eye 13,17,29 --target 0,0,0 \
