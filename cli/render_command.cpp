@@ -29,6 +29,10 @@ built-in robot arm scene. Colours are linear components in 0..1.
                           or a teaching view: barycentric (alpha, beta, gamma as R, G, B),
                           normal (world-space rendering normal as RGB), depth (linear depth as
                           grey, near = white)
+  --depth-range NEAR,FAR  the depth view's grey ramp, linear in view depth (distance from the
+                          eye along the viewing axis): white at NEAR, black at FAR, clamped
+                          outside; 0 <= NEAR < FAR (default: the nearest and farthest visible
+                          depth)
   --background R,G,B      background colour (default: 0.08,0.09,0.11, or the scene file's)
   --wireframe             draw triangle edges over any mode, about one pixel wide
   --wireframe-color R,G,B colour of the wireframe (default: 0,0,0)
@@ -42,6 +46,8 @@ built-in robot arm scene. Colours are linear components in 0..1.
                           --stats and --memory-limit flags can be compared; each panel is
                           the command line with --FLAG VALUE in place of the flag's own uses
   --compare-shading M,M.. short for --compare shading=M,M,..; panels labelled with the mode only
+  --zoom N                magnify the finished image N times (1..64), each pixel an N x N
+                          block, so single pixels and the edge rules show on a slide
   --reference GOLDEN.png  compare the render with GOLDEN.png; when they differ, write the
                           difference image beside the output (OUT.diff.png) and exit 1
   --reference-threshold T largest channel difference (0..1) a pixel may have and still match
@@ -83,7 +89,20 @@ struct RenderRequest {
     double crosscheck_threshold = 0.999;
     bool help = false;
     bool stats = false;
+    int zoom = 1;
 };
+
+// --depth-range NEAR,FAR: two finite view depths, 0 <= NEAR < FAR.
+raster::DepthRange parse_depth_range(const std::string& flag, const std::string& text) {
+    const std::size_t comma = text.find(',');
+    if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
+        throw UsageError(flag + ": expected NEAR,FAR, got '" + text + "'");
+    const raster::DepthRange range{parse_float(flag, text.substr(0, comma)),
+                                   parse_float(flag, text.substr(comma + 1))};
+    if (range.near < 0.0f || !(range.far > range.near))
+        throw UsageError(flag + ": " + text + " is not 0 <= NEAR < FAR");
+    return range;
+}
 
 // Takes `flag` (and its value) from `args` into `r`; true when it is a scene flag (or the scene).
 bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r);
@@ -93,7 +112,8 @@ bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r);
 const char* const kViewFlags[] = {"--camera",       "--size",      "--eye",     "--target",
                                   "--up",           "--fov",       "--near",    "--far",
                                   "--orthographic", "--light",     "--ambient", "--color",
-                                  "--specular",     "--shininess", "--shading", "--background"};
+                                  "--specular",     "--shininess", "--shading", "--background",
+                                  "--perspective"};
 
 bool is_view_flag(const std::string& flag) {
     for (const char* view : kViewFlags)
@@ -135,6 +155,11 @@ bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r) {
         r.options.wireframe = true;
     } else if (flag == "--wireframe-color") {
         r.options.wireframe_color = parse_vec3(flag, args.value(flag));
+    } else if (flag == "--zoom") {
+        r.zoom = parse_int(flag, args.value(flag));
+        if (r.zoom < 1 || r.zoom > 64) throw UsageError("--zoom must be between 1 and 64");
+    } else if (flag == "--depth-range") {
+        r.options.depth_range = parse_depth_range(flag, args.value(flag));
     } else if (flag == "--compare" || flag == "--compare-shading") {
         const std::string value = args.value(flag);
         if (r.compare) throw UsageError(flag + ": give one --compare or --compare-shading");
@@ -213,6 +238,22 @@ int check_reference(const raster::Image& image, const std::filesystem::path& gol
     return 1;
 }
 
+// The image as written: magnified by --zoom, which must keep it within the image limit and,
+// beside the image it magnifies, within the memory limit.
+raster::Image zoomed(raster::Image image, int zoom, std::uint64_t memory_limit) {
+    if (zoom <= 1) return image;
+    const std::int64_t w = std::int64_t(image.width) * zoom, h = std::int64_t(image.height) * zoom;
+    if (w > raster::kMaxImageDimension || h > raster::kMaxImageDimension ||
+        raster::image_memory(image.width, image.height) * std::uint64_t(1 + zoom * zoom) >
+            raster::resolve_memory_limit(memory_limit))
+        throw UsageError("--zoom " + std::to_string(zoom) + ": the magnified image (" +
+                         std::to_string(w) + "x" + std::to_string(h) +
+                         ") is larger than the image limit of " +
+                         std::to_string(raster::kMaxImageDimension) +
+                         " pixels a side or than the memory limit (--memory-limit)");
+    return raster::magnify(image, zoom);
+}
+
 // --crosscheck: both renderers, then the per-pixel comparison; the disagreement image is the
 // output.
 int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const RenderRequest& r,
@@ -227,7 +268,7 @@ int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const Ren
     scene::render_raycast(rays, p.flat, p.camera, p.lighting, p.options, ray_image, ray_visibility);
     const raster::Crosscheck c =
         raster::crosscheck(renderer.visibility(), ray_visibility, p.flat.soup, p.camera);
-    output.commit(c.disagreement);
+    output.commit(zoomed(c.disagreement, r.zoom, p.options.memory_limit));
     const bool pass = c.agreement >= r.crosscheck_threshold;
     std::printf(
         "crosscheck: %zu covered pixels; same triangle %.4f%% (%zu), same object %.4f%% (%zu); "
@@ -288,7 +329,8 @@ std::vector<std::string> comparable_flags() {
                                        "--threads",
                                        "--stats",
                                        "--memory-limit",
-                                       "--size"};
+                                       "--size",
+                                       "--zoom"};
     std::vector<std::string> flags;
     for (const std::string& flag : flags_in_help(render_help()))
         if (flag.rfind("--", 0) == 0 &&
@@ -396,6 +438,7 @@ int render_command(const std::vector<std::string>& argv) {
     }
     using Clock = std::chrono::steady_clock;
     const auto png_start = Clock::now();
+    image = zoomed(std::move(image), r.zoom, p->options.memory_limit);
     output.commit(image);
     if (r.stats) {
         const raster::FrameStats& f = renderers->raster.stats();

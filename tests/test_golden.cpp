@@ -166,6 +166,14 @@ TEST_CASE("golden: an ellipsoid's normals left in model space (normal-transform 
     check_golden("teach_normal_transform_none", ellipsoid_panels({scene::NormalTransform::none}));
 }
 
+TEST_CASE("golden: the depth view with a chosen range") {
+    // teach_depth's view with a range chosen around the arm and the tori, so that the ground
+    // plane's far end no longer flattens their greys.
+    raster::RenderOptions ranged = options(ShadingMode::depth);
+    ranged.depth_range = raster::DepthRange{6.0f, 13.0f};
+    check_golden("teach_depth_range", render(default_scene(), ranged));
+}
+
 TEST_CASE("a golden comparison fails for a perturbed image") {
     // The check itself must be able to fail: a render with one mode swapped is not its golden.
     const GoldenScene coarse = sphere(12, 6);
