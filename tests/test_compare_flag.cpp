@@ -137,7 +137,7 @@ TEST_CASE("--compare: an unknown flag or a bad value exits 2 naming what is allo
         CHECK(r.err.find(says) != std::string::npos);
         CHECK_FALSE(std::filesystem::exists(out));
     };
-    fails("--compare colour=1,2", "these can: shading, background");
+    fails("--compare colour=1,2", "these can: shading, depth-range, background");
     fails("--compare colour=1,2", "normal-transform");
     fails("--compare output=a.png,b.png", "is not a flag that can be compared");
     fails("--compare size=10x10,20x20", "is not a flag that can be compared");

@@ -160,14 +160,16 @@ TEST_CASE(
         const std::optional<Hit> brute = raycast_brute_force(s, ray, kAll[i]);
         REQUIRE(brute);
         CHECK(brute->shading_normal == hits[i]->shading_normal);
-        // The blended model normal moved by the chosen matrix.
+        // The vertex normals moved by the chosen matrix and renormalised, as flatten() writes
+        // them, then blended as the rasterizer blends them.
         const Mesh& mesh = s.meshes[hits[i]->mesh];
         const glm::uvec3 t = mesh.triangles[hits[i]->triangle];
         const glm::vec3 b = hits[i]->barycentric;
-        const glm::vec3 model =
-            b.x * mesh.normals[t.x] + b.y * mesh.normals[t.y] + b.z * mesh.normals[t.z];
         const Transform world(s.nodes[0].local.parent_from_local());
-        const glm::vec3 expected = glm::normalize(rendering_normal_matrix(world, kAll[i]) * model);
+        const glm::mat3 n = rendering_normal_matrix(world, kAll[i]);
+        const glm::vec3 expected = glm::normalize(b.x * glm::normalize(n * mesh.normals[t.x]) +
+                                                  b.y * glm::normalize(n * mesh.normals[t.y]) +
+                                                  b.z * glm::normalize(n * mesh.normals[t.z]));
         CHECK(glm::dot(hits[i]->shading_normal, expected) == doctest::Approx(1.0f).epsilon(1e-6));
     }
     for (int i = 1; i < 3; ++i) {
