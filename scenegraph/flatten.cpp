@@ -87,12 +87,9 @@ void append_instance(const Mesh& mesh, std::uint32_t material,
     const glm::mat3 normal_matrix = rendering_normal_matrix(world, how);
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
         soup.positions.push_back(world.point(mesh.positions[i]));
-        const glm::vec3 n = normal_matrix * normals[i];
-        const float length = glm::length(n);
         // A singular M_L can collapse a normal; its triangles have no area and are never drawn,
         // but the soup still gets a unit vector rather than a NaN.
-        soup.normals.push_back(length > 0.0f && std::isfinite(length) ? n / length
-                                                                      : glm::vec3(0, 0, 1));
+        soup.normals.push_back(unit_normal(normal_matrix * normals[i]).value_or(glm::vec3(0, 0, 1)));
         if (with_colors)
             soup.colors.push_back(mesh.colors.empty() ? glm::vec3(1.0f) : mesh.colors[i]);
     }

@@ -2,10 +2,21 @@
 
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <limits>
 
 #include "raster/error.h"
 
 namespace baryon::scene {
+
+std::optional<glm::vec3> unit_normal(const glm::vec3& n) {
+    const float squared = glm::dot(n, n);
+    if (!(squared > 0.0f) || !std::isfinite(squared)) return std::nullopt;
+    if (std::fabs(squared - 1.0f) <= 8.0f * std::numeric_limits<float>::epsilon()) return n;
+    const glm::vec3 unit = n / std::sqrt(squared);
+    if (!std::isfinite(unit.x) || !std::isfinite(unit.y) || !std::isfinite(unit.z))
+        return std::nullopt;
+    return unit;
+}
 
 std::vector<glm::vec3> area_weighted_normals(const Mesh& mesh) {
     std::vector<glm::vec3> normals(mesh.positions.size(), glm::vec3(0.0f));

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <glm/vec3.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,13 @@ struct Mesh {
     std::size_t vertex_count() const { return positions.size(); }
     std::size_t triangle_count() const { return triangles.size(); }
 };
+
+// A rendering normal made unit length: n / |n|, or n itself when it already is unit to float
+// precision (|n|^2 within 8 float epsilons of 1). Dividing a unit float vector by its computed
+// length moves about a third of them by a last bit, so renormalising twice would not give what
+// renormalising once gave; this is idempotent, so a normal written out by `baryon flatten` and
+// read back stays the same float. Empty for a zero or non-finite n.
+std::optional<glm::vec3> unit_normal(const glm::vec3& n);
 
 // Area-weighted vertex normals: each triangle adds its unnormalised geometric normal
 // (p2-p1)x(p3-p1), whose length is twice its area, to its three vertices. A vertex that only

@@ -47,7 +47,7 @@ glm::vec3 unit_or(const glm::vec3& v, const glm::vec3& fallback) {
 // A rendering normal in world space, as flatten() writes it: by the chosen normal transform
 // (M_L^-T unless asked otherwise), renormalised.
 glm::vec3 world_vertex_normal(const glm::mat3& normal_matrix, const glm::vec3& n) {
-    return unit_or(normal_matrix * n, glm::vec3(0, 0, 1));
+    return unit_normal(normal_matrix * n).value_or(glm::vec3(0, 0, 1));
 }
 
 HitSteps hit_steps(const Mesh& mesh, std::span<const glm::vec3> normals,

@@ -169,8 +169,7 @@ raster::Material material_of(const raster::TriangleSoup& soup, std::size_t t) {
 }
 
 // The soup of the scene and the soup of its world.obj read back: the same triangles in the same
-// order, corners at the same floats with the same colours and materials; normals to within
-// renormalising once more.
+// order, corners at the same floats with the same normals, colours and materials.
 void check_same_soup(const raster::TriangleSoup& a, const raster::TriangleSoup& b) {
     REQUIRE(a.triangles.size() == b.triangles.size());
     REQUIRE(b.colors.empty() == a.colors.empty());
@@ -179,7 +178,7 @@ void check_same_soup(const raster::TriangleSoup& a, const raster::TriangleSoup& 
             const std::uint32_t i = a.triangles[t][k], j = b.triangles[t][k];
             if (a.positions[i] != b.positions[j]) FAIL_CHECK("triangle " << t << " corner " << k);
             if (!a.colors.empty() && a.colors[i] != b.colors[j]) FAIL_CHECK("colour " << t);
-            if (glm::dot(a.normals[i], b.normals[j]) < 1.0f - 1e-6f) FAIL_CHECK("normal " << t);
+            if (a.normals[i] != b.normals[j]) FAIL_CHECK("normal " << t << " corner " << k);
             const raster::Material ma = material_of(a, t), mb = material_of(b, t);
             if (ma.base_color != mb.base_color || ma.specular != mb.specular ||
                 ma.shininess != mb.shininess || ma.unlit != mb.unlit)
@@ -191,23 +190,10 @@ void check_same_soup(const raster::TriangleSoup& a, const raster::TriangleSoup& 
 void check_same_pictures(const raster::TriangleSoup& scene_soup,
                          const raster::TriangleSoup& obj_soup, const raster::Camera& camera,
                          const raster::Lighting& lighting) {
-    for (const raster::ShadingMode mode :
-         {raster::ShadingMode::unlit, raster::ShadingMode::flat, raster::ShadingMode::depth,
-          raster::ShadingMode::barycentric}) {
+    for (const raster::ShadingMode mode : raster::kShadingModes) {
         CAPTURE(raster::to_string(mode));
         CHECK(draw(scene_soup, camera, lighting, mode).pixels ==
               draw(obj_soup, camera, lighting, mode).pixels);
-    }
-    // Phong and Gouraud light the rendering normals, which the OBJ reader and flatten() each
-    // normalise once more: float normalisation moves about a third of unit vectors by an ulp,
-    // so a colour that falls on a rounding boundary can come out one step apart.
-    for (const raster::ShadingMode mode :
-         {raster::ShadingMode::phong, raster::ShadingMode::gouraud}) {
-        CAPTURE(raster::to_string(mode));
-        const raster::ImageDifference d = raster::compare(
-            draw(scene_soup, camera, lighting, mode), draw(obj_soup, camera, lighting, mode), 0.0f);
-        CHECK(d.max_difference <= 1.0f / 255.0f + 1e-6f);
-        CHECK(d.bad_fraction <= 1e-3);
     }
 }
 

@@ -463,9 +463,8 @@ Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warn
         if (!finite(n))
             throw Error(where + ": normal " + std::to_string(i + 1) + at_line(path, "vn", i + 1) +
                         ": not finite");
-        const float length = glm::length(n);
-        if (length > 0.0f && finite(n / length)) {
-            unit_normals[i] = n / length;
+        if (const auto unit = unit_normal(n)) {
+            unit_normals[i] = *unit;
             normal_usable[i] = 1;
         }
     }
