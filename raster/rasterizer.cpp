@@ -208,8 +208,6 @@ struct Renderer::Impl {
     void rasterize_tile(std::size_t tile, std::size_t chunk_count, const glm::ivec4& rect,
                         TileBuffer& buffer) const;
     void store_visibility(const TileBuffer& buffer, const glm::ivec4& rect);
-    // Shades [x0, x1) x [y0, y1) from `ids`, the visible triangle of pixel (x0, y0), whose
-    // rows are `stride` apart.
     // One pixel of an unlit material's triangle t in a lit mode: as the unlit mode shades it.
     template <bool wireframe>
     void shade_unlit_pixel(const ShadingInputs& in, const RenderOptions& options, std::uint32_t t,
@@ -222,6 +220,8 @@ struct Renderer::Impl {
             color = overlay_wireframe(color, edges, q, half_w, half_h, options.wireframe_color);
         write_color(px, color);
     }
+    // Shades [x0, x1) x [y0, y1) from `ids`, the visible triangle of pixel (x0, y0), whose
+    // rows are `stride` apart.
     template <ShadingMode mode, bool wireframe>
     void shade_tile(const ShadingInputs& in, const RenderOptions& options, const std::uint32_t* ids,
                     std::size_t stride, const glm::ivec4& rect, Image& out) const;
@@ -371,6 +371,9 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     // Neighbouring pixels mostly show the same triangle: its edges and lit corners are kept.
     std::uint32_t current = kNoTriangle;
     bool current_unlit = false;  // the current triangle's material is unlit (lit modes only)
+    // Copied: pixel writes could alias `in` as far as the compiler knows, and the loop below
+    // then reloads a member each pixel where a local stays in a register.
+    const bool any_unlit = in.any_unlit;
     HomogeneousEdges edges{};
     glm::vec3 gathered[3];
     const glm::vec3* corners = gathered;
@@ -419,7 +422,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
             if constexpr (is_lit_mode(mode)) {
                 // Checked once per triangle (select() keeps it), and only when a material is
                 // unlit: scenes without one run the loop below as before.
-                if (in.any_unlit) {
+                if (any_unlit) {
                     select(t);
                     if (current_unlit) {
                         shade_unlit_pixel<wireframe>(in, options, t, edges, x, ndc_y, half_w,

@@ -270,8 +270,9 @@ class Loader {
     void read_mesh(const std::string& name, const Json& j, const Where& w);
     Mesh read_primitive(const std::string& shape, const Json& j, const Where& w) const;
     Mesh read_inline_mesh(const Json& j, const Where& w) const;
+    using Reader = glm::vec3 (Loader::*)(const Json&, const Where&) const;
     std::vector<glm::vec3> per_vertex(const Json& j, const Where& w, std::size_t vertices,
-                                      const char* what) const;
+                                      const char* what, Reader read) const;
     std::uint32_t material_named(const Json& j, const Where& w) const;
     Scene read_file_mesh(const Json& j, const Where& w);
     void read_nodes(const Json& j, const Where& w);
@@ -812,14 +813,14 @@ Mesh Loader::read_primitive(const std::string& shape, const Json& j, const Where
 
 // One triple per vertex ("normals", "colors"): as many as there are vertices, each checked.
 std::vector<glm::vec3> Loader::per_vertex(const Json& j, const Where& w, std::size_t vertices,
-                                          const char* what) const {
+                                          const char* what, Reader read) const {
     const Json& list = array(j, w, "an array of [x, y, z] triples, one per vertex");
     if (list.size() != vertices)
         fail(w, "expected " + std::to_string(vertices) + " " + what + " (one per vertex), got " +
                     std::to_string(list.size()));
     std::vector<glm::vec3> out;
     out.reserve(list.size());
-    for (std::size_t i = 0; i < list.size(); ++i) out.push_back(vec3(list[i], w.at(i)));
+    for (std::size_t i = 0; i < list.size(); ++i) out.push_back((this->*read)(list[i], w.at(i)));
     return out;
 }
 
@@ -859,7 +860,7 @@ Mesh Loader::read_inline_mesh(const Json& j, const Where& w) const {
         mesh.triangles.push_back(corners);
     }
     if (const Json* v = member(j, "normals")) {
-        mesh.normals = per_vertex(*v, w.key("normals"), n, "normals");
+        mesh.normals = per_vertex(*v, w.key("normals"), n, "normals", &Loader::vec3);
         for (std::size_t i = 0; i < n; ++i) {
             // In double, as an axis is: a tiny normal normalises instead of underflowing.
             const glm::dvec3 d(mesh.normals[i]);
@@ -868,15 +869,8 @@ Mesh Loader::read_inline_mesh(const Json& j, const Where& w) const {
             mesh.normals[i] = glm::vec3(d / length);
         }
     }
-    if (const Json* v = member(j, "colors")) {
-        const Where cw = w.key("colors");
-        mesh.colors = per_vertex(*v, cw, n, "colours");
-        for (std::size_t i = 0; i < n; ++i)
-            for (int c = 0; c < 3; ++c)
-                if (mesh.colors[i][c] < 0.0f)
-                    fail(cw.at(i).at(std::size_t(c)),
-                         "a colour component must be >= 0, got " + number_text(mesh.colors[i][c]));
-    }
+    if (const Json* v = member(j, "colors"))
+        mesh.colors = per_vertex(*v, w.key("colors"), n, "colours", &Loader::color);
     return mesh;
 }
 
