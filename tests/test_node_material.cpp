@@ -271,6 +271,29 @@ TEST_CASE("illum 0 in a .mtl file reads as an unlit material, other illum values
     CHECK(unlit.at("padded"));
 }
 
+TEST_CASE("a glTF material with KHR_materials_unlit is unlit, one without is lit") {
+    const TempDir dir;
+    const fs::path file = dir.write("unlit.gltf", R"({
+  "asset": {"version": "2.0"},
+  "extensionsUsed": ["KHR_materials_unlit"],
+  "buffers": [{"byteLength": 36,
+               "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+  "bufferViews": [{"buffer": 0, "byteLength": 36}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                 "min": [0, 0, 0], "max": [1, 1, 0]}],
+  "materials": [{"name": "flat", "extensions": {"KHR_materials_unlit": {}}}, {"name": "lit"}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0},
+                             {"attributes": {"POSITION": 0}, "material": 1}]}],
+  "nodes": [{"mesh": 0}],
+  "scenes": [{"nodes": [0]}]
+})");
+    const Scene s = load_scene(file);
+    std::map<std::string, bool> unlit;
+    for (const raster::Material& m : s.materials) unlit[m.name] = m.unlit;
+    CHECK(unlit.at("flat"));
+    CHECK_FALSE(unlit.at("lit"));
+}
+
 TEST_CASE("\"unlit\" in a JSON material must be true or false") {
     const TempDir dir;
     const fs::path file =

@@ -1030,6 +1030,8 @@ raster::Material convert_material(const tinygltf::Material& m, std::size_t i,
     for (int c = 0; c < 3; ++c)
         base[c] = to_float(pbr.baseColorFactor[c], at + ": baseColorFactor");
     material.base_color = clamp_unit(base);
+    // KHR_materials_unlit: base colour x vertex colour, no lighting, which is what unlit means.
+    material.unlit = m.extensions.count("KHR_materials_unlit") != 0;
     const float roughness =
         std::clamp(to_float(pbr.roughnessFactor, at + ": roughnessFactor"), 0.0f, 1.0f);
     to_float(pbr.metallicFactor, at + ": metallicFactor");  // checked, not used
