@@ -18,7 +18,11 @@ namespace {
 // A node's name as paths spell it: #ID when it has none (as path_string() prints it).
 std::string label(const Scene& scene, NodeId id) {
     const std::string& name = scene.nodes[id].name;
-    return name.empty() ? "#" + std::to_string(id) : name;
+    if (!name.empty()) return name;
+    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) about "#" + to_string(id).
+    std::string out = "#";
+    out += std::to_string(id);
+    return out;
 }
 
 // Which nodes the roots reach, and each reached node's parents among them: an iterative walk,
@@ -88,7 +92,10 @@ std::size_t edit_distance(const std::string& a_full, const std::string& b_full) 
 
 std::string node_text(const Scene& scene, NodeId id) {
     const auto path = find_path(scene, id);
-    return "'" + (path ? short_path_string(scene, path->path) : label(scene, id)) + "'";
+    std::string out = "'";
+    out += path ? short_path_string(scene, path->path) : label(scene, id);
+    out += '\'';
+    return out;
 }
 
 std::string closest_nodes(const Scene& scene, const Reach& r, const std::string& path) {
