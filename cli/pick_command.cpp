@@ -28,7 +28,8 @@ Casts one ray into SCENE (or the built-in scene) through the scene graph and rep
 nearest hit: the node path (names from the root), the mesh and triangle, the barycentric
 coordinates (alpha, beta, gamma) of the hit in that triangle, the ray parameter t and the
 distance in world units, the world position, the geometric normal and the interpolated
-shading normal (both unit, world space), or that nothing was hit.
+shading normal (both unit, world space; the shading normal moved as --normal-transform says,
+the geometric normal always the triangle's own), or that nothing was hit.
 
   --pixel X,Y             the ray through the centre of pixel (X, Y) of the image `render` would
                           make with the same flags (row 0 at the top), and only hits between the
@@ -44,7 +45,8 @@ shading normal (both unit, world space), or that nothing was hit.
                           instance's model space (M^-1 o, M_L^-1 d and its length), t (the same
                           in both spaces), the distance in model and in world units, the hit
                           triangle's corners in model and world space, its vertex normals in world
-                          space (by M_L^-T, renormalised), their blend alpha n1 + beta n2 +
+                          space (by M_L^-T unless --normal-transform says otherwise,
+                          renormalised), their blend alpha n1 + beta n2 +
                           gamma n3 and the blend normalised (the shading normal)
   --triangle PATH:INDEX   the lecture's TriangleIntersect for triangle INDEX of the mesh at node
                           path PATH (as pick prints it; PATH:MESH:INDEX, MESH a name or number,
@@ -479,7 +481,7 @@ int pick_command(const std::vector<std::string>& argv) {
             p.camera.projection == raster::Projection::orthographic ? "near plane" : "eye";
     }
     if (triangle) return print_triangle_test(p, *ray, *triangle, json);
-    const scene::RaycastScene rays(p.scene);
+    const scene::RaycastScene rays(p.scene, p.normal_transform);
     const std::optional<scene::Hit> hit = rays.raycast(*ray);
     const std::vector<scene::InstanceTrace> traced =
         trace ? rays.trace(*ray) : std::vector<scene::InstanceTrace>{};
