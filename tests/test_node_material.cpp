@@ -11,6 +11,7 @@
 
 #include "cli_support.h"
 #include "raster/error.h"
+#include "raster/image.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/json_scene.h"
@@ -306,4 +307,26 @@ TEST_CASE("\"unlit\" in a JSON material must be true or false") {
     CHECK_THROWS_WITH_AS(
         load_json_scene(unknown),
         doctest::Contains("bad_node.json: nodes[0].material: no material named \"gren\""), Error);
+}
+
+TEST_CASE("node materials and unlit materials survive baryon flatten: world.obj renders alike") {
+    const fs::path obj = test::scratch("helpers_world.obj");
+    const std::string scene = (kSource / "examples/scenes/unlit_helper.json").string();
+    REQUIRE(test::run_baryon("flatten " + scene + " -o " + obj.string()).code == 0);
+    const std::string mtl = test::read_text(fs::path(obj).replace_extension(".mtl"));
+    CHECK(mtl.find("newmtl x_axis") != std::string::npos);
+    CHECK(mtl.find("illum 0") != std::string::npos);
+    // The same camera for both (the OBJ has none of its own).
+    const std::string view =
+        " --eye 2.2,1.8,2.7 --target 0.5,0.6,0.4 --near 0.5 --far 20 --size 96x64 --shading ";
+    for (const char* mode : {"flat", "gouraud", "phong"}) {
+        CAPTURE(mode);
+        const fs::path a = test::scratch("helpers_direct.png"),
+                       b = test::scratch("helpers_obj.png");
+        REQUIRE(test::run_baryon("render " + scene + view + mode + " -o " + a.string()).code == 0);
+        REQUIRE(
+            test::run_baryon("render " + obj.string() + view + mode + " -o " + b.string()).code ==
+            0);
+        CHECK(raster::read_png(a).pixels == raster::read_png(b).pixels);
+    }
 }
