@@ -176,6 +176,22 @@ std::optional<int> parse_example_args(int argc, char** argv, std::string usage, 
     return std::nullopt;
 }
 
+// The same, for an example whose one argument of its own is the output file: `out` keeps the
+// default it has unless the command line names one.
+inline std::optional<int> parse_example_args(int argc, char** argv, std::string usage,
+                                             CommonFlags& flags, std::string& out) {
+    bool out_given = false;
+    return parse_example_args(
+        argc, argv, std::move(usage), flags,
+        [&](const std::string& arg, ArgCursor&) {
+            if (out_given || arg.empty() || arg[0] == '-') return false;
+            out = arg;
+            out_given = true;
+            return true;
+        },
+        [] {});
+}
+
 // The same, for an example without checks across its arguments.
 template <class Own>
 std::optional<int> parse_example_args(int argc, char** argv, std::string usage, CommonFlags& flags,

@@ -26,17 +26,10 @@ camera frames the spiral unless moved.
 int main(int argc, char** argv) {
     using namespace baryon;
     std::string out = "instancing.png";
-    bool out_given = false;
     example::CommonFlags flags;
     flags.width = 800;
     flags.height = 600;
-    if (const auto status = example::parse_example_args(
-            argc, argv, kUsage, flags, [&](const std::string& arg, example::ArgCursor&) {
-                if (out_given || arg.empty() || arg[0] == '-') return false;
-                out = arg;
-                out_given = true;
-                return true;
-            }))
+    if (const auto status = example::parse_example_args(argc, argv, kUsage, flags, out))
         return *status;
     // Interrupted while writing: no partial PNG is left behind.
     raster::remove_partial_outputs_on_signals();

@@ -30,16 +30,9 @@ panels. Writes OUT.png (default: shading.png); --size is the size of each panel.
 int main(int argc, char** argv) {
     using namespace baryon;
     std::string out = "shading.png";
-    bool out_given = false;
     example::CommonFlags flags;
     flags.width = flags.height = 240;
-    if (const auto status = example::parse_example_args(
-            argc, argv, kUsage, flags, [&](const std::string& arg, example::ArgCursor&) {
-                if (out_given || arg.empty() || arg[0] == '-') return false;
-                out = arg;
-                out_given = true;
-                return true;
-            }))
+    if (const auto status = example::parse_example_args(argc, argv, kUsage, flags, out))
         return *status;
     // Interrupted while writing: no partial PNG is left behind.
     raster::remove_partial_outputs_on_signals();

@@ -31,6 +31,13 @@ inline fs::path scratch(const std::string& name) {
     return p;
 }
 
+// Writes `content` to the fresh scratch path `name` and returns the path.
+inline fs::path write_file(const std::string& name, const std::string& content) {
+    const fs::path p = scratch(name);
+    std::ofstream(p) << content;
+    return p;
+}
+
 inline std::string read_text(const fs::path& p) {
     std::ifstream in(p);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -16,12 +16,6 @@ using namespace baryon::test;
 
 namespace {
 
-fs::path write_file(const std::string& name, const std::string& content) {
-    const fs::path p = scratch(name);
-    std::ofstream(p) << content;
-    return p;
-}
-
 const char* const kCube = R"(v 0 0 0
 v 1 0 0
 v 1 1 0

@@ -80,7 +80,7 @@ TEST_CASE("bad usage of an example exits 2, names what is wrong, and writes no f
             CHECK(fs::is_empty(dir));
         }
     }
-    for (const std::string& args : {"a.png b.png", "-x"}) {
+    for (const char* args : {"a.png b.png", "-x"}) {
         for (const char* example : {"example_instancing", "example_shading"}) {
             CAPTURE(std::string(example));
             CAPTURE(args);
@@ -89,7 +89,7 @@ TEST_CASE("bad usage of an example exits 2, names what is wrong, and writes no f
             CHECK(fs::is_empty(dir));
         }
     }
-    for (const std::string& args :
+    for (const char* args :
          {"10 20", "10 20 30 40", "10 abc 30", "--sequence 0", "--sequence 2.5", "--sequence 10001",
           "--sequence 3 10 20 30", "-o", "-o ''", "--output"}) {
         CAPTURE(args);

@@ -24,12 +24,6 @@ using namespace baryon::test;
 
 namespace {
 
-fs::path write_file(const std::string& name, const std::string& content) {
-    const fs::path p = scratch(name);
-    std::ofstream(p) << content;
-    return p;
-}
-
 // One triangle, (0,0,0), (4,0,0), (0,4,0), facing +z, under a node `transform` (JSON members).
 fs::path triangle_scene(const std::string& name, const std::string& transform) {
     write_file("tri.obj", "v 0 0 0\nv 4 0 0\nv 0 4 0\nvn 0 0 1\nf 1//1 2//1 3//1\n");

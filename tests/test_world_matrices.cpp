@@ -51,12 +51,6 @@ Scene lecture_scene() {
     return s;
 }
 
-fs::path write_file(const std::string& name, const std::string& content) {
-    const fs::path p = scratch(name);
-    std::ofstream(p) << content;
-    return p;
-}
-
 }  // namespace
 
 TEST_CASE("world matrices are the lecture's: M = T(1,1) S(1,2), its inverse, its normal matrix") {
