@@ -49,12 +49,14 @@ endif()
 
 add_library(baryon_raster STATIC
   raster/camera.cpp
+  raster/caption.cpp
   raster/clip.cpp
   raster/compare.cpp
   raster/crosscheck.cpp
   raster/image.cpp
   raster/lighting.cpp
   raster/memory.cpp
+  raster/overlay.cpp
   raster/panels.cpp
   raster/parallel.cpp
   raster/rasterizer.cpp
@@ -63,6 +65,7 @@ add_library(baryon_raster STATIC
   raster/shade_run.cpp
   raster/tile_raster.cpp
   raster/shading.cpp
+  raster/text.cpp
   raster/triangle_soup.cpp
 )
 add_library(baryon::raster ALIAS baryon_raster)
@@ -81,6 +84,7 @@ add_library(baryon_scenegraph STATIC
   scenegraph/io/obj.cpp
   scenegraph/mesh.cpp
   scenegraph/outline.cpp
+  scenegraph/overlays.cpp
   scenegraph/primitives.cpp
   scenegraph/raycast.cpp
   scenegraph/raycast_renderer.cpp

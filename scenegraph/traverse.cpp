@@ -110,6 +110,7 @@ SceneCounts count(const Scene& scene, const Analysis& a) {
     for (const NodeId id : a.topological) {
         // Every path to a parent, extended by this node: `lengths` sums their lengths.
         lengths[id] = add(lengths[id], paths[id]);
+        c.node_paths = add(c.node_paths, paths[id]);
         const Node& node = scene.nodes[id];
         c.depth = std::max(c.depth, depth[id]);
         for (const NodeId child : node.children) {
@@ -227,6 +228,46 @@ void for_each_instance(
             if (top.next_child < node.children.size()) {
                 const NodeId child = node.children[top.next_child++];
                 if (!analysis.has_mesh[child]) continue;
+                const glm::mat4 world = top.world;  // `top` may move when the stack grows
+                enter(child, world);
+            } else {
+                path.pop_back();
+                stack.pop_back();
+            }
+        }
+    }
+}
+
+void for_each_node(const Scene& scene,
+                   const std::function<void(const std::vector<NodeId>&, const glm::mat4&)>& visit,
+                   std::uint64_t max_paths) {
+    const Analysis analysis = analyse(scene);
+    const SceneCounts counts = count(scene, analysis);
+    if (counts.node_paths > max_paths)
+        throw Error("scene: it has " + count_text(counts.node_paths) +
+                    " paths from a root to a node, more than the " + count_text(max_paths) +
+                    " that can be drawn");
+    struct Frame {
+        NodeId node;
+        std::size_t next_child;
+        glm::mat4 world;
+    };
+    std::vector<Frame> stack;
+    std::vector<NodeId> path;
+    const auto enter = [&](NodeId id, const glm::mat4& parent_world) {
+        const glm::mat4 world = parent_world * scene.nodes[id].local.parent_from_local();
+        path.push_back(id);
+        visit(path, world);
+        stack.push_back(Frame{id, 0, world});
+    };
+    // The analysis found no cycle and no index out of range among the reachable nodes.
+    for (const NodeId root : scene.roots) {
+        enter(root, glm::mat4(1.0f));
+        while (!stack.empty()) {
+            Frame& top = stack.back();
+            const Node& node = scene.nodes[top.node];
+            if (top.next_child < node.children.size()) {
+                const NodeId child = node.children[top.next_child++];
                 const glm::mat4 world = top.world;  // `top` may move when the stack grows
                 enter(child, world);
             } else {

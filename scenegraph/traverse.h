@@ -31,6 +31,7 @@ struct SceneCounts {
     std::uint64_t triangles = 0;  // what flatten() writes
     std::uint64_t vertices = 0;
     std::uint64_t path_nodes = 0;   // the summed length of the instances' paths
+    std::uint64_t node_paths = 0;   // paths from a root to any node, meshes or not
     std::size_t nodes_reached = 0;  // distinct nodes reachable from the roots
     std::size_t depth = 0;          // nodes on the longest path from a root
 };
@@ -62,5 +63,14 @@ void for_each_instance(const Scene& scene,
                        const std::function<void(const std::vector<NodeId>& path, MeshId mesh,
                                                 const Transform& world)>& visit,
                        std::uint64_t memory_limit = 0);
+
+// visit(path, world_from_node) once per path from a root to every node, meshes or not (frames
+// and names are drawn for nodes without meshes too), depth first with parents before children.
+// Throws baryon::Error as count_instances() does, and when there are more than `max_paths`
+// such paths (counted before walking, so a graph of shared subtrees is refused at once).
+void for_each_node(
+    const Scene& scene,
+    const std::function<void(const std::vector<NodeId>& path, const glm::mat4& world)>& visit,
+    std::uint64_t max_paths);
 
 }  // namespace baryon::scene

@@ -11,12 +11,16 @@
 #include <vector>
 
 #include "golden_scenes.h"
+#include "raster/caption.h"
 #include "raster/compare.h"
+#include "raster/overlay.h"
 #include "raster/panels.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"
+#include "scenegraph/overlays.h"
 #include "scenegraph/primitives.h"
+#include "scenegraph/raycast.h"
 
 using namespace baryon;
 using raster::ShadingMode;
@@ -144,4 +148,74 @@ TEST_CASE("a golden comparison fails for a perturbed image") {
     CHECK(raster::within(raster::compare(phong, nudged, kTolerance.threshold), kTolerance));
     for (int i = 0; i < 200; ++i) nudged.at(i, 96)[1] ^= 0x40;
     CHECK_FALSE(raster::within(raster::compare(phong, nudged, kTolerance.threshold), kTolerance));
+}
+
+// Overlays and text over the same scenes: drawn after shading, with the visibility buffer the
+// render kept for the depth test.
+namespace {
+
+const raster::Font& test_font() {
+    static const raster::Font font = raster::Font::load(raster::find_font(std::nullopt));
+    return font;
+}
+
+raster::Image render_overlaid(const GoldenScene& g, const raster::RenderOptions& o,
+                              const raster::Overlay& overlay, bool on_top) {
+    raster::Renderer renderer(o.threads);
+    renderer.set_keep_visibility(true);
+    raster::Image image;
+    renderer.render(g.soup, g.camera, g.lighting, o, image);
+    raster::OverlayStyle style;
+    style.on_top = on_top;
+    style.text.pixel_height = raster::default_text_height(o.height);
+    raster::draw_overlay(image, renderer.visibility(), g.camera, overlay, style, &test_font());
+    return image;
+}
+
+}  // namespace
+
+TEST_CASE("golden: vertex and face normals over a coarse sphere") {
+    const GoldenScene coarse = sphere(12, 6);
+    raster::Overlay overlay = scene::vertex_normals(coarse.soup, 0.35f);
+    overlay.append(scene::face_normals(coarse.soup, 0.25f));
+    check_golden("overlay_normals",
+                 render_overlaid(coarse, options(ShadingMode::flat), overlay, false));
+}
+
+TEST_CASE("golden: the robot arm's joint frames, drawn on top") {
+    const GoldenScene world = default_scene();
+    std::vector<scene::NodeId> joints;
+    for (const char* name : {"robot", "base", "lower_arm", "upper_arm", "hand"})
+        joints.push_back(*world.graph.find(name));
+    check_golden("overlay_axes",
+                 render_overlaid(world, options(ShadingMode::phong),
+                                 scene::node_axes(world.graph, joints, 0.9f), true));
+}
+
+TEST_CASE("golden: a picked ray with its hit point and both normals") {
+    // On the coarse sphere, flat shaded: the geometric normal (magenta) of the facet the ray hits
+    // and the interpolated shading normal (cyan) at the hit differ visibly.
+    const GoldenScene coarse = sphere(12, 6);
+    const scene::RaycastScene caster(coarse.graph);
+    scene::Ray ray;
+    ray.origin = {-0.3f, 0.75f, 2.0f};
+    ray.direction = {-0.42f, -0.28f, -1.55f};
+    const scene::RayOverlay r = scene::ray_overlay(caster, ray, raster::bounds(coarse.soup), 0.5f);
+    REQUIRE(r.hit);
+    check_golden("overlay_ray",
+                 render_overlaid(coarse, options(ShadingMode::flat), r.overlay, false));
+}
+
+TEST_CASE("golden: node names at their origins, and a caption") {
+    // The boxes' names sit at their centres, inside them: drawn on top.
+    const GoldenScene boxes = near_plane_crossing();
+    check_golden("overlay_labels", render_overlaid(boxes, options(ShadingMode::phong),
+                                                   scene::node_labels(boxes.graph), true));
+    raster::CaptionStyle style;
+    style.text.pixel_height = raster::default_text_height(192);
+    const GoldenScene coarse = sphere(12, 6);
+    check_golden("caption",
+                 raster::add_caption(render(coarse, options(ShadingMode::gouraud)),
+                                     "Gouraud: lit at the vertices, colours interpolated",
+                                     test_font(), style));
 }

@@ -1,0 +1,212 @@
+#include "scenegraph/overlays.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <unordered_set>
+
+#include "scenegraph/traverse.h"
+
+namespace baryon::scene {
+
+namespace {
+
+bool finite(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+bool finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
+// A segment of `length` from `from` along the direction of `v`; nothing when v has no direction.
+void add_normal(raster::Overlay& out, const glm::vec3& from, const glm::vec3& v, float length,
+                const glm::vec3& color, bool arrow = false) {
+    const float n = glm::length(v);
+    if (!(n > 0.0f) || !std::isfinite(n) || !finite(from)) return;
+    out.lines.push_back({from, from + v * (length / n), color, arrow});
+}
+
+std::string node_name(const Scene& scene, NodeId id) {
+    if (!scene.nodes[id].name.empty()) return scene.nodes[id].name;
+    std::string unnamed = "#";  // (not "#" + ...: GCC 12 warns falsely about that)
+    unnamed += std::to_string(id);
+    return unnamed;
+}
+
+// Levenshtein distance, case-insensitive.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                              std::tolower(static_cast<unsigned char>(b[j - 1]));
+            const std::size_t next = std::min({row[j] + 1, row[j - 1] + 1, diagonal + !same});
+            diagonal = row[j];
+            row[j] = next;
+        }
+    }
+    return row[b.size()];
+}
+
+}  // namespace
+
+float default_overlay_length(const raster::TriangleSoup& soup) {
+    const raster::Bounds box = raster::bounds(soup);
+    return 0.05f * glm::length(box.hi - box.lo);
+}
+
+raster::Overlay vertex_normals(const raster::TriangleSoup& soup, float length, std::size_t every) {
+    raster::Overlay out;
+    if (soup.normals.size() != soup.positions.size() || every == 0) return out;
+    out.lines.reserve(soup.positions.size() / every + 1);
+    for (std::size_t v = 0; v < soup.positions.size(); v += every)
+        add_normal(out, soup.positions[v], soup.normals[v], length,
+                   overlay_color::rendering_normal);
+    return out;
+}
+
+raster::Overlay face_normals(const raster::TriangleSoup& soup, float length) {
+    raster::Overlay out;
+    out.lines.reserve(soup.triangles.size());
+    for (const glm::uvec3& t : soup.triangles) {
+        if (t.x >= soup.positions.size() || t.y >= soup.positions.size() ||
+            t.z >= soup.positions.size())
+            continue;
+        const glm::vec3 p0 = soup.positions[t.x], p1 = soup.positions[t.y],
+                        p2 = soup.positions[t.z];
+        add_normal(out, (p0 + p1 + p2) / 3.0f, glm::cross(p1 - p0, p2 - p0), length,
+                   overlay_color::geometric_normal);
+    }
+    return out;
+}
+
+raster::Overlay node_axes(const Scene& scene, const std::vector<NodeId>& nodes, float length) {
+    raster::Overlay out;
+    const std::unordered_set<NodeId> wanted(nodes.begin(), nodes.end());
+    const glm::vec3 colors[3] = {overlay_color::axis_x, overlay_color::axis_y,
+                                 overlay_color::axis_z};
+    for_each_node(
+        scene,
+        [&](const std::vector<NodeId>& path, const glm::mat4& world) {
+            if (!wanted.empty() && !wanted.count(path.back())) return;
+            if (!finite(world)) return;
+            const glm::vec3 origin(world[3]);
+            for (int i = 0; i < 3; ++i) {
+                // M(length * e_i) = origin + length * (column i of M_L): the axis as the node's
+                // world transform stretches it.
+                const glm::vec3 tip = origin + length * glm::vec3(world[i]);
+                if (finite(tip) && tip != origin)
+                    out.lines.push_back({origin, tip, colors[i], true});
+            }
+        },
+        kMaxOverlayNodePaths);
+    return out;
+}
+
+raster::Overlay node_labels(const Scene& scene) {
+    raster::Overlay out;
+    for_each_node(
+        scene,
+        [&](const std::vector<NodeId>& path, const glm::mat4& world) {
+            const glm::vec3 origin(world[3]);
+            if (finite(origin))
+                out.labels.push_back({origin, node_name(scene, path.back()), overlay_color::label});
+        },
+        kMaxOverlayNodePaths);
+    return out;
+}
+
+raster::Overlay instance_bounds(const Flattened& flat) {
+    raster::Overlay out;
+    const raster::TriangleSoup& soup = flat.soup;
+    for (const Instance& instance : flat.instances) {
+        glm::vec3 lo(INFINITY), hi(-INFINITY);
+        const std::size_t end = std::min<std::size_t>(
+            soup.triangles.size(), std::size_t(instance.first_triangle) + instance.triangle_count);
+        for (std::size_t t = instance.first_triangle; t < end; ++t)
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t v = soup.triangles[t][k];
+                if (v >= soup.positions.size()) continue;
+                lo = glm::min(lo, soup.positions[v]);
+                hi = glm::max(hi, soup.positions[v]);
+            }
+        if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z)) continue;
+        const auto corner = [&](int i) {
+            return glm::vec3(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+        };
+        // The 12 edges: corners that differ in one coordinate bit.
+        for (int i = 0; i < 8; ++i)
+            for (int bit = 1; bit < 8; bit <<= 1)
+                if (!(i & bit))
+                    out.lines.push_back({corner(i), corner(i | bit), overlay_color::bounds});
+    }
+    return out;
+}
+
+RayOverlay ray_overlay(const RaycastScene& caster, const Ray& ray, const raster::Bounds& box,
+                       float normal_length) {
+    RayOverlay r;
+    r.hit = caster.raycast(ray);
+    raster::Overlay& out = r.overlay;
+    if (!finite(ray.origin) || !finite(ray.direction) || ray.direction == glm::vec3(0.0f)) return r;
+    if (r.hit) {
+        r.end = r.hit->position;
+        out.lines.push_back({ray.origin, r.end, overlay_color::ray, false});
+        add_normal(out, r.end, r.hit->geometric_normal, normal_length,
+                   overlay_color::geometric_normal, true);
+        add_normal(out, r.end, r.hit->shading_normal, normal_length,
+                   overlay_color::rendering_normal, true);
+        out.points.push_back({r.end, overlay_color::hit});
+    } else {
+        // The far end of the scene along the ray: the largest t at which a plane across the ray
+        // still touches the box, i.e. the farthest corner's projection onto the ray.
+        const glm::vec3 d = ray.direction;
+        const float d2 = glm::dot(d, d);
+        float t_end = -INFINITY;
+        for (int i = 0; i < 8; ++i) {
+            const glm::vec3 c(i & 1 ? box.hi.x : box.lo.x, i & 2 ? box.hi.y : box.lo.y,
+                              i & 4 ? box.hi.z : box.lo.z);
+            t_end = std::max(t_end, glm::dot(c - ray.origin, d) / d2);
+        }
+        if (!(t_end > 0.0f)) t_end = glm::length(box.hi - box.lo) / std::sqrt(d2);
+        r.end = ray.origin + t_end * d;
+        out.lines.push_back({ray.origin, r.end, overlay_color::ray, true});
+    }
+    out.points.push_back({ray.origin, overlay_color::ray});
+    return r;
+}
+
+std::vector<NodeId> nodes_named(const Scene& scene, const std::string& name) {
+    std::vector<NodeId> out;
+    for (NodeId i = 0; i < scene.nodes.size(); ++i)
+        if (node_name(scene, i) == name) out.push_back(i);
+    return out;
+}
+
+std::vector<std::string> closest_node_names(const Scene& scene, const std::string& name,
+                                            std::size_t count) {
+    std::vector<std::pair<std::size_t, std::string>> scored;
+    std::unordered_set<std::string> seen;
+    for (NodeId i = 0; i < scene.nodes.size(); ++i) {
+        std::string n = node_name(scene, i);
+        if (!seen.insert(n).second) continue;
+        // Long names cost a long row each; names far longer than the query are not close anyway.
+        const std::size_t d = n.size() > name.size() + 64 ? n.size() : edit_distance(name, n);
+        scored.emplace_back(d, std::move(n));
+    }
+    const std::size_t keep = std::min(count, scored.size());
+    std::partial_sort(scored.begin(), scored.begin() + std::ptrdiff_t(keep), scored.end());
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < keep; ++i) out.push_back(scored[i].second);
+    return out;
+}
+
+}  // namespace baryon::scene
