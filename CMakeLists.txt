@@ -102,6 +102,7 @@ add_executable(baryon
   cli/compare_command.cpp
   cli/info_command.cpp
   cli/main.cpp
+  cli/overlay_flags.cpp
   cli/pick_command.cpp
   cli/render_command.cpp
   cli/scene_flags.cpp

@@ -7,7 +7,6 @@
 
 namespace baryon::cli {
 
-namespace {
 std::vector<std::string> split(const std::string& text, char separator) {
     std::vector<std::string> parts;
     std::string part;
@@ -16,7 +15,6 @@ std::vector<std::string> split(const std::string& text, char separator) {
     if (!text.empty() && text.back() == separator) parts.push_back("");
     return parts;
 }
-}  // namespace
 
 float parse_float(const std::string& flag, const std::string& text) {
     float value = 0.0f;

@@ -17,6 +17,8 @@ class UsageError : public std::runtime_error {
     explicit UsageError(const std::string& message) : std::runtime_error(message) {}
 };
 
+// "a,b,,c" -> {"a", "b", "", "c"}; a trailing separator gives a last empty part.
+std::vector<std::string> split(const std::string& text, char separator);
 float parse_float(const std::string& flag, const std::string& text);
 int parse_int(const std::string& flag, const std::string& text);
 glm::vec3 parse_vec3(const std::string& flag, const std::string& text);

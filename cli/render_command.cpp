@@ -5,6 +5,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/overlay_flags.h"
 #include "cli/scene_flags.h"
 #include "raster/compare.h"
 #include "raster/crosscheck.h"
@@ -48,6 +49,7 @@ built-in robot arm scene. Colours are linear components in 0..1.
   --stats                 print triangle counts and the time of each stage to stderr
 )"
                                 "%SCENE_FLAGS%"
+                                "%OVERLAY_FLAGS%"
                                 R"(
 Exit status: 0 on success, 1 on bad input (unreadable or invalid scene, unwritable output,
 an image that differs from --reference), 2 on bad usage.
@@ -59,6 +61,7 @@ struct RenderRequest {
     SceneFlags scene;
     std::filesystem::path output = "render.png";
     raster::RenderOptions options;  // threads, culling, wireframe; the rest comes from `scene`
+    OverlayFlags decorations;       // overlays, labels, captions
     std::vector<raster::ShadingMode> compare_shading;
     std::optional<std::filesystem::path> reference;
     float reference_threshold = 2.0f / 255.0f;
@@ -75,6 +78,7 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
     while (!args.done()) {
         const std::string flag = args.next();
         if (parse_scene_flag(flag, args, r.scene)) continue;
+        if (parse_overlay_flag(flag, args, r.decorations)) continue;
         if (flag == "-h" || flag == "--help") {
             r.help = true;
         } else if (flag == "-o" || flag == "--output") {
@@ -133,6 +137,11 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
     if (r.crosscheck && (!r.compare_shading.empty() || r.reference))
         throw UsageError(
             "--crosscheck writes its own image: not with --compare-shading or --reference");
+    if (r.crosscheck && (r.decorations.draws_overlay() || r.decorations.needs_font()))
+        throw UsageError(
+            "--crosscheck writes its own image: not with overlays, labels or captions");
+    check_overlay_flags(r.decorations, std::max<std::size_t>(1, r.compare_shading.size()),
+                        !r.compare_shading.empty());
     if (r.options.cull_backfaces && (r.raycast || r.crosscheck))
         throw UsageError("--cull-backfaces applies to the rasterizer only");
     return r;
@@ -206,6 +215,7 @@ int render_command(const std::vector<std::string>& argv) {
     if (r.help) {
         std::string help = kRenderHelp;
         help.replace(help.find("%SCENE_FLAGS%"), 13, kSceneFlagsHelp);
+        help.replace(help.find("%OVERLAY_FLAGS%"), 15, kOverlayFlagsHelp);
         std::cout << help;
         return 0;
     }
@@ -215,6 +225,8 @@ int render_command(const std::vector<std::string>& argv) {
         inputs.push_back(*r.scene.scene_path);
     if (r.reference) inputs.push_back(*r.reference);
     refuse_overwrite(r.output, inputs, "the output");
+    // The font first: without one, text cannot be drawn and nothing is written.
+    PanelDecorations decorations(r.decorations, std::max<std::size_t>(1, r.compare_shading.size()));
     if (r.reference)
         refuse_overwrite(reference_diff_path(r.output), inputs, "the difference image");
     // The output's temporary file is made now, so that an unwritable or missing folder is
@@ -231,33 +243,46 @@ int render_command(const std::vector<std::string>& argv) {
                          " exceed the image limit of " +
                          std::to_string(raster::kMaxImageDimension) + " pixels");
 
+    decorations.resolve(p.scene);
+
     raster::Renderer renderer(options.threads);
-    // The frame's visibility buffer is only read by the cross-check.
-    renderer.set_keep_visibility(r.crosscheck);
+    // The frame's visibility buffer is only read by the cross-check and by depth-tested overlays.
+    renderer.set_keep_visibility(r.crosscheck || decorations.needs_visibility());
     raster::Image image;
     std::optional<scene::RaycastScene> rays;
     raster::VisibilityBuffer ray_visibility;
-    const auto render_one = [&](const raster::RenderOptions& o, raster::Image& into) {
+    // Every panel goes through here: rendered by the chosen renderer, then its overlays drawn
+    // with that render's visibility buffer. `panel` may differ per panel (a comparison of
+    // flattenings); the ray caster is rebuilt when its scene changes.
+    const auto render_panel = [&](const PreparedScene& panel, const raster::RenderOptions& o,
+                                  raster::Image& into) {
+        const bool need_caster = r.raycast || !r.decorations.request.rays.empty();
+        if (need_caster && (!rays || &rays->scene() != &panel.scene)) rays.emplace(panel.scene);
         if (r.raycast) {
-            if (!rays) rays.emplace(p.scene);
-            scene::render_raycast(*rays, p.flat, p.camera, p.lighting, o, into, ray_visibility);
+            scene::render_raycast(*rays, panel.flat, panel.camera, panel.lighting, o, into,
+                                  ray_visibility);
         } else {
-            renderer.render(p.flat.soup, p.camera, p.lighting, o, into);
+            renderer.render(panel.flat.soup, panel.camera, panel.lighting, o, into);
         }
+        decorations.draw(into, r.raycast ? ray_visibility : renderer.visibility(), panel.scene,
+                         panel.flat, panel.camera, rays ? &*rays : nullptr);
     };
     if (r.crosscheck) return run_crosscheck(p, renderer, r, output);
     if (r.compare_shading.empty()) {
-        render_one(options, image);
+        render_panel(p, options, image);
+        image = decorations.caption_image(std::move(image));
     } else {
         std::vector<raster::Image> panels(r.compare_shading.size());
         std::vector<std::string> labels;
         raster::RenderOptions panel = options;
         for (std::size_t i = 0; i < panels.size(); ++i) {
             panel.shading = r.compare_shading[i];
-            render_one(panel, panels[i]);
+            render_panel(p, panel, panels[i]);
             labels.push_back(raster::to_string(panel.shading));
         }
-        image = raster::compose_panels(panels, labels, int(panels.size()));
+        panels = decorations.caption_panels(std::move(panels));
+        image =
+            decorations.caption_image(raster::compose_panels(panels, labels, int(panels.size())));
     }
     using Clock = std::chrono::steady_clock;
     const auto png_start = Clock::now();

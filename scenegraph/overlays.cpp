@@ -184,6 +184,29 @@ RayOverlay ray_overlay(const RaycastScene& caster, const Ray& ray, const raster:
     return r;
 }
 
+raster::Overlay make_overlay(const Scene& scene, const Flattened& flat,
+                             const OverlayRequest& request, const RaycastScene* caster) {
+    raster::Overlay out;
+    const float fallback = default_overlay_length(flat.soup);
+    const float normal_length = request.normal_length.value_or(fallback);
+    if (request.bounds) out.append(instance_bounds(flat));
+    if (request.face_normals) out.append(face_normals(flat.soup, normal_length));
+    if (request.vertex_normals_every)
+        out.append(vertex_normals(flat.soup, normal_length, *request.vertex_normals_every));
+    if (request.axes)
+        out.append(node_axes(scene, *request.axes, request.axis_length.value_or(fallback)));
+    if (!request.rays.empty()) {
+        std::optional<RaycastScene> own;
+        if (!caster) caster = &own.emplace(scene);
+        const raster::Bounds box = raster::bounds(flat.soup);
+        for (const Ray& ray : request.rays)
+            out.append(ray_overlay(*caster, ray, box, normal_length).overlay);
+    }
+    if (request.node_labels) out.append(node_labels(scene));
+    out.labels.insert(out.labels.end(), request.labels.begin(), request.labels.end());
+    return out;
+}
+
 std::vector<NodeId> nodes_named(const Scene& scene, const std::string& name) {
     std::vector<NodeId> out;
     for (NodeId i = 0; i < scene.nodes.size(); ++i)

@@ -74,6 +74,25 @@ struct RayOverlay {
 RayOverlay ray_overlay(const RaycastScene& caster, const Ray& ray, const raster::Bounds& scene_box,
                        float normal_length);
 
+// Everything an overlay may show, as the CLI's --overlay flags ask for it.
+struct OverlayRequest {
+    std::optional<std::size_t> vertex_normals_every;  // vertex normals, every N-th vertex
+    bool face_normals = false;
+    std::optional<std::vector<NodeId>> axes;  // frames of these nodes (empty: every node)
+    std::vector<Ray> rays;
+    bool bounds = false;
+    bool node_labels = false;
+    std::vector<raster::OverlayLabel> labels;  // text at world points
+    std::optional<float> normal_length;        // world units; default_overlay_length()
+    std::optional<float> axis_length;          // world units per unit of node scale; the same
+};
+
+// The overlay of `request` for the scene and its flattening (normals come from `flat`, so they
+// show the normal transform it was made with). Rays are cast with `caster` when given, else with
+// a RaycastScene built here.
+raster::Overlay make_overlay(const Scene& scene, const Flattened& flat,
+                             const OverlayRequest& request, const RaycastScene* caster = nullptr);
+
 // The nodes called `name` (every one of them).
 std::vector<NodeId> nodes_named(const Scene& scene, const std::string& name);
 // Up to `count` distinct node names closest to `name` (by edit distance, ignoring case), for
