@@ -82,6 +82,7 @@ void parse_overlay(const std::string& value, OverlayFlags& f) {
             f.axes = std::vector<std::string>{};
             return;
         }
+        if (arg->empty()) throw UsageError(flag + "=: name at least one node, or give no '='");
         if (f.axes && f.axes->empty()) return;
         if (!f.axes) f.axes.emplace();
         for (const std::string& name : split(*arg, ',')) {

@@ -42,14 +42,19 @@ struct Run {
     std::string err;
 };
 
-// Runs `baryon ARGS` through the shell.
-inline Run run_baryon(const std::string& args) {
+// Runs `ENV baryon ARGS` through the shell; `env` is empty or assignments such as "A=1 B=2 ".
+inline Run run_baryon_env(const std::string& env, const std::string& args) {
     const fs::path out = scratch("stdout.txt");
     const fs::path err = scratch("stderr.txt");
     const std::string command =
-        std::string(BARYON_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
+        env + std::string(BARYON_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, read_text(out), read_text(err)};
+}
+
+// Runs `baryon ARGS` through the shell.
+inline Run run_baryon(const std::string& args) {
+    return run_baryon_env("", args);
 }
 
 }  // namespace baryon::test
