@@ -117,7 +117,8 @@ void stroke(Canvas& canvas, const ScreenPoint& a, const ScreenPoint& b, float ra
     }
 }
 
-// A dot of the given radius.
+// A dot of the given radius, drawn whole: whether it shows was decided at its centre, so a point
+// on a silhouette is not half eaten by the surface curving towards the eye beside it.
 void dot(Canvas& canvas, const ScreenPoint& c, float radius, const glm::vec3& color,
          float opacity) {
     const float reach = radius + 0.5f;
@@ -128,7 +129,8 @@ void dot(Canvas& canvas, const ScreenPoint& c, float radius, const glm::vec3& co
     for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x) {
             const float d = glm::length(glm::vec2(float(x) + 0.5f, float(y) + 0.5f) - c.p);
-            canvas.mark(x, y, c.z, reach - d, color, opacity);
+            const float coverage = std::min(reach - d, 1.0f);
+            if (coverage > 0.0f) canvas.blend(x, y, color, coverage * opacity);
         }
 }
 
@@ -320,10 +322,11 @@ void draw_overlay(Image& image, const VisibilityBuffer& visibility, const Camera
     std::vector<Dot> dots;
     for (const OverlayPoint& p : overlay.points) {
         ScreenPoint s;
-        if (project_point(p.position, proj, image.width, image.height, s))
+        if (project_point(p.position, proj, image.width, image.height, s) &&
+            canvas.visible(int(s.p.x), int(s.p.y), s.z))
             dots.push_back({s, p.color, style.point_radius});
     }
-    // A label shows whole or not at all: hidden when the surface covers its point.
+    // A dot or a label shows whole or not at all: hidden when the surface covers its point.
     struct PlacedLabel {
         const OverlayLabel* label;
         ScreenPoint at;
