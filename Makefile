@@ -25,6 +25,9 @@ gallery: build
 	$(BUILD)/baryon render --size 640x480 --shading barycentric -o docs/barycentric.png
 	$(BUILD)/baryon render --size 640x480 --wireframe -o docs/wireframe.png
 	$(BUILD)/baryon render --size 320x240 --compare-shading flat,gouraud,phong,normal -o docs/compare-shading.png
+	$(BUILD)/baryon render --size 640x480 --overlay axes=robot,base,lower_arm,upper_arm,hand --axis-length 0.8 --overlay-on-top --caption "Each joint's frame at its world transform: x red, y green, z blue" -o docs/overlay-frames.png
+	$(BUILD)/baryon render --size 640x480 --overlay ray=-0.8,1.05,3.5,1.47,-1.5,-1.01 --normal-length 0.6 --label -0.8,1.05,3.5=origin --caption "A picked ray: its hit, geometric normal (magenta), shading normal (cyan)" -o docs/overlay-ray.png
+	$(BUILD)/baryon render builtin:sphere:300 --size 320x240 --shading flat --overlay normals --overlay face-normals --normal-length 0.25 --caption "Rendering normals (cyan) at the vertices, geometric normals (magenta) at the faces" -o docs/overlay-normals.png
 
 deps:
 	@tools/install-deps

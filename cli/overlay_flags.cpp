@@ -35,6 +35,10 @@ Text (DejaVu Sans, anti-aliased with a dark halo):
   --font FILE             the TrueType font for text (default: $BARYON_FONT, else DejaVuSans.ttf
                           from fonts-dejavu-core, found in the standard font folders)
   --font-size PX          text height in pixels (default: 1/36 of the image height, at least 12)
+  Overlays and captions apply to every panel of a comparison. Without a font, a render that
+  asks for text exits 1 and writes nothing. Example:
+    baryon render --overlay axes=base,lower_arm,upper_arm --overlay-on-top \
+                  --overlay ray=0,5,0,0,-1,0 --caption "frames and a ray" -o frames.png
 )";
 
 namespace {

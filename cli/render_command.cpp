@@ -52,7 +52,7 @@ built-in robot arm scene. Colours are linear components in 0..1.
                                 "%OVERLAY_FLAGS%"
                                 R"(
 Exit status: 0 on success, 1 on bad input (unreadable or invalid scene, unwritable output,
-an image that differs from --reference), 2 on bad usage.
+an image that differs from --reference, no font for text), 2 on bad usage.
 )";
 
 namespace {
