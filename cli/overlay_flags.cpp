@@ -1,5 +1,6 @@
 #include "cli/overlay_flags.h"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "raster/error.h"
@@ -220,6 +221,8 @@ void PanelDecorations::resolve(const scene::Scene& scene) {
 raster::TextStyle PanelDecorations::text_style(int panel_height) const {
     raster::TextStyle style;
     style.pixel_height = flags_.font_size.value_or(raster::default_text_height(panel_height));
+    // The halo grows with the text, so large text keeps a rim that reads.
+    style.halo_radius = std::max(1.5f, style.pixel_height / 14.0f);
     return style;
 }
 

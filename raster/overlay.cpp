@@ -263,7 +263,9 @@ std::vector<Segment> project_lines(const std::vector<OverlayLine>& lines, const 
         s.a = proj.screen(ca + t0 * (cb - ca));
         s.b = proj.screen(ca + t1 * (cb - ca));
         bool end_cut = false;
-        if (!clip_rect(s.a, s.b, lo, hi, end_cut)) continue;
+        if (!std::isfinite(s.a.p.x + s.a.p.y + s.a.z + s.b.p.x + s.b.p.y + s.b.z) ||
+            !clip_rect(s.a, s.b, lo, hi, end_cut))
+            continue;
         const glm::vec2 d = s.b.p - s.a.p;
         const float length = glm::length(d);
         const float h = std::min(style.arrow_length, length / 3.0f);

@@ -148,7 +148,9 @@ void Font::draw(Image& image, float x, float baseline_y, std::string_view text,
     const float halo =
         std::isfinite(style.halo_radius) ? std::clamp(style.halo_radius, 0.0f, 16.0f) : 0.0f;
     const int margin = int(std::ceil(halo)) + 1;
-    if (!std::isfinite(x) || !std::isfinite(baseline_y)) return;
+    // Far outside any image (whose sides are at most kMaxImageDimension): nothing to draw, and
+    // the box below must stay in int range.
+    if (!(std::abs(x) < 1e6f) || !(std::abs(baseline_y) < 1e6f)) return;
     // The line's box in the image, with room for the halo, clipped to the image: the coverage
     // buffer never outgrows the image however long the text.
     const float width = line_width(text, px);

@@ -219,3 +219,10 @@ TEST_CASE("golden: node names at their origins, and a caption") {
                                      "Gouraud: lit at the vertices, colours interpolated",
                                      test_font(), style));
 }
+
+TEST_CASE("golden: each instance's world box") {
+    const GoldenScene cones = instanced();
+    check_golden("overlay_bounds",
+                 render_overlaid(cones, options(ShadingMode::phong),
+                                 scene::instance_bounds(scene::flatten(cones.graph)), false));
+}
