@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "raster/error.h"
+#include "scenegraph/pose.h"
 
 namespace baryon::cli {
 
@@ -14,8 +15,9 @@ const char* const kOverlayFlagsHelp =
                                             N-th, as the flattened scene carries them
                             face-normals    geometric normals (magenta) at triangle centroids
                             axes[=NODE,..]  each node's frame at its world transform (x red,
-                                            y green, z blue), all nodes or the named ones;
-                                            lengths follow the node's world scale
+                                            y green, z blue), all nodes or the named ones (a
+                                            name or a path as `pick` prints it); lengths
+                                            follow the node's world scale
                             ray=OX,OY,OZ,DX,DY,DZ  a world ray (yellow) to its hit as `pick`
                                             finds it: the hit as a white dot, its geometric
                                             (magenta) and shading (cyan) normals; a miss runs to
@@ -204,14 +206,14 @@ void PanelDecorations::resolve(const scene::Scene& scene) {
     if (!flags_.axes) return;
     std::vector<scene::NodeId> ids;
     for (const std::string& name : *flags_.axes) {
-        const std::vector<scene::NodeId> found = scene::nodes_named(scene, name);
+        // Every node the name or path names; none is bad usage, with the closest names.
+        std::vector<scene::NodeId> found = scene::find_nodes(scene, name);
         if (found.empty()) {
-            std::string close;
-            for (const std::string& c : scene::closest_node_names(scene, name))
-                close += (close.empty() ? "" : ", ") + c;
-            throw UsageError(
-                "--overlay axes: no node named '" + name + "'" +
-                (close.empty() ? " (the scene has no nodes)" : " (closest: " + close + ")"));
+            try {
+                scene::find_node(scene, name);
+            } catch (const scene::PoseError& e) {
+                throw UsageError(std::string("--overlay axes: ") + e.what());
+            }
         }
         ids.insert(ids.end(), found.begin(), found.end());
     }

@@ -1,7 +1,6 @@
 #include "scenegraph/overlays.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <unordered_set>
@@ -36,24 +35,6 @@ std::string node_name(const Scene& scene, NodeId id) {
     std::string unnamed = "#";  // (not "#" + ...: GCC 12 warns falsely about that)
     unnamed += std::to_string(id);
     return unnamed;
-}
-
-// Levenshtein distance, case-insensitive.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t diagonal = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                              std::tolower(static_cast<unsigned char>(b[j - 1]));
-            const std::size_t next = std::min({row[j] + 1, row[j - 1] + 1, diagonal + !same});
-            diagonal = row[j];
-            row[j] = next;
-        }
-    }
-    return row[b.size()];
 }
 
 }  // namespace
@@ -204,31 +185,6 @@ raster::Overlay make_overlay(const Scene& scene, const Flattened& flat,
     }
     if (request.node_labels) out.append(node_labels(scene));
     out.labels.insert(out.labels.end(), request.labels.begin(), request.labels.end());
-    return out;
-}
-
-std::vector<NodeId> nodes_named(const Scene& scene, const std::string& name) {
-    std::vector<NodeId> out;
-    for (NodeId i = 0; i < scene.nodes.size(); ++i)
-        if (node_name(scene, i) == name) out.push_back(i);
-    return out;
-}
-
-std::vector<std::string> closest_node_names(const Scene& scene, const std::string& name,
-                                            std::size_t count) {
-    std::vector<std::pair<std::size_t, std::string>> scored;
-    std::unordered_set<std::string> seen;
-    for (NodeId i = 0; i < scene.nodes.size(); ++i) {
-        std::string n = node_name(scene, i);
-        if (!seen.insert(n).second) continue;
-        // Long names cost a long row each; names far longer than the query are not close anyway.
-        const std::size_t d = n.size() > name.size() + 64 ? n.size() : edit_distance(name, n);
-        scored.emplace_back(d, std::move(n));
-    }
-    const std::size_t keep = std::min(count, scored.size());
-    std::partial_sort(scored.begin(), scored.begin() + std::ptrdiff_t(keep), scored.end());
-    std::vector<std::string> out;
-    for (std::size_t i = 0; i < keep; ++i) out.push_back(scored[i].second);
     return out;
 }
 

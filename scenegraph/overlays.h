@@ -93,11 +93,4 @@ struct OverlayRequest {
 raster::Overlay make_overlay(const Scene& scene, const Flattened& flat,
                              const OverlayRequest& request, const RaycastScene* caster = nullptr);
 
-// The nodes called `name` (every one of them).
-std::vector<NodeId> nodes_named(const Scene& scene, const std::string& name);
-// Up to `count` distinct node names closest to `name` (by edit distance, ignoring case), for
-// "did you mean" messages.
-std::vector<std::string> closest_node_names(const Scene& scene, const std::string& name,
-                                            std::size_t count = 5);
-
 }  // namespace baryon::scene

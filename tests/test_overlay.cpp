@@ -13,6 +13,7 @@
 #include "raster/overlay.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/overlays.h"
+#include "scenegraph/pose.h"
 #include "scenegraph/raycast.h"
 #include "scenegraph/raycast_renderer.h"
 
@@ -277,7 +278,7 @@ TEST_CASE("a frame's axes are as long as the node's world scale along them") {
                parent);
     const raster::Overlay all = scene::node_axes(s, {}, 1.5f);
     CHECK(all.lines.size() == 6);
-    const raster::Overlay child = scene::node_axes(s, scene::nodes_named(s, "child"), 1.5f);
+    const raster::Overlay child = scene::node_axes(s, scene::find_nodes(s, "child"), 1.5f);
     REQUIRE(child.lines.size() == 3);
     const float expected[3] = {3.0f, 1.5f, 0.75f};
     for (int i = 0; i < 3; ++i) {
@@ -299,7 +300,7 @@ TEST_CASE("a node's frame and name are drawn once per path that reaches it") {
     const scene::NodeId b = s.add_node("b", scene::LocalTransform::from_trs({1, 0, 0}));
     const scene::NodeId shared = s.add_node("shared", {}, a);
     s.nodes[b].children.push_back(shared);
-    const raster::Overlay frames = scene::node_axes(s, scene::nodes_named(s, "shared"), 1.0f);
+    const raster::Overlay frames = scene::node_axes(s, scene::find_nodes(s, "shared"), 1.0f);
     REQUIRE(frames.lines.size() == 6);
     CHECK(frames.lines[0].from.x == doctest::Approx(-1.0f));
     CHECK(frames.lines[3].from.x == doctest::Approx(1.0f));
@@ -343,14 +344,6 @@ TEST_CASE("instance bounds are each instance's world box") {
     CHECK(lo.x == doctest::Approx(-0.5f));
     CHECK(lo.y == doctest::Approx(0.0f));
     CHECK(hi.y == doctest::Approx(1.0f));
-}
-
-TEST_CASE("closest node names suggest the node meant") {
-    const GoldenScene world = default_scene();
-    const std::vector<std::string> close = scene::closest_node_names(world.graph, "lower_am", 3);
-    REQUIRE(!close.empty());
-    CHECK(close[0] == "lower_arm");
-    CHECK(scene::nodes_named(world.graph, "lower_am").empty());
 }
 
 TEST_CASE("render --overlay: every kind, with either renderer, and labels and captions") {
@@ -469,8 +462,8 @@ TEST_CASE("render with text and no font exits 1 with no output") {
         std::ofstream f(not_a_font);
         f << "this is not a TrueType font, only some text long enough to look like a header";
     }
-    for (const std::string how : {std::string("BARYON_FONT=/nonexistent/DejaVuSans.ttf "),
-                                  "BARYON_FONT=" + not_a_font.string() + " "}) {
+    for (const std::string& how : {std::string("BARYON_FONT=/nonexistent/DejaVuSans.ttf "),
+                                   "BARYON_FONT=" + not_a_font.string() + " "}) {
         for (const std::string flags :
              {"--caption hello", "--label 0,1,0=hi", "--overlay labels"}) {
             CAPTURE(how);
