@@ -486,3 +486,14 @@ TEST_CASE("render with text and no font exits 1 with no output") {
                          "render --size 32x24 --overlay normals -o " + out.string())
               .code == 0);
 }
+
+TEST_CASE("render with overlays and labels: the rasterizer and the ray caster give one image") {
+    const fs::path a = scratch("raster.png"), b = scratch("raycast.png");
+    const std::string flags =
+        "builtin:sphere:200 --size 160x120 --shading flat --overlay normals --overlay "
+        "face-normals --normal-length 0.3 --label 0,1.2,0=top ";
+    REQUIRE(run_baryon("render " + flags + "-o " + a.string()).code == 0);
+    REQUIRE(run_baryon("render --renderer raycast " + flags + "-o " + b.string()).code == 0);
+    const raster::Image x = raster::read_png(a), y = raster::read_png(b);
+    CHECK(changed_pixels(x, y) <= std::size_t(x.width * x.height) / 500);
+}
