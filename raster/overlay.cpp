@@ -100,19 +100,29 @@ void stroke(Canvas& canvas, const ScreenPoint& a, const ScreenPoint& b, float ra
     const float du = ub - ua, dv = vb - va;
     const float slope = du != 0.0f ? dv / du : 0.0f;
     const float reach = radius + 0.5f;  // coverage is clamp(reach - distance, 0, 1)
-    const float extent = reach * std::sqrt(1.0f + slope * slope) + 1.0f;
+    // A pixel centre within `reach` of the segment lies within this of its line along the minor
+    // axis (exactly so beside the segment, and beyond its ends within reach of the end).
+    const float extent = reach * std::sqrt(1.0f + slope * slope);
+    const glm::vec2 d = b.p - a.p;
+    const float len2 = glm::dot(d, d);
+    const float inv_len2 = len2 > 0.0f ? 1.0f / len2 : 0.0f;
     const int u0 = std::max(0, int(std::floor(std::min(ua, ub) - reach)));
     const int u1 = std::min(major_size, int(std::ceil(std::max(ua, ub) + reach)) + 1);
     for (int iu = u0; iu < u1; ++iu) {
         const float uc = float(iu) + 0.5f;
         const float t = du != 0.0f ? std::clamp((uc - ua) / du, 0.0f, 1.0f) : 0.0f;
         const float vc = va + t * dv;
-        const int v0 = std::max(0, int(std::floor(vc - extent)));
-        const int v1 = std::min(minor_size, int(std::ceil(vc + extent)) + 1);
+        const int v0 = std::max(0, int(std::ceil(vc - extent - 0.5f)));
+        const int v1 = std::min(minor_size, int(std::floor(vc + extent - 0.5f)) + 1);
         for (int iv = v0; iv < v1; ++iv) {
             const int x = steep ? iv : iu, y = steep ? iu : iv;
-            const Nearest n = nearest_on(a, b, glm::vec2(float(x) + 0.5f, float(y) + 0.5f));
-            canvas.mark(x, y, n.z, reach - n.distance, color, opacity);
+            // nearest_on(), with the segment's constants hoisted out of the loop.
+            const glm::vec2 q(float(x) + 0.5f, float(y) + 0.5f);
+            const float s = std::clamp(glm::dot(q - a.p, d) * inv_len2, 0.0f, 1.0f);
+            const glm::vec2 off = q - (a.p + s * d);
+            const float dist2 = glm::dot(off, off);
+            if (dist2 >= reach * reach) continue;
+            canvas.mark(x, y, a.z + s * (b.z - a.z), reach - std::sqrt(dist2), color, opacity);
         }
     }
 }
@@ -247,13 +257,15 @@ bool clip_rect(ScreenPoint& a, ScreenPoint& b, const glm::vec2& lo, const glm::v
     return true;
 }
 
-std::vector<Segment> project_lines(const std::vector<OverlayLine>& lines, const Projector& proj,
-                                   const OverlayStyle& style, int width, int height) {
+// Lines [first, last) clipped and projected into `out` (cleared first).
+void project_lines(const std::vector<OverlayLine>& lines, std::size_t first, std::size_t last,
+                   const Projector& proj, const OverlayStyle& style, int width, int height,
+                   std::vector<Segment>& out) {
     const float margin = 4.0f * (style.line_width + style.halo_width + 1.0f);
     const glm::vec2 lo(-margin), hi(float(width) + margin, float(height) + margin);
-    std::vector<Segment> out;
-    out.reserve(lines.size());
-    for (const OverlayLine& line : lines) {
+    out.clear();
+    for (std::size_t i = first; i < last; ++i) {
+        const OverlayLine& line = lines[i];
         const glm::vec4 ca = proj.clip(line.from), cb = proj.clip(line.to);
         if (!finite(ca) || !finite(cb)) continue;
         float t0, t1;
@@ -284,7 +296,6 @@ std::vector<Segment> project_lines(const std::vector<OverlayLine>& lines, const 
         }
         out.push_back(s);
     }
-    return out;
 }
 
 struct Dot {
@@ -319,8 +330,6 @@ void draw_overlay(Image& image, const VisibilityBuffer& visibility, const Camera
 
     const Projector proj(camera, image.width, image.height);
     Canvas canvas(image, visibility, camera, style);
-    const std::vector<Segment> segments =
-        project_lines(overlay.lines, proj, style, image.width, image.height);
     std::vector<Dot> dots;
     for (const OverlayPoint& p : overlay.points) {
         ScreenPoint s;
@@ -344,14 +353,23 @@ void draw_overlay(Image& image, const VisibilityBuffer& visibility, const Camera
 
     // Halos of every mark first, then the colours, so that crossing marks do not cut each other.
     const float radius = 0.5f * style.line_width;
+    constexpr std::size_t kLineBlock = 4096;
+    std::vector<Segment> segments;
+    segments.reserve(std::min(overlay.lines.size(), kLineBlock));
     for (int layer = 0; layer < 2; ++layer) {
         const bool halo = layer == 0;
         const float grow = halo ? style.halo_width : 0.0f;
         const float opacity = halo ? style.halo_opacity : 1.0f;
-        for (const Segment& s : segments) {
-            const glm::vec3& color = halo ? style.halo_color : s.color;
-            stroke(canvas, s.a, s.b, radius + grow, color, opacity);
-            if (s.has_head) fill_head(canvas, s.head, grow, color, opacity);
+        // Projected anew in each layer, a block at a time, so that a million normals need no
+        // second list of a million segments.
+        for (std::size_t first = 0; first < overlay.lines.size(); first += kLineBlock) {
+            project_lines(overlay.lines, first, std::min(overlay.lines.size(), first + kLineBlock),
+                          proj, style, image.width, image.height, segments);
+            for (const Segment& s : segments) {
+                const glm::vec3& color = halo ? style.halo_color : s.color;
+                stroke(canvas, s.a, s.b, radius + grow, color, opacity);
+                if (s.has_head) fill_head(canvas, s.head, grow, color, opacity);
+            }
         }
         for (const Dot& d : dots)
             dot(canvas, d.c, d.radius + grow, halo ? style.halo_color : d.color, opacity);
