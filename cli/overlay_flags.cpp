@@ -191,21 +191,11 @@ void check_overlay_flags(const OverlayFlags& f, std::size_t panels, bool compari
         throw UsageError("--caption per panel and --compare-captions: give one of them");
 }
 
-PanelDecorations::PanelDecorations(OverlayFlags flags, std::size_t panels)
-    : flags_(std::move(flags)), panels_(panels) {
-    if (!flags_.needs_font()) return;
-    std::optional<std::filesystem::path> override = flags_.font;
-    if (!override) {
-        const char* env = std::getenv("BARYON_FONT");
-        if (env && *env) override = std::filesystem::path(env);
-    }
-    font_ = raster::Font::load(raster::find_font(override));
-}
-
-void PanelDecorations::resolve(const scene::Scene& scene) {
-    if (!flags_.axes) return;
+scene::OverlayRequest resolve_overlay(const OverlayFlags& f, const scene::Scene& scene) {
+    scene::OverlayRequest request = f.request;
+    if (!f.axes) return request;
     std::vector<scene::NodeId> ids;
-    for (const std::string& name : *flags_.axes) {
+    for (const std::string& name : *f.axes) {
         // Every node the name or path names; none is bad usage, with the closest names.
         std::vector<scene::NodeId> found = scene::find_nodes(scene, name);
         if (found.empty()) {
@@ -217,7 +207,23 @@ void PanelDecorations::resolve(const scene::Scene& scene) {
         }
         ids.insert(ids.end(), found.begin(), found.end());
     }
-    flags_.request.axes = std::move(ids);
+    request.axes = std::move(ids);
+    return request;
+}
+
+bool needs_visibility(const OverlayFlags& f) {
+    return f.draws_overlay() && !f.on_top;
+}
+
+PanelDecorations::PanelDecorations(OverlayFlags flags, std::size_t panels, bool needs_font)
+    : flags_(std::move(flags)), panels_(panels) {
+    if (!needs_font) return;
+    std::optional<std::filesystem::path> override = flags_.font;
+    if (!override) {
+        const char* env = std::getenv("BARYON_FONT");
+        if (env && *env) override = std::filesystem::path(env);
+    }
+    font_ = raster::Font::load(raster::find_font(override));
 }
 
 raster::TextStyle PanelDecorations::text_style(int panel_height) const {
@@ -228,13 +234,15 @@ raster::TextStyle PanelDecorations::text_style(int panel_height) const {
     return style;
 }
 
-void PanelDecorations::draw(raster::Image& panel, const raster::VisibilityBuffer& visibility,
-                            const scene::Scene& scene, const scene::Flattened& flat,
-                            const raster::Camera& camera, const scene::RaycastScene* caster) const {
-    if (!flags_.draws_overlay()) return;
-    const raster::Overlay overlay = scene::make_overlay(scene, flat, flags_.request, caster);
+void PanelDecorations::draw(raster::Image& panel, const OverlayFlags& panel_flags,
+                            const scene::OverlayRequest& request,
+                            const raster::VisibilityBuffer& visibility, const scene::Scene& scene,
+                            const scene::Flattened& flat, const raster::Camera& camera,
+                            const scene::RaycastScene* caster) const {
+    if (!panel_flags.draws_overlay()) return;
+    const raster::Overlay overlay = scene::make_overlay(scene, flat, request, caster);
     raster::OverlayStyle style;
-    style.on_top = flags_.on_top;
+    style.on_top = panel_flags.on_top;
     style.text = text_style(panel.height);
     raster::draw_overlay(panel, visibility, camera, overlay, style, font_ ? &*font_ : nullptr);
 }

@@ -1,8 +1,7 @@
 // The flags that draw over a render: --overlay KIND[=ARGS] (normals, frames, rays, boxes, node
 // names), --label, --caption and --compare-captions, and the font they are written in. Parsing
 // maps them onto scene::OverlayRequest; PanelDecorations applies them to each rendered panel
-// with the library's calls (scenegraph/overlays.h, raster/overlay.h, raster/caption.h), so
-// every panel of a comparison gets the same treatment through one function.
+// with the library's calls (scenegraph/overlays.h, raster/overlay.h, raster/caption.h).
 #pragma once
 
 #include <filesystem>
@@ -44,23 +43,27 @@ bool parse_overlay_flag(const std::string& flag, Args& args, OverlayFlags& flags
 // --compare-captions with N entries.
 void check_overlay_flags(const OverlayFlags& flags, std::size_t panels, bool comparing);
 
+// The request of `flags` for `scene`: the node names of --overlay axes=... looked up in it (a
+// UsageError naming the closest names for one that is not there).
+scene::OverlayRequest resolve_overlay(const OverlayFlags& flags, const scene::Scene& scene);
+
+// Whether a render with these flags must keep its visibility buffer (depth-tested overlays).
+bool needs_visibility(const OverlayFlags& flags);
+
+// What the whole command draws beside its renders: the font, and the captions under the panels
+// and under the image. Each panel's overlay comes from that panel's own flags (a comparison may
+// vary them), drawn with the one font.
 class PanelDecorations {
   public:
-    // Loads the font when text is asked for (baryon::Error when there is none: exit 1, before
-    // anything is written).
-    // `panels`: how many panels the render composes (1 without a comparison).
-    PanelDecorations(OverlayFlags flags, std::size_t panels);
+    // `panels`: how many panels the render composes (1 without a comparison). Loads the font
+    // when `needs_font` (baryon::Error when there is none: exit 1, before anything is written).
+    PanelDecorations(OverlayFlags flags, std::size_t panels, bool needs_font);
 
-    // The node names of --overlay axes=... looked up in `scene`; a UsageError naming the closest
-    // names for one that is not there.
-    void resolve(const scene::Scene& scene);
-
-    // Whether the renders must keep their visibility buffer (depth-tested overlays).
-    bool needs_visibility() const { return flags_.draws_overlay() && !flags_.on_top; }
-
-    // Draws the overlay over one rendered panel of `scene` / `flat` seen through `camera`;
-    // `visibility` is that render's (ignored when drawing on top). Nothing without overlays.
-    void draw(raster::Image& panel, const raster::VisibilityBuffer& visibility,
+    // Draws `request` (resolve_overlay() of `panel_flags`) over one rendered panel of `scene` /
+    // `flat` seen through `camera`; `visibility` is that render's (not read when drawing on
+    // top). Nothing without overlays.
+    void draw(raster::Image& panel, const OverlayFlags& panel_flags,
+              const scene::OverlayRequest& request, const raster::VisibilityBuffer& visibility,
               const scene::Scene& scene, const scene::Flattened& flat, const raster::Camera& camera,
               const scene::RaycastScene* caster) const;
 
@@ -72,8 +75,7 @@ class PanelDecorations {
 
   private:
     raster::TextStyle text_style(int panel_height) const;
-
-    // The captions under each panel (empty: none), and the one under the whole image.
+    // The captions under each panel (empty: none).
     std::vector<std::string> panel_captions() const;
 
     OverlayFlags flags_;

@@ -178,7 +178,7 @@ raster::Overlay make_overlay(const Scene& scene, const Flattened& flat,
         out.append(node_axes(scene, *request.axes, request.axis_length.value_or(fallback)));
     if (!request.rays.empty()) {
         std::optional<RaycastScene> own;
-        if (!caster) caster = &own.emplace(scene);
+        if (!caster) caster = &own.emplace(scene, request.normals);
         const raster::Bounds box = raster::bounds(flat.soup);
         for (const Ray& ray : request.rays)
             out.append(ray_overlay(*caster, ray, box, normal_length).overlay);

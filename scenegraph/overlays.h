@@ -85,6 +85,9 @@ struct OverlayRequest {
     std::vector<raster::OverlayLabel> labels;  // text at world points
     std::optional<float> normal_length;        // world units; default_overlay_length()
     std::optional<float> axis_length;          // world units per unit of node scale; the same
+    // How the ray caster make_overlay() builds moves the hits' shading normals (as the
+    // flattening did); a caster passed in brings its own.
+    NormalTransform normals = NormalTransform::inverse_transpose;
 };
 
 // The overlay of `request` for the scene and its flattening (normals come from `flat`, so they

@@ -44,20 +44,22 @@ glm::vec3 unit_or(const glm::vec3& v, const glm::vec3& fallback) {
     return length > 0.0f && std::isfinite(length) ? v / length : fallback;
 }
 
-// A rendering normal in world space, as flatten() writes it: by M_L^-T, renormalised.
-glm::vec3 world_vertex_normal(const Transform& world_from_model, const glm::vec3& n) {
-    return unit_or(world_from_model.normal(n), glm::vec3(0, 0, 1));
+// A rendering normal in world space, as flatten() writes it: by the chosen normal transform
+// (M_L^-T unless asked otherwise), renormalised.
+glm::vec3 world_vertex_normal(const glm::mat3& normal_matrix, const glm::vec3& n) {
+    return unit_or(normal_matrix * n, glm::vec3(0, 0, 1));
 }
 
 HitSteps hit_steps(const Mesh& mesh, std::span<const glm::vec3> normals,
-                   const Transform& world_from_model, const Hit& hit) {
+                   const Transform& world_from_model, NormalTransform how, const Hit& hit) {
     HitSteps steps;
+    const glm::mat3 normal_matrix = rendering_normal_matrix(world_from_model, how);
     const glm::uvec3& tri = mesh.triangles[hit.triangle];
     steps.blended_normal = glm::vec3(0.0f);
     for (int k = 0; k < 3; ++k) {
         steps.corners_model[k] = mesh.positions[tri[k]];
         steps.corners_world[k] = world_from_model.point(steps.corners_model[k]);
-        steps.vertex_normals_world[k] = world_vertex_normal(world_from_model, normals[tri[k]]);
+        steps.vertex_normals_world[k] = world_vertex_normal(normal_matrix, normals[tri[k]]);
         steps.blended_normal += hit.barycentric[k] * steps.vertex_normals_world[k];
     }
     return steps;
@@ -65,7 +67,8 @@ HitSteps hit_steps(const Mesh& mesh, std::span<const glm::vec3> normals,
 
 // Everything a Hit says beyond (object, triangle, barycentric, t), brought back to world space.
 void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
-                  const Transform& world_from_model, const Ray& ray, Hit& hit) {
+                  const Transform& world_from_model, NormalTransform how, const Ray& ray,
+                  Hit& hit) {
     hit.position = ray.origin + hit.t * ray.direction;
     hit.distance = hit.t * glm::length(ray.direction);
     const glm::uvec3& tri = mesh.triangles[hit.triangle];
@@ -77,8 +80,9 @@ void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
     const glm::vec3 model_geometric = glm::cross(p1 - p0, p2 - p0);
     hit.geometric_normal = unit_or(world_from_model.normal(model_geometric), glm::vec3(0, 0, 1));
     // The world vertex normals blended, as the rasterizer blends flatten()'s: so a pick reports
-    // the normal the image is shaded with.
-    hit.shading_normal = unit_or(hit_steps(mesh, normals, world_from_model, hit).blended_normal,
+    // the normal the image is shaded with. Only the rendering normals follow `how`; the
+    // geometric normal is the triangle's own.
+    hit.shading_normal = unit_or(hit_steps(mesh, normals, world_from_model, how, hit).blended_normal,
                                  hit.geometric_normal);
 }
 
@@ -109,6 +113,7 @@ struct RaycastScene::Impl {
     Bvh top;                                // over the instances' world boxes
     std::vector<SkippedInstance> skipped;
     std::size_t instance_total = 0;
+    NormalTransform normals = NormalTransform::inverse_transpose;
 
     bool nearest(const Ray& ray, Candidate& best) const;
     void all(const Ray& ray, std::vector<Candidate>& out) const;
@@ -139,10 +144,12 @@ Aabb world_bounds(const Aabb& model, const glm::mat4& m) {
 
 }  // namespace
 
-RaycastScene::RaycastScene(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+RaycastScene::RaycastScene(const Scene& scene, NormalTransform normals)
+    : impl_(std::make_unique<Impl>()) {
     check_scene_meshes(scene);
     Impl& impl = *impl_;
     impl.scene = &scene;
+    impl.normals = normals;
     impl.meshes.resize(scene.meshes.size());
     std::vector<Aabb> boxes;
     std::uint32_t object = 0;
@@ -243,7 +250,7 @@ Hit RaycastScene::Impl::to_hit(const Candidate& c, const Ray& ray, bool with_pat
     hit.barycentric = c.hit.barycentric;
     hit.t = c.hit.t;
     hit.material = instance_material(*scene, instance.path, instance.mesh);
-    complete_hit(mesh, meshes[instance.mesh].normals, instance.world_from_model, ray, hit);
+    complete_hit(mesh, meshes[instance.mesh].normals, instance.world_from_model, normals, ray, hit);
     return hit;
 }
 
@@ -302,7 +309,7 @@ std::vector<InstanceTrace> RaycastScene::trace(const Ray& ray) const {
         if (record.bvh->intersect(model, ray.t_min, ray.t_max, hit)) {
             entry.hit = impl.to_hit(Candidate{index, hit}, ray, true);
             entry.steps = hit_steps(impl.scene->meshes[instance.mesh], record.normals,
-                                    instance.world_from_model, *entry.hit);
+                                    instance.world_from_model, impl.normals, *entry.hit);
             entry.model_point = entry.model_origin + hit.t * entry.model_direction;
             entry.model_distance = hit.t * entry.model_direction_length;
         }
@@ -333,7 +340,8 @@ const Scene& RaycastScene::scene() const {
     return *impl_->scene;
 }
 
-std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray) {
+std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray,
+                                       NormalTransform normals) {
     check_scene_meshes(scene);
     std::optional<Hit> best;
     std::uint32_t object = 0;
@@ -370,8 +378,8 @@ std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray) {
                 computed[mesh_id] = area_weighted_normals(mesh);
             best->path_names = path_string(scene, path);
             best->material = instance_material(scene, path, mesh_id);
-            complete_hit(mesh, mesh.normals.empty() ? computed[mesh_id] : mesh.normals, world, ray,
-                         *best);
+            complete_hit(mesh, mesh.normals.empty() ? computed[mesh_id] : mesh.normals, world,
+                         normals, ray, *best);
         });
     return best;
 }

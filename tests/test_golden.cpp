@@ -18,6 +18,7 @@
 #include "raster/rasterizer.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"
+#include "scenegraph/io/load.h"
 #include "scenegraph/overlays.h"
 #include "scenegraph/primitives.h"
 #include "scenegraph/raycast.h"
@@ -136,6 +137,44 @@ TEST_CASE("golden: the teaching views") {
         labels.push_back(raster::to_string(mode));
     }
     check_golden("teach_compare_shading", raster::compose_panels(panels, labels, 3));
+}
+
+namespace {
+
+// The lecture's normal-transform picture, from the scene file the README's command renders: the
+// same ellipsoid with its normals moved as directions (wrong) and by the inverse transpose.
+raster::Image ellipsoid_panels(std::initializer_list<scene::NormalTransform> hows) {
+    const scene::Scene s =
+        scene::load_scene(fs::path(BARYON_SOURCE_DIR) / "examples/scenes/ellipsoid.json");
+    std::vector<raster::Image> panels;
+    std::vector<std::string> labels;
+    for (const scene::NormalTransform how : hows) {
+        GoldenScene g{
+            {}, scene::flatten(s, scene::FlattenOptions{0, how}).soup, *s.camera, *s.lighting};
+        panels.push_back(render(g, options(ShadingMode::phong, 400, 300)));
+        labels.push_back(std::string("normal-transform=") + scene::to_string(how));
+    }
+    return raster::compose_panels(panels, labels, int(panels.size()));
+}
+
+}  // namespace
+
+TEST_CASE("golden: an ellipsoid's normals moved as directions beside the inverse transpose") {
+    check_golden("teach_normal_transform",
+                 ellipsoid_panels({scene::NormalTransform::direction,
+                                   scene::NormalTransform::inverse_transpose}));
+}
+
+TEST_CASE("golden: an ellipsoid's normals left in model space (normal-transform none)") {
+    check_golden("teach_normal_transform_none", ellipsoid_panels({scene::NormalTransform::none}));
+}
+
+TEST_CASE("golden: the depth view with a chosen range") {
+    // teach_depth's view with a range chosen around the arm and the tori, so that the ground
+    // plane's far end no longer flattens their greys.
+    raster::RenderOptions ranged = options(ShadingMode::depth);
+    ranged.depth_range = raster::DepthRange{6.0f, 13.0f};
+    check_golden("teach_depth_range", render(default_scene(), ranged));
 }
 
 TEST_CASE("a golden comparison fails for a perturbed image") {
