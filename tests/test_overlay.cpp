@@ -497,3 +497,26 @@ TEST_CASE("render with overlays and labels: the rasterizer and the ray caster gi
     const raster::Image x = raster::read_png(a), y = raster::read_png(b);
     CHECK(changed_pixels(x, y) <= std::size_t(x.width * x.height) / 500);
 }
+
+TEST_CASE("render --compare normal-transform with --overlay normals draws each panel's normals") {
+    // Unlit, so both panels' images are the same but for the overlay: the normals moved as
+    // directions (left) and by the inverse transpose (right) cover different pixels.
+    const fs::path plain = scratch("plain.png"), drawn = scratch("drawn.png");
+    const std::string cmd = "render " + std::string(BARYON_SOURCE_DIR) +
+                            "/examples/scenes/ellipsoid.json --size 80x80 --shading unlit "
+                            "--compare normal-transform=direction,inverse-transpose ";
+    REQUIRE(run_baryon(cmd + "-o " + plain.string()).code == 0);
+    REQUIRE(run_baryon(cmd + "--overlay normals=4 --overlay-on-top -o " + drawn.string()).code ==
+            0);
+    const raster::Image p = raster::read_png(plain), d = raster::read_png(drawn);
+    REQUIRE(p.width == d.width);
+    std::size_t marked = 0, differ = 0;
+    for (int y = 2; y < 82; ++y)
+        for (int x = 0; x < 80; ++x) {
+            const bool left = !same_pixel(p, d, 2 + x, y), right = !same_pixel(p, d, 84 + x, y);
+            marked += left || right;
+            differ += left != right;
+        }
+    CHECK(marked > 100);
+    CHECK(differ > marked / 10);
+}
