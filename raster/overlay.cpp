@@ -315,9 +315,31 @@ bool project_point(const glm::vec3& p, const Projector& proj, int width, int hei
 
 }  // namespace
 
+namespace {
+
+float clamped(float v, float lo, float hi, float fallback) {
+    return std::isfinite(v) ? std::clamp(v, lo, hi) : fallback;
+}
+
+// The style with every size in a range the loops can walk (a NaN or huge width from a caller
+// must not turn into an endless or undefined loop bound).
+OverlayStyle sane(const OverlayStyle& s) {
+    OverlayStyle out = s;
+    out.line_width = clamped(s.line_width, 0.0f, 64.0f, 1.5f);
+    out.point_radius = clamped(s.point_radius, 0.0f, 64.0f, 3.0f);
+    out.arrow_length = clamped(s.arrow_length, 0.0f, 256.0f, 9.0f);
+    out.halo_width = clamped(s.halo_width, 0.0f, 16.0f, 1.0f);
+    out.halo_opacity = clamped(s.halo_opacity, 0.0f, 1.0f, 0.8f);
+    out.depth_tolerance = clamped(s.depth_tolerance, 0.0f, 1.0f, 2e-3f);
+    return out;
+}
+
+}  // namespace
+
 void draw_overlay(Image& image, const VisibilityBuffer& visibility, const Camera& camera,
-                  const Overlay& overlay, const OverlayStyle& style, const Font* font) {
+                  const Overlay& overlay, const OverlayStyle& given_style, const Font* font) {
     if (overlay.empty()) return;
+    const OverlayStyle style = sane(given_style);
     if (!style.on_top && (visibility.width != image.width || visibility.height != image.height ||
                           visibility.depth.size() != std::size_t(image.width) * image.height ||
                           visibility.triangle.size() != visibility.depth.size()))

@@ -1,7 +1,8 @@
 // The rasterizer through its public API, fed any triangles: NaN, infinite, huge (1e30),
 // degenerate, behind the eye, crossing the near plane; any camera, lighting, shading mode and
 // options; any normals, colours and materials. Invalid input must be refused with a
-// baryon::Error by validate(), check_camera() or check_options(); everything else must render.
+// baryon::Error by validate(), check_camera() or check_options(); everything else must render,
+// and an overlay of any lines and dots must draw over it.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include "fuzz_targets.h"
 #include "fuzz_values.h"
 #include "raster/error.h"
+#include "raster/overlay.h"
 #include "raster/rasterizer.h"
 #include "raster/triangle_soup.h"
 
@@ -96,6 +98,33 @@ int baryon::fuzz::rasterizer_input(const std::uint8_t* data, std::size_t size) {
         } catch (const baryon::Error&) {
             return 0;
         }
+    }
+    // Then an overlay over the frame (read after everything else, for the same reason): lines
+    // and dots anywhere (NaN, huge, behind the eye), any style, depth-tested or on top.
+    if (in.boolean()) {
+        baryon::raster::Overlay overlay;
+        const std::size_t lines = in.in_range<std::size_t>(0, 12);
+        for (std::size_t i = 0; i < lines; ++i) {
+            const glm::vec3 from = any_vec3(in), to = any_vec3(in);
+            overlay.lines.push_back({from, to, any_vec3(in), in.boolean()});
+        }
+        const std::size_t points = in.in_range<std::size_t>(0, 4);
+        for (std::size_t i = 0; i < points; ++i) {
+            const glm::vec3 p = any_vec3(in);
+            overlay.points.push_back({p, any_vec3(in)});
+        }
+        baryon::raster::OverlayStyle style;
+        style.on_top = in.boolean();
+        if (in.boolean()) {
+            style.line_width = any_float(in);
+            style.point_radius = any_float(in);
+            style.arrow_length = any_float(in);
+            style.halo_width = any_float(in);
+            style.halo_opacity = any_float(in);
+            style.depth_tolerance = any_float(in);
+        }
+        baryon::raster::draw_overlay(image, renderer.visibility(), camera, overlay, style, nullptr);
+        if (image.width != options.width || image.height != options.height) std::abort();
     }
     return 0;
 }
