@@ -11,6 +11,7 @@
 
 #include "cli_support.h"
 #include "raster/error.h"
+#include "raster/image.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/json_scene.h"
@@ -271,6 +272,29 @@ TEST_CASE("illum 0 in a .mtl file reads as an unlit material, other illum values
     CHECK(unlit.at("padded"));
 }
 
+TEST_CASE("a glTF material with KHR_materials_unlit is unlit, one without is lit") {
+    const TempDir dir;
+    const fs::path file = dir.write("unlit.gltf", R"({
+  "asset": {"version": "2.0"},
+  "extensionsUsed": ["KHR_materials_unlit"],
+  "buffers": [{"byteLength": 36,
+               "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+  "bufferViews": [{"buffer": 0, "byteLength": 36}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                 "min": [0, 0, 0], "max": [1, 1, 0]}],
+  "materials": [{"name": "flat", "extensions": {"KHR_materials_unlit": {}}}, {"name": "lit"}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0},
+                             {"attributes": {"POSITION": 0}, "material": 1}]}],
+  "nodes": [{"mesh": 0}],
+  "scenes": [{"nodes": [0]}]
+})");
+    const Scene s = load_scene(file);
+    std::map<std::string, bool> unlit;
+    for (const raster::Material& m : s.materials) unlit[m.name] = m.unlit;
+    CHECK(unlit.at("flat"));
+    CHECK_FALSE(unlit.at("lit"));
+}
+
 TEST_CASE("\"unlit\" in a JSON material must be true or false") {
     const TempDir dir;
     const fs::path file =
@@ -283,4 +307,26 @@ TEST_CASE("\"unlit\" in a JSON material must be true or false") {
     CHECK_THROWS_WITH_AS(
         load_json_scene(unknown),
         doctest::Contains("bad_node.json: nodes[0].material: no material named \"gren\""), Error);
+}
+
+TEST_CASE("node materials and unlit materials survive baryon flatten: world.obj renders alike") {
+    const fs::path obj = test::scratch("helpers_world.obj");
+    const std::string scene = (kSource / "examples/scenes/unlit_helper.json").string();
+    REQUIRE(test::run_baryon("flatten " + scene + " -o " + obj.string()).code == 0);
+    const std::string mtl = test::read_text(fs::path(obj).replace_extension(".mtl"));
+    CHECK(mtl.find("newmtl x_axis") != std::string::npos);
+    CHECK(mtl.find("illum 0") != std::string::npos);
+    // The same camera for both (the OBJ has none of its own).
+    const std::string view =
+        " --eye 2.2,1.8,2.7 --target 0.5,0.6,0.4 --near 0.5 --far 20 --size 96x64 --shading ";
+    for (const char* mode : {"flat", "gouraud", "phong"}) {
+        CAPTURE(mode);
+        const fs::path a = test::scratch("helpers_direct.png"),
+                       b = test::scratch("helpers_obj.png");
+        REQUIRE(test::run_baryon("render " + scene + view + mode + " -o " + a.string()).code == 0);
+        REQUIRE(
+            test::run_baryon("render " + obj.string() + view + mode + " -o " + b.string()).code ==
+            0);
+        CHECK(raster::read_png(a).pixels == raster::read_png(b).pixels);
+    }
 }
