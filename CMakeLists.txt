@@ -49,6 +49,7 @@ endif()
 
 add_library(baryon_raster STATIC
   raster/camera.cpp
+  raster/caption.cpp
   raster/clip.cpp
   raster/compare.cpp
   raster/crosscheck.cpp
@@ -56,6 +57,7 @@ add_library(baryon_raster STATIC
   raster/output_file.cpp
   raster/lighting.cpp
   raster/memory.cpp
+  raster/overlay.cpp
   raster/panels.cpp
   raster/parallel.cpp
   raster/rasterizer.cpp
@@ -64,6 +66,7 @@ add_library(baryon_raster STATIC
   raster/shade_run.cpp
   raster/tile_raster.cpp
   raster/shading.cpp
+  raster/text.cpp
   raster/triangle_soup.cpp
 )
 add_library(baryon::raster ALIAS baryon_raster)
@@ -83,6 +86,7 @@ add_library(baryon_scenegraph STATIC
   scenegraph/io/obj_writer.cpp
   scenegraph/mesh.cpp
   scenegraph/outline.cpp
+  scenegraph/overlays.cpp
   scenegraph/primitives.cpp
   scenegraph/raycast.cpp
   scenegraph/raycast_renderer.cpp
@@ -105,6 +109,7 @@ add_executable(baryon
   cli/flatten_command.cpp
   cli/info_command.cpp
   cli/main.cpp
+  cli/overlay_flags.cpp
   cli/pick_command.cpp
   cli/render_command.cpp
   cli/scene_flags.cpp

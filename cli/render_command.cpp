@@ -7,6 +7,7 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/compare_flag.h"
+#include "cli/overlay_flags.h"
 #include "cli/scene_flags.h"
 #include "raster/compare.h"
 #include "raster/crosscheck.h"
@@ -64,9 +65,10 @@ built-in robot arm scene. Colours are linear components in 0..1.
   --stats                 print triangle counts and the time of each stage to stderr
 )"
                                 "%SCENE_FLAGS%"
+                                "%OVERLAY_FLAGS%"
                                 R"(
 Exit status: 0 on success, 1 on bad input (unreadable or invalid scene, unwritable output,
-an image that differs from --reference), 2 on bad usage.
+an image that differs from --reference, no font for text), 2 on bad usage.
 )";
 
 namespace {
@@ -82,6 +84,7 @@ struct RenderRequest {
     // The arguments that decide what is loaded and flattened (the scene, and the scene flags
     // that are not view flags): command lines with the same key share one prepared scene.
     std::vector<std::string> scene_key;
+    OverlayFlags decorations;  // overlays, labels, captions
     std::optional<std::filesystem::path> reference;
     float reference_threshold = 2.0f / 255.0f;
     bool raycast = false;
@@ -109,11 +112,10 @@ bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r);
 
 // The scene flags that only choose how the loaded, flattened scene is seen: panels that differ
 // in nothing else share one load and flatten.
-const char* const kViewFlags[] = {"--camera",       "--size",      "--eye",     "--target",
-                                  "--up",           "--fov",       "--near",    "--far",
-                                  "--orthographic", "--light",     "--ambient", "--color",
-                                  "--specular",     "--shininess", "--shading", "--background",
-                                  "--perspective"};
+const char* const kViewFlags[] = {
+    "--camera",   "--size",      "--eye",          "--target",     "--up",         "--fov",
+    "--near",     "--far",       "--orthographic", "--light",      "--ambient",    "--color",
+    "--specular", "--shininess", "--shading",      "--background", "--perspective"};
 
 bool is_view_flag(const std::string& flag) {
     for (const char* view : kViewFlags)
@@ -138,6 +140,9 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
     check_scene_flags(r.scene);
     if (r.crosscheck && (r.compare || r.reference))
         throw UsageError("--crosscheck writes its own image: not with --compare or --reference");
+    if (r.crosscheck && (r.decorations.draws_overlay() || r.decorations.needs_font()))
+        throw UsageError(
+            "--crosscheck writes its own image: not with overlays, labels or captions");
     if (r.options.cull_backfaces && (r.raycast || r.crosscheck))
         throw UsageError("--cull-backfaces applies to the rasterizer only");
     return r;
@@ -145,6 +150,7 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
 
 bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r) {
     if (parse_scene_flag(flag, args, r.scene)) return true;
+    if (parse_overlay_flag(flag, args, r.decorations)) return false;
     if (flag == "-h" || flag == "--help") {
         r.help = true;
     } else if (flag == "-o" || flag == "--output") {
@@ -282,6 +288,7 @@ int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const Ren
 std::string render_help() {
     std::string help = kRenderHelp;
     help.replace(help.find("%SCENE_FLAGS%"), 13, kSceneFlagsHelp);
+    help.replace(help.find("%OVERLAY_FLAGS%"), 15, kOverlayFlagsHelp);
     return help;
 }
 
@@ -295,16 +302,23 @@ struct Renderers {
 };
 
 // One image of one command line's view of a prepared scene: what `render` writes, and what each
-// `--compare` panel is. (Overlays of a view are drawn here, into `into`, once there are any.)
+// `--compare` panel is, overlays included (drawn with this render's visibility buffer, which
+// the rasterizer keeps only for them).
 void render_view(const RenderRequest& r, const PreparedScene& p, Renderers& renderers,
-                 raster::Image& into) {
+                 const PanelDecorations& decorations, raster::Image& into) {
+    const scene::OverlayRequest overlay = resolve_overlay(r.decorations, p.scene);
+    if ((r.raycast || !overlay.rays.empty()) && !renderers.rays)
+        renderers.rays.emplace(p.scene, p.normal_transform);
     if (r.raycast) {
-        if (!renderers.rays) renderers.rays.emplace(p.scene, p.normal_transform);
         scene::render_raycast(*renderers.rays, p.flat, p.camera, p.lighting, p.options, into,
                               renderers.ray_visibility);
     } else {
+        renderers.raster.set_keep_visibility(needs_visibility(r.decorations));
         renderers.raster.render(p.flat.soup, p.camera, p.lighting, p.options, into);
     }
+    decorations.draw(into, r.decorations, overlay,
+                     r.raycast ? renderers.ray_visibility : renderers.raster.visibility(), p.scene,
+                     p.flat, p.camera, renderers.rays ? &*renderers.rays : nullptr);
 }
 
 // One --compare panel: its own parsed command line and its label.
@@ -316,21 +330,12 @@ struct Panel {
 // The render flags a panel may vary: every flag of the help text but the ones that name files,
 // choose what is compared or only change how the run reports.
 std::vector<std::string> comparable_flags() {
-    static const char* const kNot[] = {"-h",
-                                       "--help",
-                                       "-o",
-                                       "--output",
-                                       "--compare",
-                                       "--compare-shading",
-                                       "--reference",
-                                       "--reference-threshold",
-                                       "--crosscheck",
-                                       "--crosscheck-threshold",
-                                       "--threads",
-                                       "--stats",
-                                       "--memory-limit",
-                                       "--size",
-                                       "--zoom"};
+    static const char* const kNot[] = {"-h", "--help", "-o", "--output", "--compare",
+                                       "--compare-shading", "--reference", "--reference-threshold",
+                                       "--crosscheck", "--crosscheck-threshold", "--threads",
+                                       "--stats", "--memory-limit", "--size", "--zoom",
+                                       // Text under the image is the whole command's.
+                                       "--caption", "--compare-captions", "--font", "--font-size"};
     std::vector<std::string> flags;
     for (const std::string& flag : flags_in_help(render_help()))
         if (flag.rfind("--", 0) == 0 &&
@@ -362,7 +367,8 @@ std::vector<Panel> plan_panels(const std::vector<std::string>& argv, const Rende
 // Renders every panel, loading and flattening the scene again only where a panel's scene flags
 // differ from the one before, and puts them side by side.
 raster::Image render_panels(const std::vector<Panel>& panels, std::optional<PreparedScene>& p,
-                            std::optional<Renderers>& renderers) {
+                            std::optional<Renderers>& renderers,
+                            const PanelDecorations& decorations) {
     const int count = int(panels.size());
     std::vector<raster::Image> images(panels.size());
     std::vector<std::string> labels;
@@ -396,9 +402,10 @@ raster::Image render_panels(const std::vector<Panel>& panels, std::optional<Prep
                              std::to_string(images[0].width) + "x" +
                              std::to_string(images[0].height) + " and " + std::to_string(o.width) +
                              "x" + std::to_string(o.height) + "); give --size");
-        render_view(panel, *p, *renderers, images[i]);
+        render_view(panel, *p, *renderers, decorations, images[i]);
         labels.push_back(panels[i].label);
     }
+    images = decorations.caption_panels(std::move(images));
     return raster::compose_panels(images, labels, count);
 }
 
@@ -419,6 +426,12 @@ int render_command(const std::vector<std::string>& argv) {
     refuse_overwrite(r.output, inputs, "the output");
     if (r.reference)
         refuse_overwrite(reference_diff_path(r.output), inputs, "the difference image");
+    check_overlay_flags(r.decorations, std::max<std::size_t>(1, panels.size()), !panels.empty());
+    // The font before anything is written: without one, text cannot be drawn (exit 1).
+    bool needs_font = r.decorations.needs_font();
+    for (const Panel& panel : panels) needs_font |= panel.request.decorations.needs_font();
+    const PanelDecorations decorations(r.decorations, std::max<std::size_t>(1, panels.size()),
+                                       needs_font);
     // The output's temporary file is made now, so that an unwritable or missing folder is
     // reported before the render, and a render that is interrupted leaves nothing behind.
     raster::PngOutput output(r.output);
@@ -432,10 +445,11 @@ int render_command(const std::vector<std::string>& argv) {
         // The frame's visibility buffer is only read by the cross-check.
         renderers->raster.set_keep_visibility(r.crosscheck);
         if (r.crosscheck) return run_crosscheck(*p, renderers->raster, r, output);
-        render_view(r, *p, *renderers, image);
+        render_view(r, *p, *renderers, decorations, image);
     } else {
-        image = render_panels(panels, p, renderers);
+        image = render_panels(panels, p, renderers, decorations);
     }
+    image = decorations.caption_image(std::move(image));
     using Clock = std::chrono::steady_clock;
     const auto png_start = Clock::now();
     image = zoomed(std::move(image), r.zoom, p->options.memory_limit);

@@ -63,4 +63,9 @@ inline Run run_baryon(const std::string& args) {
     return run_program(BARYON_EXE, args);
 }
 
+// Runs `ENV baryon ARGS` through the shell; `env` is assignments such as "A=1 B=2 ".
+inline Run run_baryon_env(const std::string& env, const std::string& args) {
+    return run_program(env + BARYON_EXE, args);
+}
+
 }  // namespace baryon::test

@@ -1,0 +1,191 @@
+#include "scenegraph/overlays.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <unordered_set>
+
+#include "scenegraph/traverse.h"
+
+namespace baryon::scene {
+
+namespace {
+
+bool finite(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+bool finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
+// A segment of `length` from `from` along the direction of `v`; nothing when v has no direction.
+void add_normal(raster::Overlay& out, const glm::vec3& from, const glm::vec3& v, float length,
+                const glm::vec3& color, bool arrow = false) {
+    const float n = glm::length(v);
+    if (!(n > 0.0f) || !std::isfinite(n) || !finite(from)) return;
+    out.lines.push_back({from, from + v * (length / n), color, arrow});
+}
+
+std::string node_name(const Scene& scene, NodeId id) {
+    if (!scene.nodes[id].name.empty()) return scene.nodes[id].name;
+    std::string unnamed = "#";  // (not "#" + ...: GCC 12 warns falsely about that)
+    unnamed += std::to_string(id);
+    return unnamed;
+}
+
+}  // namespace
+
+float default_overlay_length(const raster::TriangleSoup& soup) {
+    const raster::Bounds box = raster::bounds(soup);
+    return 0.05f * glm::length(box.hi - box.lo);
+}
+
+raster::Overlay vertex_normals(const raster::TriangleSoup& soup, float length, std::size_t every) {
+    raster::Overlay out;
+    if (soup.normals.size() != soup.positions.size() || every == 0) return out;
+    out.lines.reserve(soup.positions.size() / every + 1);
+    for (std::size_t v = 0; v < soup.positions.size(); v += every)
+        add_normal(out, soup.positions[v], soup.normals[v], length,
+                   overlay_color::rendering_normal);
+    return out;
+}
+
+raster::Overlay face_normals(const raster::TriangleSoup& soup, float length) {
+    raster::Overlay out;
+    out.lines.reserve(soup.triangles.size());
+    for (const glm::uvec3& t : soup.triangles) {
+        if (t.x >= soup.positions.size() || t.y >= soup.positions.size() ||
+            t.z >= soup.positions.size())
+            continue;
+        const glm::vec3 p0 = soup.positions[t.x], p1 = soup.positions[t.y],
+                        p2 = soup.positions[t.z];
+        add_normal(out, (p0 + p1 + p2) / 3.0f, glm::cross(p1 - p0, p2 - p0), length,
+                   overlay_color::geometric_normal);
+    }
+    return out;
+}
+
+raster::Overlay node_axes(const Scene& scene, const std::vector<NodeId>& nodes, float length) {
+    raster::Overlay out;
+    const std::unordered_set<NodeId> wanted(nodes.begin(), nodes.end());
+    const glm::vec3 colors[3] = {overlay_color::axis_x, overlay_color::axis_y,
+                                 overlay_color::axis_z};
+    for_each_node(
+        scene,
+        [&](const std::vector<NodeId>& path, const glm::mat4& world) {
+            if (!wanted.empty() && !wanted.count(path.back())) return;
+            if (!finite(world)) return;
+            const glm::vec3 origin(world[3]);
+            for (int i = 0; i < 3; ++i) {
+                // M(length * e_i) = origin + length * (column i of M_L): the axis as the node's
+                // world transform stretches it.
+                const glm::vec3 tip = origin + length * glm::vec3(world[i]);
+                if (finite(tip) && tip != origin)
+                    out.lines.push_back({origin, tip, colors[i], true});
+            }
+        },
+        kMaxOverlayNodePaths);
+    return out;
+}
+
+raster::Overlay node_labels(const Scene& scene) {
+    raster::Overlay out;
+    for_each_node(
+        scene,
+        [&](const std::vector<NodeId>& path, const glm::mat4& world) {
+            const glm::vec3 origin(world[3]);
+            if (finite(origin))
+                out.labels.push_back({origin, node_name(scene, path.back()), overlay_color::label});
+        },
+        kMaxOverlayNodePaths);
+    return out;
+}
+
+raster::Overlay instance_bounds(const Flattened& flat) {
+    raster::Overlay out;
+    const raster::TriangleSoup& soup = flat.soup;
+    for (const Instance& instance : flat.instances) {
+        glm::vec3 lo(INFINITY), hi(-INFINITY);
+        const std::size_t end = std::min<std::size_t>(
+            soup.triangles.size(), std::size_t(instance.first_triangle) + instance.triangle_count);
+        for (std::size_t t = instance.first_triangle; t < end; ++t)
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t v = soup.triangles[t][k];
+                if (v >= soup.positions.size()) continue;
+                lo = glm::min(lo, soup.positions[v]);
+                hi = glm::max(hi, soup.positions[v]);
+            }
+        if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z)) continue;
+        const auto corner = [&](int i) {
+            return glm::vec3(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+        };
+        // The 12 edges: corners that differ in one coordinate bit.
+        for (int i = 0; i < 8; ++i)
+            for (int bit = 1; bit < 8; bit <<= 1)
+                if (!(i & bit))
+                    out.lines.push_back({corner(i), corner(i | bit), overlay_color::bounds});
+    }
+    return out;
+}
+
+RayOverlay ray_overlay(const RaycastScene& caster, const Ray& ray, const raster::Bounds& box,
+                       float normal_length) {
+    RayOverlay r;
+    r.hit = caster.raycast(ray);
+    raster::Overlay& out = r.overlay;
+    if (!finite(ray.origin) || !finite(ray.direction) || ray.direction == glm::vec3(0.0f)) return r;
+    if (r.hit) {
+        r.end = r.hit->position;
+        out.lines.push_back({ray.origin, r.end, overlay_color::ray, false});
+        add_normal(out, r.end, r.hit->geometric_normal, normal_length,
+                   overlay_color::geometric_normal, true);
+        add_normal(out, r.end, r.hit->shading_normal, normal_length,
+                   overlay_color::rendering_normal, true);
+        out.points.push_back({r.end, overlay_color::hit});
+    } else {
+        // The far end of the scene along the ray: the largest t at which a plane across the ray
+        // still touches the box, i.e. the farthest corner's projection onto the ray.
+        const glm::vec3 d = ray.direction;
+        const float d2 = glm::dot(d, d);
+        float t_end = -INFINITY;
+        for (int i = 0; i < 8; ++i) {
+            const glm::vec3 c(i & 1 ? box.hi.x : box.lo.x, i & 2 ? box.hi.y : box.lo.y,
+                              i & 4 ? box.hi.z : box.lo.z);
+            t_end = std::max(t_end, glm::dot(c - ray.origin, d) / d2);
+        }
+        if (!(t_end > 0.0f)) t_end = glm::length(box.hi - box.lo) / std::sqrt(d2);
+        r.end = ray.origin + t_end * d;
+        out.lines.push_back({ray.origin, r.end, overlay_color::ray, true});
+    }
+    out.points.push_back({ray.origin, overlay_color::ray});
+    return r;
+}
+
+raster::Overlay make_overlay(const Scene& scene, const Flattened& flat,
+                             const OverlayRequest& request, const RaycastScene* caster) {
+    raster::Overlay out;
+    const float fallback = default_overlay_length(flat.soup);
+    const float normal_length = request.normal_length.value_or(fallback);
+    if (request.bounds) out.append(instance_bounds(flat));
+    if (request.face_normals) out.append(face_normals(flat.soup, normal_length));
+    if (request.vertex_normals_every)
+        out.append(vertex_normals(flat.soup, normal_length, *request.vertex_normals_every));
+    if (request.axes)
+        out.append(node_axes(scene, *request.axes, request.axis_length.value_or(fallback)));
+    if (!request.rays.empty()) {
+        std::optional<RaycastScene> own;
+        if (!caster) caster = &own.emplace(scene, request.normals);
+        const raster::Bounds box = raster::bounds(flat.soup);
+        for (const Ray& ray : request.rays)
+            out.append(ray_overlay(*caster, ray, box, normal_length).overlay);
+    }
+    if (request.node_labels) out.append(node_labels(scene));
+    out.labels.insert(out.labels.end(), request.labels.begin(), request.labels.end());
+    return out;
+}
+
+}  // namespace baryon::scene
