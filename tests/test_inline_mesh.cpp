@@ -52,6 +52,15 @@ TEST_CASE("an inline mesh loads its vertices, triangles, normals and colours as 
     CHECK(m.colors == std::vector<glm::vec3>{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}});
 }
 
+TEST_CASE("an inline mesh may repeat its key as \"name\", never contradict it") {
+    CHECK(load_error(R"({"name": "tri", "vertices": [[0,0,0],[1,0,0],[0,1,0]],
+                         "triangles": [[0,1,2]]})") == "");
+    const std::string error = load_error(
+        R"({"name": "other", "vertices": [[0,0,0],[1,0,0],[0,1,0]], "triangles": [[0,1,2]]})");
+    CHECK(error.find("meshes.tri.name") != std::string::npos);
+    CHECK(error.find("differs from its key") != std::string::npos);
+}
+
 TEST_CASE("an inline mesh without normals gets computed ones, and given normals are normalised") {
     const TempDir dir;
     const Scene plain = load_json_scene(dir.write(

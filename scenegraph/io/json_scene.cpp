@@ -709,9 +709,15 @@ void Loader::read_meshes(const Json& j, const Where& w) {
 
 void Loader::read_mesh(const std::string& name, const Json& j, const Where& w) {
     check_object(j, w,
-                 {"cube", "sphere", "cylinder", "cone", "plane", "torus", "file", "vertices",
-                  "triangles", "normals", "colors", "material", "faceted"},
+                 {"name", "cube", "sphere", "cylinder", "cone", "plane", "torus", "file",
+                  "vertices", "triangles", "normals", "colors", "material", "faceted"},
                  "a mesh (an object)");
+    // A mesh is named by its key; a "name" inside may repeat it (as a self-contained mesh
+    // entry copied from elsewhere would), never contradict it.
+    if (const Json* given = member(j, "name"))
+        if (const std::string& text = string(*given, w.key("name")); text != name)
+            fail(w.key("name"), "the mesh's \"name\" " + quote(text) + " differs from its key " +
+                                    quote(name));
     const char* shape = nullptr;
     for (const char* s : kShapes) {
         if (!member(j, s)) continue;
