@@ -60,7 +60,7 @@ lecture-gallery: build
 	    -o $(LECTURE)/arm_yaw.png
 	$(BARYON) render examples/scenes/robot_arm.json --size 800x600 \
 	    --set lower_arm.rotate=0,0,1,-50 --set upper_arm.rotate=0,0,1,-70 \
-	    --overlay axes=robot,base,lower_arm,upper_arm,hand --overlay labels --overlay-on-top \
+	    --overlay axes=robot,base,lower_arm,upper_arm,hand --overlay labels=base,lower_arm,upper_arm,hand --overlay-on-top \
 	    --caption "each joint's frame: M = M_robot M_base M_lower M_upper M_hand" \
 	    -o $(LECTURE)/arm_frames.png
 # 3. Transforming positions, directions and normals

@@ -23,7 +23,8 @@ const char* const kOverlayFlagsHelp =
                                             (magenta) and shading (cyan) normals; a miss runs to
                                             the far end of the scene
                             bounds          each instance's world-space box (orange)
-                            labels          each node's name at its world origin
+                            labels[=NODE,..]  each node's name at its world origin, all
+                                            nodes or the named ones
   --normal-length L       length of normals in world units (default: 5% of the scene's
                           bounding-box diagonal)
   --axis-length L         length of a frame's axes in world units at unit scale (default: the
@@ -61,7 +62,24 @@ float positive(const std::string& flag, float v) {
 
 const char* const kKinds =
     "normals[=N], face-normals, axes[=NODE,...], ray=OX,OY,OZ,DX,DY,DZ, "
-    "bounds, labels";
+    "bounds, labels[=NODE,...]";
+
+// The node list of `--overlay axes[=NODE,...]` or `labels[=...]`: the kind alone asks for every
+// node (an empty list) and wins over lists given with it; lists given several times add up.
+void add_nodes(const std::string& flag, const std::optional<std::string>& arg,
+               std::optional<std::vector<std::string>>& nodes) {
+    if (!arg) {
+        nodes = std::vector<std::string>{};
+        return;
+    }
+    if (arg->empty()) throw UsageError(flag + "=: name at least one node, or give no '='");
+    if (nodes && nodes->empty()) return;
+    if (!nodes) nodes.emplace();
+    for (const std::string& name : split(*arg, ',')) {
+        if (name.empty()) throw UsageError(flag + ": an empty node name in '" + *arg + "'");
+        nodes->push_back(name);
+    }
+}
 
 void parse_overlay(const std::string& value, OverlayFlags& f) {
     const std::size_t eq = value.find('=');
@@ -84,18 +102,7 @@ void parse_overlay(const std::string& value, OverlayFlags& f) {
         no_arg();
         f.request.face_normals = true;
     } else if (kind == "axes") {
-        // "axes" alone asks for every node, and wins over lists given with it.
-        if (!arg) {
-            f.axes = std::vector<std::string>{};
-            return;
-        }
-        if (arg->empty()) throw UsageError(flag + "=: name at least one node, or give no '='");
-        if (f.axes && f.axes->empty()) return;
-        if (!f.axes) f.axes.emplace();
-        for (const std::string& name : split(*arg, ',')) {
-            if (name.empty()) throw UsageError(flag + ": an empty node name in '" + *arg + "'");
-            f.axes->push_back(name);
-        }
+        add_nodes(flag, arg, f.axes);
     } else if (kind == "ray") {
         const std::vector<std::string> parts = split(arg.value_or(""), ',');
         if (parts.size() != 6)
@@ -112,8 +119,7 @@ void parse_overlay(const std::string& value, OverlayFlags& f) {
         no_arg();
         f.request.bounds = true;
     } else if (kind == "labels") {
-        no_arg();
-        f.request.node_labels = true;
+        add_nodes(flag, arg, f.labels);
     } else {
         throw UsageError("--overlay: unknown kind '" + kind + "' (" + kKinds + ")");
     }
@@ -124,11 +130,11 @@ void parse_overlay(const std::string& value, OverlayFlags& f) {
 bool OverlayFlags::draws_overlay() const {
     const scene::OverlayRequest& r = request;
     return r.vertex_normals_every || r.face_normals || axes || !r.rays.empty() || r.bounds ||
-           r.node_labels || !r.labels.empty();
+           labels.has_value() || !r.labels.empty();
 }
 
 bool OverlayFlags::needs_font() const {
-    return request.node_labels || !request.labels.empty() || !captions.empty() ||
+    return labels.has_value() || !request.labels.empty() || !captions.empty() ||
            !compare_captions.empty();
 }
 
@@ -191,23 +197,33 @@ void check_overlay_flags(const OverlayFlags& f, std::size_t panels, bool compari
         throw UsageError("--caption per panel and --compare-captions: give one of them");
 }
 
-scene::OverlayRequest resolve_overlay(const OverlayFlags& f, const scene::Scene& scene) {
-    scene::OverlayRequest request = f.request;
-    if (!f.axes) return request;
+namespace {
+
+// The nodes `names` name in `scene` (each name or path may name several); a name that names none
+// is bad usage of `flag`, with the closest names.
+std::vector<scene::NodeId> resolve_nodes(const std::vector<std::string>& names,
+                                         const scene::Scene& scene, const std::string& flag) {
     std::vector<scene::NodeId> ids;
-    for (const std::string& name : *f.axes) {
-        // Every node the name or path names; none is bad usage, with the closest names.
+    for (const std::string& name : names) {
         std::vector<scene::NodeId> found = scene::find_nodes(scene, name);
         if (found.empty()) {
             try {
                 scene::find_node(scene, name);
             } catch (const scene::PoseError& e) {
-                throw UsageError(std::string("--overlay axes: ") + e.what());
+                throw UsageError(flag + ": " + e.what());
             }
         }
         ids.insert(ids.end(), found.begin(), found.end());
     }
-    request.axes = std::move(ids);
+    return ids;
+}
+
+}  // namespace
+
+scene::OverlayRequest resolve_overlay(const OverlayFlags& f, const scene::Scene& scene) {
+    scene::OverlayRequest request = f.request;
+    if (f.axes) request.axes = resolve_nodes(*f.axes, scene, "--overlay axes");
+    if (f.labels) request.node_labels = resolve_nodes(*f.labels, scene, "--overlay labels");
     return request;
 }
 

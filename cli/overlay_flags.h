@@ -22,13 +22,14 @@
 namespace baryon::cli {
 
 struct OverlayFlags {
-    scene::OverlayRequest request;                 // node ids of `axes` are filled in by resolve()
-    std::optional<std::vector<std::string>> axes;  // --overlay axes[=NODE,...]: names
-    bool on_top = false;                           // --overlay-on-top
-    std::vector<std::string> captions;             // --caption, in order
-    std::vector<std::string> compare_captions;     // --compare-captions A,B,...
-    std::optional<std::filesystem::path> font;     // --font, else BARYON_FONT
-    std::optional<float> font_size;                // --font-size
+    scene::OverlayRequest request;  // node ids of `axes`, `labels` are filled in by resolve()
+    std::optional<std::vector<std::string>> axes;    // --overlay axes[=NODE,...]: names
+    std::optional<std::vector<std::string>> labels;  // --overlay labels[=NODE,...]: names
+    bool on_top = false;                             // --overlay-on-top
+    std::vector<std::string> captions;               // --caption, in order
+    std::vector<std::string> compare_captions;       // --compare-captions A,B,...
+    std::optional<std::filesystem::path> font;       // --font, else BARYON_FONT
+    std::optional<float> font_size;                  // --font-size
 
     bool draws_overlay() const;
     bool needs_font() const;

@@ -92,11 +92,13 @@ raster::Overlay node_axes(const Scene& scene, const std::vector<NodeId>& nodes, 
     return out;
 }
 
-raster::Overlay node_labels(const Scene& scene) {
+raster::Overlay node_labels(const Scene& scene, const std::vector<NodeId>& nodes) {
     raster::Overlay out;
+    const std::unordered_set<NodeId> wanted(nodes.begin(), nodes.end());
     for_each_node(
         scene,
         [&](const std::vector<NodeId>& path, const glm::mat4& world) {
+            if (!wanted.empty() && !wanted.count(path.back())) return;
             const glm::vec3 origin(world[3]);
             if (finite(origin))
                 out.labels.push_back({origin, node_name(scene, path.back()), overlay_color::label});
@@ -183,7 +185,7 @@ raster::Overlay make_overlay(const Scene& scene, const Flattened& flat,
         for (const Ray& ray : request.rays)
             out.append(ray_overlay(*caster, ray, box, normal_length).overlay);
     }
-    if (request.node_labels) out.append(node_labels(scene));
+    if (request.node_labels) out.append(node_labels(scene, *request.node_labels));
     out.labels.insert(out.labels.end(), request.labels.begin(), request.labels.end());
     return out;
 }

@@ -56,8 +56,9 @@ raster::Overlay face_normals(const raster::TriangleSoup& soup, float length);
 // baryon::Error as for_each_node() does.
 raster::Overlay node_axes(const Scene& scene, const std::vector<NodeId>& nodes, float length);
 
-// Each node's name (unnamed: "#id") at its world origin, once per path.
-raster::Overlay node_labels(const Scene& scene);
+// Each node's name (unnamed: "#id") at its world origin, once per path. `nodes` empty: every
+// node.
+raster::Overlay node_labels(const Scene& scene, const std::vector<NodeId>& nodes = {});
 
 // Each instance's world-space axis-aligned box (of its flattened triangles), as 12 edges.
 raster::Overlay instance_bounds(const Flattened& flat);
@@ -81,10 +82,10 @@ struct OverlayRequest {
     std::optional<std::vector<NodeId>> axes;  // frames of these nodes (empty: every node)
     std::vector<Ray> rays;
     bool bounds = false;
-    bool node_labels = false;
-    std::vector<raster::OverlayLabel> labels;  // text at world points
-    std::optional<float> normal_length;        // world units; default_overlay_length()
-    std::optional<float> axis_length;          // world units per unit of node scale; the same
+    std::optional<std::vector<NodeId>> node_labels;  // names of these nodes (empty: every node)
+    std::vector<raster::OverlayLabel> labels;        // text at world points
+    std::optional<float> normal_length;              // world units; default_overlay_length()
+    std::optional<float> axis_length;                // world units per unit of node scale; the same
     // How the ray caster make_overlay() builds moves the hits' shading normals (as the
     // flattening did); a caster passed in brings its own.
     NormalTransform normals = NormalTransform::inverse_transpose;

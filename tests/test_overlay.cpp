@@ -306,6 +306,9 @@ TEST_CASE("a node's frame and name are drawn once per path that reaches it") {
     CHECK(frames.lines[3].from.x == doctest::Approx(1.0f));
     const raster::Overlay names = scene::node_labels(s);
     CHECK(names.labels.size() == 4);  // a, a/shared, b, b/shared
+    const raster::Overlay some = scene::node_labels(s, scene::find_nodes(s, "shared"));
+    REQUIRE(some.labels.size() == 2);  // a/shared, b/shared
+    CHECK(some.labels[0].text == "shared");
 }
 
 TEST_CASE("normals overlays: every N-th vertex, face normals perpendicular, 5% default length") {
@@ -424,6 +427,8 @@ TEST_CASE("render: bad overlay and text flags exit 2 and write nothing") {
           "--overlay ray=a,0,0,0,1,0",
           "--overlay axes=",
           "--overlay axes=base,,hand",
+          "--overlay labels=",
+          "--overlay labels=nowhere",
           "--normal-length 0",
           "--normal-length -1",
           "--axis-length nan",
