@@ -80,7 +80,7 @@ lecture-gallery: build
 	$(BARYON) pick --ray $(RAY) $(call save,$(LECTURE)/pick_ray.txt)
 	$(BARYON) pick --ray 0,5,10,0,-0.6,-2 $(call save,$(LECTURE)/pick_ray_long.txt)
 	$(BARYON) pick --ray $(RAY) --trace $(call save,$(LECTURE)/pick_trace.txt)
-	$(BARYON) render --size 800x600 --overlay ray=$(RAY) --overlay axes=lower_arm \
+	$(BARYON) render --size 800x600 --overlay ray=$(RAY) --overlay axes=lower_arm --overlay-on-top \
 	    --caption "the ray, its hit, the geometric and the shading normal" \
 	    -o $(LECTURE)/ray.png
 	$(BARYON) render --shading depth --size 640x480 --caption "depth: the visible range (the ground sets the far end)" \

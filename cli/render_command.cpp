@@ -47,8 +47,10 @@ built-in robot arm scene. Colours are linear components in 0..1.
                           --stats and --memory-limit flags can be compared; each panel is
                           the command line with --FLAG VALUE in place of the flag's own uses
   --compare-shading M,M.. short for --compare shading=M,M,..; panels labelled with the mode only
-  --zoom N                magnify the finished image N times (1..64), each pixel an N x N
+  --zoom N                magnify the rendered image N times (1..64), each pixel an N x N
                           block, so single pixels and the edge rules show on a slide
+                          (overlays are magnified with it; captions and panel labels are set
+                          afterwards, at the magnified size)
   --reference GOLDEN.png  compare the render with GOLDEN.png; when they differ, write the
                           difference image beside the output (OUT.diff.png) and exit 1
   --reference-threshold T largest channel difference (0..1) a pixel may have and still match
@@ -319,6 +321,8 @@ void render_view(const RenderRequest& r, const PreparedScene& p, Renderers& rend
     decorations.draw(into, r.decorations, overlay,
                      r.raycast ? renderers.ray_visibility : renderers.raster.visibility(), p.scene,
                      p.flat, p.camera, renderers.rays ? &*renderers.rays : nullptr);
+    // Magnified before any caption or panel label is set, so that text stays sharp.
+    into = zoomed(std::move(into), r.zoom, p.options.memory_limit);
 }
 
 // One --compare panel: its own parsed command line and its label.
@@ -393,11 +397,13 @@ raster::Image render_panels(const std::vector<Panel>& panels, std::optional<Prep
         }
         set_view(panel.scene, panel.options, *p);
         const raster::RenderOptions& o = p->options;
-        if (std::int64_t(o.width) * count + 2 * (count + 1) > raster::kMaxImageDimension)
+        if (std::int64_t(o.width) * panel.zoom * count + 2 * (count + 1) >
+            raster::kMaxImageDimension)
             throw UsageError("--compare: " + std::to_string(count) + " panels of width " +
                              std::to_string(o.width) + " exceed the image limit of " +
                              std::to_string(raster::kMaxImageDimension) + " pixels");
-        if (i > 0 && (o.width != images[0].width || o.height != images[0].height))
+        if (i > 0 &&
+            (o.width * panel.zoom != images[0].width || o.height * panel.zoom != images[0].height))
             throw UsageError("--compare: the panels differ in size (" +
                              std::to_string(images[0].width) + "x" +
                              std::to_string(images[0].height) + " and " + std::to_string(o.width) +
@@ -452,7 +458,6 @@ int render_command(const std::vector<std::string>& argv) {
     image = decorations.caption_image(std::move(image));
     using Clock = std::chrono::steady_clock;
     const auto png_start = Clock::now();
-    image = zoomed(std::move(image), r.zoom, p->options.memory_limit);
     output.commit(image);
     if (r.stats) {
         const raster::FrameStats& f = renderers->raster.stats();
