@@ -213,42 +213,36 @@ void check_instance_limits(const SceneCounts& c, std::uint64_t memory_limit) {
                     raster::format_bytes(limit) + " of memory");
 }
 
-void for_each_instance(
-    const Scene& scene,
-    const std::function<void(const std::vector<NodeId>&, MeshId, const Transform&)>& visit,
-    std::uint64_t memory_limit) {
-    const Analysis analysis = analyse(scene);
-    check_instance_limits(count(scene, analysis), memory_limit);
+namespace {
 
+// The one depth-first walk over the paths from the roots, with an explicit stack: enters every
+// node for which wanted(id) holds (a node not wanted is skipped with its subtree), calling
+// visit(path, world_from_node) on the way down. The analysis has found no cycle and no index
+// out of range among the reachable nodes.
+template <class Wanted, class Visit>
+void walk_paths(const Scene& scene, Wanted&& wanted, Visit&& visit) {
     struct Frame {
         NodeId node;
         std::size_t next_child;
-        glm::mat4
-            world;  // a plain matrix: the inverse and normal matrix are only needed for meshes
+        glm::mat4 world;  // a plain matrix: the inverse and normal matrix only where needed
     };
     std::vector<Frame> stack;
     std::vector<NodeId> path;
     const auto enter = [&](NodeId id, const glm::mat4& parent_world) {
-        const Node& node = scene.nodes[id];
-        const glm::mat4 world_matrix = parent_world * node.local.parent_from_local();
+        const glm::mat4 world = parent_world * scene.nodes[id].local.parent_from_local();
         path.push_back(id);
-        if (!node.meshes.empty()) {
-            check_world(scene, path, world_matrix);
-            const Transform world(world_matrix);
-            for (const MeshId mesh : node.meshes) visit(path, mesh, world);
-        }
-        stack.push_back(Frame{id, 0, world_matrix});
+        visit(path, world);
+        stack.push_back(Frame{id, 0, world});
     };
-    // The analysis found no cycle and no index out of range among the reachable nodes.
     for (const NodeId root : scene.roots) {
-        if (!analysis.has_mesh[root]) continue;
+        if (!wanted(root)) continue;
         enter(root, glm::mat4(1.0f));
         while (!stack.empty()) {
             Frame& top = stack.back();
             const Node& node = scene.nodes[top.node];
             if (top.next_child < node.children.size()) {
                 const NodeId child = node.children[top.next_child++];
-                if (!analysis.has_mesh[child]) continue;
+                if (!wanted(child)) continue;
                 const glm::mat4 world = top.world;  // `top` may move when the stack grows
                 enter(child, world);
             } else {
@@ -257,6 +251,25 @@ void for_each_instance(
             }
         }
     }
+}
+
+}  // namespace
+
+void for_each_instance(
+    const Scene& scene,
+    const std::function<void(const std::vector<NodeId>&, MeshId, const Transform&)>& visit,
+    std::uint64_t memory_limit) {
+    const Analysis analysis = analyse(scene);
+    check_instance_limits(count(scene, analysis), memory_limit);
+    walk_paths(
+        scene, [&](NodeId id) { return bool(analysis.has_mesh[id]); },
+        [&](const std::vector<NodeId>& path, const glm::mat4& world_matrix) {
+            const Node& node = scene.nodes[path.back()];
+            if (node.meshes.empty()) return;
+            check_world(scene, path, world_matrix);
+            const Transform world(world_matrix);
+            for (const MeshId mesh : node.meshes) visit(path, mesh, world);
+        });
 }
 
 void for_each_node(const Scene& scene,
@@ -268,35 +281,8 @@ void for_each_node(const Scene& scene,
         throw Error("scene: it has " + count_text(counts.node_paths) +
                     " paths from a root to a node, more than the " + count_text(max_paths) +
                     " that can be drawn");
-    struct Frame {
-        NodeId node;
-        std::size_t next_child;
-        glm::mat4 world;
-    };
-    std::vector<Frame> stack;
-    std::vector<NodeId> path;
-    const auto enter = [&](NodeId id, const glm::mat4& parent_world) {
-        const glm::mat4 world = parent_world * scene.nodes[id].local.parent_from_local();
-        path.push_back(id);
-        visit(path, world);
-        stack.push_back(Frame{id, 0, world});
-    };
-    // The analysis found no cycle and no index out of range among the reachable nodes.
-    for (const NodeId root : scene.roots) {
-        enter(root, glm::mat4(1.0f));
-        while (!stack.empty()) {
-            Frame& top = stack.back();
-            const Node& node = scene.nodes[top.node];
-            if (top.next_child < node.children.size()) {
-                const NodeId child = node.children[top.next_child++];
-                const glm::mat4 world = top.world;  // `top` may move when the stack grows
-                enter(child, world);
-            } else {
-                path.pop_back();
-                stack.pop_back();
-            }
-        }
-    }
+    walk_paths(
+        scene, [](NodeId) { return true; }, visit);
 }
 
 }  // namespace baryon::scene
