@@ -411,6 +411,8 @@ void print_hit_text(const scene::Scene& s, const scene::Ray& ray,
               << "position: " << vec(hit->position) << '\n'
               << "geometric normal: " << vec(hit->geometric_normal) << '\n'
               << "shading normal: " << vec(hit->shading_normal) << '\n';
+    if (!s.materials.empty() && hit->material < s.materials.size())
+        std::cout << "material: '" << s.materials[hit->material].name << "'\n";
     if (trace) print_trace(s, ray, traced);
 }
 

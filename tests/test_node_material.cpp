@@ -137,6 +137,10 @@ TEST_CASE(
     REQUIRE(pick.code == 0);
     CHECK(pick.out.find("\"material\": \"blue\"") != std::string::npos);
     CHECK(pick.out.find("gold_group/top") != std::string::npos);
+    const auto text =
+        test::run_baryon("pick " + (kSource / "examples/scenes/node_materials.json").string() +
+                         " --ray 3.55,10,0,0,-1,0");
+    CHECK(text.out.find("material: 'blue'") != std::string::npos);
 }
 
 TEST_CASE("node materials survive a file include, and give way to the include's own material") {
