@@ -339,7 +339,8 @@ void print_trace(const scene::Scene& s, const scene::Ray& ray,
               << "; n2 = " << vec(st.vertex_normals_world[1])
               << "; n3 = " << vec(st.vertex_normals_world[2]) << '\n'
               << "   blended alpha n1 + beta n2 + gamma n3 = " << vec(st.blended_normal) << '\n'
-              << "   shading normal (blend / |blend|) = " << vec(h.shading_normal) << '\n'
+              << "   shading normal (the blend made unit: blend / |blend|) = "
+              << vec(h.shading_normal) << '\n'
               << "   geometric normal (unit, M_L^-T ((p2 - p1) x (p3 - p1))) = "
               << vec(h.geometric_normal) << '\n';
 }

@@ -82,8 +82,9 @@ void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
     // The world vertex normals blended, as the rasterizer blends flatten()'s: so a pick reports
     // the normal the image is shaded with. Only the rendering normals follow `how`; the
     // geometric normal is the triangle's own.
-    hit.shading_normal = unit_or(hit_steps(mesh, normals, world_from_model, how, hit).blended_normal,
-                                 hit.geometric_normal);
+    hit.shading_normal =
+        unit_normal(hit_steps(mesh, normals, world_from_model, how, hit).blended_normal)
+            .value_or(hit.geometric_normal);
 }
 
 struct MeshRecord {

@@ -96,7 +96,7 @@ TEST_CASE("pick --trace under a scale of 2: t is not distance, model and world d
           "barycentric (alpha, beta, gamma) = 0.5, 0.25, 0.25", "model distance t |M_L^-1 d| = 2.5",
           "3. model -> world, by M", "p2 = 8, 0, 0", "world distance t |d| = 5",
           "4. normals to world, by M_L^-T", "blended alpha n1 + beta n2 + gamma n3 = 0, 0, 1",
-          "shading normal (blend / |blend|)"}) {
+          "shading normal (the blend made unit: blend / |blend|)"}) {
         const std::size_t found = text.out.find(step, at);
         CHECK_MESSAGE(found != std::string::npos, step);
         if (found != std::string::npos) at = found;
