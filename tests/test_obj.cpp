@@ -331,6 +331,30 @@ TEST_CASE("NaN and infinite numbers are errors naming the file and the vertex") 
     }
 }
 
+TEST_CASE("a number whose exponent would overflow the OBJ parser is refused, naming the line") {
+    TempDir dir;
+    // tinyobjloader reads an exponent into an int: ten significant digits can overflow it.
+    for (const char* line :
+         {"v 1e2147483648 0 0", "vt 0 -1.5E-99999999999", "vn 0 0 1e+0004000000000"}) {
+        CAPTURE(line);
+        const fs::path file = dir.write(
+            "exponent.obj", std::string("v 0 0 0\n") + line + "\nv 1 0 0\nv 0 1 0\nf 1 3 4\n");
+        const std::string message = error_of([&] { load_obj(file); });
+        CHECK(contains(message, file.string() + ": line 2:"));
+        CHECK(contains(message, "exponent out of range"));
+    }
+    // In a material library too (colours, exponents and texture options are read the same way);
+    // long exponents with leading zeros, and names that only look numeric later, are fine.
+    dir.write("bad.mtl", "newmtl a\r\nKd 1 1 1\r\nNs 1e2147483648\r\n");
+    const fs::path obj =
+        dir.write("uses.obj", "mtllib bad.mtl\nusemtl a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const std::string message = error_of([&] { load_obj(obj); });
+    CHECK(contains(message, "bad.mtl: line 3:"));
+    const fs::path fine =
+        dir.write("fine.obj", "o e1234567890\nv 0 0 1e0000000000001\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    CHECK(error_of([&] { load_obj(fine); }) == "");
+}
+
 TEST_CASE("a trailing comment on a vertex line is neither a colour nor a NaN") {
     TempDir dir;
     const Scene scene =

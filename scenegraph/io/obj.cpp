@@ -109,6 +109,43 @@ bool spells_non_finite(std::string_view word) {
     return hash != std::string_view::npos && hash > 0;
 }
 
+// Whether `word` begins as tinyobjloader's number parser reads one (sign, digits, point,
+// digits) and goes on to an exponent of ten or more significant digits. That parser multiplies
+// such an exponent past INT_MAX (signed overflow: undefined behaviour) before its own check can
+// notice; no float needs an exponent anywhere near that long.
+bool has_overflowing_exponent(std::string_view word) {
+    const auto digit = [&](std::size_t i) {
+        return i < word.size() && word[i] >= '0' && word[i] <= '9';
+    };
+    const auto sign = [&](std::size_t i) {
+        return i < word.size() && (word[i] == '+' || word[i] == '-');
+    };
+    std::size_t i = sign(0) ? 1 : 0;
+    const std::size_t start = i;
+    while (digit(i)) ++i;
+    if (i < word.size() && word[i] == '.')
+        for (++i; digit(i);) ++i;
+    if (i == start || i >= word.size() || (word[i] != 'e' && word[i] != 'E')) return false;
+    i = sign(i + 1) ? i + 2 : i + 1;
+    while (i < word.size() && word[i] == '0') ++i;
+    std::size_t significant = 0;
+    for (; digit(i); ++i) ++significant;
+    return significant >= 10;
+}
+
+// Throws naming the line when a word of `line` is a number whose exponent tinyobjloader cannot
+// read safely (has_overflowing_exponent). Lines without an 'e' are passed over at once.
+void check_exponents(std::string_view line, std::size_t line_number, const std::string& where) {
+    if (line.find_first_of("eE") == std::string_view::npos) return;
+    for_each_word(line, [&](std::string_view word) {
+        if (word.front() == '#') return false;  // a comment
+        if (has_overflowing_exponent(word))
+            throw Error(where + ": line " + std::to_string(line_number) + ": '" +
+                        std::string(word) + "' has an exponent out of range");
+        return true;
+    });
+}
+
 struct TextFacts {
     // Some "v" line carries six numbers, x y z r g b. tinyobjloader (with vertex colours on)
     // reports a colour for every vertex, white where the file gave none, so only the text tells
@@ -116,14 +153,16 @@ struct TextFacts {
     bool has_vertex_colors = false;
 };
 
-// One cheap pass over the "v" and "vn" lines for what tinyobjloader hides: non-finite spellings
-// and whether vertices carry colours. Throws on the first non-finite spelling.
+// One cheap pass over the lines for what tinyobjloader hides or cannot take: non-finite
+// spellings and whether vertices carry colours ("v" and "vn" lines), and numbers whose exponent
+// would overflow its parser (every line). Throws on the first bad number.
 TextFacts scan_text(const fs::path& path, const std::string& where) {
     TextFacts facts;
     std::size_t vertices = 0;
     std::size_t normals = 0;
     const bool opened = for_each_line(path, [&](std::size_t line_number, std::string_view line) {
         line = trim_leading_blanks(line);
+        check_exponents(line, line_number, where);
         const bool vertex = has_keyword(line, "v");
         if (!vertex && !has_keyword(line, "vn")) return true;
         const std::size_t number = vertex ? ++vertices : ++normals;
@@ -346,6 +385,14 @@ class MaterialFiles : public tinyobj::MaterialReader {
         // Read once: scanned here for what tinyobjloader does not tell, then parsed by it.
         const std::string text{std::istreambuf_iterator<char>(in),
                                std::istreambuf_iterator<char>()};
+        std::size_t line_number = 0;
+        for (std::string_view rest(text); !rest.empty();) {
+            const std::size_t end = std::min(rest.find_first_of("\r\n"), rest.size());
+            check_exponents(rest.substr(0, end), ++line_number, file.string());
+            // "\r\n" ends one line, as "\n" or "\r" alone does.
+            const bool crlf = end + 1 < rest.size() && rest[end] == '\r' && rest[end + 1] == '\n';
+            rest.remove_prefix(std::min(end + (crlf ? 2 : 1), rest.size()));
+        }
         note_illumination(text);
         std::istringstream mtl(text);
         tinyobj::LoadMtl(names, materials, &mtl, warn, err);
