@@ -41,7 +41,9 @@ struct Hit {
     float distance = 0.0f;        // world units from the origin: t * |direction|
     glm::vec3 position{0.0f};     // world space
     glm::vec3 geometric_normal{0.0f};  // world, unit, outward (mirrors accounted for)
-    glm::vec3 shading_normal{0.0f};    // world, unit: interpolated rendering normal via M_L^-T
+    // World, unit: the barycentric blend of the triangle's world vertex normals (each by M_L^-T,
+    // renormalised, as flatten() writes them), renormalised: what the image is shaded with.
+    glm::vec3 shading_normal{0.0f};
     std::uint32_t material = 0;
 };
 

@@ -82,7 +82,13 @@ TEST_CASE("pick --trace under a scale of 2: t is not distance, model and world d
     CHECK(j["blended_normal"] == vec(0, 0, 1));
     CHECK(j["shading_normal"] == vec(0, 0, 1));
     REQUIRE(j["instances"].size() == 1);
-    CHECK(j["instances"][0]["nearest"] == true);
+    const nlohmann::json& entry = j["instances"][0];
+    CHECK(entry["nearest"] == true);
+    CHECK(entry["hit"] == true);
+    CHECK(entry["node"] == "big/tri/tri");
+    CHECK(entry["object"] == 0);
+    CHECK(entry["box_t"].get<double>() <= 5.0);
+    CHECK(entry["model_distance"] == 2.5);
 
     // With |d| = 2, t halves and both distances stay.
     const nlohmann::json fast = pick_json(scene.string() + " --ray 2,2,5,0,0,-2 --trace");
@@ -189,6 +195,20 @@ TEST_CASE("pick --triangle: the plane hit and signed weights, inside, outside an
     CHECK(in["hit"] == true);
     CHECK(in["parallel"] == false);
     CHECK(in["corners_world"][1] == vec(4, 0, 1));
+    CHECK(in["corners_model"][1] == vec(4, 0, 0));
+    CHECK(in["plane_normal"] == vec(0, 0, 16));
+    CHECK(in["in_range"] == true);
+    CHECK(in["degenerate"] == false);
+    CHECK(in["node"] == "big/tri/tri");
+    CHECK(in["triangle"] == 0);
+
+    // Inside the triangle, but behind the ray's origin: the lecture's t < 0 case.
+    const nlohmann::json behind =
+        pick_json(scene.string() + " --ray 1,1,-5,0,0,-1 --triangle big/tri/tri:0");
+    CHECK(behind["plane_t"] == -6.0);
+    CHECK(behind["inside"] == true);
+    CHECK(behind["in_range"] == false);
+    CHECK(behind["hit"] == false);
 
     const nlohmann::json out =
         pick_json(scene.string() + " --ray 3,3,5,0,0,-1 --triangle big/tri/tri:0");
@@ -216,6 +236,20 @@ TEST_CASE("pick --triangle: the plane hit and signed weights, inside, outside an
     // The mesh may be named too, by name or number.
     CHECK(pick_json(scene.string() + " --ray 1,1,5,0,0,-1 --triangle big/tri/tri:0:0")["inside"] ==
           true);
+}
+
+TEST_CASE("pick --triangle on a singular instance: the flattened triangle spans no plane") {
+    const fs::path scene = triangle_scene("flat.json", R"("scale": [1, 0, 1])");
+    const nlohmann::json j =
+        pick_json(scene.string() + " --ray 1,0,5,0,0,-1 --triangle big/tri/tri:0");
+    CHECK(j["degenerate"] == true);
+    CHECK(j["plane_normal"].is_null());
+    CHECK(j["plane_t"].is_null());
+    CHECK(j["inside"] == false);
+    const Run text =
+        run_baryon("pick " + scene.string() + " --ray 1,0,5,0,0,-1 --triangle big/tri/tri:0");
+    REQUIRE(text.code == 0);
+    CHECK(text.out.find("the corners are collinear") != std::string::npos);
 }
 
 TEST_CASE("pick --triangle with a bad path or index exits 2 naming what exists") {

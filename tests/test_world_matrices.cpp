@@ -177,8 +177,10 @@ TEST_CASE("info --world prints the matrices as rows, as text blocks and as JSON"
     CHECK(m["world_inverse"] ==
           nlohmann::json::parse("[[1,0,0,-1],[0,0.5,0,-0.5],[0,0,1,0],[0,0,0,1]]"));
     CHECK(m["normal_matrix"] == nlohmann::json::parse("[[1,0,0],[0,0.5,0],[0,0,1]]"));
+    CHECK(m["local_matrix"] == m["world_matrix"]);  // a root: M is its local matrix
     CHECK(m["determinant"] == 2.0);
     CHECK(m["mirrors"] == false);
+    CHECK(m["shared"] == false);
     CHECK(m["parent"].is_null());
     // 270 deg about +y, echoed as written (not 90 deg about -y).
     const nlohmann::json& turned = nodes[1];
@@ -186,6 +188,12 @@ TEST_CASE("info --world prints the matrices as rows, as text blocks and as JSON"
     CHECK(turned["rotation_as_written"]["degrees"] == 270.0);
     CHECK(turned["rotation_as_written"]["axis"] == nlohmann::json::parse("[0, 1, 0]"));
     CHECK(turned["parent"] == 0);
+    // Its local matrix, rows as rows: 270 deg about +y takes x to +z and z to -x.
+    const float expected[4][4] = {{0, 0, -1, 0}, {0, 1, 0, 0}, {1, 0, 0, 0}, {0, 0, 0, 1}};
+    for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 4; ++k)
+            CHECK(turned["local_matrix"][i][k].get<double>() ==
+                  doctest::Approx(expected[i][k]).epsilon(1e-6));
     CHECK(nodes[2]["mirrors"] == true);
     CHECK(nodes[2]["determinant"].get<double>() < 0.0);
     CHECK(nodes[3]["world_inverse"].is_null());
