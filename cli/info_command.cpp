@@ -16,16 +16,20 @@ namespace baryon::cli {
 
 namespace {
 
-const char* const kInfoHelp = R"help(usage: baryon info [SCENE] [--scene N] [--world] [--json]
+const char* const kInfoHelp =
+    R"help(usage: baryon info [SCENE] [--scene N] [--set PATH.PROPERTY=VALUES]... [--world] [--json]
 
-Prints SCENE's node tree (names, local transforms, mesh instances with triangle counts), the
-meshes stored versus the instances drawn, the world bounds, the cameras and the lights. Without
-SCENE, describes the built-in robot arm scene. A node that appears under several parents is
-listed in full once and marked "(shared)" where it appears again. A rotation the scene file
-wrote as axis and angle is shown as written.
+Prints SCENE's node tree (names, local transforms, material overrides, mesh instances with
+triangle counts), the meshes stored versus the instances drawn, the world bounds, the cameras
+and the lights. Without SCENE, describes the built-in robot arm scene. A node that appears under
+several parents is listed in full once and marked "(shared)" where it appears again. A rotation
+the scene file (or --set) wrote as axis and angle is shown as written.
 
   --scene N     glTF: describe the file's scene N
   --memory-limit SIZE   memory the flattened scene may need (default: half the physical memory)
+  --set PATH.PROPERTY=VALUES  pose a node first, as for render (see baryon render --help);
+                repeatable
+  --arm YAW,SHOULDER,ELBOW  pose the built-in robot arm first, as for render
   --world       also print, for every node, the lecture's matrices: its local matrix, its world
                 matrix M (the product of the local matrices from the root), M^-1, the normal
                 matrix M_L^-T (the inverse transpose of M's linear part itself; M^-1 and M_L^-T
@@ -159,7 +163,8 @@ int info_command(const std::vector<std::string>& argv) {
         } else if (flag == "--world") {
             args.no_value(flag);
             world = true;
-        } else if (flag == "--scene" || flag == "--memory-limit") {
+        } else if (flag == "--scene" || flag == "--memory-limit" || flag == "--set" ||
+                   flag == "--arm") {
             parse_scene_flag(flag, args, flags);
         } else if (!flag.empty() && flag[0] == '-') {
             throw UsageError("info: unknown option '" + flag + "' (see baryon info --help)");
@@ -205,6 +210,9 @@ int info_command(const std::vector<std::string>& argv) {
             nlohmann::json node = {{"id", e.node},           {"name", n.name},
                                    {"depth", e.depth},       {"local", scene::describe(n.local)},
                                    {"children", n.children}, {"meshes", meshes}};
+            node["material"] = n.material && *n.material < s.materials.size()
+                                   ? nlohmann::json(s.materials[*n.material].name)
+                                   : nlohmann::json();
             if (const auto written = scene::authored_rotation(n.local))
                 node["rotation_as_written"] = {{"axis", json_vec(glm::vec3(*written))},
                                                {"degrees", written->w}};
@@ -284,6 +292,9 @@ int info_command(const std::vector<std::string>& argv) {
         } else {
             const std::string local = scene::describe(n.local);
             if (local != "identity") line += "  " + local;
+            // An override recolours the subtree; the meshes below stay the ones counted.
+            if (n.material && *n.material < s.materials.size())
+                line += "  (subtree material '" + s.materials[*n.material].name + "')";
             for (const scene::MeshId m : n.meshes)
                 line += "  [mesh '" + s.meshes[m].name + "', " +
                         std::to_string(s.meshes[m].triangle_count()) + " triangles]";
