@@ -278,7 +278,7 @@ TEST_CASE("no printed number reads -0 under a 180-degree rotation") {
         CAPTURE(axis);
         const fs::path scene = triangle_scene(
             "turned.json", std::string(R"("rotate": {"axis": )") + axis + R"(, "degrees": 180})");
-        for (const std::string args :
+        for (const std::string& args :
              {"pick " + scene.string() + " --ray -1,1,5,0,0,-1",
               "pick " + scene.string() + " --ray -1,1,-5,0,0,1",
               "pick " + scene.string() + " --ray 1,-1,5,0,0,-1",
