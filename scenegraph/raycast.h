@@ -41,8 +41,9 @@ struct Hit {
     float distance = 0.0f;        // world units from the origin: t * |direction|
     glm::vec3 position{0.0f};     // world space
     glm::vec3 geometric_normal{0.0f};  // world, unit, outward (mirrors accounted for)
-    // World, unit: the interpolated rendering normal, brought to world space by the scene's
-    // NormalTransform (M_L^-T unless asked otherwise).
+    // World, unit: the barycentric blend of the triangle's world vertex normals (each moved by
+    // the scene's NormalTransform, M_L^-T unless asked otherwise, and made unit, as flatten()
+    // writes them), made unit: what the image is shaded with.
     glm::vec3 shading_normal{0.0f};
     std::uint32_t material = 0;
 };
