@@ -355,6 +355,21 @@ TEST_CASE("a number whose exponent would overflow the OBJ parser is refused, nam
     CHECK(error_of([&] { load_obj(fine); }) == "");
 }
 
+TEST_CASE("a skin-weight joint tinyobjloader could not convert to an int is refused") {
+    TempDir dir;
+    const std::string mesh = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    for (const char* line : {"vw 0 3.4e38 0.5", "vw 0 0e999 1", "vw 1 0 0.5 12345678901 0.5"}) {
+        CAPTURE(line);
+        const fs::path file = dir.write("weights.obj", mesh + line + "\n");
+        const std::string message = error_of([&] { load_obj(file); });
+        CHECK(contains(message, file.string() + ": line 5:"));
+        CHECK(contains(message, "out of range"));
+    }
+    // Joints that fit, and weights of any size, load (the weights are not used).
+    const fs::path fine = dir.write("fine.obj", mesh + "vw 0 0 0.25 000000000012 1e3\n");
+    CHECK(error_of([&] { load_obj(fine); }) == "");
+}
+
 TEST_CASE("a trailing comment on a vertex line is neither a colour nor a NaN") {
     TempDir dir;
     const Scene scene =

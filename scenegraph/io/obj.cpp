@@ -146,6 +146,30 @@ void check_exponents(std::string_view line, std::size_t line_number, const std::
     });
 }
 
+// tinyobjloader reads "vw VERTEX JOINT WEIGHT JOINT WEIGHT ..." (skin weights, an extension of
+// its own that Baryon does not use) and converts each joint, a float, to an int unchecked: a
+// joint of 1e10, or the NaN its parser makes of "0e999", is undefined behaviour. Throws naming
+// the line for a joint written with an exponent or with more than nine digits before its point,
+// so that every joint it converts is below 2^31.
+void check_skin_weights(std::string_view line, std::size_t line_number, const std::string& where) {
+    if (!has_keyword(line, "vw")) return;
+    std::size_t index = 0;  // 0: "vw", 1: the vertex, then joint, weight, joint, ...
+    for_each_word(line, [&](std::string_view word) {
+        const bool joint = index >= 2 && index % 2 == 0;
+        ++index;
+        if (!joint) return true;
+        std::string_view digits = word;
+        if (!digits.empty() && (digits.front() == '+' || digits.front() == '-'))
+            digits.remove_prefix(1);
+        while (digits.size() > 1 && digits.front() == '0') digits.remove_prefix(1);
+        const std::size_t point = std::min(digits.find('.'), digits.size());
+        if (word.find_first_of("eE") != std::string_view::npos || point > 9)
+            throw Error(where + ": line " + std::to_string(line_number) +
+                        ": vertex weight joint '" + std::string(word) + "' is out of range");
+        return true;
+    });
+}
+
 struct TextFacts {
     // Some "v" line carries six numbers, x y z r g b. tinyobjloader (with vertex colours on)
     // reports a colour for every vertex, white where the file gave none, so only the text tells
@@ -154,8 +178,9 @@ struct TextFacts {
 };
 
 // One cheap pass over the lines for what tinyobjloader hides or cannot take: non-finite
-// spellings and whether vertices carry colours ("v" and "vn" lines), and numbers whose exponent
-// would overflow its parser (every line). Throws on the first bad number.
+// spellings and whether vertices carry colours ("v" and "vn" lines), numbers whose exponent
+// would overflow its parser (every line), and skin-weight joints it could not convert ("vw"
+// lines). Throws on the first bad number.
 TextFacts scan_text(const fs::path& path, const std::string& where) {
     TextFacts facts;
     std::size_t vertices = 0;
@@ -163,6 +188,7 @@ TextFacts scan_text(const fs::path& path, const std::string& where) {
     const bool opened = for_each_line(path, [&](std::size_t line_number, std::string_view line) {
         line = trim_leading_blanks(line);
         check_exponents(line, line_number, where);
+        check_skin_weights(line, line_number, where);
         const bool vertex = has_keyword(line, "v");
         if (!vertex && !has_keyword(line, "vn")) return true;
         const std::size_t number = vertex ? ++vertices : ++normals;
