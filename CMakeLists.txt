@@ -47,30 +47,35 @@ if(BARYON_FUZZ)
   target_link_options(baryon_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+add_library(baryon_core STATIC
+  core/memory.cpp
+  core/output_file.cpp
+  core/thread_pool.cpp
+)
+add_library(baryon::core ALIAS baryon_core)
+target_link_libraries(baryon_core PUBLIC baryon_flags Threads::Threads)
+
 add_library(baryon_raster STATIC
   raster/camera.cpp
   raster/caption.cpp
-  raster/clip.cpp
+  raster/detail/clip.cpp
   raster/compare.cpp
   raster/crosscheck.cpp
   raster/image.cpp
-  raster/output_file.cpp
   raster/lighting.cpp
-  raster/memory.cpp
   raster/overlay.cpp
   raster/panels.cpp
-  raster/parallel.cpp
   raster/rasterizer.cpp
   raster/render_options.cpp
-  raster/setup.cpp
-  raster/shade_run.cpp
-  raster/tile_raster.cpp
-  raster/shading.cpp
+  raster/detail/setup.cpp
+  raster/detail/shade_run.cpp
+  raster/detail/tile_raster.cpp
+  raster/detail/shading.cpp
   raster/text.cpp
   raster/triangle_soup.cpp
 )
 add_library(baryon::raster ALIAS baryon_raster)
-target_link_libraries(baryon_raster PUBLIC baryon_flags glm::glm Threads::Threads
+target_link_libraries(baryon_raster PUBLIC baryon_core glm::glm
                       PRIVATE PkgConfig::STB)
 
 add_library(baryon_scenegraph STATIC

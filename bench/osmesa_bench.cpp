@@ -31,8 +31,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/error.h"
 #include "raster/camera.h"
-#include "raster/error.h"
 #include "raster/image.h"
 #include "raster/lighting.h"
 #include "raster/render_options.h"

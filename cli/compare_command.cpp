@@ -6,8 +6,8 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "core/error.h"
 #include "raster/compare.h"
-#include "raster/error.h"
 
 namespace baryon::cli {
 

@@ -6,8 +6,8 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/scene_flags.h"
-#include "raster/error.h"
-#include "raster/output_file.h"
+#include "core/error.h"
+#include "core/output_file.h"
 #include "scenegraph/builtin_scenes.h"
 #include "scenegraph/io/obj_writer.h"
 
@@ -87,7 +87,7 @@ int flatten_command(const std::vector<std::string>& argv) {
         refuse_input(mtl_path, *flags.scene_path);
     }
     // Both temporary files first: an unwritable folder is reported before the scene is loaded.
-    raster::OutputFile obj_file(*output), mtl_file(mtl_path);
+    baryon::OutputFile obj_file(*output), mtl_file(mtl_path);
 
     const PreparedScene p = prepare(flags, raster::RenderOptions{}, 0);  // no image
     for (const std::string& w : p.warnings) std::cerr << "baryon: warning: " << w << '\n';

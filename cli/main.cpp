@@ -7,7 +7,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
-#include "raster/error.h"
+#include "core/error.h"
 #include "raster/image.h"
 
 namespace {
@@ -57,7 +57,7 @@ int run(const std::vector<std::string>& args) {
 int main(int argc, char** argv) {
     // Ctrl-C or a kill during a long render removes the output's temporary file, so no partial
     // PNG is ever left behind, and earlier outputs stay as they were.
-    baryon::raster::remove_partial_outputs_on_signals();
+    baryon::remove_partial_outputs_on_signals();
     try {
         return run(std::vector<std::string>(argv + 1, argv + argc));
     } catch (const baryon::cli::UsageError& e) {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/pose.h"
 
 namespace baryon::cli {

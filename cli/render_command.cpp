@@ -9,9 +9,9 @@
 #include "cli/compare_flag.h"
 #include "cli/overlay_flags.h"
 #include "cli/scene_flags.h"
+#include "core/error.h"
 #include "raster/compare.h"
 #include "raster/crosscheck.h"
-#include "raster/error.h"
 #include "raster/panels.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/builtin_scenes.h"
@@ -253,7 +253,7 @@ raster::Image zoomed(raster::Image image, int zoom, std::uint64_t memory_limit) 
     const std::int64_t w = std::int64_t(image.width) * zoom, h = std::int64_t(image.height) * zoom;
     if (w > raster::kMaxImageDimension || h > raster::kMaxImageDimension ||
         raster::image_memory(image.width, image.height) * std::uint64_t(1 + zoom * zoom) >
-            raster::resolve_memory_limit(memory_limit))
+            baryon::resolve_memory_limit(memory_limit))
         throw UsageError("--zoom " + std::to_string(zoom) + ": the magnified image (" +
                          std::to_string(w) + "x" + std::to_string(h) +
                          ") is larger than the image limit of " +

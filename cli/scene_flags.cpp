@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "raster/triangle_soup.h"
 #include "scenegraph/builtin_scenes.h"
 #include "scenegraph/io/load.h"
@@ -301,16 +301,16 @@ PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions&
     p.options = image_options(f, base, p.scene, camera_node);
 
     // The image first, before anything is allocated for the scene: all of it must fit.
-    const std::uint64_t limit = raster::resolve_memory_limit(f.memory_limit.value_or(0));
+    const std::uint64_t limit = baryon::resolve_memory_limit(f.memory_limit.value_or(0));
     p.options.memory_limit = limit;
     const std::uint64_t image_bytes = image_memory_for(p.options.width, p.options.height, panels);
     if (image_bytes > limit) {
         const std::string size = std::to_string(p.options.width) + "x" +
                                  std::to_string(p.options.height) +
                                  (panels > 1 ? " (" + std::to_string(panels) + " panels)" : "");
-        const std::string need = " needs about " + raster::format_bytes(image_bytes) +
+        const std::string need = " needs about " + baryon::format_bytes(image_bytes) +
                                  " of memory, more than the limit of " +
-                                 raster::format_bytes(limit) + " (--memory-limit)";
+                                 baryon::format_bytes(limit) + " (--memory-limit)";
         if (f.width) throw UsageError("--size " + size + need);
         throw Error(file + ": the image size " + size + " it asks for" + need);
     }

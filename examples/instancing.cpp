@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     if (const auto status = example::parse_example_args(argc, argv, kUsage, flags, out))
         return *status;
     // Interrupted while writing: no partial PNG is left behind.
-    raster::remove_partial_outputs_on_signals();
+    baryon::remove_partial_outputs_on_signals();
     try {
         scene::Scene s;
         raster::Material gold;

@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
     }
     // Interrupted during a sequence: the frames written so far stay, the one being written does
     // not appear at all.
-    raster::remove_partial_outputs_on_signals();
+    baryon::remove_partial_outputs_on_signals();
     try {
         raster::Renderer renderer;
         raster::RenderOptions options;

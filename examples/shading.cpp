@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     if (const auto status = example::parse_example_args(argc, argv, kUsage, flags, out))
         return *status;
     // Interrupted while writing: no partial PNG is left behind.
-    raster::remove_partial_outputs_on_signals();
+    baryon::remove_partial_outputs_on_signals();
     try {
         raster::Material clay;
         clay.base_color = {0.85f, 0.35f, 0.2f};

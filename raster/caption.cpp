@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "raster/render_options.h"
 
 namespace baryon::raster {

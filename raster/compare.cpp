@@ -10,7 +10,7 @@
 #include <iterator>
 #include <limits>
 
-#include "raster/error.h"
+#include "core/error.h"
 
 namespace baryon::raster {
 

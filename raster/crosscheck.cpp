@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "raster/error.h"
-#include "raster/shading.h"
+#include "core/error.h"
+#include "raster/detail/shading.h"
 
 namespace baryon::raster {
 

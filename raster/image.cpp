@@ -13,7 +13,7 @@
 #include <string>
 #include <system_error>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "raster/render_options.h"
 
 namespace baryon::raster {

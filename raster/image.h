@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "raster/memory.h"
-#include "raster/output_file.h"
+#include "core/memory.h"
+#include "core/output_file.h"
 
 namespace baryon::raster {
 

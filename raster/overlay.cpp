@@ -6,7 +6,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
-#include "raster/error.h"
+#include "core/error.h"
 
 namespace baryon::raster {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "raster/error.h"
+#include "core/error.h"
 
 namespace baryon::raster {
 

@@ -8,15 +8,15 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
 
+#include "core/error.h"
+#include "core/memory.h"
+#include "core/thread_pool.h"
 #include "raster/barycentric.h"
-#include "raster/clip.h"
-#include "raster/error.h"
-#include "raster/memory.h"
-#include "raster/parallel.h"
-#include "raster/setup.h"
-#include "raster/shade_run.h"
-#include "raster/shading.h"
-#include "raster/tile_raster.h"
+#include "raster/detail/clip.h"
+#include "raster/detail/setup.h"
+#include "raster/detail/shade_run.h"
+#include "raster/detail/shading.h"
+#include "raster/detail/tile_raster.h"
 
 namespace baryon::raster {
 

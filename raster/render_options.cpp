@@ -1,13 +1,10 @@
 #include "raster/render_options.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 
-#include "raster/error.h"
+#include "core/error.h"
+#include "core/memory.h"
 
 namespace baryon::raster {
 
@@ -37,56 +34,8 @@ std::optional<ShadingMode> parse_shading_mode(const std::string& name) {
     return std::nullopt;
 }
 
-namespace {
-
-// A control group's memory limit, from cgroup v2 or v1; 0 when there is none ("max") or none
-// can be read.
-std::uint64_t cgroup_memory_limit() {
-    for (const char* file :
-         {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
-        std::ifstream in(file);
-        unsigned long long value = 0;
-        if (in >> value && value > 0) return value;
-    }
-    return 0;
-}
-
-std::uint64_t find_default_memory_limit() {
-    const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGE_SIZE);
-    std::uint64_t memory = pages > 0 && page_size > 0 ? std::uint64_t(pages) * page_size : 0;
-    const std::uint64_t cgroup = cgroup_memory_limit();
-    if (cgroup > 0 && (memory == 0 || cgroup < memory)) memory = cgroup;
-    return memory > 0 ? memory / 2 : std::uint64_t{4} << 30;
-}
-
-}  // namespace
-
-std::uint64_t default_memory_limit() {
-    // The machine's memory does not change while the process runs: read once.
-    static const std::uint64_t limit = find_default_memory_limit();
-    return limit;
-}
-
-std::uint64_t resolve_memory_limit(std::uint64_t limit) {
-    return limit > 0 ? limit : default_memory_limit();
-}
-
 std::uint64_t image_memory(int width, int height) {
     return std::uint64_t(std::max(width, 0)) * std::uint64_t(std::max(height, 0)) * kBytesPerPixel;
-}
-
-std::string format_bytes(std::uint64_t bytes) {
-    const char* const units[] = {"KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
-    if (bytes < 1024) return std::to_string(bytes) + " bytes";
-    double value = double(bytes);
-    int unit = -1;
-    while (value >= 1024.0 && unit < 5) {
-        value /= 1024.0;
-        ++unit;
-    }
-    char text[64];
-    std::snprintf(text, sizeof text, "%.3g %s", value, units[unit]);
-    return text;
 }
 
 void check_options(const RenderOptions& o) {

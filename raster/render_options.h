@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "core/memory.h"
+
 namespace baryon::raster {
 
 // flat: the geometric normal, lit once per face. gouraud: lit at the vertices, colours
@@ -38,15 +40,8 @@ constexpr std::uint64_t kBytesPerPixel = 20;
 constexpr std::uint64_t kBytesPerVertex = 96;
 constexpr std::uint64_t kBytesPerTriangle = 128;
 
-// The memory a render may use when RenderOptions::memory_limit is 0: half of the physical
-// memory, or of the control group's limit when that is lower (4 GiB when neither can be read).
-std::uint64_t default_memory_limit();
-// `limit`, or default_memory_limit() when it is 0.
-std::uint64_t resolve_memory_limit(std::uint64_t limit);
 // kBytesPerPixel per pixel, without overflow.
 std::uint64_t image_memory(int width, int height);
-// "1.5 GiB", "512 MiB", "300 bytes".
-std::string format_bytes(std::uint64_t bytes);
 
 // A range of view depths (distance from the eye along the viewing axis), near < far.
 struct DepthRange {

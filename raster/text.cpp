@@ -8,7 +8,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "raster/error.h"
+#include "core/error.h"
 
 namespace baryon::raster {
 

@@ -4,7 +4,7 @@
 #include <glm/common.hpp>
 #include <string>
 
-#include "raster/error.h"
+#include "core/error.h"
 
 namespace baryon::raster {
 

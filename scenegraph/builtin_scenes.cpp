@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/primitives.h"
 

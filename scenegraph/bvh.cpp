@@ -6,7 +6,7 @@
 #include <limits>
 #include <numeric>
 
-#include "raster/error.h"
+#include "core/error.h"
 
 namespace baryon::scene {
 

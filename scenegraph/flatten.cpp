@@ -6,8 +6,8 @@
 #include <limits>
 #include <optional>
 
-#include "raster/error.h"
-#include "raster/memory.h"
+#include "core/error.h"
+#include "core/memory.h"
 #include "raster/render_options.h"
 #include "scenegraph/traverse.h"
 
@@ -69,18 +69,17 @@ void check_flatten_limits(const SceneCounts& c, std::uint64_t memory_limit) {
         throw Error("scene: flattened, it has " + size + "; the limit is " +
                     std::to_string(kMaxVertices) + " vertices and " +
                     std::to_string(kMaxTriangles) + " triangles");
-    const std::uint64_t limit = raster::resolve_memory_limit(memory_limit);
+    const std::uint64_t limit = baryon::resolve_memory_limit(memory_limit);
     const std::uint64_t need = flattened_memory(c);
     if (need > limit)
         throw Error("scene: flattened, it has " + size + ", which need about " +
-                    raster::format_bytes(need) + " of memory to render; the limit is " +
-                    raster::format_bytes(limit));
+                    baryon::format_bytes(need) + " of memory to render; the limit is " +
+                    baryon::format_bytes(limit));
 }
 
 void append_instance(const Mesh& mesh, std::uint32_t material,
                      const std::vector<glm::vec3>& normals, const Transform& world,
-                     NormalTransform how, bool with_colors, std::uint32_t object,
-                     Flattened& out) {
+                     NormalTransform how, bool with_colors, std::uint32_t object, Flattened& out) {
     raster::TriangleSoup& soup = out.soup;
     const auto base = static_cast<std::uint32_t>(soup.positions.size());
     // Chosen once per instance, so the vertex loop is the same for every choice.
@@ -89,7 +88,8 @@ void append_instance(const Mesh& mesh, std::uint32_t material,
         soup.positions.push_back(world.point(mesh.positions[i]));
         // A singular M_L can collapse a normal; its triangles have no area and are never drawn,
         // but the soup still gets a unit vector rather than a NaN.
-        soup.normals.push_back(unit_normal(normal_matrix * normals[i]).value_or(glm::vec3(0, 0, 1)));
+        soup.normals.push_back(
+            unit_normal(normal_matrix * normals[i]).value_or(glm::vec3(0, 0, 1)));
         if (with_colors)
             soup.colors.push_back(mesh.colors.empty() ? glm::vec3(1.0f) : mesh.colors[i]);
     }
@@ -128,13 +128,13 @@ Flattened flatten(const Scene& scene, const FlattenOptions& options) {
     Flattened out;
     out.soup.materials = scene.materials;
     out.instances.reserve(counts.instances);
-    raster::reserve_for_writing(out.soup.positions, counts.vertices);
-    raster::reserve_for_writing(out.soup.normals, counts.vertices);
-    if (with_colors) raster::reserve_for_writing(out.soup.colors, counts.vertices);
-    raster::reserve_for_writing(out.soup.vertex_materials, counts.vertices);
-    raster::reserve_for_writing(out.soup.triangles, counts.triangles);
-    raster::reserve_for_writing(out.soup.object_ids, counts.triangles);
-    raster::reserve_for_writing(out.soup.material_ids, counts.triangles);
+    baryon::reserve_for_writing(out.soup.positions, counts.vertices);
+    baryon::reserve_for_writing(out.soup.normals, counts.vertices);
+    if (with_colors) baryon::reserve_for_writing(out.soup.colors, counts.vertices);
+    baryon::reserve_for_writing(out.soup.vertex_materials, counts.vertices);
+    baryon::reserve_for_writing(out.soup.triangles, counts.triangles);
+    baryon::reserve_for_writing(out.soup.object_ids, counts.triangles);
+    baryon::reserve_for_writing(out.soup.material_ids, counts.triangles);
     for_each_instance(
         scene,
         [&](const std::vector<NodeId>& path, MeshId mesh, const Transform& world) {

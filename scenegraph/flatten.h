@@ -17,7 +17,7 @@ namespace baryon::scene {
 
 struct FlattenOptions {
     // The flattened scene (and a render of it) may need at most this many bytes
-    // (0: raster::default_memory_limit()).
+    // (0: baryon::default_memory_limit()).
     std::uint64_t memory_limit = 0;
     // How rendering normals reach world space; the geometric normal is the triangle's own and
     // never depends on it. inverse_transpose is the right one; the others are for teaching.

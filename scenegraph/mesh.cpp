@@ -4,7 +4,7 @@
 #include <glm/geometric.hpp>
 #include <limits>
 
-#include "raster/error.h"
+#include "core/error.h"
 
 namespace baryon::scene {
 

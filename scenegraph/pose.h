@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/scene.h"
 
 namespace baryon::scene {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "raster/error.h"
+#include "core/error.h"
 
 namespace baryon::scene {
 

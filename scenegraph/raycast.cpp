@@ -10,7 +10,7 @@
 #include <optional>
 #include <span>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/bvh.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/traverse.h"

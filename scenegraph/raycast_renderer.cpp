@@ -4,8 +4,8 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "raster/parallel.h"
-#include "raster/shading.h"
+#include "core/thread_pool.h"
+#include "raster/detail/shading.h"
 
 namespace baryon::scene {
 
@@ -76,7 +76,7 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
     const raster::TriangleSoup& soup = flat.soup;
     const glm::mat4 clip_from_world = camera.clip_from_world(float(width) / float(height));
     const PixelRays pixel_rays(camera, width, height);
-    raster::ThreadPool pool(options.threads);
+    baryon::ThreadPool pool(options.threads);
     const std::size_t tasks = (std::size_t(height) + kRowsPerTask - 1) / kRowsPerTask;
 
     // Pass 1: what each pixel centre's ray hits, as a visibility buffer.

@@ -5,7 +5,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/transform.h"
 
 namespace baryon::scene {

@@ -6,7 +6,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
-#include "raster/error.h"
+#include "core/error.h"
 
 namespace baryon::scene {
 

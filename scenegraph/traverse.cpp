@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "raster/render_options.h"
 #include "scenegraph/flatten.h"
 
@@ -199,18 +199,18 @@ SceneCounts count_instances(const Scene& scene) {
 }
 
 void check_instance_limits(const SceneCounts& c, std::uint64_t memory_limit) {
-    const std::uint64_t limit = raster::resolve_memory_limit(memory_limit);
+    const std::uint64_t limit = baryon::resolve_memory_limit(memory_limit);
     const std::uint64_t need =
         add(multiply(c.instances, kBytesPerInstance), multiply(c.path_nodes, kBytesPerPathNode));
     if (c.instances > kMaxInstances || need > limit)
         throw Error("scene: it has " + count_text(c.instances) +
                     " instances, one per path from a root to a mesh (" + count_text(c.triangles) +
                     " triangles, paths of " + count_text(c.path_nodes) +
-                    " nodes in all), which need about " + raster::format_bytes(need) +
+                    " nodes in all), which need about " + baryon::format_bytes(need) +
                     "; the limit is " +
                     (c.instances > kMaxInstances ? count_text(kMaxInstances) + " instances and "
                                                  : std::string()) +
-                    raster::format_bytes(limit) + " of memory");
+                    baryon::format_bytes(limit) + " of memory");
 }
 
 namespace {

@@ -56,7 +56,7 @@ constexpr std::uint64_t kMaxInstances = 0xfffffffeu;
 std::string count_text(std::uint64_t n);
 
 // Throws baryon::Error when the instances of `counts` would need more than `memory_limit` bytes
-// (0: raster::default_memory_limit()) by kBytesPerInstance and kBytesPerPathNode, or exceed
+// (0: baryon::default_memory_limit()) by kBytesPerInstance and kBytesPerPathNode, or exceed
 // kMaxInstances. The message says how many there would be and what the limit is.
 void check_instance_limits(const SceneCounts& counts, std::uint64_t memory_limit);
 

@@ -11,8 +11,8 @@
 #include <string>
 
 #include "cli_support.h"
+#include "core/error.h"
 #include "raster/compare.h"
-#include "raster/error.h"
 #include "raster/image.h"
 
 namespace fs = std::filesystem;

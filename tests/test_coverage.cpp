@@ -8,7 +8,7 @@
 
 #include <glm/vec2.hpp>
 
-#include "raster/setup.h"
+#include "raster/detail/setup.h"
 
 using namespace baryon::raster;
 

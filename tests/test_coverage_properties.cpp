@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "raster/error.h"
+#include "core/error.h"
+#include "raster/detail/setup.h"
 #include "raster/rasterizer.h"
-#include "raster/setup.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/primitives.h"
 #include "scenegraph/raycast.h"

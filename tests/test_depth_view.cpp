@@ -8,8 +8,8 @@
 #include <string>
 
 #include "cli_support.h"
+#include "core/error.h"
 #include "golden_scenes.h"
-#include "raster/error.h"
 #include "raster/image.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/raycast.h"

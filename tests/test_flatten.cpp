@@ -4,7 +4,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/primitives.h"

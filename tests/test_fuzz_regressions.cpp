@@ -20,7 +20,7 @@
 #include "tests/fuzz/fuzz_raycast.cpp"
 #include "tests/fuzz/fuzz_scene_file.cpp"
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "raster/image.h"
 #include "scenegraph/io/obj.h"
 #include "temp_dir.h"

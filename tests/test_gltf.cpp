@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/gltf.h"
 

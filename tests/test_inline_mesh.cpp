@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cli_support.h"
-#include "raster/error.h"
+#include "core/error.h"
 #include "raster/image.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/json_scene.h"

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/json_scene.h"

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "cli_support.h"
-#include "raster/error.h"
+#include "core/error.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/outline.h"
@@ -158,7 +158,7 @@ TEST_CASE("a scene is refused exactly when its flattened memory is over the limi
     CHECK(flatten(s, need).instances.size() == 1024);
     const std::string message = error_of([&] { flatten(s, need - 1); });
     CHECK(contains(message, "1024 instances with 1024 triangles and 3072 vertices"));
-    CHECK(contains(message, "the limit is " + raster::format_bytes(need - 1)));
+    CHECK(contains(message, "the limit is " + baryon::format_bytes(need - 1)));
 }
 
 TEST_CASE("more vertices than 32-bit indices can name are refused, whatever the memory") {
@@ -272,17 +272,17 @@ TEST_CASE("an image over the memory limit is refused by check_options before all
     CHECK(contains(error_of([&] { raster::check_options(o); }),
                    "image size 1000x1000 needs about 19.1 MiB of memory, more than the limit"));
     o.memory_limit = 0;  // the default: half the machine's memory, at least a 1000 x 1000 image
-    CHECK(raster::default_memory_limit() > raster::image_memory(1000, 1000));
+    CHECK(baryon::default_memory_limit() > raster::image_memory(1000, 1000));
     CHECK_NOTHROW(raster::check_options(o));
     o.width = raster::kMaxImageDimension + 1;
     CHECK_THROWS_AS(raster::check_options(o), Error);
 }
 
 TEST_CASE("format_bytes names sizes in binary units") {
-    CHECK(raster::format_bytes(512) == "512 bytes");
-    CHECK(raster::format_bytes(1536) == "1.5 KiB");
-    CHECK(raster::format_bytes(std::uint64_t{8} << 30) == "8 GiB");
-    CHECK(raster::format_bytes(~std::uint64_t{0}) == "16 EiB");
+    CHECK(baryon::format_bytes(512) == "512 bytes");
+    CHECK(baryon::format_bytes(1536) == "1.5 KiB");
+    CHECK(baryon::format_bytes(std::uint64_t{8} << 30) == "8 GiB");
+    CHECK(baryon::format_bytes(~std::uint64_t{0}) == "16 EiB");
 }
 
 TEST_CASE("the command line refuses sizes over the memory limit: exit 2 for --size, 1 for a file") {

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "cli_support.h"
-#include "raster/error.h"
+#include "core/error.h"
 #include "raster/image.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/flatten.h"

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/io/obj.h"
 
 namespace fs = std::filesystem;

@@ -13,8 +13,8 @@
 #include <string>
 
 #include "cli_support.h"
+#include "core/error.h"
 #include "raster/compare.h"
-#include "raster/error.h"
 #include "raster/image.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/default_scene.h"

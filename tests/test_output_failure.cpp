@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "cli_support.h"
-#include "raster/error.h"
+#include "core/error.h"
 #include "raster/image.h"
 
 namespace fs = std::filesystem;

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/mesh.h"
 
 using baryon::scene::Mesh;

@@ -5,7 +5,7 @@
 #include <glm/geometric.hpp>
 #include <set>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"

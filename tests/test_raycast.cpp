@@ -13,7 +13,7 @@
 #include <thread>
 #include <tuple>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/bvh.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"

@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "cli_support.h"
+#include "core/error.h"
 #include "raster/caption.h"
-#include "raster/error.h"
 #include "raster/render_options.h"
 #include "raster/text.h"
 

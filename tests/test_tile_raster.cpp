@@ -7,13 +7,13 @@
 #include <random>
 #include <set>
 
+#include "core/error.h"
 #include "golden_scenes.h"
-#include "raster/error.h"
+#include "raster/detail/shade_run.h"
+#include "raster/detail/shading.h"
+#include "raster/detail/tile_raster.h"
 #include "raster/lighting.h"
 #include "raster/rasterizer.h"
-#include "raster/shade_run.h"
-#include "raster/shading.h"
-#include "raster/tile_raster.h"
 
 using namespace baryon;
 using namespace baryon::raster;

@@ -36,7 +36,7 @@
 #include <system_error>
 #include <utility>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/io/input_file.h"
 
 namespace baryon::scene {

@@ -1,6 +1,6 @@
 #include "scenegraph/io/input_file.h"
 
-#include "raster/error.h"
+#include "core/error.h"
 
 namespace baryon::scene {
 

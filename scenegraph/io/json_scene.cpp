@@ -18,7 +18,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/io/input_file.h"
 #include "scenegraph/io/load.h"
 #include "scenegraph/primitives.h"
@@ -716,8 +716,8 @@ void Loader::read_mesh(const std::string& name, const Json& j, const Where& w) {
     // entry copied from elsewhere would), never contradict it.
     if (const Json* given = member(j, "name"))
         if (const std::string& text = string(*given, w.key("name")); text != name)
-            fail(w.key("name"), "the mesh's \"name\" " + quote(text) + " differs from its key " +
-                                    quote(name));
+            fail(w.key("name"),
+                 "the mesh's \"name\" " + quote(text) + " differs from its key " + quote(name));
     const char* shape = nullptr;
     for (const char* s : kShapes) {
         if (!member(j, s)) continue;

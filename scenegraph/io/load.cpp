@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/io/gltf.h"
 #include "scenegraph/io/json_scene.h"
 #include "scenegraph/io/obj.h"

@@ -24,7 +24,7 @@
 #include <unordered_map>
 #include <utility>
 
-#include "raster/error.h"
+#include "core/error.h"
 #include "scenegraph/io/input_file.h"
 
 namespace baryon::scene {

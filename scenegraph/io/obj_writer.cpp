@@ -7,7 +7,7 @@
 #include <set>
 #include <vector>
 
-#include "raster/error.h"
+#include "core/error.h"
 
 namespace baryon::scene {
 

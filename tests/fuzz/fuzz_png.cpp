@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <span>
 
+#include "core/error.h"
 #include "fuzz_targets.h"
 #include "raster/compare.h"
-#include "raster/error.h"
 #include "raster/image.h"
 
 int baryon::fuzz::png_input(const std::uint8_t* data, std::size_t size) {

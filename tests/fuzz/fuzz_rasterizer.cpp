@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "core/error.h"
 #include "fuzz_targets.h"
 #include "fuzz_values.h"
-#include "raster/error.h"
 #include "raster/overlay.h"
 #include "raster/rasterizer.h"
 #include "raster/triangle_soup.h"

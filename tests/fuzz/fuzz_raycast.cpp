@@ -9,10 +9,10 @@
 #include <glm/gtc/quaternion.hpp>
 #include <optional>
 
+#include "core/error.h"
 #include "fuzz_targets.h"
 #include "fuzz_values.h"
 #include "raster/crosscheck.h"
-#include "raster/error.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/raycast.h"

@@ -9,9 +9,9 @@
 #include <string_view>
 #include <vector>
 
+#include "core/error.h"
 #include "fuzz_support.h"
 #include "fuzz_targets.h"
-#include "raster/error.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/load.h"
 

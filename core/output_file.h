@@ -11,7 +11,7 @@
 #include <span>
 #include <string_view>
 
-namespace baryon::raster {
+namespace baryon {
 
 class OutputFile {
   public:
@@ -53,4 +53,4 @@ class OutputFile {
 // SIGTERM). For programs; the library never installs handlers by itself.
 void remove_partial_outputs_on_signals();
 
-}  // namespace baryon::raster
+}  // namespace baryon

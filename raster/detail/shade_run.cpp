@@ -1,9 +1,9 @@
-#include "raster/shade_run.h"
+#include "raster/detail/shade_run.h"
 
 #include <cmath>
 #include <cstring>
 
-#include "raster/shading.h"
+#include "raster/detail/shading.h"
 
 namespace baryon::raster {
 

@@ -8,9 +8,11 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <string>
 #include <vector>
 
-namespace baryon::raster {
+namespace baryon {
 
 // Asks for transparent huge pages on the whole 2 MiB pages inside [data, data + bytes).
 void advise_huge_pages(const void* data, std::size_t bytes);
@@ -30,4 +32,12 @@ void resize_for_writing(std::vector<T>& v, std::size_t n) {
     v.resize(n);
 }
 
-}  // namespace baryon::raster
+// The memory a render may use when RenderOptions::memory_limit is 0: half of the physical
+// memory, or of the control group's limit when that is lower (4 GiB when neither can be read).
+std::uint64_t default_memory_limit();
+// `limit`, or default_memory_limit() when it is 0.
+std::uint64_t resolve_memory_limit(std::uint64_t limit);
+// "1.5 GiB", "512 MiB", "300 bytes".
+std::string format_bytes(std::uint64_t bytes);
+
+}  // namespace baryon

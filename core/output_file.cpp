@@ -1,4 +1,4 @@
-#include "raster/output_file.h"
+#include "core/output_file.h"
 
 #include <fcntl.h>
 #include <limits.h>
@@ -13,9 +13,9 @@
 #include <string>
 #include <system_error>
 
-#include "raster/error.h"
+#include "core/error.h"
 
-namespace baryon::raster {
+namespace baryon {
 
 namespace {
 
@@ -184,4 +184,4 @@ void remove_partial_outputs_on_signals() {
     }
 }
 
-}  // namespace baryon::raster
+}  // namespace baryon

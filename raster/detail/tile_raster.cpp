@@ -1,4 +1,4 @@
-#include "raster/tile_raster.h"
+#include "raster/detail/tile_raster.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
-#include "raster/parallel.h"
+#include "core/thread_pool.h"
 
-namespace baryon::raster {
+namespace baryon {
 
 ThreadPool::ThreadPool(int threads) {
     if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -70,4 +70,4 @@ void ThreadPool::parallel_for_workers(std::size_t count,
     count_ = 0;
 }
 
-}  // namespace baryon::raster
+}  // namespace baryon

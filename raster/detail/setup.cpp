@@ -1,4 +1,4 @@
-#include "raster/setup.h"
+#include "raster/detail/setup.h"
 
 #include <algorithm>
 #include <cmath>

@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-namespace baryon::raster {
+namespace baryon {
 
 class ThreadPool {
   public:
@@ -46,4 +46,4 @@ class ThreadPool {
     bool stopping_ = false;
 };
 
-}  // namespace baryon::raster
+}  // namespace baryon

@@ -11,7 +11,7 @@
 
 #include <cstdint>
 
-#include "raster/setup.h"
+#include "raster/detail/setup.h"
 
 namespace baryon::raster {
 

@@ -1,4 +1,4 @@
-#include "raster/clip.h"
+#include "raster/detail/clip.h"
 
 #include <utility>
 

@@ -1,4 +1,4 @@
-#include "raster/shading.h"
+#include "raster/detail/shading.h"
 
 #include <algorithm>
 
