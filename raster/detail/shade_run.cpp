@@ -1,4 +1,5 @@
 #include "raster/detail/shade_run.h"
+#include "core/simd.h"
 
 #include <cmath>
 #include <cstring>
@@ -77,9 +78,9 @@ BARYON_INLINE void sqrt_lanes(Floats& v) {
 
 }  // namespace
 
-__attribute__((target_clones("avx2", "default"))) void shade_gouraud_run(
-    const HomogeneousEdges& edges, const glm::vec3 corners[3], const float* ndc_x, float ndc_y,
-    std::uint8_t* out) {
+BARYON_TARGET_CLONES void shade_gouraud_run(const HomogeneousEdges& edges,
+                                            const glm::vec3 corners[3], const float* ndc_x,
+                                            float ndc_y, std::uint8_t* out) {
     Floats b[3];
     barycentric_lanes(edges, ndc_x, ndc_y, b);
     Vec3s color;
@@ -87,10 +88,10 @@ __attribute__((target_clones("avx2", "default"))) void shade_gouraud_run(
     write_lanes(color, out);
 }
 
-__attribute__((target_clones("avx2", "default"))) void shade_phong_run(
-    const HomogeneousEdges& edges, const PhongTriangle& t, const Lighting& lighting,
-    const glm::vec3& eye, const glm::vec3* to_eye, const float* ndc_x, float ndc_y,
-    std::uint8_t* out) {
+BARYON_TARGET_CLONES void shade_phong_run(const HomogeneousEdges& edges, const PhongTriangle& t,
+                                          const Lighting& lighting, const glm::vec3& eye,
+                                          const glm::vec3* to_eye, const float* ndc_x, float ndc_y,
+                                          std::uint8_t* out) {
     Floats b[3];
     barycentric_lanes(edges, ndc_x, ndc_y, b);
     const Material& m = *t.material;
@@ -162,9 +163,10 @@ __attribute__((target_clones("avx2", "default"))) void shade_phong_run(
                 out);
 }
 
-__attribute__((target_clones("avx2", "default"))) void light_vertices_two_sided(
-    const Material& m, const Lighting& lighting, const glm::vec3* p, const glm::vec3* n,
-    const glm::vec3* colors, const glm::vec3& eye, const glm::vec3* to_eye, glm::vec3* out) {
+BARYON_TARGET_CLONES void light_vertices_two_sided(const Material& m, const Lighting& lighting,
+                                                   const glm::vec3* p, const glm::vec3* n,
+                                                   const glm::vec3* colors, const glm::vec3& eye,
+                                                   const glm::vec3* to_eye, glm::vec3* out) {
     // The eight vertices' vectors, one component per vector register.
     float lanes[3][3][kShadeRun];
     for (int i = 0; i < kShadeRun; ++i)

@@ -1,4 +1,5 @@
 #include "raster/detail/tile_raster.h"
+#include "core/simd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,11 +25,9 @@ static_assert(kMaxVectorSlope * kSubpixelScale * (kBlock - 1) < (std::int64_t{1}
 
 // The triangle's pixel box in tile coordinates, [lx0, lx1] x [ly0, ly1] inclusive, walked in
 // blocks of 8 x 8. Compiled twice, for AVX2 and for baseline x86-64; the loader picks one.
-__attribute__((target_clones("avx2", "default"))) void rasterize_blocks(const ScreenTriangle& t,
-                                                                        std::uint32_t id, int x0,
-                                                                        int y0, int lx0, int ly0,
-                                                                        int lx1, int ly1,
-                                                                        TileBuffer& tile) {
+BARYON_TARGET_CLONES void rasterize_blocks(const ScreenTriangle& t, std::uint32_t id, int x0,
+                                           int y0, int lx0, int ly0, int lx1, int ly1,
+                                           TileBuffer& tile) {
     const Lanes lane = {0, 1, 2, 3, 4, 5, 6, 7};
     std::int64_t step_x[3], step_y[3];
     for (int k = 0; k < 3; ++k) {

@@ -1,0 +1,18 @@
+// Where the vector paths may be compiled twice (AVX2 and the baseline) for the loader to choose
+// from, and whether they exist at all. BARYON_SIMD is 1 unless the build turns it off
+// (-DBARYON_SIMD=OFF defines it as 0): then only the scalar references are compiled, which is
+// how the byte-equality of the two is checked from the other side.
+#pragma once
+
+#ifndef BARYON_SIMD
+#define BARYON_SIMD 1
+#endif
+
+// target_clones needs GCC or clang on x86-64 with ifunc support (glibc); elsewhere a vector path
+// is compiled once, for the target's baseline.
+#if BARYON_SIMD && defined(__x86_64__) && defined(__GLIBC__) && \
+    (defined(__GNUC__) || defined(__clang__))
+#define BARYON_TARGET_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define BARYON_TARGET_CLONES
+#endif
