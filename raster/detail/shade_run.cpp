@@ -1,9 +1,9 @@
 #include "raster/detail/shade_run.h"
-#include "core/simd.h"
 
 #include <cmath>
 #include <cstring>
 
+#include "core/simd.h"
 #include "raster/detail/shading.h"
 
 namespace baryon::raster {

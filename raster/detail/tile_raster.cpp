@@ -1,10 +1,11 @@
 #include "raster/detail/tile_raster.h"
-#include "core/simd.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+
+#include "core/simd.h"
 
 namespace baryon::raster {
 
