@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "cli/args.h"
@@ -110,29 +111,24 @@ std::vector<std::string> singular_lines() {
     return {"(singular: M has no inverse)"};
 }
 
-// The --world section: per node the four matrices as aligned blocks, two side by side.
-void print_world_matrices(const scene::Scene& s, const std::vector<scene::NodeMatrices>& nodes) {
-    std::cout << "world matrices (rows as rows, translation in the last column; M = M_parent * "
-                 "local):\n";
-    for (const scene::NodeMatrices& m : nodes) {
-        std::string head = "  " + node_label(s, m.node) + " (node " + std::to_string(m.node);
-        if (m.parent) head += ", under '" + node_label(s, *m.parent) + "'";
-        if (m.shared) head += ", shared: matrices along the first path";
-        head += "): det(M_L) = " + num_text(m.determinant) +
-                (m.mirrors ? ", mirrors (det < 0)" : ", does not mirror");
-        std::cout << head << '\n';
-        const std::vector<Block> top = {{"local (parent from node)", matrix_lines(m.local)},
-                                        {"M (world from node)", matrix_lines(m.world)}};
-        const std::vector<Block> bottom = {
-            {"M^-1 (node from world)",
-             m.world_inverse ? matrix_lines(*m.world_inverse) : singular_lines()},
-            {"M_L^-T (normals)",
-             m.normal_matrix ? matrix_lines(*m.normal_matrix) : singular_lines()}};
-        // One left column for both rows of blocks, so that M and M_L^-T line up.
-        const std::size_t left = std::max(block_width(top[0]), block_width(bottom[0]));
-        print_side_by_side(top, {left, 0}, "    ");
-        print_side_by_side(bottom, {left, 0}, "    ");
-    }
+// One node's --world entry: its four matrices as aligned blocks, two side by side.
+void print_node_matrices(const scene::Scene& s, const scene::NodeMatrices& m) {
+    std::string head = "  " + node_label(s, m.node) + " (node " + std::to_string(m.node);
+    if (m.parent) head += ", under '" + node_label(s, *m.parent) + "'";
+    if (m.shared) head += ", shared: matrices along the first path";
+    head += "): det(M_L) = " + num_text(m.determinant) +
+            (m.mirrors ? ", mirrors (det < 0)" : ", does not mirror");
+    std::cout << head << '\n';
+    const std::vector<Block> top = {{"local (parent from node)", matrix_lines(m.local)},
+                                    {"M (world from node)", matrix_lines(m.world)}};
+    const std::vector<Block> bottom = {
+        {"M^-1 (node from world)",
+         m.world_inverse ? matrix_lines(*m.world_inverse) : singular_lines()},
+        {"M_L^-T (normals)", m.normal_matrix ? matrix_lines(*m.normal_matrix) : singular_lines()}};
+    // One left column for both rows of blocks, so that M and M_L^-T line up.
+    const std::size_t left = std::max(block_width(top[0]), block_width(bottom[0]));
+    print_side_by_side(top, {left, 0}, "    ");
+    print_side_by_side(bottom, {left, 0}, "    ");
 }
 
 nlohmann::json json_world(const scene::NodeMatrices& m) {
@@ -144,6 +140,180 @@ nlohmann::json json_world(const scene::NodeMatrices& m) {
             {"normal_matrix", m.normal_matrix ? json_matrix(*m.normal_matrix) : nlohmann::json()},
             {"determinant", m.determinant},
             {"mirrors", m.mirrors}};
+}
+
+// One entry of the node tree: a node listed in full, or one reached again (shared, or a cycle).
+struct TreeEntry {
+    scene::OutlineEntry at;
+    std::string label;  // the node's name, or #id
+    // For a node listed in full:
+    std::string local{};                             // describe(local)
+    std::optional<std::string> material{};           // the subtree material's name, if any
+    std::optional<glm::vec4> rotation_as_written{};  // axis and degrees (authored_rotation)
+    std::optional<scene::NodeMatrices> matrices{};   // with --world
+};
+
+// What info says about a scene, found once: the text and the JSON both print these facts.
+struct Summary {
+    const PreparedScene& prepared;
+    std::string file;
+    bool world = false;     // the lecture's matrices asked for (--world)
+    std::size_t depth = 0;  // nodes on the longest path the tree lists
+    std::size_t stored_triangles = 0;
+    std::size_t camera_count = 0;  // the scene's own camera and its camera nodes
+    raster::Bounds bounds{};
+    std::vector<TreeEntry> tree{};
+};
+
+Summary summarize(const PreparedScene& p, const SceneFlags& flags, bool world) {
+    const scene::Scene& s = p.scene;
+    Summary sum{p, flags.scene_path ? flags.scene_path->string() : "(built-in scene)", world};
+    const std::vector<scene::OutlineEntry> outline = scene::outline(s);
+    for (const scene::Mesh& m : s.meshes) sum.stored_triangles += m.triangle_count();
+    for (const scene::OutlineEntry& e : outline) sum.depth = std::max(sum.depth, e.depth + 1);
+    sum.camera_count = s.cameras.size() + (s.camera ? 1 : 0);
+    sum.bounds = raster::bounds(p.flat.soup);
+    const std::vector<scene::NodeMatrices> matrices =
+        world ? scene::world_matrices(s, outline) : std::vector<scene::NodeMatrices>{};
+    std::size_t listed = 0;  // world_matrices() has one entry per full outline entry
+    for (const scene::OutlineEntry& e : outline) {
+        TreeEntry entry{e, node_label(s, e.node)};
+        if (!e.repeated) {
+            const scene::Node& n = s.nodes[e.node];
+            entry.local = scene::describe(n.local);
+            if (n.material && *n.material < s.materials.size())
+                entry.material = s.materials[*n.material].name;
+            entry.rotation_as_written = scene::authored_rotation(n.local);
+            if (world) entry.matrices = matrices[listed];
+            ++listed;
+        }
+        sum.tree.push_back(std::move(entry));
+    }
+    return sum;
+}
+
+nlohmann::json json_node(const scene::Scene& s, const TreeEntry& e) {
+    const scene::Node& n = s.nodes[e.at.node];
+    nlohmann::json meshes = nlohmann::json::array();
+    for (const scene::MeshId m : n.meshes)
+        meshes.push_back(
+            {{"mesh", m}, {"name", s.meshes[m].name}, {"triangles", s.meshes[m].triangle_count()}});
+    nlohmann::json node = {{"id", e.at.node},  {"name", n.name},         {"depth", e.at.depth},
+                           {"local", e.local}, {"children", n.children}, {"meshes", meshes}};
+    node["material"] = e.material ? nlohmann::json(*e.material) : nlohmann::json();
+    if (const auto& written = e.rotation_as_written)
+        node["rotation_as_written"] = {{"axis", json_vec(glm::vec3(*written))},
+                                       {"degrees", written->w}};
+    if (e.matrices) node.update(json_world(*e.matrices));
+    return node;
+}
+
+void add_cameras_and_lights(const PreparedScene& p, nlohmann::json& out) {
+    const scene::Scene& s = p.scene;
+    nlohmann::json cameras = nlohmann::json::array();
+    for (const scene::CameraNode& c : s.cameras)
+        cameras.push_back(
+            {{"name", c.name},
+             {"node", c.node},
+             {"projection",
+              c.projection == raster::Projection::perspective ? "perspective" : "orthographic"},
+             {"yfov_degrees", c.yfov_degrees},
+             {"znear", c.znear},
+             {"zfar", c.zfar ? nlohmann::json(*c.zfar) : nlohmann::json()}});
+    out["cameras"] = std::move(cameras);
+    nlohmann::json lights = nlohmann::json::array();
+    for (const raster::DirectionalLight& l : p.lighting.lights)
+        lights.push_back({{"direction", json_vec(l.direction)}, {"color", json_vec(l.color)}});
+    out["lights"] = {{"ambient", json_vec(p.lighting.ambient)},
+                     {"directional", std::move(lights)},
+                     {"from_scene", s.lighting.has_value()}};
+    out["render_camera"] = {
+        {"eye", json_vec(p.camera.eye)}, {"target", json_vec(p.camera.target)},
+        {"up", json_vec(p.camera.up)},   {"fov_degrees", p.camera.fov_y_degrees},
+        {"near", p.camera.near},         {"far", p.camera.far}};
+}
+
+void print_json(const Summary& sum) {
+    const PreparedScene& p = sum.prepared;
+    const scene::Scene& s = p.scene;
+    nlohmann::json out;
+    out["file"] = sum.file;
+    out["node_count"] = s.nodes.size();
+    out["depth"] = sum.depth;
+    out["roots"] = s.roots;
+    out["meshes_stored"] = s.meshes.size();
+    out["triangles_stored"] = sum.stored_triangles;
+    out["instances_drawn"] = p.flat.instances.size();
+    out["triangles_drawn"] = p.flat.soup.triangle_count();
+    out["bounds"] = {{"min", json_vec(sum.bounds.lo)}, {"max", json_vec(sum.bounds.hi)}};
+    nlohmann::json nodes = nlohmann::json::array();
+    for (const TreeEntry& e : sum.tree)
+        if (!e.at.repeated) nodes.push_back(json_node(s, e));
+    out["nodes"] = std::move(nodes);
+    nlohmann::json meshes = nlohmann::json::array();
+    for (std::size_t i = 0; i < s.meshes.size(); ++i)
+        meshes.push_back({{"id", i},
+                          {"name", s.meshes[i].name},
+                          {"vertices", s.meshes[i].vertex_count()},
+                          {"triangles", s.meshes[i].triangle_count()},
+                          {"material", s.meshes[i].material}});
+    out["meshes"] = std::move(meshes);
+    add_cameras_and_lights(p, out);
+    std::cout << json_text(std::move(out)) << '\n';
+}
+
+void print_counts_cameras_and_lights(const Summary& sum) {
+    const PreparedScene& p = sum.prepared;
+    const scene::Scene& s = p.scene;
+    std::cout << "scene: " << sum.file << '\n'
+              << "nodes: " << s.nodes.size() << " (" << s.roots.size() << " roots, depth "
+              << sum.depth << ")\n"
+              << "meshes stored: " << s.meshes.size() << " (" << sum.stored_triangles
+              << " triangles); instances drawn: " << p.flat.instances.size() << " ("
+              << p.flat.soup.triangle_count() << " triangles)\n"
+              << "materials: " << s.materials.size() << '\n'
+              << "world bounds: " << vec(sum.bounds.lo) << " .. " << vec(sum.bounds.hi) << '\n';
+    std::cout << "cameras: " << sum.camera_count << '\n';
+    if (s.camera)
+        std::cout << "  scene camera: eye " << vec(s.camera->eye) << ", target "
+                  << vec(s.camera->target) << ", fov " << s.camera->fov_y_degrees << " deg\n";
+    for (std::size_t i = 0; i < s.cameras.size(); ++i)
+        std::cout << "  [" << i << "] " << camera_line(s, s.cameras[i]) << '\n';
+    std::cout << "lights: ambient " << vec(p.lighting.ambient)
+              << (s.lighting ? "" : " (default lighting; the scene has none)") << '\n';
+    for (const raster::DirectionalLight& l : p.lighting.lights)
+        std::cout << "  directional towards " << vec(l.direction) << ", colour " << vec(l.color)
+                  << '\n';
+}
+
+std::string tree_line(const scene::Scene& s, const TreeEntry& e) {
+    std::string line = "  ";
+    if (e.at.depth <= kMaxIndent)
+        line += std::string(2 * e.at.depth, ' ');
+    else
+        line += std::string(2 * kMaxIndent, ' ') + "[depth " + std::to_string(e.at.depth) + "] ";
+    line += e.label;
+    if (e.at.repeated)
+        return line + (e.at.cycle ? "  (cycle: its own ancestor)" : "  (shared, listed above)");
+    if (e.local != "identity") line += "  " + e.local;
+    // An override recolours the subtree; the meshes below stay the ones counted.
+    if (e.material) line += "  (subtree material '" + *e.material + "')";
+    for (const scene::MeshId m : s.nodes[e.at.node].meshes)
+        line += "  [mesh '" + s.meshes[m].name + "', " +
+                std::to_string(s.meshes[m].triangle_count()) + " triangles]";
+    return line;
+}
+
+void print_text(const Summary& sum) {
+    const scene::Scene& s = sum.prepared.scene;
+    print_counts_cameras_and_lights(sum);
+    std::cout << "tree:\n";
+    for (const TreeEntry& e : sum.tree) std::cout << tree_line(s, e) << '\n';
+    if (!sum.world) return;
+    std::cout << "world matrices (rows as rows, translation in the last column; M = M_parent * "
+                 "local):\n";
+    for (const TreeEntry& e : sum.tree)
+        if (e.matrices) print_node_matrices(s, *e.matrices);
 }
 
 }  // namespace
@@ -175,133 +345,11 @@ int info_command(const std::vector<std::string>& argv) {
     check_scene_flags(flags);
     const PreparedScene p = prepare(flags, raster::RenderOptions{}, 0);  // no image
     for (const std::string& w : p.warnings) std::cerr << "baryon: warning: " << w << '\n';
-    const scene::Scene& s = p.scene;
-    const std::vector<scene::OutlineEntry> tree = scene::outline(s);
-    std::size_t stored_triangles = 0;
-    for (const scene::Mesh& m : s.meshes) stored_triangles += m.triangle_count();
-    std::size_t depth = 0;
-    for (const scene::OutlineEntry& e : tree) depth = std::max(depth, e.depth + 1);
-    const raster::Bounds box = raster::bounds(p.flat.soup);
-    const std::string file = flags.scene_path ? flags.scene_path->string() : "(built-in scene)";
-    const std::vector<scene::NodeMatrices> matrices =
-        world ? scene::world_matrices(s, tree) : std::vector<scene::NodeMatrices>{};
-
-    if (json) {
-        nlohmann::json out;
-        out["file"] = file;
-        out["node_count"] = s.nodes.size();
-        out["depth"] = depth;
-        out["roots"] = s.roots;
-        out["meshes_stored"] = s.meshes.size();
-        out["triangles_stored"] = stored_triangles;
-        out["instances_drawn"] = p.flat.instances.size();
-        out["triangles_drawn"] = p.flat.soup.triangle_count();
-        out["bounds"] = {{"min", json_vec(box.lo)}, {"max", json_vec(box.hi)}};
-        nlohmann::json nodes = nlohmann::json::array();
-        std::size_t listed = 0;  // world_matrices() has one entry per full outline entry
-        for (const scene::OutlineEntry& e : tree) {
-            if (e.repeated) continue;
-            const scene::Node& n = s.nodes[e.node];
-            nlohmann::json meshes = nlohmann::json::array();
-            for (const scene::MeshId m : n.meshes)
-                meshes.push_back({{"mesh", m},
-                                  {"name", s.meshes[m].name},
-                                  {"triangles", s.meshes[m].triangle_count()}});
-            nlohmann::json node = {{"id", e.node},           {"name", n.name},
-                                   {"depth", e.depth},       {"local", scene::describe(n.local)},
-                                   {"children", n.children}, {"meshes", meshes}};
-            node["material"] = n.material && *n.material < s.materials.size()
-                                   ? nlohmann::json(s.materials[*n.material].name)
-                                   : nlohmann::json();
-            if (const auto written = scene::authored_rotation(n.local))
-                node["rotation_as_written"] = {{"axis", json_vec(glm::vec3(*written))},
-                                               {"degrees", written->w}};
-            if (world) node.update(json_world(matrices[listed]));
-            ++listed;
-            nodes.push_back(std::move(node));
-        }
-        out["nodes"] = std::move(nodes);
-        nlohmann::json meshes = nlohmann::json::array();
-        for (std::size_t i = 0; i < s.meshes.size(); ++i)
-            meshes.push_back({{"id", i},
-                              {"name", s.meshes[i].name},
-                              {"vertices", s.meshes[i].vertex_count()},
-                              {"triangles", s.meshes[i].triangle_count()},
-                              {"material", s.meshes[i].material}});
-        out["meshes"] = std::move(meshes);
-        nlohmann::json cameras = nlohmann::json::array();
-        for (const scene::CameraNode& c : s.cameras)
-            cameras.push_back(
-                {{"name", c.name},
-                 {"node", c.node},
-                 {"projection",
-                  c.projection == raster::Projection::perspective ? "perspective" : "orthographic"},
-                 {"yfov_degrees", c.yfov_degrees},
-                 {"znear", c.znear},
-                 {"zfar", c.zfar ? nlohmann::json(*c.zfar) : nlohmann::json()}});
-        out["cameras"] = std::move(cameras);
-        nlohmann::json lights = nlohmann::json::array();
-        for (const raster::DirectionalLight& l : p.lighting.lights)
-            lights.push_back({{"direction", json_vec(l.direction)}, {"color", json_vec(l.color)}});
-        out["lights"] = {{"ambient", json_vec(p.lighting.ambient)},
-                         {"directional", std::move(lights)},
-                         {"from_scene", s.lighting.has_value()}};
-        out["render_camera"] = {
-            {"eye", json_vec(p.camera.eye)}, {"target", json_vec(p.camera.target)},
-            {"up", json_vec(p.camera.up)},   {"fov_degrees", p.camera.fov_y_degrees},
-            {"near", p.camera.near},         {"far", p.camera.far}};
-        std::cout << json_text(std::move(out)) << '\n';
-        return 0;
-    }
-
-    std::cout << "scene: " << file << '\n'
-              << "nodes: " << s.nodes.size() << " (" << s.roots.size() << " roots, depth " << depth
-              << ")\n"
-              << "meshes stored: " << s.meshes.size() << " (" << stored_triangles
-              << " triangles); instances drawn: " << p.flat.instances.size() << " ("
-              << p.flat.soup.triangle_count() << " triangles)\n"
-              << "materials: " << s.materials.size() << '\n'
-              << "world bounds: " << vec(box.lo) << " .. " << vec(box.hi) << '\n';
-    std::cout << "cameras: " << s.cameras.size() + (s.camera ? 1 : 0) << '\n';
-    if (s.camera)
-        std::cout << "  scene camera: eye " << vec(s.camera->eye) << ", target "
-                  << vec(s.camera->target) << ", fov " << s.camera->fov_y_degrees << " deg\n";
-    for (std::size_t i = 0; i < s.cameras.size(); ++i)
-        std::cout << "  [" << i << "] " << camera_line(s, s.cameras[i]) << '\n';
-    std::cout << "lights: ambient " << vec(p.lighting.ambient)
-              << (s.lighting ? "" : " (default lighting; the scene has none)") << '\n';
-    for (const raster::DirectionalLight& l : p.lighting.lights)
-        std::cout << "  directional towards " << vec(l.direction) << ", colour " << vec(l.color)
-                  << '\n';
-    std::cout << "tree:\n";
-    for (const scene::OutlineEntry& e : tree) {
-        const scene::Node& n = s.nodes[e.node];
-        std::string line = "  ";
-        if (e.depth <= kMaxIndent)
-            line += std::string(2 * e.depth, ' ');
-        else
-            line += std::string(2 * kMaxIndent, ' ') + "[depth " + std::to_string(e.depth) + "] ";
-        if (n.name.empty()) {
-            line += '#';
-            line += std::to_string(e.node);
-        } else {
-            line += n.name;
-        }
-        if (e.repeated) {
-            line += e.cycle ? "  (cycle: its own ancestor)" : "  (shared, listed above)";
-        } else {
-            const std::string local = scene::describe(n.local);
-            if (local != "identity") line += "  " + local;
-            // An override recolours the subtree; the meshes below stay the ones counted.
-            if (n.material && *n.material < s.materials.size())
-                line += "  (subtree material '" + s.materials[*n.material].name + "')";
-            for (const scene::MeshId m : n.meshes)
-                line += "  [mesh '" + s.meshes[m].name + "', " +
-                        std::to_string(s.meshes[m].triangle_count()) + " triangles]";
-        }
-        std::cout << line << '\n';
-    }
-    if (world) print_world_matrices(s, matrices);
+    const Summary summary = summarize(p, flags, world);
+    if (json)
+        print_json(summary);
+    else
+        print_text(summary);
     return 0;
 }
 

@@ -13,7 +13,7 @@
 
 namespace baryon::scene {
 
-std::string path_string(const Scene& scene, const std::vector<NodeId>& path) {
+std::string path_string(const Scene& scene, std::span<const NodeId> path) {
     std::string out;
     for (const NodeId id : path) {
         if (!out.empty()) out += '/';
@@ -28,16 +28,13 @@ std::string path_string(const Scene& scene, const std::vector<NodeId>& path) {
     return out;
 }
 
-std::string short_path_string(const Scene& scene, const std::vector<NodeId>& path,
-                              std::size_t keep) {
+std::string short_path_string(const Scene& scene, std::span<const NodeId> path, std::size_t keep) {
     if (path.size() <= 2 * keep + 1) return path_string(scene, path);
-    const std::vector<NodeId> head(path.begin(), path.begin() + std::ptrdiff_t(keep));
-    const std::vector<NodeId> tail(path.end() - std::ptrdiff_t(keep), path.end());
-    std::string out = path_string(scene, head);
+    std::string out = path_string(scene, path.first(keep));
     out += "/... ";
     out += std::to_string(path.size() - 2 * keep);
     out += " more .../";
-    out += path_string(scene, tail);
+    out += path_string(scene, path.last(keep));
     return out;
 }
 
@@ -137,13 +134,16 @@ Flattened flatten(const Scene& scene, const FlattenOptions& options) {
     baryon::reserve_for_writing(out.soup.material_ids, counts.triangles);
     for_each_instance(
         scene,
-        [&](const std::vector<NodeId>& path, MeshId mesh, const Transform& world) {
+        [&](std::span<const NodeId> path, MeshId mesh, const Transform& world) {
             const auto object = static_cast<std::uint32_t>(out.instances.size());
             const auto first = static_cast<std::uint32_t>(out.soup.triangles.size());
             append_instance(scene.meshes[mesh], instance_material(scene, path, mesh),
                             normals_of(mesh), world, options.normals, with_colors, object, out);
             out.instances.push_back(
-                Instance{path, mesh, world, first,
+                Instance{{path.begin(), path.end()},
+                         mesh,
+                         world,
+                         first,
                          static_cast<std::uint32_t>(out.soup.triangles.size() - first)});
         },
         memory_limit);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -55,10 +56,10 @@ inline Flattened flatten(const Scene& scene, std::uint64_t memory_limit = 0) {
 std::uint64_t flattened_memory(const SceneCounts& counts);
 
 // "root/arm/hand": node names joined by '/', unnamed nodes as #id.
-std::string path_string(const Scene& scene, const std::vector<NodeId>& path);
+std::string path_string(const Scene& scene, std::span<const NodeId> path);
 // The same, for messages: a path longer than 2 * `keep` nodes shows its first and last `keep`
 // with the number left out between them ("a/b/c/... 999994 more .../x/y/z").
-std::string short_path_string(const Scene& scene, const std::vector<NodeId>& path,
+std::string short_path_string(const Scene& scene, std::span<const NodeId> path,
                               std::size_t keep = 4);
 
 }  // namespace baryon::scene

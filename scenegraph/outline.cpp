@@ -7,40 +7,37 @@
 #include <glm/vector_relational.hpp>
 #include <optional>
 
+#include "scenegraph/walk.h"
+
 namespace baryon::scene {
 
-std::vector<OutlineEntry> outline(const Scene& scene) {
-    std::vector<OutlineEntry> out;
-    std::vector<std::uint8_t> listed(scene.nodes.size(), 0), on_path(scene.nodes.size(), 0);
-    struct Frame {
-        NodeId node;
-        std::size_t next_child;
-    };
-    std::vector<Frame> stack;
-    const auto visit = [&](NodeId id) {
-        if (id >= scene.nodes.size()) return;
-        if (listed[id]) {
-            out.push_back({id, stack.size(), true, on_path[id] != 0});
-            return;
-        }
-        listed[id] = on_path[id] = 1;
-        out.push_back({id, stack.size(), false, false});
-        stack.push_back({id, 0});
-    };
-    for (const NodeId root : scene.roots) {
-        visit(root);
-        while (!stack.empty()) {
-            Frame& top = stack.back();
-            const Node& node = scene.nodes[top.node];
-            if (top.next_child < node.children.size()) {
-                visit(node.children[top.next_child++]);
-            } else {
-                on_path[top.node] = 0;
-                stack.pop_back();
-            }
-        }
+namespace {
+
+// Each node entered once; a node reached again, by another path or around a cycle, is listed
+// where it is reached but not entered. Indices out of range are passed by.
+struct Outliner {
+    const Scene& scene;
+    std::vector<OutlineEntry> out{};
+
+    const std::vector<NodeId>& children(NodeId id) const { return scene.nodes[id].children; }
+    bool follow(NodeId id) const { return id < scene.nodes.size(); }
+    void enter(std::span<const NodeId> path) {
+        out.push_back({path.back(), path.size() - 1, false, false});
     }
-    return out;
+    void again(std::span<const NodeId> path) {
+        out.push_back({path.back(), path.size() - 1, true, false});
+    }
+    void cycle(const WalkCycle<NodeId>& c) {
+        out.push_back({c.path.back(), c.path.size() - 1, true, true});
+    }
+};
+
+}  // namespace
+
+std::vector<OutlineEntry> outline(const Scene& scene) {
+    Outliner outliner{scene};
+    walk(Shared::once, scene.roots, outliner);
+    return std::move(outliner.out);
 }
 
 namespace {

@@ -76,7 +76,7 @@ raster::Overlay node_axes(const Scene& scene, const std::vector<NodeId>& nodes, 
                                  overlay_color::axis_z};
     for_each_node(
         scene,
-        [&](const std::vector<NodeId>& path, const glm::mat4& world) {
+        [&](std::span<const NodeId> path, const glm::mat4& world) {
             if (!wanted.empty() && !wanted.count(path.back())) return;
             if (!finite(world)) return;
             const glm::vec3 origin(world[3]);
@@ -97,7 +97,7 @@ raster::Overlay node_labels(const Scene& scene, const std::vector<NodeId>& nodes
     const std::unordered_set<NodeId> wanted(nodes.begin(), nodes.end());
     for_each_node(
         scene,
-        [&](const std::vector<NodeId>& path, const glm::mat4& world) {
+        [&](std::span<const NodeId> path, const glm::mat4& world) {
             if (!wanted.empty() && !wanted.count(path.back())) return;
             const glm::vec3 origin(world[3]);
             if (finite(origin))

@@ -30,13 +30,11 @@ bool usable(const Ray& ray) {
            !std::isnan(ray.t_min) && !std::isnan(ray.t_max) && ray.t_min <= ray.t_max;
 }
 
-// The world ray in model space: the origin by M^-1, the direction by M_L^-1 and not
-// renormalised, so that t names the same point in both spaces.
+// The world ray in model space (Transform::apply_inverse: t names the same point in both
+// spaces), prepared for the mesh's BVH.
 PreparedRay model_ray(const Transform& world_from_model, const Ray& ray) {
-    const glm::mat4& model_from_world = world_from_model.inverse_matrix();
-    const glm::vec3 origin(model_from_world * glm::vec4(ray.origin, 1.0f));
-    const glm::vec3 direction = glm::mat3(model_from_world) * ray.direction;
-    return PreparedRay(origin, direction);
+    const Ray model = world_from_model.apply_inverse(ray);
+    return PreparedRay(model.origin, model.direction);
 }
 
 glm::vec3 unit_or(const glm::vec3& v, const glm::vec3& fallback) {
@@ -154,29 +152,30 @@ RaycastScene::RaycastScene(const Scene& scene, NormalTransform normals)
     impl.meshes.resize(scene.meshes.size());
     std::vector<Aabb> boxes;
     std::uint32_t object = 0;
-    for_each_instance(
-        scene, [&](const std::vector<NodeId>& path, MeshId mesh_id, const Transform& world) {
-            const std::uint32_t id = object++;
-            if (world.is_singular()) {
-                impl.skipped.push_back(SkippedInstance{
-                    path, "singular transform (determinant 0): " + path_string(scene, path)});
-                return;
+    for_each_instance(scene, [&](std::span<const NodeId> path, MeshId mesh_id,
+                                 const Transform& world) {
+        const std::uint32_t id = object++;
+        if (world.is_singular()) {
+            impl.skipped.push_back(
+                SkippedInstance{{path.begin(), path.end()},
+                                "singular transform (determinant 0): " + path_string(scene, path)});
+            return;
+        }
+        const Mesh& mesh = scene.meshes[mesh_id];
+        MeshRecord& record = impl.meshes[mesh_id];
+        if (!record.bvh) {
+            record.bvh.emplace(mesh);
+            if (mesh.normals.empty()) {
+                record.computed_normals = area_weighted_normals(mesh);
+                record.normals = record.computed_normals;
+            } else {
+                record.normals = mesh.normals;
             }
-            const Mesh& mesh = scene.meshes[mesh_id];
-            MeshRecord& record = impl.meshes[mesh_id];
-            if (!record.bvh) {
-                record.bvh.emplace(mesh);
-                if (mesh.normals.empty()) {
-                    record.computed_normals = area_weighted_normals(mesh);
-                    record.normals = record.computed_normals;
-                } else {
-                    record.normals = mesh.normals;
-                }
-            }
-            if (mesh.triangles.empty()) return;  // nothing to hit; the id is still used up
-            impl.instances.push_back(InstanceRecord{id, mesh_id, world, path});
-            boxes.push_back(world_bounds(record.bvh->bounds(), world.matrix()));
-        });
+        }
+        if (mesh.triangles.empty()) return;  // nothing to hit; the id is still used up
+        impl.instances.push_back(InstanceRecord{id, mesh_id, world, {path.begin(), path.end()}});
+        boxes.push_back(world_bounds(record.bvh->bounds(), world.matrix()));
+    });
     impl.instance_total = object;
     impl.top = build_bvh(boxes);
 }
@@ -348,7 +347,7 @@ std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray,
     std::uint32_t object = 0;
     std::vector<std::vector<glm::vec3>> computed(scene.meshes.size());
     for_each_instance(
-        scene, [&](const std::vector<NodeId>& path, MeshId mesh_id, const Transform& world) {
+        scene, [&](std::span<const NodeId> path, MeshId mesh_id, const Transform& world) {
             const std::uint32_t id = object++;
             if (world.is_singular() || !usable(ray)) return;
             const Mesh& mesh = scene.meshes[mesh_id];
@@ -374,7 +373,7 @@ std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray,
                 improved = true;
             }
             if (!improved) return;
-            best->path = path;
+            best->path.assign(path.begin(), path.end());
             if (mesh.normals.empty() && computed[mesh_id].empty())
                 computed[mesh_id] = area_weighted_normals(mesh);
             best->path_names = path_string(scene, path);

@@ -18,17 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "scenegraph/ray.h"
 #include "scenegraph/scene.h"
 #include "scenegraph/transform.h"
 
 namespace baryon::scene {
-
-struct Ray {
-    glm::vec3 origin{0.0f};
-    glm::vec3 direction{0.0f, 0.0f, -1.0f};  // need not be unit length
-    float t_min = 0.0f;
-    float t_max = INFINITY;
-};
 
 struct Hit {
     std::vector<NodeId> path;  // node ids from the root to the node holding the mesh

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "scenegraph/transform.h"
+#include "scenegraph/walk.h"
 
 namespace baryon::scene {
 
@@ -99,40 +100,35 @@ NodeId Scene::append(const Scene& other, std::string name) {
     return group;
 }
 
-std::optional<NodePath> find_path(const Scene& scene, NodeId target) {
-    struct Frame {
-        NodeId node;
-        std::size_t next_child;
-        glm::mat4 world;
-    };
-    std::vector<std::uint8_t> visited(scene.nodes.size(), 0);
-    std::vector<Frame> stack;
-    for (const NodeId root : scene.roots) {
-        if (root >= scene.nodes.size() || visited[root]) continue;
-        visited[root] = 1;
-        stack.push_back({root, 0, scene.nodes[root].local.parent_from_local()});
-        while (!stack.empty()) {
-            Frame& top = stack.back();
-            if (top.node == target) {
-                NodePath out;
-                for (const Frame& f : stack) out.path.push_back(f.node);
-                out.world_from_node = top.world;
-                return out;
-            }
-            const Node& node = scene.nodes[top.node];
-            if (top.next_child >= node.children.size()) {
-                stack.pop_back();
-                continue;
-            }
-            const NodeId child = node.children[top.next_child++];
-            // Each node is explored once: the first path that reaches it is the one reported.
-            if (child >= scene.nodes.size() || visited[child]) continue;
-            visited[child] = 1;
-            const glm::mat4 world = top.world * scene.nodes[child].local.parent_from_local();
-            stack.push_back({child, 0, world});
-        }
+namespace {
+
+// Depth first from the roots, each node entered once, so the first path that reaches the target
+// is the one reported; a cycle or an index out of range is passed by, not refused.
+struct PathSearch {
+    const Scene& scene;
+    NodeId target;
+    std::vector<glm::mat4> worlds{};  // per node on the path
+    std::optional<NodePath> found{};
+
+    const std::vector<NodeId>& children(NodeId id) const { return scene.nodes[id].children; }
+    bool follow(NodeId id) const { return id < scene.nodes.size(); }
+    Next enter(std::span<const NodeId> path) {
+        const glm::mat4 local = scene.nodes[path.back()].local.parent_from_local();
+        worlds.push_back(worlds.empty() ? local : worlds.back() * local);
+        if (path.back() != target) return Next::children;
+        found = NodePath{{path.begin(), path.end()}, worlds.back()};
+        return Next::stop;
     }
-    return std::nullopt;
+    void leave(std::span<const NodeId>) { worlds.pop_back(); }
+    void cycle(const WalkCycle<NodeId>&) const {}
+};
+
+}  // namespace
+
+std::optional<NodePath> find_path(const Scene& scene, NodeId target) {
+    PathSearch search{scene, target};
+    walk(Shared::once, scene.roots, search);
+    return search.found;
 }
 
 raster::Camera camera_from_node(const Scene& scene, const CameraNode& c, const glm::vec3& lo,

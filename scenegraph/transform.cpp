@@ -36,6 +36,16 @@ std::optional<NormalTransform> parse_normal_transform(std::string_view name) {
 Transform::Transform() : Transform(glm::mat4(1.0f)) {}
 
 Transform::Transform(const glm::mat4& matrix) : m_(matrix) {
+    set_linear_part();
+    m_inv_ = singular_ ? glm::mat4(0.0f) : glm::inverse(m_);
+}
+
+Transform::Transform(const glm::mat4& matrix, const glm::mat4& inverse)
+    : m_(matrix), m_inv_(inverse) {
+    set_linear_part();
+}
+
+void Transform::set_linear_part() {
     const glm::mat3 l(m_);
     det_ = glm::determinant(l);
     // Singular relative to the matrix's own scale, so that a tiny but well-shaped scale
@@ -47,7 +57,6 @@ Transform::Transform(const glm::mat4& matrix) : m_(matrix) {
     singular_ = !std::isfinite(det_) || cube == 0.0f || std::abs(det_) <= 1e-7f * cube;
     normal_ = cofactor(l);
     if (det_ < 0.0f) normal_ = -normal_;
-    m_inv_ = singular_ ? glm::mat4(0.0f) : glm::inverse(m_);
 }
 
 Transform Transform::translate(const glm::vec3& t) {
@@ -69,7 +78,7 @@ Transform Transform::from_trs(const glm::vec3& t, const glm::quat& r, const glm:
 
 Transform Transform::inverse() const {
     if (singular_) throw Error("cannot invert a singular transform (determinant 0)");
-    return Transform(m_inv_);
+    return Transform(m_inv_, m_);
 }
 
 }  // namespace baryon::scene

@@ -1,6 +1,7 @@
 // An affine transform that knows what it is applied to (as pbrt's Transform does): positions by
-// the whole matrix M, directions by its linear part M_L, normals by M_L^-T. M^-1 is computed once,
-// when M is built; a singular M is recorded instead of turning into NaNs downstream.
+// the whole matrix M, directions by its linear part M_L, normals by M_L^-T, and the inverse
+// applied from the stored M^-1. M^-1 is computed once, when M is built; a singular M is recorded
+// (and M^-1 left zero) instead of turning into NaNs downstream.
 #pragma once
 
 #include <glm/gtc/quaternion.hpp>
@@ -10,6 +11,8 @@
 #include <glm/vec3.hpp>
 #include <optional>
 #include <string_view>
+
+#include "scenegraph/ray.h"
 
 namespace baryon::scene {
 
@@ -51,17 +54,36 @@ class Transform {
     // meaning because of the cofactor scaling).
     glm::vec3 normal(const glm::vec3& n) const { return normal_ * n; }
 
+    // The inverse applied without building it: M^-1 p, M_L^-1 v, and a ray with its origin by
+    // M^-1 and its direction by M_L^-1, not renormalised, so that its t range and every t along
+    // it name the same points as in this transform's target space. Only meaningful when
+    // !is_singular() (M^-1 is zero then, so these give zeros, never NaNs).
+    glm::vec3 apply_inverse_point(const glm::vec3& p) const {
+        return glm::vec3(m_inv_ * glm::vec4(p, 1.0f));
+    }
+    glm::vec3 apply_inverse_direction(const glm::vec3& v) const { return glm::mat3(m_inv_) * v; }
+    Ray apply_inverse(const Ray& ray) const {
+        return Ray{apply_inverse_point(ray.origin), apply_inverse_direction(ray.direction),
+                   ray.t_min, ray.t_max};
+    }
+
     float determinant() const { return det_; }
     bool is_singular() const { return singular_; }
     // det(M_L) < 0: a mirror. Triangle winding must be flipped to keep faces outward.
     bool flips_handedness() const { return det_ < 0.0f; }
 
-    // Throws baryon::Error when singular.
+    // M^-1 as a transform: the two stored matrices swapped, nothing inverted again, so that
+    // inverse().inverse() is M exactly. Throws baryon::Error when singular.
     Transform inverse() const;
 
     Transform operator*(const Transform& rhs) const { return Transform(m_ * rhs.m_); }
 
   private:
+    // A transform whose inverse is already known.
+    Transform(const glm::mat4& matrix, const glm::mat4& inverse);
+    // det_, normal_ and singular_, from m_.
+    void set_linear_part();
+
     glm::mat4 m_;
     glm::mat4 m_inv_;
     glm::mat3 normal_;

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "raster/render_options.h"
 #include "scenegraph/flatten.h"
+#include "scenegraph/walk.h"
 
 namespace baryon::scene {
 
@@ -30,6 +31,11 @@ void check_node(const Scene& scene, NodeId id) {
                     std::to_string(scene.nodes.size()) + " nodes)");
 }
 
+[[noreturn]] void throw_cycle(const Scene& scene, std::span<const NodeId> path) {
+    throw Error("scene: node cycle: " + short_path_string(scene, path) +
+                " (a node is its own ancestor)");
+}
+
 // The analysis both the count and the walk need: which nodes are reachable, in an order where
 // every parent comes before its children, and which of them have an instance at or below them.
 struct Analysis {
@@ -37,63 +43,41 @@ struct Analysis {
     std::vector<std::uint8_t> has_mesh;  // per node: an instance at or below it
 };
 
-// Depth-first over the reachable nodes, each visited once (colours: 0 new, 1 on the current
-// path, 2 finished). A child on the current path closes a cycle; the path is the stack.
-Analysis analyse(const Scene& scene) {
-    const std::size_t n = scene.nodes.size();
-    std::vector<std::uint8_t> colour(n, 0);
-    Analysis a;
-    a.has_mesh.assign(n, 0);
-    struct Frame {
-        NodeId node;
-        std::size_t next_child;
-    };
-    std::vector<Frame> stack;
-    std::vector<NodeId> finished;  // post-order: children before parents
-    const auto stack_path = [&](std::optional<NodeId> last) {
-        std::vector<NodeId> path;
-        path.reserve(stack.size() + 1);
-        for (const Frame& f : stack) path.push_back(f.node);
-        if (last) path.push_back(*last);
-        return path;
-    };
-    const auto push = [&](NodeId id) {
-        colour[id] = 1;
-        stack.push_back({id, 0});
-        const Node& node = scene.nodes[id];
-        for (const MeshId mesh : node.meshes)
-            if (mesh >= scene.meshes.size())
-                throw Error("scene: node '" + short_path_string(scene, stack_path(std::nullopt)) +
-                            "' uses mesh " + std::to_string(mesh) + " of " +
-                            std::to_string(scene.meshes.size()));
-    };
-    for (const NodeId root : scene.roots) {
-        check_node(scene, root);
-        if (colour[root] != 0) continue;
-        push(root);
-        while (!stack.empty()) {
-            Frame& top = stack.back();
-            const Node& node = scene.nodes[top.node];
-            if (top.next_child < node.children.size()) {
-                const NodeId child = node.children[top.next_child++];
-                check_node(scene, child);
-                if (colour[child] == 1)
-                    throw Error(
-                        "scene: node cycle: " + short_path_string(scene, stack_path(child)) +
-                        " (a node is its own ancestor)");
-                if (colour[child] == 0) push(child);
-            } else {
-                const NodeId id = top.node;
-                colour[id] = 2;
-                std::uint8_t below = node.meshes.empty() ? 0 : 1;
-                for (const NodeId child : node.children) below |= a.has_mesh[child];
-                a.has_mesh[id] = below;
-                finished.push_back(id);
-                stack.pop_back();
-            }
-        }
+// Over the reachable nodes, each entered once; checks every index on the way. A node is left
+// after all its children, so the order of leaving is a topological order backwards.
+struct Analyser {
+    const Scene& scene;
+    Analysis& a;
+    std::vector<NodeId> finished{};  // children before parents
+
+    const std::vector<NodeId>& children(NodeId id) const { return scene.nodes[id].children; }
+    bool follow(NodeId id) const {
+        check_node(scene, id);
+        return true;
     }
-    a.topological.assign(finished.rbegin(), finished.rend());
+    void enter(std::span<const NodeId> path) const {
+        for (const MeshId mesh : scene.nodes[path.back()].meshes)
+            if (mesh >= scene.meshes.size())
+                throw Error("scene: node '" + short_path_string(scene, path) + "' uses mesh " +
+                            std::to_string(mesh) + " of " + std::to_string(scene.meshes.size()));
+    }
+    void leave(std::span<const NodeId> path) {
+        const NodeId id = path.back();
+        const Node& node = scene.nodes[id];
+        std::uint8_t below = node.meshes.empty() ? 0 : 1;
+        for (const NodeId child : node.children) below |= a.has_mesh[child];
+        a.has_mesh[id] = below;
+        finished.push_back(id);
+    }
+    void cycle(const WalkCycle<NodeId>& c) const { throw_cycle(scene, c.path); }
+};
+
+Analysis analyse(const Scene& scene) {
+    Analysis a;
+    a.has_mesh.assign(scene.nodes.size(), 0);
+    Analyser analyser{scene, a};
+    walk(Shared::once, scene.roots, analyser);
+    a.topological.assign(analyser.finished.rbegin(), analyser.finished.rend());
     return a;
 }
 
@@ -132,7 +116,7 @@ SceneCounts count(const Scene& scene, const Analysis& a) {
 // A world transform flatten() can apply: finite, and affine (positions by M need no divide,
 // normals by M_L^-T are only defined then). Products of affine matrices keep the last row
 // exactly, so a tolerance only forgives files that wrote it with rounding.
-void check_world(const Scene& scene, const std::vector<NodeId>& path, const glm::mat4& m) {
+void check_world(const Scene& scene, std::span<const NodeId> path, const glm::mat4& m) {
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
             if (!std::isfinite(m[c][r]))
@@ -177,7 +161,7 @@ void check_scene_meshes(const Scene& scene) {
     }
 }
 
-std::uint32_t instance_material(const Scene& scene, const std::vector<NodeId>& path, MeshId mesh) {
+std::uint32_t instance_material(const Scene& scene, std::span<const NodeId> path, MeshId mesh) {
     for (auto it = path.rbegin(); it != path.rend(); ++it)
         if (scene.nodes[*it].material) return *scene.nodes[*it].material;
     return scene.materials.empty() ? 0 : scene.meshes[mesh].material;
@@ -215,55 +199,45 @@ void check_instance_limits(const SceneCounts& c, std::uint64_t memory_limit) {
 
 namespace {
 
-// The one depth-first walk over the paths from the roots, with an explicit stack: enters every
-// node for which wanted(id) holds (a node not wanted is skipped with its subtree), calling
-// visit(path, world_from_node) on the way down. The analysis has found no cycle and no index
-// out of range among the reachable nodes.
+// Every path from the roots, depth first: enters every node for which wanted(id) holds (a node
+// not wanted is skipped with its subtree), calling visit(path, world_from_node) on the way down.
+// The analysis has found no cycle and no index out of range among the reachable nodes.
+template <class Wanted, class Visit>
+struct PathWalker {
+    const Scene& scene;
+    Wanted& wanted;
+    Visit& visit;
+    // Per node on the path; plain matrices: the inverse and normal matrix only where needed.
+    std::vector<glm::mat4> worlds{};
+
+    const std::vector<NodeId>& children(NodeId id) const { return scene.nodes[id].children; }
+    bool follow(NodeId id) const { return wanted(id); }
+    void enter(std::span<const NodeId> path) {
+        const glm::mat4& parent = worlds.empty() ? glm::mat4(1.0f) : worlds.back();
+        const glm::mat4 world = parent * scene.nodes[path.back()].local.parent_from_local();
+        visit(path, world);
+        worlds.push_back(world);
+    }
+    void leave(std::span<const NodeId>) { worlds.pop_back(); }
+    void cycle(const WalkCycle<NodeId>& c) const { throw_cycle(scene, c.path); }
+};
+
 template <class Wanted, class Visit>
 void walk_paths(const Scene& scene, Wanted&& wanted, Visit&& visit) {
-    struct Frame {
-        NodeId node;
-        std::size_t next_child;
-        glm::mat4 world;  // a plain matrix: the inverse and normal matrix only where needed
-    };
-    std::vector<Frame> stack;
-    std::vector<NodeId> path;
-    const auto enter = [&](NodeId id, const glm::mat4& parent_world) {
-        const glm::mat4 world = parent_world * scene.nodes[id].local.parent_from_local();
-        path.push_back(id);
-        visit(path, world);
-        stack.push_back(Frame{id, 0, world});
-    };
-    for (const NodeId root : scene.roots) {
-        if (!wanted(root)) continue;
-        enter(root, glm::mat4(1.0f));
-        while (!stack.empty()) {
-            Frame& top = stack.back();
-            const Node& node = scene.nodes[top.node];
-            if (top.next_child < node.children.size()) {
-                const NodeId child = node.children[top.next_child++];
-                if (!wanted(child)) continue;
-                const glm::mat4 world = top.world;  // `top` may move when the stack grows
-                enter(child, world);
-            } else {
-                path.pop_back();
-                stack.pop_back();
-            }
-        }
-    }
+    walk(Shared::per_path, scene.roots, PathWalker<Wanted, Visit>{scene, wanted, visit});
 }
 
 }  // namespace
 
 void for_each_instance(
     const Scene& scene,
-    const std::function<void(const std::vector<NodeId>&, MeshId, const Transform&)>& visit,
+    const std::function<void(std::span<const NodeId>, MeshId, const Transform&)>& visit,
     std::uint64_t memory_limit) {
     const Analysis analysis = analyse(scene);
     check_instance_limits(count(scene, analysis), memory_limit);
     walk_paths(
         scene, [&](NodeId id) { return bool(analysis.has_mesh[id]); },
-        [&](const std::vector<NodeId>& path, const glm::mat4& world_matrix) {
+        [&](std::span<const NodeId> path, const glm::mat4& world_matrix) {
             const Node& node = scene.nodes[path.back()];
             if (node.meshes.empty()) return;
             check_world(scene, path, world_matrix);
@@ -273,7 +247,7 @@ void for_each_instance(
 }
 
 void for_each_node(const Scene& scene,
-                   const std::function<void(const std::vector<NodeId>&, const glm::mat4&)>& visit,
+                   const std::function<void(std::span<const NodeId>, const glm::mat4&)>& visit,
                    std::uint64_t max_paths) {
     const Analysis analysis = analyse(scene);
     const SceneCounts counts = count(scene, analysis);

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,7 @@ void check_scene_meshes(const Scene& scene);
 // The material an instance is drawn with: that of the nearest node on its path (the node holding
 // the mesh first) that overrides it (Node::material), else the mesh's own; 0 when the scene has
 // no materials. `path` as for_each_instance gives it, checked by check_scene_meshes().
-std::uint32_t instance_material(const Scene& scene, const std::vector<NodeId>& path, MeshId mesh);
+std::uint32_t instance_material(const Scene& scene, std::span<const NodeId> path, MeshId mesh);
 
 // What walking `scene` would produce, counted without producing it. The number of paths from the
 // roots to each node is found by dynamic programming over the graph in topological order (each
@@ -66,7 +67,7 @@ void check_instance_limits(const SceneCounts& counts, std::uint64_t memory_limit
 // (a long chain of scales can overflow) or projective (its last row is not 0, 0, 0, 1). Subtrees
 // without instances are not walked, so the walk costs at most the instances' path nodes.
 void for_each_instance(const Scene& scene,
-                       const std::function<void(const std::vector<NodeId>& path, MeshId mesh,
+                       const std::function<void(std::span<const NodeId> path, MeshId mesh,
                                                 const Transform& world)>& visit,
                        std::uint64_t memory_limit = 0);
 
@@ -76,7 +77,7 @@ void for_each_instance(const Scene& scene,
 // such paths (counted before walking, so a graph of shared subtrees is refused at once).
 void for_each_node(
     const Scene& scene,
-    const std::function<void(const std::vector<NodeId>& path, const glm::mat4& world)>& visit,
+    const std::function<void(std::span<const NodeId> path, const glm::mat4& world)>& visit,
     std::uint64_t max_paths);
 
 }  // namespace baryon::scene
