@@ -1,16 +1,18 @@
-cmake_minimum_required(VERSION 3.20)
+cmake_minimum_required(VERSION 3.21)
 project(baryon VERSION 0.1.0 LANGUAGES CXX)
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+# A project that adds Baryon (add_subdirectory, FetchContent) keeps its own build type, standard
+# and flags; only a build of Baryon itself defaults to Release.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
 endif()
 
 option(BARYON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(BARYON_BUILD_TESTS "Build the doctest suite" ON)
-option(BARYON_BUILD_EXAMPLES "Build the example programs" ON)
+option(BARYON_BUILD_TESTS "Build the doctest suite" ${PROJECT_IS_TOP_LEVEL})
+option(BARYON_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
+option(BARYON_BUILD_BENCH "Build the benchmark programs in bench/" ${PROJECT_IS_TOP_LEVEL})
+option(BARYON_INSTALL "Install the libraries, headers, the baryon program and the CMake package"
+       ${PROJECT_IS_TOP_LEVEL})
 
 find_package(glm REQUIRED)
 find_package(tinyobjloader REQUIRED)
@@ -19,18 +21,6 @@ find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(Threads REQUIRED)
-
-# Every target of the project: warnings on, and no FMA contraction, so that Debug, Release and
-# every machine produce the same bits (goldens depend on it).
-add_library(baryon_flags INTERFACE)
-target_compile_options(baryon_flags INTERFACE -Wall -Wextra -ffp-contract=off)
-target_include_directories(baryon_flags INTERFACE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(baryon_flags INTERFACE GLM_FORCE_XYZW_ONLY)
-if(BARYON_SANITIZE)
-  target_compile_options(baryon_flags INTERFACE -fsanitize=address,undefined
-                         -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  target_link_options(baryon_flags INTERFACE -fsanitize=address,undefined)
-endif()
 
 # Fuzzing (tests/fuzz, tools/fuzz): libFuzzer targets, with every library they use built with
 # ASan, UBSan and coverage instrumentation. Needs clang (CC=clang CXX=clang++) and its runtime
@@ -43,9 +33,10 @@ if(BARYON_FUZZ)
   endif()
   set(BARYON_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
                         -fno-omit-frame-pointer -g)
-  target_compile_options(baryon_flags INTERFACE ${BARYON_FUZZ_FLAGS})
-  target_link_options(baryon_flags INTERFACE -fsanitize=address,undefined)
 endif()
+
+include(GNUInstallDirs)
+include(${PROJECT_SOURCE_DIR}/cmake/BaryonFlags.cmake)
 
 add_library(baryon_core STATIC
   core/memory.cpp
@@ -53,7 +44,18 @@ add_library(baryon_core STATIC
   core/thread_pool.cpp
 )
 add_library(baryon::core ALIAS baryon_core)
-target_link_libraries(baryon_core PUBLIC baryon_flags Threads::Threads)
+add_library(Baryon::core ALIAS baryon_core)
+# The include root is the repository root in the tree ("raster/image.h", and the golden helper as
+# <baryon/testing/golden.h>); installed, the headers sit under include/baryon/, and both
+# include/baryon and include are searched, so the same lines work (cmake/BaryonInstall.cmake).
+target_include_directories(baryon_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/baryon>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(baryon_core PUBLIC cxx_std_20)
+# The public headers use glm's vectors with x, y, z, w only: a consumer must see the same types.
+target_compile_definitions(baryon_core PUBLIC GLM_FORCE_XYZW_ONLY)
+target_link_libraries(baryon_core PUBLIC Threads::Threads)
 
 add_library(baryon_raster STATIC
   raster/camera.cpp
@@ -75,6 +77,7 @@ add_library(baryon_raster STATIC
   raster/triangle_soup.cpp
 )
 add_library(baryon::raster ALIAS baryon_raster)
+add_library(Baryon::raster ALIAS baryon_raster)
 target_link_libraries(baryon_raster PUBLIC baryon_core glm::glm
                       PRIVATE PkgConfig::STB)
 
@@ -103,8 +106,24 @@ add_library(baryon_scenegraph STATIC
   scenegraph/world_matrices.cpp
 )
 add_library(baryon::scenegraph ALIAS baryon_scenegraph)
+add_library(Baryon::scenegraph ALIAS baryon_scenegraph)
+# nlohmann_json is header-only: nothing of it is left to link, so an installed package does not
+# ask a consumer for it. The readers with libraries are found again by BaryonConfig.cmake.
 target_link_libraries(baryon_scenegraph PUBLIC baryon_raster
-                      PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+                      PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF
+                              $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
+# Golden-image checks for doctest and GoogleTest suites, Baryon's own and a user's
+# (baryon/testing/golden.h).
+add_library(baryon_testing STATIC baryon/testing/golden.cpp)
+add_library(baryon::testing ALIAS baryon_testing)
+add_library(Baryon::testing ALIAS baryon_testing)
+target_link_libraries(baryon_testing PUBLIC baryon_raster)
+
+foreach(library core raster scenegraph testing)
+  set_target_properties(baryon_${library} PROPERTIES EXPORT_NAME ${library})
+  baryon_target_flags(baryon_${library})
+endforeach()
 
 add_executable(baryon
   cli/args.cpp
@@ -121,12 +140,14 @@ add_executable(baryon
 )
 target_link_libraries(baryon PRIVATE baryon_scenegraph nlohmann_json::nlohmann_json)
 target_compile_definitions(baryon PRIVATE BARYON_VERSION="${PROJECT_VERSION}")
+baryon_target_flags(baryon)
 
 if(BARYON_BUILD_EXAMPLES)
   set(BARYON_EXAMPLES robot_arm instancing shading)
   foreach(example ${BARYON_EXAMPLES})
     add_executable(example_${example} examples/${example}.cpp)
     target_link_libraries(example_${example} PRIVATE baryon_scenegraph)
+    baryon_target_flags(example_${example})
   endforeach()
 endif()
 
@@ -134,7 +155,13 @@ if(BARYON_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-add_subdirectory(bench)
+if(BARYON_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 if(BARYON_FUZZ)
   add_subdirectory(tests/fuzz)
+endif()
+
+if(BARYON_INSTALL)
+  include(${PROJECT_SOURCE_DIR}/cmake/BaryonInstall.cmake)
 endif()

@@ -10,6 +10,7 @@ if(OSMESA_FOUND)
   add_executable(baryon_osmesa_bench osmesa_bench.cpp)
   target_link_libraries(baryon_osmesa_bench PRIVATE baryon_scenegraph PkgConfig::OSMESA
                         nlohmann_json::nlohmann_json)
+  baryon_target_flags(baryon_osmesa_bench)
 else()
   message(STATUS "OSMesa not found (pkg-config osmesa): baryon_osmesa_bench is not built "
                  "(apt-get install libosmesa6-dev to build it)")

@@ -3,7 +3,8 @@ include(doctest)
 
 file(GLOB BARYON_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(baryon_tests test_main.cpp ${BARYON_TEST_SOURCES})
-target_link_libraries(baryon_tests PRIVATE baryon_scenegraph doctest::doctest)
+target_link_libraries(baryon_tests PRIVATE baryon_scenegraph baryon_testing doctest::doctest)
+baryon_target_flags(baryon_tests)
 target_compile_definitions(baryon_tests PRIVATE
   BARYON_EXE="$<TARGET_FILE:baryon>"
   BARYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -29,4 +30,19 @@ if(BARYON_BUILD_EXAMPLES)
            COMMAND example_instancing ${example_out}/instancing.png)
   add_test(NAME "example shading renders the grid"
            COMMAND example_shading ${example_out}/shading.png)
+endif()
+
+# The golden helper's GoogleTest adapter (baryon/testing/gtest.h), in a program of its own.
+find_package(GTest)
+if(GTest_FOUND)
+  include(GoogleTest)
+  add_executable(baryon_gtest_tests gtest/test_golden_gtest.cpp)
+  target_link_libraries(baryon_gtest_tests PRIVATE baryon_testing GTest::gtest_main)
+  target_compile_definitions(baryon_gtest_tests PRIVATE
+    BARYON_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  baryon_target_flags(baryon_gtest_tests)
+  gtest_discover_tests(baryon_gtest_tests)
+else()
+  message(STATUS "GoogleTest not found: baryon_gtest_tests is not built "
+                 "(apt-get install libgtest-dev to build it)")
 endif()

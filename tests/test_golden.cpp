@@ -1,15 +1,14 @@
 // Golden images: a fixed set of scenes x modes rendered and compared with the reference PNGs in
-// golden/. On a mismatch the actual image and a difference image are written to the build
-// folder and their paths printed. `BARYON_UPDATE_GOLDEN=1 make test` rewrites the references;
-// a missing reference fails (it is never created silently).
-#include <doctest/doctest.h>
-
-#include <cstdlib>
+// golden/ by baryon/testing/golden.h. On a mismatch the actual image and an expected | actual |
+// diff image are written to the build folder and their paths printed.
+// `BARYON_UPDATE_GOLDEN=1 make test` rewrites the references whose pixels changed; a missing
+// reference fails (it is never created silently).
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "baryon/testing/doctest.h"
 #include "golden_scenes.h"
 #include "raster/caption.h"
 #include "raster/compare.h"
@@ -49,40 +48,13 @@ raster::Image render(const GoldenScene& g, const raster::RenderOptions& o) {
 
 // Debug and Release builds give identical bits today (no FMA contraction, no fast-math); the
 // tolerance leaves room only for last-bit differences of libm between machines.
-const raster::Tolerance kTolerance{2.0f / 255.0f, std::nullopt, 0.0005};
+const baryon::testing::GoldenOptions kGolden{2.0f / 255.0f, 0, 0.0005};
 
+// golden/NAME.png; a failure's images go to the build folder's tmp/golden/.
 void check_golden(const std::string& name, const raster::Image& actual) {
-    const fs::path golden = fs::path(BARYON_SOURCE_DIR) / "golden" / (name + ".png");
-    const char* update = std::getenv("BARYON_UPDATE_GOLDEN");
-    if (update && std::string(update) == "1") {
-        raster::write_png(actual, golden);
-        MESSAGE("updated " << golden.string());
-        return;
-    }
-    if (!fs::exists(golden)) {
-        FAIL_CHECK("missing golden " << golden.string()
-                                     << " (create it with BARYON_UPDATE_GOLDEN=1 make test)");
-        return;
-    }
-    const raster::Image expected = raster::read_png(golden);
-    REQUIRE(expected.width == actual.width);
-    REQUIRE(expected.height == actual.height);
-    const raster::ImageDifference d = raster::compare(expected, actual, kTolerance.threshold);
-    if (raster::within(d, kTolerance)) return;
-    const fs::path dir = fs::path(BARYON_TEST_TMP) / "golden";
-    fs::create_directories(dir);
-    const fs::path actual_path = dir / (name + ".actual.png");
-    const fs::path diff_path = dir / (name + ".diff.png");
-    raster::write_png(actual, actual_path);
-    raster::write_png(
-        raster::side_by_side(expected, actual,
-                             raster::difference_image(expected, actual, kTolerance.threshold)),
-        diff_path);
-    FAIL_CHECK(name << ": " << d.bad_pixels << " pixels differ by more than "
-                    << kTolerance.threshold << " (largest " << d.max_difference << ", PSNR "
-                    << d.psnr_db << " dB)\n  expected: " << golden.string()
-                    << "\n  actual:   " << actual_path.string()
-                    << "\n  diff:     " << diff_path.string() << " (expected | actual | diff)");
+    baryon::testing::GoldenOptions options = kGolden;
+    options.output_dir = fs::path(BARYON_TEST_TMP) / "golden";
+    BARYON_CHECK_GOLDEN(actual, fs::path(BARYON_SOURCE_DIR) / "golden" / (name + ".png"), options);
 }
 
 const ShadingMode kLitModes[] = {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong,
@@ -90,7 +62,6 @@ const ShadingMode kLitModes[] = {ShadingMode::flat, ShadingMode::gouraud, Shadin
 
 void check_all_modes(const std::string& name, const GoldenScene& scene) {
     for (ShadingMode mode : kLitModes) {
-        CAPTURE(raster::to_string(mode));
         check_golden(name + "_" + raster::to_string(mode), render(scene, options(mode)));
     }
 }
@@ -182,12 +153,13 @@ TEST_CASE("a golden comparison fails for a perturbed image") {
     const GoldenScene coarse = sphere(12, 6);
     const raster::Image flat = render(coarse, options(ShadingMode::flat));
     const raster::Image phong = render(coarse, options(ShadingMode::phong));
-    CHECK_FALSE(raster::within(raster::compare(flat, phong, kTolerance.threshold), kTolerance));
+    const raster::Tolerance tolerance = baryon::testing::tolerance(kGolden);
+    CHECK_FALSE(raster::within(raster::compare(flat, phong, tolerance.threshold), tolerance));
     raster::Image nudged = phong;
     nudged.at(100, 100)[0] ^= 0x40;
-    CHECK(raster::within(raster::compare(phong, nudged, kTolerance.threshold), kTolerance));
+    CHECK(raster::within(raster::compare(phong, nudged, tolerance.threshold), tolerance));
     for (int i = 0; i < 200; ++i) nudged.at(i, 96)[1] ^= 0x40;
-    CHECK_FALSE(raster::within(raster::compare(phong, nudged, kTolerance.threshold), kTolerance));
+    CHECK_FALSE(raster::within(raster::compare(phong, nudged, tolerance.threshold), tolerance));
 }
 
 // Overlays and text over the same scenes: drawn after shading, with the visibility buffer the

@@ -1,0 +1,12 @@
+# Baryon's source tree added as a subdirectory: its tests, examples and bench stay off.
+cmake_minimum_required(VERSION 3.21)
+project(baryon_consumer_subdirectory LANGUAGES CXX)
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../../.. baryon)
+find_package(doctest REQUIRED)
+find_package(GTest REQUIRED)
+add_compile_options(-Werror)
+add_compile_definitions(GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../golden")
+add_executable(golden_doctest ../golden_doctest.cpp)
+target_link_libraries(golden_doctest PRIVATE Baryon::scenegraph Baryon::testing doctest::doctest)
+add_executable(golden_gtest ../golden_gtest.cpp)
+target_link_libraries(golden_gtest PRIVATE Baryon::scenegraph Baryon::testing GTest::gtest_main)
