@@ -11,6 +11,12 @@ endif()
 option(BARYON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BARYON_BUILD_TESTS "Build the doctest suite" ON)
 option(BARYON_BUILD_EXAMPLES "Build the example programs" ON)
+# OFF: only the scalar reference paths are compiled (core/simd.h), for machines and compilers
+# the vector paths do not serve, and to test the scalar paths alone.
+option(BARYON_SIMD "Compile the SIMD paths beside their scalar references" ON)
+if(NOT BARYON_SIMD)
+  add_compile_definitions(BARYON_SIMD=0)
+endif()
 
 find_package(glm REQUIRED)
 find_package(tinyobjloader REQUIRED)
@@ -50,6 +56,7 @@ endif()
 add_library(baryon_core STATIC
   core/memory.cpp
   core/output_file.cpp
+  core/platform.cpp
   core/thread_pool.cpp
 )
 add_library(baryon::core ALIAS baryon_core)
