@@ -4,15 +4,20 @@ include(doctest)
 file(GLOB BARYON_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(baryon_tests test_main.cpp ${BARYON_TEST_SOURCES})
 target_link_libraries(baryon_tests PRIVATE baryon_scenegraph doctest::doctest)
+include(${PROJECT_SOURCE_DIR}/cmake/emulated_programs.cmake)
+if(BARYON_BUILD_EXAMPLES)
+  set(BARYON_TEST_PROGRAMS example_robot_arm example_instancing example_shading)
+endif()
+baryon_test_program_dir(program_dir baryon ${BARYON_TEST_PROGRAMS})
 target_compile_definitions(baryon_tests PRIVATE
-  BARYON_EXE="$<TARGET_FILE:baryon>"
+  BARYON_EXE="${program_dir}/$<TARGET_FILE_NAME:baryon>"
   BARYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BARYON_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(baryon_tests baryon)
 # The examples' command lines are tested like the CLI's (tests/test_examples.cpp).
 if(BARYON_BUILD_EXAMPLES)
   target_compile_definitions(baryon_tests PRIVATE
-    BARYON_EXAMPLE_DIR="$<TARGET_FILE_DIR:example_shading>")
+    BARYON_EXAMPLE_DIR="${program_dir}")
   add_dependencies(baryon_tests example_robot_arm example_instancing example_shading)
 endif()
 doctest_discover_tests(baryon_tests)
