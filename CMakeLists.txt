@@ -13,6 +13,9 @@ option(BARYON_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL
 option(BARYON_BUILD_BENCH "Build the benchmark programs in bench/" ${PROJECT_IS_TOP_LEVEL})
 option(BARYON_INSTALL "Install the libraries, headers, the baryon program and the CMake package"
        ${PROJECT_IS_TOP_LEVEL})
+# OFF: only the scalar reference paths are compiled (core/simd.h), for machines and compilers
+# the vector paths do not serve, and to test the scalar paths alone.
+option(BARYON_SIMD "Compile the SIMD paths beside their scalar references" ON)
 
 find_package(glm REQUIRED)
 find_package(tinyobjloader REQUIRED)
@@ -41,6 +44,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/BaryonFlags.cmake)
 add_library(baryon_core STATIC
   core/memory.cpp
   core/output_file.cpp
+  core/platform.cpp
   core/thread_pool.cpp
 )
 add_library(baryon::core ALIAS baryon_core)

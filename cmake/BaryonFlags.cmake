@@ -1,9 +1,11 @@
 # The flags of Baryon's own targets, kept off the code of a project that consumes Baryon: warnings,
 # and no FMA contraction, so that Debug, Release and every machine produce the same bits (goldens
-# depend on it); with BARYON_SANITIZE or BARYON_FUZZ, the sanitizers and the fuzzer's coverage.
+# depend on it); BARYON_SIMD=0 when the SIMD paths are off; with BARYON_SANITIZE or BARYON_FUZZ,
+# the sanitizers and the fuzzer's coverage.
 #
-# baryon_target_flags(target) applies them PRIVATE, with ISO C++ for the target itself. A static library also passes the sanitizers'
-# link options on to whatever links it, since its objects need their runtime.
+# baryon_target_flags(target) applies them PRIVATE, with ISO C++ for the target itself. A static
+# library also passes the sanitizers' link options on to whatever links it, since its objects
+# need their runtime.
 
 set(BARYON_PRIVATE_FLAGS -Wall -Wextra -ffp-contract=off)
 set(BARYON_LINK_FLAGS)
@@ -19,6 +21,9 @@ endif()
 
 function(baryon_target_flags target)
   target_compile_options(${target} PRIVATE ${BARYON_PRIVATE_FLAGS})
+  if(NOT BARYON_SIMD)
+    target_compile_definitions(${target} PRIVATE BARYON_SIMD=0)
+  endif()
   # ISO C++ (-std=c++20, not gnu++20), as Baryon has always been built.
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   if(NOT BARYON_LINK_FLAGS)
