@@ -30,6 +30,10 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/BaryonConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/BaryonConfig.cmake ${PROJECT_BINARY_DIR}/BaryonConfigVersion.cmake
         DESTINATION ${BARYON_CMAKE_DIR})
 
+# The .pc files find the prefix from where they are (pkg-config's ${pcfiledir}), so that they stay
+# right for `cmake --install --prefix P` and for a prefix moved afterwards.
+file(RELATIVE_PATH BARYON_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+string(REGEX REPLACE "/$" "" BARYON_PC_TO_PREFIX "${BARYON_PC_TO_PREFIX}")
 foreach(pc baryon baryon-testing)
   configure_file(${PROJECT_SOURCE_DIR}/cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/${pc}.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
