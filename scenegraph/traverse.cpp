@@ -213,8 +213,8 @@ struct PathWalker {
     const std::vector<NodeId>& children(NodeId id) const { return scene.nodes[id].children; }
     bool follow(NodeId id) const { return wanted(id); }
     void enter(std::span<const NodeId> path) {
-        const glm::mat4& parent = worlds.empty() ? glm::mat4(1.0f) : worlds.back();
-        const glm::mat4 world = parent * scene.nodes[path.back()].local.parent_from_local();
+        const glm::mat4 local = scene.nodes[path.back()].local.parent_from_local();
+        const glm::mat4 world = worlds.empty() ? glm::mat4(1.0f) * local : worlds.back() * local;
         visit(path, world);
         worlds.push_back(world);
     }

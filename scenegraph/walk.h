@@ -5,6 +5,7 @@
 // visitor's; there is no depth limit (no walk had one): memory is the limit.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
@@ -76,20 +77,24 @@ class GraphWalk {
 
     // Every node below `root` (marks stay from earlier roots). False when stopped.
     bool from(const Handle& root) {
-        if (!reach(root, 0)) return false;
-        while (!path_.empty()) {
-            const auto& children = visitor_.children(path_.back());
-            std::size_t& next = next_.back();
-            if (next == std::size(children)) {
+        Handle h = root;  // the node to reach next: the root, then each next child
+        std::size_t slot = 0;
+        for (;;) {
+            // The one call of reach(), so that the compiler inlines it into this loop.
+            if (!reach(h, slot)) return false;
+            for (;;) {
+                if (path_.empty()) return true;
+                const auto& children = visitor_.children(path_.back());
+                std::size_t& next = next_.back();
+                if (next < std::size(children)) {
+                    // Copied before reach(): entering may grow the graph and the stacks.
+                    h = children[next];
+                    slot = next++;
+                    break;
+                }
                 leave();
-                continue;
             }
-            // Copied before reach(): entering may grow the graph and the stacks.
-            const Handle child = children[next];
-            const std::size_t slot = next++;
-            if (!reach(child, slot)) return false;
         }
-        return true;
     }
 
   private:
@@ -97,16 +102,20 @@ class GraphWalk {
 
     std::span<const Handle> path() const { return path_; }
 
-    std::uint8_t& mark(const Handle& h) {
-        std::size_t i;
+    std::size_t index(const Handle& h) const {
         if constexpr (requires { visitor_.index(h); }) {
-            i = visitor_.index(h);
+            return visitor_.index(h);
         } else {
             static_assert(std::is_integral_v<Handle>,
                           "walk(): a handle that is not an integer needs visitor.index(h)");
-            i = static_cast<std::size_t>(h);
+            return static_cast<std::size_t>(h);
         }
-        if (i >= marks_.size()) marks_.resize(i + 1, unseen);
+    }
+
+    std::uint8_t& mark(const Handle& h) {
+        const std::size_t i = index(h);
+        // Grown by doubling: a walk meets its nodes' numbers in any order.
+        if (i >= marks_.size()) marks_.resize(std::max(i + 1, 2 * marks_.size()), unseen);
         return marks_[i];
     }
 
@@ -116,14 +125,7 @@ class GraphWalk {
             if (!visitor_.follow(h)) return true;
         std::uint8_t& m = mark(h);
         if (m != unseen) {
-            const bool cycle = m == on_path;
-            path_.push_back(h);
-            if (cycle) {
-                visitor_.cycle(WalkCycle<Handle>{path(), slot});
-            } else if constexpr (requires { visitor_.again(path()); }) {
-                visitor_.again(path());
-            }
-            path_.pop_back();
+            revisit(h, slot, m == on_path);
             return true;
         }
         m = on_path;
@@ -141,9 +143,21 @@ class GraphWalk {
         return true;
     }
 
+    // h, already on the path (a cycle) or entered and left before, reached again.
+    void revisit(const Handle& h, std::size_t slot, bool cycle) {
+        path_.push_back(h);
+        if (cycle) {
+            visitor_.cycle(WalkCycle<Handle>{path(), slot});
+        } else if constexpr (requires { visitor_.again(path()); }) {
+            visitor_.again(path());
+        }
+        path_.pop_back();
+    }
+
     void leave() {
         if constexpr (requires { visitor_.leave(path()); }) visitor_.leave(path());
-        mark(path_.back()) = shared_ == Shared::once ? finished : unseen;
+        // Marked when entered, so within marks_.
+        marks_[index(path_.back())] = shared_ == Shared::once ? finished : unseen;
         path_.pop_back();
         next_.pop_back();
     }

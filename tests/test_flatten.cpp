@@ -88,6 +88,52 @@ TEST_CASE("a node cycle is an error that names the path") {
     }
 }
 
+TEST_CASE("every walk refuses a cycle with the same words, the path shortened when long") {
+    Scene s;
+    const NodeId a = s.add_node("arm");
+    const NodeId b = s.add_node("forearm", {}, a);
+    const NodeId c = s.add_node("hand", {}, b);
+    s.add_instance(c, s.add_mesh(one_triangle()));
+    s.nodes[c].children.push_back(a);
+    const char* expected = "scene: node cycle: arm/forearm/hand/arm (a node is its own ancestor)";
+    CHECK_THROWS_WITH_AS(flatten(s), expected, Error);
+    CHECK_THROWS_WITH_AS(count_instances(s), expected, Error);
+    CHECK_THROWS_WITH_AS(for_each_node(
+                             s, [](std::span<const NodeId>, const glm::mat4&) {}, 1000),
+                         expected, Error);
+
+    Scene chain;
+    NodeId last = chain.add_node("n0");
+    NodeId twenty = last;
+    for (int i = 1; i < 40; ++i) {
+        std::string name = "n";  // appended: GCC 12 warns falsely (-Wrestrict) about "n" + s
+        name += std::to_string(i);
+        last = chain.add_node(name, {}, last);
+        if (i == 20) twenty = last;
+    }
+    chain.nodes[last].children.push_back(twenty);
+    CHECK_THROWS_WITH_AS(flatten(chain),
+                         "scene: node cycle: n0/n1/n2/n3/... 33 more .../n37/n38/n39/n20 (a node "
+                         "is its own ancestor)",
+                         Error);
+}
+
+TEST_CASE("an index out of range met before a cycle is the error reported, and the reverse") {
+    Scene s;
+    const NodeId r = s.add_node("r");
+    s.nodes[r].children.push_back(55);
+    s.add_node("a", {}, r);
+    s.nodes[1].children.push_back(r);
+    CHECK_THROWS_WITH_AS(flatten(s), "scene: node 55 does not exist (2 nodes)", Error);
+    std::swap(s.nodes[r].children[0], s.nodes[r].children[1]);
+    CHECK_THROWS_WITH_AS(flatten(s), "scene: node cycle: r/a/r (a node is its own ancestor)",
+                         Error);
+    Scene bad_mesh;
+    bad_mesh.nodes.push_back(Node{"m", {}, {}, {9}, {}});
+    bad_mesh.roots.push_back(0);
+    CHECK_THROWS_WITH_AS(flatten(bad_mesh), "scene: node 'm' uses mesh 9 of 0", Error);
+}
+
 TEST_CASE("normals stay perpendicular to surfaces under non-uniform scale") {
     Scene s;
     s.add_instance(

@@ -20,7 +20,18 @@ using Graph = std::vector<std::vector<Id>>;  // children per node
 
 std::string text(std::span<const Id> path) {
     std::string out;
-    for (const Id id : path) out += (out.empty() ? "" : "/") + std::to_string(id);
+    for (const Id id : path) {
+        if (!out.empty()) out += '/';
+        out += std::to_string(id);
+    }
+    return out;
+}
+
+// "+3": a kind of call and a node. Appended, not "+" + string: GCC 12 warns falsely
+// (-Wrestrict) about that.
+std::string event(char kind, Id id) {
+    std::string out(1, kind);
+    out += std::to_string(id);
     return out;
 }
 
@@ -31,9 +42,9 @@ struct Recorder {
     bool refuse_cycles = true;
 
     const std::vector<Id>& children(Id id) const { return graph[id]; }
-    void enter(std::span<const Id> path) { events.push_back("+" + std::to_string(path.back())); }
-    void leave(std::span<const Id> path) { events.push_back("-" + std::to_string(path.back())); }
-    void again(std::span<const Id> path) { events.push_back("=" + std::to_string(path.back())); }
+    void enter(std::span<const Id> path) { events.push_back(event('+', path.back())); }
+    void leave(std::span<const Id> path) { events.push_back(event('-', path.back())); }
+    void again(std::span<const Id> path) { events.push_back(event('=', path.back())); }
     void cycle(const WalkCycle<Id>& c) {
         events.push_back("!" + text(c.path));
         if (refuse_cycles) throw std::runtime_error("cycle " + text(c.loop()));
@@ -50,13 +61,13 @@ std::vector<std::string> events(const Graph& g, std::vector<Id> roots, Shared sh
 void reference(const Graph& g, Id id, Shared shared, std::vector<std::uint8_t>& seen,
                std::vector<std::string>& out) {
     if (seen[id]) {
-        out.push_back("=" + std::to_string(id));
+        out.push_back(event('=', id));
         return;
     }
     if (shared == Shared::once) seen[id] = 1;
-    out.push_back("+" + std::to_string(id));
+    out.push_back(event('+', id));
     for (const Id child : g[id]) reference(g, child, shared, seen, out);
-    out.push_back("-" + std::to_string(id));
+    out.push_back(event('-', id));
 }
 
 // A random graph without cycles (children only of higher numbers), with shared children.
@@ -191,14 +202,12 @@ TEST_CASE("follow() false ignores a link, skip_children leaves at once, stop end
         const std::vector<Id>& children(Id id) const { return graph[id]; }
         bool follow(Id id) const { return id != 99 && id != 2; }
         Next enter(std::span<const Id> path) {
-            events.push_back("+" + std::to_string(path.back()));
+            events.push_back(event('+', path.back()));
             if (path.back() == 1) return Next::skip_children;
             if (path.back() == 3) return Next::stop;
             return Next::children;
         }
-        void leave(std::span<const Id> path) {
-            events.push_back("-" + std::to_string(path.back()));
-        }
+        void leave(std::span<const Id> path) { events.push_back(event('-', path.back())); }
         void cycle(const WalkCycle<Id>&) {}
     } choosy{g};
     CHECK_FALSE(walk(Shared::per_path, std::vector<Id>{99, 0, 5}, choosy));
