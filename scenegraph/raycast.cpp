@@ -299,12 +299,11 @@ std::vector<InstanceTrace> RaycastScene::trace(const Ray& ray) const {
         entry.mesh = instance.mesh;
         entry.world_from_model = instance.world_from_model;
         entry.box_t = box_t;
-        const PreparedRay model = model_ray(instance.world_from_model, ray);
-        for (int a = 0; a < 3; ++a) {
-            entry.model_origin[a] = model.origin[a];
-            entry.model_direction[a] = model.direction[a];
-        }
+        const Ray in_model = instance.world_from_model.apply_inverse(ray);
+        entry.model_origin = in_model.origin;
+        entry.model_direction = in_model.direction;
         entry.model_direction_length = glm::length(entry.model_direction);
+        const PreparedRay model(in_model.origin, in_model.direction);
         TriangleHit hit;
         if (record.bvh->intersect(model, ray.t_min, ray.t_max, hit)) {
             entry.hit = impl.to_hit(Candidate{index, hit}, ray, true);
