@@ -7,6 +7,7 @@
 #include <glm/vec4.hpp>
 
 #include "core/error.h"
+#include "raster/viewport.h"
 
 namespace baryon::raster {
 
@@ -196,22 +197,19 @@ struct Segment {
 class Projector {
   public:
     Projector(const Camera& camera, int width, int height)
-        : clip_from_world_(camera.clip_from_world(float(width) / float(height))),
-          width_(float(width)),
-          height_(float(height)) {}
+        : viewport_(width, height), clip_from_world_(camera.clip_from_world(viewport_.aspect())) {}
 
     glm::vec4 clip(const glm::vec3& p) const { return clip_from_world_ * glm::vec4(p, 1.0f); }
     ScreenPoint screen(const glm::vec4& c) const {
-        const float inv_w = 1.0f / c.w;
-        return {{(c.x * inv_w * 0.5f + 0.5f) * width_, (0.5f - c.y * inv_w * 0.5f) * height_},
-                c.z * inv_w * 0.5f + 0.5f};
+        const glm::vec3 w = viewport_.to_window(c);
+        return {{w.x, w.y}, w.z};
     }
     // Inside the near and far planes (NaN outside).
     static bool in_depth(const glm::vec4& c) { return c.z + c.w >= 0.0f && c.w - c.z >= 0.0f; }
 
   private:
+    Viewport viewport_;
     glm::mat4 clip_from_world_;
-    float width_, height_;
 };
 
 // Cuts the clip-space segment a -> b to the part with z + w >= 0 (near) and w - z >= 0 (far):

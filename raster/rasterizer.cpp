@@ -17,6 +17,7 @@
 #include "raster/detail/shade_run.h"
 #include "raster/detail/shading.h"
 #include "raster/detail/tile_raster.h"
+#include "raster/viewport.h"
 
 namespace baryon::raster {
 
@@ -31,16 +32,6 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
-
-// Window coordinates of a clip-space point: x right and y down in pixels, z in [0, 1].
-struct Viewport {
-    float width, height;
-    glm::vec3 to_screen(const glm::vec4& c) const {
-        const float inv_w = 1.0f / c.w;
-        return glm::vec3((c.x * inv_w * 0.5f + 0.5f) * width, (0.5f - c.y * inv_w * 0.5f) * height,
-                         c.z * inv_w * 0.5f + 0.5f);
-    }
-};
 
 // What the vertex stage leaves for setup: the vertex's outcode and, when it is inside every
 // plane, its snapped screen position, so that a triangle needing no clipping is set up from
@@ -286,7 +277,7 @@ void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& cli
         ScreenVertex& v = screen[i];
         v.code = outcode(c, volume);
         if (v.code != 0) return;
-        const glm::vec3 p = viewport.to_screen(c);
+        const glm::vec3 p = viewport.to_window(c);
         v.z = p.z;
         if (!snap_vertex(p, v.x, v.y)) v.code = kUnsnapped;
     });
@@ -297,7 +288,7 @@ bool Renderer::Impl::setup_clipped(Chunk& chunk, std::uint32_t t, const glm::uve
                                    unsigned codes, const RenderOptions& options,
                                    const ClipVolume& volume, int tiles_x) {
     const int width = options.width, height = options.height;
-    const Viewport viewport{float(width), float(height)};
+    const Viewport viewport(width, height);
     const glm::vec4 corners[3] = {clip[idx.x], clip[idx.y], clip[idx.z]};
     glm::vec4 polygon[kMaxClippedVertices];
     int count = 3;
@@ -307,7 +298,7 @@ bool Renderer::Impl::setup_clipped(Chunk& chunk, std::uint32_t t, const glm::uve
         count = clip_triangle(corners, codes & kAllPlanes, volume, polygon);
     }
     glm::vec3 screen_polygon[kMaxClippedVertices];
-    for (int k = 0; k < count; ++k) screen_polygon[k] = viewport.to_screen(polygon[k]);
+    for (int k = 0; k < count; ++k) screen_polygon[k] = viewport.to_window(polygon[k]);
     bool any = false;
     for (int k = 1; k + 1 < count; ++k) {
         const glm::vec3 fan[3] = {screen_polygon[0], screen_polygon[k], screen_polygon[k + 1]};
@@ -364,7 +355,8 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                                 const glm::ivec4& rect, Image& out) const {
     const int x0 = rect.x, y0 = rect.y, x1 = rect.z, y1 = rect.w;
     const TriangleSoup& soup = *in.soup;
-    const float half_w = 0.5f * float(options.width), half_h = 0.5f * float(options.height);
+    const Viewport viewport(options.width, options.height);
+    const float half_w = viewport.half_width(), half_h = viewport.half_height();
     std::uint8_t background[3];
     write_color(background, options.background);
     const bool vertex_lighting = !vertex_lit.empty();
@@ -407,7 +399,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
         }
     };
     for (int y = y0; y < y1; ++y) {
-        const float ndc_y = 1.0f - (float(y) + 0.5f) / half_h;
+        const float ndc_y = viewport.ndc_y(y);
         const std::uint32_t* row = ids + std::size_t(y - y0) * stride;
         for (int x = x0; x < x1;) {
             std::uint8_t* px = out.at(x, y);
@@ -552,11 +544,10 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
 
     ShadingInputs in(soup, camera, lighting);
     if (options.depth_range) in.set_depth_range(*options.depth_range);
-    const Viewport viewport{float(width), float(height)};
+    const Viewport viewport(width, height);
     const ClipVolume volume{1.0f + 2.0f * kGuardBandPixels / viewport.width,
                             1.0f + 2.0f * kGuardBandPixels / viewport.height};
-    r.vertex_stage(soup, camera.clip_from_world(viewport.width / viewport.height), viewport,
-                   volume);
+    r.vertex_stage(soup, camera.clip_from_world(viewport.aspect()), viewport, volume);
     r.stats.vertex_ms = ms_since(start);
 
     const auto setup_start = Clock::now();
@@ -573,8 +564,7 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
         resize_for_writing(r.lit, triangles * 3);
     }
     r.column_ndc.resize(std::size_t(width));
-    for (int x = 0; x < width; ++x)
-        r.column_ndc[std::size_t(x)] = (float(x) + 0.5f) / (0.5f * float(width)) - 1.0f;
+    for (int x = 0; x < width; ++x) r.column_ndc[std::size_t(x)] = viewport.ndc_x(x);
     const int tiles_x = (width + kTileSize - 1) / kTileSize;
     const int tiles_y = (height + kTileSize - 1) / kTileSize;
     const std::size_t tiles = std::size_t(tiles_x) * tiles_y;

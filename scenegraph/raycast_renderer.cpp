@@ -12,18 +12,15 @@ namespace baryon::scene {
 // The pixel's points on the near and far planes are unprojected through the same matrices the
 // rasterizer uses, in double so that the ray is as exact as the projection.
 PixelRays::PixelRays(const raster::Camera& camera, int width, int height)
-    : world_from_clip_(
-          glm::inverse(glm::dmat4(camera.clip_from_world(float(width) / float(height))))),
+    : viewport_(width, height),
+      world_from_clip_(glm::inverse(glm::dmat4(camera.clip_from_world(viewport_.aspect())))),
       eye_(camera.eye),
-      orthographic_(camera.projection == raster::Projection::orthographic),
-      width_(width),
-      height_(height) {}
+      orthographic_(camera.projection == raster::Projection::orthographic) {}
 
 Ray PixelRays::ray(float px, float py) const {
-    const double ndc_x = 2.0 * double(px) / width_ - 1.0;
-    const double ndc_y = 1.0 - 2.0 * double(py) / height_;
+    const glm::dvec2 ndc = viewport_.ndc(double(px), double(py));
     const auto unproject = [&](double z) {
-        const glm::dvec4 p = world_from_clip_ * glm::dvec4(ndc_x, ndc_y, z, 1.0);
+        const glm::dvec4 p = world_from_clip_ * glm::dvec4(ndc.x, ndc.y, z, 1.0);
         return glm::dvec3(p) / p.w;
     };
     const glm::dvec3 near_point = unproject(-1.0), far_point = unproject(1.0);
@@ -74,7 +71,8 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
     std::vector<PixelHit> hits(pixels);
 
     const raster::TriangleSoup& soup = flat.soup;
-    const glm::mat4 clip_from_world = camera.clip_from_world(float(width) / float(height));
+    const raster::Viewport viewport(width, height);
+    const glm::mat4 clip_from_world = camera.clip_from_world(viewport.aspect());
     const PixelRays pixel_rays(camera, width, height);
     baryon::ThreadPool pool(options.threads);
     const std::size_t tasks = (std::size_t(height) + kRowsPerTask - 1) / kRowsPerTask;
@@ -84,7 +82,8 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
         const int y1 = std::min(height, int(task + 1) * kRowsPerTask);
         for (int y = int(task) * kRowsPerTask; y < y1; ++y)
             for (int x = 0; x < width; ++x) {
-                const Ray ray = pixel_rays.ray(float(x) + 0.5f, float(y) + 0.5f);
+                const Ray ray =
+                    pixel_rays.ray(raster::Viewport::centre(x), raster::Viewport::centre(y));
                 const auto hit = rays.intersect(ray);
                 if (!hit) continue;
                 const Instance& instance = flat.instances[hit->object];
@@ -102,7 +101,7 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
                 h.back_facing = glm::dot(ng, ray.direction) > 0.0f;
                 const glm::vec4 clip =
                     clip_from_world * glm::vec4(ray.origin + hit->t * ray.direction, 1.0f);
-                vis.depth[std::size_t(y) * width + x] = clip.z / clip.w * 0.5f + 0.5f;
+                vis.depth[std::size_t(y) * width + x] = raster::Viewport::window_depth(clip);
                 vis.triangle[std::size_t(y) * width + x] = h.triangle;
             }
     });
@@ -113,7 +112,7 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
         in.set_depth_range(*options.depth_range);
     else if (options.shading == raster::ShadingMode::depth)
         raster::visible_depth_range(vis, camera, in.depth_near, in.depth_far);
-    const float half_w = 0.5f * float(width), half_h = 0.5f * float(height);
+    const float half_w = viewport.half_width(), half_h = viewport.half_height();
     raster::dispatch(options.shading, [&](auto mode) {
         pool.parallel_for(tasks, [&](std::size_t task) {
             const int y1 = std::min(height, int(task + 1) * kRowsPerTask);
@@ -143,8 +142,7 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
                             clip_from_world * glm::vec4(soup.positions[idx.x], 1.0f),
                             clip_from_world * glm::vec4(soup.positions[idx.y], 1.0f),
                             clip_from_world * glm::vec4(soup.positions[idx.z], 1.0f));
-                        const glm::vec3 q((float(x) + 0.5f) / half_w - 1.0f,
-                                          1.0f - (float(y) + 0.5f) / half_h, 1.0f);
+                        const glm::vec3 q(viewport.ndc_x(x), viewport.ndc_y(y), 1.0f);
                         color = raster::overlay_wireframe(color, edges, q, half_w, half_h,
                                                           options.wireframe_color);
                     }

@@ -10,15 +10,16 @@
 #include "raster/lighting.h"
 #include "raster/rasterizer.h"
 #include "raster/render_options.h"
+#include "raster/viewport.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/raycast.h"
 
 namespace baryon::scene {
 
 // The world ray through the point (px, py) of a width x height image (pixel centres are at
-// x + 0.5, y + 0.5; row 0 is the top), exactly as the rasterizer projects: for a perspective
-// camera from the eye, with unit direction, t_min and t_max at the near and far planes (so t
-// is the distance from the eye); for an orthographic camera from the near plane, along the
+// x + 0.5, y + 0.5; row 0 is the top: raster::Viewport), exactly as the rasterizer projects: for a
+// perspective camera from the eye, with unit direction, t_min and t_max at the near and far planes
+// (so t is the distance from the eye); for an orthographic camera from the near plane, along the
 // view direction.
 class PixelRays {
   public:
@@ -26,10 +27,10 @@ class PixelRays {
     Ray ray(float px, float py) const;
 
   private:
+    raster::Viewport viewport_;
     glm::dmat4 world_from_clip_;
     glm::dvec3 eye_;
     bool orthographic_;
-    int width_, height_;
 };
 
 // One ray, for picking; PixelRays when casting many.
