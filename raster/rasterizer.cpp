@@ -17,6 +17,7 @@
 #include "raster/detail/shade_run.h"
 #include "raster/detail/shading.h"
 #include "raster/detail/tile_raster.h"
+#include "raster/limits.h"
 #include "raster/viewport.h"
 
 namespace baryon::raster {
@@ -25,8 +26,6 @@ namespace {
 
 constexpr std::size_t kVertexBlock = 16384;
 constexpr std::size_t kMinChunkTriangles = 4096;
-// How far outside the viewport, in pixels, vertices may lie before the clipper cuts them.
-constexpr float kGuardBandPixels = 8192.0f;
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) {

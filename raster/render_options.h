@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/memory.h"
+#include "raster/limits.h"
 
 namespace baryon::raster {
 
@@ -25,10 +26,6 @@ inline constexpr ShadingMode kShadingModes[] = {
 
 const char* to_string(ShadingMode mode);
 std::optional<ShadingMode> parse_shading_mode(const std::string& name);
-
-// The largest image side. Fixed: the rasterizer's fixed-point coordinates and guard band are
-// sized for it. Within it, the memory an image needs is checked as well (below).
-constexpr int kMaxImageDimension = 16384;
 
 // What a render keeps in memory, for the checks made before anything is allocated. Per pixel:
 // 3 bytes of image, 8 of visibility buffer (depth and triangle id) and up to 9 for encoding the

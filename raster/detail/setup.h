@@ -9,13 +9,9 @@
 #include <cstdint>
 #include <glm/vec3.hpp>
 
-namespace baryon::raster {
+#include "raster/limits.h"
 
-constexpr int kSubpixelBits = 8;
-constexpr std::int64_t kSubpixelScale = std::int64_t{1} << kSubpixelBits;
-// Vertices are kept (by the clipper's guard band) within this many pixels of the origin, so
-// snapped coordinates fit in 24 bits and edge values in 64 bits with room to spare.
-constexpr float kMaxScreenCoordinate = 32768.0f;
+namespace baryon::raster {
 
 // E(px, py) = a*px + b*py + c in fixed-point units; >= 0 inside. The fill-rule bias is folded
 // into c (c is one less on edges that are not top or left, turning >= into >).

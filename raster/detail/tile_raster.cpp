@@ -11,18 +11,14 @@ namespace baryon::raster {
 
 namespace {
 
-constexpr int kBlock = 8;  // block edge in pixels, and the lanes of one row
+constexpr int kBlock = kRasterBlock;  // block edge in pixels, and the lanes of one row
 
 using Lanes = std::int32_t __attribute__((vector_size(kBlock * sizeof(std::int32_t))));
 using Floats = float __attribute__((vector_size(kBlock * sizeof(float))));
 
-// An edge crossing an 8 x 8 block takes both signs there, so its values in the block are bounded
-// by its spread across the block, (|A| + |B|) * 7 with A, B its steps per pixel. Below this
-// slope (|a| + |b| in sub-pixel units, about 4096 pixels of edge) that spread fits in 32 bits
-// and the vector lanes are exact; steeper edges are drawn by the reference loop.
+// A box of at most this many pixels is walked by the reference loop, as is a triangle with an
+// edge steeper than kMaxVectorSlope (limits.h).
 constexpr int kSmallBox = 6;
-constexpr std::int64_t kMaxVectorSlope = std::int64_t{1} << 20;
-static_assert(kMaxVectorSlope * kSubpixelScale * (kBlock - 1) < (std::int64_t{1} << 31));
 
 // The triangle's pixel box in tile coordinates, [lx0, lx1] x [ly0, ly1] inclusive, walked in
 // blocks of 8 x 8. Compiled twice, for AVX2 and for baseline x86-64; the loader picks one.

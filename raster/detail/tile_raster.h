@@ -12,10 +12,9 @@
 #include <cstdint>
 
 #include "raster/detail/setup.h"
+#include "raster/limits.h"
 
 namespace baryon::raster {
-
-constexpr int kTileSize = 64;
 
 struct TileBuffer {
     alignas(64) float depth[kTileSize * kTileSize];
