@@ -70,6 +70,7 @@ add_library(baryon_raster STATIC
   raster/detail/setup.cpp
   raster/detail/shade_run.cpp
   raster/detail/tile_raster.cpp
+  raster/detail/shaders.cpp
   raster/detail/shading.cpp
   raster/text.cpp
   raster/triangle_soup.cpp

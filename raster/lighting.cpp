@@ -1,5 +1,10 @@
 #include "raster/lighting.h"
 
+#include <cmath>
+#include <glm/geometric.hpp>
+
+#include "raster/detail/blinn_phong.h"
+
 namespace baryon::raster {
 
 Lighting Lighting::default_lighting() {
@@ -17,6 +22,22 @@ Lighting normalized(const Lighting& lighting) {
         out.lights.push_back({light.direction / length, light.color});
     }
     return out;
+}
+
+glm::vec3 blinn_phong(const Material& m, const glm::vec3& albedo, const glm::vec3& n,
+                      const glm::vec3& v, const Lighting& lighting) {
+    return to_glm(blinn_phong_lanes(m, from_glm<float>(albedo), from_glm<float>(n),
+                                    from_glm<float>(v), lighting));
+}
+
+void blinn_phong_two_sided(const Material& m, const glm::vec3& albedo, const glm::vec3& n,
+                           const glm::vec3& v, const Lighting& lighting, glm::vec3& front,
+                           glm::vec3& back) {
+    Vec3<float> f, b;
+    blinn_phong_two_sided_lanes(m, from_glm<float>(albedo), from_glm<float>(n), from_glm<float>(v),
+                                lighting, f, b);
+    front = to_glm(f);
+    back = to_glm(b);
 }
 
 }  // namespace baryon::raster

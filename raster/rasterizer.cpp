@@ -15,6 +15,7 @@
 #include "raster/detail/clip.h"
 #include "raster/detail/setup.h"
 #include "raster/detail/shade_run.h"
+#include "raster/detail/shaders.h"
 #include "raster/detail/shading.h"
 #include "raster/detail/tile_raster.h"
 #include "raster/limits.h"
@@ -98,6 +99,46 @@ struct alignas(128) Chunk {
     }
 };
 
+// One frame's fixed facts, decided before any stage runs: the image size with its viewport and
+// clip volume (the guard band around it), the tiles, and how the triangles are cut into setup
+// chunks.
+struct Frame {
+    int width, height;
+    bool cull_backfaces;
+    Viewport viewport;
+    ClipVolume volume;
+    int tiles_x, tiles_y;
+    std::size_t tiles;
+    std::size_t triangles, per_chunk, chunk_count;
+    // The depth view reads the whole frame's visibility before it shades, unless its range is
+    // given; so the visibility buffer is kept for it whatever the renderer was asked.
+    bool depth_view, keep_visibility;
+
+    Frame(const RenderOptions& options, std::size_t triangle_count, int threads, bool keep)
+        : width(options.width),
+          height(options.height),
+          cull_backfaces(options.cull_backfaces),
+          viewport(width, height),
+          volume{1.0f + 2.0f * kGuardBandPixels / viewport.width,
+                 1.0f + 2.0f * kGuardBandPixels / viewport.height},
+          tiles_x((width + kTileSize - 1) / kTileSize),
+          tiles_y((height + kTileSize - 1) / kTileSize),
+          tiles(std::size_t(tiles_x) * tiles_y),
+          triangles(triangle_count),
+          // A few chunks per thread, so that uneven chunks still balance.
+          per_chunk(std::max(kMinChunkTriangles, (triangles + 4 * threads - 1) / (4 * threads))),
+          chunk_count((triangles + per_chunk - 1) / per_chunk),
+          depth_view(options.shading == ShadingMode::depth && !options.depth_range),
+          keep_visibility(keep || depth_view) {}
+
+    // Tile `tile`'s pixels [x0, x1) x [y0, y1) as (x0, y0, x1, y1).
+    glm::ivec4 tile_rect(std::size_t tile) const {
+        const int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
+        return glm::ivec4(x0, y0, std::min(width, x0 + kTileSize),
+                          std::min(height, y0 + kTileSize));
+    }
+};
+
 // False when the tile's rectangle [x0, x1) x [y0, y1) lies wholly outside one of the
 // triangle's edges, judged at the pixel centre where each edge function is largest.
 bool tile_may_overlap(const ScreenTriangle& t, int x0, int y0, int x1, int y1) {
@@ -112,7 +153,8 @@ bool tile_may_overlap(const ScreenTriangle& t, int x0, int y0, int x1, int y1) {
 // Bins `s`: to its one tile, to each tile it may cover when it spans a few, or to the chunk's
 // list of large triangles; a triangle with a one-pixel box that misses the pixel's centre is
 // dropped instead.
-void bin_triangle(Chunk& chunk, SnappedTriangle s, int tiles_x, int width, int height) {
+void bin_triangle(Chunk& chunk, SnappedTriangle s, const Frame& frame) {
+    const int tiles_x = frame.tiles_x, width = frame.width, height = frame.height;
     const int tx0 = s.min_x / kTileSize, tx1 = s.max_x / kTileSize;
     const int ty0 = s.min_y / kTileSize, ty1 = s.max_y / kTileSize;
     if (s.min_x == s.max_x && s.min_y == s.max_y && !resolve_single_pixel(s)) return;
@@ -188,31 +230,37 @@ struct Renderer::Impl {
         });
     }
     void validate_soup(const TriangleSoup& soup);
-    void light_vertices(const ShadingInputs& in);
+    // The stages of one frame, in order.
+    void begin_frame(const Frame& frame, Image& out);
     void vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world,
-                      const Viewport& viewport, const ClipVolume& volume);
+                      const Frame& frame);
+    template <class Shader>
+    void setup_stage(const ShadingInputs& in, const Frame& frame);
+    template <class Shader>
+    void tile_stage(ShadingInputs& in, const RenderOptions& options, const Camera& camera,
+                    const Frame& frame, Image& out);
+
+    void light_vertices(const ShadingInputs& in);
+    template <class Shader>
     void setup_chunk(Chunk& chunk, std::size_t first, std::size_t last, const ShadingInputs& in,
-                     const RenderOptions& options, const ClipVolume& volume, int tiles_x);
+                     const Frame& frame);
     bool setup_clipped(Chunk& chunk, std::uint32_t t, const glm::uvec3& idx, unsigned codes,
-                       const RenderOptions& options, const ClipVolume& volume, int tiles_x);
+                       const Frame& frame);
+    bool tile_is_empty(std::size_t tile, const Frame& frame) const;
+    // Rasterizes a tile into `buffer`, and keeps it in the frame's visibility buffer when that
+    // is wanted; false for a tile no triangle touches.
+    bool rasterize(std::size_t tile, const glm::ivec4& rect, TileBuffer& buffer,
+                   const Frame& frame);
     void rasterize_tile(std::size_t tile, std::size_t chunk_count, const glm::ivec4& rect,
                         TileBuffer& buffer) const;
     void store_visibility(const TileBuffer& buffer, const glm::ivec4& rect);
-    // One pixel of an unlit material's triangle t in a lit mode: as the unlit mode shades it.
-    template <bool wireframe>
-    void shade_unlit_pixel(const ShadingInputs& in, const RenderOptions& options, std::uint32_t t,
-                           const HomogeneousEdges& edges, int x, float ndc_y, float half_w,
-                           float half_h, std::uint8_t* px) const {
-        const glm::vec3 q(column_ndc[std::size_t(x)], ndc_y, 1.0f);
-        glm::vec3 color =
-            shade<ShadingMode::unlit>(in, t, perspective_barycentric(edges, q), false, nullptr);
-        if constexpr (wireframe)
-            color = overlay_wireframe(color, edges, q, half_w, half_h, options.wireframe_color);
-        write_color(px, color);
-    }
+    // The corners Shader's triangle t reads, lit at setup or per vertex (kCorners).
+    template <class Shader>
+    const glm::vec3* lit_corners(std::uint32_t t, const glm::uvec3& idx,
+                                 glm::vec3 gathered[3]) const;
     // Shades [x0, x1) x [y0, y1) from `ids`, the visible triangle of pixel (x0, y0), whose
     // rows are `stride` apart.
-    template <ShadingMode mode, bool wireframe>
+    template <class Shader, bool wireframe>
     void shade_tile(const ShadingInputs& in, const RenderOptions& options, const std::uint32_t* ids,
                     std::size_t stride, const glm::ivec4& rect, Image& out) const;
 };
@@ -247,6 +295,7 @@ void Renderer::Impl::light_vertices(const ShadingInputs& in) {
     const glm::vec3 orthographic_view = -in.forward;
     for_each_vertex_block(n, [&](std::size_t begin, std::size_t end) {
         std::size_t v = begin;
+#if BARYON_SIMD
         for (; v + kShadeRun <= end; v += kShadeRun) {
             const std::uint32_t* ids = &soup.vertex_materials[v];
             if (!std::all_of(ids + 1, ids + kShadeRun,
@@ -257,6 +306,7 @@ void Renderer::Impl::light_vertices(const ShadingInputs& in) {
                 soup.colors.empty() ? nullptr : &soup.colors[v], in.eye,
                 in.orthographic ? &orthographic_view : nullptr, &vertex_lit[2 * v]);
         }
+#endif
         for (; v < end; ++v) {
             const Material& m = in.material_by_id(soup.vertex_materials[v]);
             light_vertex_two_sided(in, static_cast<std::uint32_t>(v), m, vertex_lit[2 * v],
@@ -266,7 +316,9 @@ void Renderer::Impl::light_vertices(const ShadingInputs& in) {
 }
 
 void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& clip_from_world,
-                                  const Viewport& viewport, const ClipVolume& volume) {
+                                  const Frame& frame) {
+    const Viewport& viewport = frame.viewport;
+    const ClipVolume& volume = frame.volume;
     const std::size_t n = soup.positions.size();
     resize_for_writing(clip, n);
     resize_for_writing(screen, n);
@@ -284,40 +336,35 @@ void Renderer::Impl::vertex_stage(const TriangleSoup& soup, const glm::mat4& cli
 
 // A triangle crossing a plane: clipped in homogeneous space, then set up as a fan.
 bool Renderer::Impl::setup_clipped(Chunk& chunk, std::uint32_t t, const glm::uvec3& idx,
-                                   unsigned codes, const RenderOptions& options,
-                                   const ClipVolume& volume, int tiles_x) {
-    const int width = options.width, height = options.height;
-    const Viewport viewport(width, height);
+                                   unsigned codes, const Frame& frame) {
     const glm::vec4 corners[3] = {clip[idx.x], clip[idx.y], clip[idx.z]};
     glm::vec4 polygon[kMaxClippedVertices];
     int count = 3;
     if ((codes & kAllPlanes) == 0) {
         for (int k = 0; k < 3; ++k) polygon[k] = corners[k];
     } else {
-        count = clip_triangle(corners, codes & kAllPlanes, volume, polygon);
+        count = clip_triangle(corners, codes & kAllPlanes, frame.volume, polygon);
     }
     glm::vec3 screen_polygon[kMaxClippedVertices];
-    for (int k = 0; k < count; ++k) screen_polygon[k] = viewport.to_window(polygon[k]);
+    for (int k = 0; k < count; ++k) screen_polygon[k] = frame.viewport.to_window(polygon[k]);
     bool any = false;
     for (int k = 1; k + 1 < count; ++k) {
         const glm::vec3 fan[3] = {screen_polygon[0], screen_polygon[k], screen_polygon[k + 1]};
         SnappedTriangle s;
-        if (!snap_triangle(fan, width, height, options.cull_backfaces, s)) continue;
+        if (!snap_triangle(fan, frame.width, frame.height, frame.cull_backfaces, s)) continue;
         s.source = t;
-        bin_triangle(chunk, s, tiles_x, width, height);
+        bin_triangle(chunk, s, frame);
         back_facing[t] = s.back_facing;
         any = true;
     }
     return any;
 }
 
+template <class Shader>
 void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t last,
-                                 const ShadingInputs& in, const RenderOptions& options,
-                                 const ClipVolume& volume, int tiles_x) {
-    const int width = options.width, height = options.height;
-    chunk.clear(std::size_t(tiles_x) * std::size_t((height + kTileSize - 1) / kTileSize),
-                last - first);
-    const bool triangle_lighting = needs_triangle_lighting(options.shading) && vertex_lit.empty();
+                                 const ShadingInputs& in, const Frame& frame) {
+    chunk.clear(frame.tiles, last - first);
+    const bool triangle_lighting = Shader::kCorners && vertex_lit.empty();
     const ScreenVertex* vertices = screen.data();
     const glm::uvec3* soup_triangles = in.soup->triangles.data();
 
@@ -333,22 +380,37 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
             const std::int32_t x[3] = {v0.x, v1.x, v2.x}, y[3] = {v0.y, v1.y, v2.y};
             const float z[3] = {v0.z, v1.z, v2.z};
             SnappedTriangle s;
-            if (accept_snapped(x, y, z, width, height, options.cull_backfaces, s)) {
+            if (accept_snapped(x, y, z, frame.width, frame.height, frame.cull_backfaces, s)) {
                 s.source = source;
-                bin_triangle(chunk, s, tiles_x, width, height);
+                bin_triangle(chunk, s, frame);
                 back_facing[t] = s.back_facing;
                 any = true;
             }
         } else {
-            any = setup_clipped(chunk, source, idx, v0.code | v1.code | v2.code, options, volume,
-                                tiles_x);
+            any = setup_clipped(chunk, source, idx, v0.code | v1.code | v2.code, frame);
         }
-        if (any && triangle_lighting)
-            light_triangle(in, source, options.shading, back_facing[t], &lit[t * 3]);
+        if constexpr (Shader::kCorners)
+            if (any && triangle_lighting)
+                Shader::light_corners(in, source, back_facing[t] != 0, &lit[t * 3]);
     }
 }
 
-template <ShadingMode mode, bool wireframe>
+template <class Shader>
+const glm::vec3* Renderer::Impl::lit_corners(std::uint32_t t, const glm::uvec3& idx,
+                                             glm::vec3 gathered[3]) const {
+    if constexpr (!Shader::kCorners) {
+        return nullptr;
+    } else {
+        if (lights_vertices<Shader>() && !vertex_lit.empty()) {
+            for (int k = 0; k < 3; ++k)
+                gathered[k] = vertex_lit[std::size_t(idx[k]) * 2 + back_facing[t]];
+            return gathered;
+        }
+        return &lit[std::size_t(t) * 3];
+    }
+}
+
+template <class Shader, bool wireframe>
 void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& options,
                                 const std::uint32_t* ids, std::size_t stride,
                                 const glm::ivec4& rect, Image& out) const {
@@ -358,44 +420,38 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     const float half_w = viewport.half_width(), half_h = viewport.half_height();
     std::uint8_t background[3];
     write_color(background, options.background);
-    const bool vertex_lighting = !vertex_lit.empty();
-    // Neighbouring pixels mostly show the same triangle: its edges and lit corners are kept.
+    // Neighbouring pixels mostly show the same triangle: what the shader reads of it is kept.
     std::uint32_t current = kNoTriangle;
-    bool current_unlit = false;  // the current triangle's material is unlit (lit modes only)
-    // Copied: pixel writes could alias `in` as far as the compiler knows, and the loop below
-    // then reloads a member each pixel where a local stays in a register.
-    const bool any_unlit = in.any_unlit;
+    bool current_unlit = false;  // the current triangle's material is unlit (lit shaders only)
     HomogeneousEdges edges{};
-    glm::vec3 gathered[3];
-    const glm::vec3* corners = gathered;
-    PhongTriangle phong;
-    phong.has_normals = !soup.normals.empty();
-    phong.has_colors = !soup.colors.empty();
-    const glm::vec3 orthographic_view = -in.forward;
+    typename Shader::Triangle triangle{};
+    typename UnlitShader::Triangle unlit_triangle{};
     const auto select = [&](std::uint32_t t) {
         if (t == current) return;
         current = t;
         const glm::uvec3 idx = soup.triangles[t];
-        edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
-        if constexpr (is_lit_mode(mode)) current_unlit = in.is_unlit(t);
-        if constexpr (mode == ShadingMode::phong) {
-            for (int k = 0; k < 3; ++k) {
-                phong.position[k] = soup.positions[idx[k]];
-                if (phong.has_normals) phong.normal[k] = soup.normals[idx[k]];
-                if (phong.has_colors) phong.color[k] = soup.colors[idx[k]];
-            }
-            phong.back_facing = back_facing[t] != 0;
-            phong.material = &in.material(t);
+        if constexpr (Shader::kLit) current_unlit = in.is_unlit(t);
+        if (Shader::kBarycentric || wireframe || current_unlit)
+            edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
+        if (current_unlit) {
+            unlit_triangle = UnlitShader::triangle(in, t, false, nullptr);
+            return;
         }
-        if constexpr (mode == ShadingMode::flat || mode == ShadingMode::gouraud) {
-            if (mode == ShadingMode::gouraud && vertex_lighting) {
-                for (int k = 0; k < 3; ++k)
-                    gathered[k] = vertex_lit[std::size_t(idx[k]) * 2 + back_facing[t]];
-                corners = gathered;
-            } else {
-                corners = &lit[std::size_t(t) * 3];
-            }
-        }
+        glm::vec3 gathered[3];
+        triangle =
+            Shader::triangle(in, t, back_facing[t] != 0, lit_corners<Shader>(t, idx, gathered));
+    };
+    // One pixel of the current triangle, shaded by S (Shader, or UnlitShader for an unlit
+    // material's triangle in a lit mode).
+    const auto shade_pixel = [&]<class S>(const typename S::Triangle& tri, int x, float ndc_y,
+                                          std::uint8_t* px) {
+        const glm::vec3 q(column_ndc[std::size_t(x)], ndc_y, 1.0f);
+        Vec3<float> b{};
+        if constexpr (S::kBarycentric) b = from_glm<float>(perspective_barycentric(edges, q));
+        glm::vec3 color = to_glm(S::template shade<float>(in, tri, b));
+        if constexpr (wireframe)
+            color = overlay_wireframe(color, edges, q, half_w, half_h, options.wireframe_color);
+        write_color(px, color);
     };
     for (int y = y0; y < y1; ++y) {
         const float ndc_y = viewport.ndc_y(y);
@@ -410,49 +466,25 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                 ++x;
                 continue;
             }
-            if constexpr (is_lit_mode(mode)) {
-                // Checked once per triangle (select() keeps it), and only when a material is
-                // unlit: scenes without one run the loop below as before.
-                if (any_unlit) {
-                    select(t);
-                    if (current_unlit) {
-                        shade_unlit_pixel<wireframe>(in, options, t, edges, x, ndc_y, half_w,
-                                                     half_h, px);
-                        ++x;
-                        continue;
-                    }
-                }
-            }
-            if constexpr (mode == ShadingMode::flat && !wireframe) {
-                write_color(px, lit[std::size_t(t) * 3]);
+            select(t);
+            if (Shader::kLit && current_unlit) {
+                shade_pixel.template operator()<UnlitShader>(unlit_triangle, x, ndc_y, px);
                 ++x;
                 continue;
             }
-            if constexpr ((mode == ShadingMode::gouraud || mode == ShadingMode::phong) &&
-                          !wireframe) {
+#if BARYON_SIMD
+            if constexpr (Shader::kRuns && !wireframe) {
                 // Eight pixels of one triangle in a row are shaded together.
                 if (x + kShadeRun <= x1 &&
                     std::all_of(row + (x - x0) + 1, row + (x - x0) + kShadeRun,
                                 [t](std::uint32_t u) { return u == t; })) {
-                    select(t);
-                    const float* ndc_x = &column_ndc[std::size_t(x)];
-                    if constexpr (mode == ShadingMode::gouraud)
-                        shade_gouraud_run(edges, corners, ndc_x, ndc_y, px);
-                    else
-                        shade_phong_run(edges, phong, in.lighting, in.eye,
-                                        in.orthographic ? &orthographic_view : nullptr, ndc_x,
-                                        ndc_y, px);
+                    Shader::shade_run(in, triangle, edges, &column_ndc[std::size_t(x)], ndc_y, px);
                     x += kShadeRun;
                     continue;
                 }
             }
-            select(t);
-            const glm::vec3 q(column_ndc[std::size_t(x)], ndc_y, 1.0f);
-            const glm::vec3 b = perspective_barycentric(edges, q);
-            glm::vec3 color = shade<mode>(in, t, b, back_facing[t], corners);
-            if constexpr (wireframe)
-                color = overlay_wireframe(color, edges, q, half_w, half_h, options.wireframe_color);
-            write_color(px, color);
+#endif
+            shade_pixel.template operator()<Shader>(triangle, x, ndc_y, px);
             ++x;
         }
     }
@@ -504,6 +536,114 @@ void Renderer::Impl::store_visibility(const TileBuffer& buffer, const glm::ivec4
     }
 }
 
+// The frame's buffers at its size: the image, the visibility buffer (or none), a tile buffer
+// per thread.
+void Renderer::Impl::begin_frame(const Frame& frame, Image& out) {
+    if (out.width != frame.width || out.height != frame.height)
+        out = Image(frame.width, frame.height);
+    const std::size_t pixels = std::size_t(frame.width) * frame.height;
+    visibility.width = frame.keep_visibility ? frame.width : 0;
+    visibility.height = frame.keep_visibility ? frame.height : 0;
+    resize_for_writing(visibility.depth, frame.keep_visibility ? pixels : 0);
+    resize_for_writing(visibility.triangle, frame.keep_visibility ? pixels : 0);
+    tile_buffers.resize(std::size_t(pool.size()));
+}
+
+// Lighting that Shader needs before the tiles (per vertex or per triangle), clipping, setup and
+// binning, over the chunks of triangles in parallel.
+template <class Shader>
+void Renderer::Impl::setup_stage(const ShadingInputs& in, const Frame& frame) {
+    const auto setup_start = Clock::now();
+    const TriangleSoup& soup = *in.soup;
+    // Only triangles that were set up are shaded, and setup writes their entries: no clearing.
+    resize_for_writing(back_facing, frame.triangles);
+    // Gouraud lights each vertex once, from the front and from behind, when every vertex has
+    // one material (and a normal of its own); otherwise each corner is lit in setup.
+    vertex_lit.clear();
+    if constexpr (Shader::kCorners) {
+        if (lights_vertices<Shader>() && !soup.vertex_materials.empty() && !soup.normals.empty())
+            light_vertices(in);
+        else
+            resize_for_writing(lit, frame.triangles * 3);
+    }
+    column_ndc.resize(std::size_t(frame.width));
+    for (int x = 0; x < frame.width; ++x) column_ndc[std::size_t(x)] = frame.viewport.ndc_x(x);
+    if (chunks.size() < frame.chunk_count) chunks.resize(frame.chunk_count);
+    pool.parallel_for(frame.chunk_count, [&](std::size_t c) {
+        setup_chunk<Shader>(chunks[c], c * frame.per_chunk,
+                            std::min(frame.triangles, (c + 1) * frame.per_chunk), in, frame);
+    });
+    stats.setup_ms = ms_since(setup_start);
+    stats.input_triangles = frame.triangles;
+    stats.raster_triangles = 0;
+    for (std::size_t c = 0; c < frame.chunk_count; ++c)
+        stats.raster_triangles += chunks[c].triangles;
+}
+
+bool Renderer::Impl::tile_is_empty(std::size_t tile, const Frame& frame) const {
+    for (std::size_t c = 0; c < frame.chunk_count; ++c)
+        if (!chunks[c].empty(tile)) return false;
+    return true;
+}
+
+bool Renderer::Impl::rasterize(std::size_t tile, const glm::ivec4& rect, TileBuffer& buffer,
+                               const Frame& frame) {
+    if (tile_is_empty(tile, frame)) {
+        if (frame.keep_visibility) {
+            buffer.clear(kNoTriangle);
+            store_visibility(buffer, rect);
+        }
+        return false;
+    }
+    rasterize_tile(tile, frame.chunk_count, rect, buffer);
+    if (frame.keep_visibility) store_visibility(buffer, rect);
+    return true;
+}
+
+// Coverage and shading, tile by tile in parallel: each tile is rasterized into its thread's
+// tile buffer and shaded from there while it is in cache, except in the depth view, which needs
+// the whole frame's visible depth range before it shades anything.
+template <class Shader>
+void Renderer::Impl::tile_stage(ShadingInputs& in, const RenderOptions& options,
+                                const Camera& camera, const Frame& frame, Image& out) {
+    const auto raster_start = Clock::now();
+    // A tile no triangle touches is only background: one row of it is made once, then copied.
+    std::uint8_t background_row[kTileSize * 3];
+    write_color(background_row, options.background);
+    for (int i = 1; i < kTileSize; ++i) std::copy_n(background_row, 3, background_row + i * 3);
+    const auto fill_background = [&](const glm::ivec4& rect) {
+        for (int y = rect.y; y < rect.w; ++y)
+            std::copy_n(background_row, std::size_t(rect.z - rect.x) * 3, out.at(rect.x, y));
+    };
+    const auto shade = [&](const std::uint32_t* ids, std::size_t stride, const glm::ivec4& rect) {
+        if (options.wireframe)
+            shade_tile<Shader, true>(in, options, ids, stride, rect, out);
+        else
+            shade_tile<Shader, false>(in, options, ids, stride, rect, out);
+    };
+    if (frame.depth_view) {
+        pool.parallel_for_workers(frame.tiles, [&](std::size_t tile, int worker) {
+            rasterize(tile, frame.tile_rect(tile), tile_buffers[std::size_t(worker)], frame);
+        });
+        visible_depth_range(visibility, camera, in.depth_near, in.depth_far);
+        pool.parallel_for(frame.tiles, [&](std::size_t tile) {
+            const glm::ivec4 rect = frame.tile_rect(tile);
+            if (tile_is_empty(tile, frame)) return fill_background(rect);
+            shade(&visibility.triangle[std::size_t(rect.y) * frame.width + rect.x],
+                  std::size_t(frame.width), rect);
+        });
+    } else {
+        pool.parallel_for_workers(frame.tiles, [&](std::size_t tile, int worker) {
+            const glm::ivec4 rect = frame.tile_rect(tile);
+            if (rasterize(tile, rect, tile_buffers[std::size_t(worker)], frame))
+                shade(tile_buffers[std::size_t(worker)].triangle, kTileSize, rect);
+            else
+                fill_background(rect);
+        });
+    }
+    stats.raster_shade_ms = ms_since(raster_start);
+}
+
 Renderer::Renderer(int threads) : impl_(std::make_unique<Impl>(threads)) {}
 Renderer::~Renderer() = default;
 
@@ -528,122 +668,19 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     Impl& r = *impl_;
     r.validate_soup(soup);
     const auto start = Clock::now();
-    const int width = options.width, height = options.height;
-    const std::size_t pixels = std::size_t(width) * height;
-    if (out.width != width || out.height != height) out = Image(width, height);
-    // The depth view reads the whole frame's visibility before it shades, unless its range is
-    // given.
-    const bool depth_view = options.shading == ShadingMode::depth && !options.depth_range;
-    const bool keep_visibility = r.keep_visibility || depth_view;
-    r.visibility.width = keep_visibility ? width : 0;
-    r.visibility.height = keep_visibility ? height : 0;
-    resize_for_writing(r.visibility.depth, keep_visibility ? pixels : 0);
-    resize_for_writing(r.visibility.triangle, keep_visibility ? pixels : 0);
-    r.tile_buffers.resize(std::size_t(r.pool.size()));
-
+    const Frame frame(options, soup.triangles.size(), r.pool.size(), r.keep_visibility);
+    r.begin_frame(frame, out);
     ShadingInputs in(soup, camera, lighting);
     if (options.depth_range) in.set_depth_range(*options.depth_range);
-    const Viewport viewport(width, height);
-    const ClipVolume volume{1.0f + 2.0f * kGuardBandPixels / viewport.width,
-                            1.0f + 2.0f * kGuardBandPixels / viewport.height};
-    r.vertex_stage(soup, camera.clip_from_world(viewport.aspect()), viewport, volume);
+    r.vertex_stage(soup, camera.clip_from_world(frame.viewport.aspect()), frame);
     r.stats.vertex_ms = ms_since(start);
-
-    const auto setup_start = Clock::now();
-    const std::size_t triangles = soup.triangles.size();
-    // Only triangles that were set up are shaded, and setup writes their entries: no clearing.
-    resize_for_writing(r.back_facing, triangles);
-    // Gouraud lights each vertex once, from the front and from behind, when every vertex has
-    // one material (and a normal of its own); otherwise each corner is lit in setup.
-    r.vertex_lit.clear();
-    if (options.shading == ShadingMode::gouraud && !soup.vertex_materials.empty() &&
-        !soup.normals.empty()) {
-        r.light_vertices(in);
-    } else if (needs_triangle_lighting(options.shading)) {
-        resize_for_writing(r.lit, triangles * 3);
-    }
-    r.column_ndc.resize(std::size_t(width));
-    for (int x = 0; x < width; ++x) r.column_ndc[std::size_t(x)] = viewport.ndc_x(x);
-    const int tiles_x = (width + kTileSize - 1) / kTileSize;
-    const int tiles_y = (height + kTileSize - 1) / kTileSize;
-    const std::size_t tiles = std::size_t(tiles_x) * tiles_y;
-    const std::size_t per_chunk =
-        std::max(kMinChunkTriangles, (triangles + 4 * r.pool.size() - 1) / (4 * r.pool.size()));
-    const std::size_t chunk_count = (triangles + per_chunk - 1) / per_chunk;
-    if (r.chunks.size() < chunk_count) r.chunks.resize(chunk_count);
-    r.pool.parallel_for(chunk_count, [&](std::size_t c) {
-        r.setup_chunk(r.chunks[c], c * per_chunk, std::min(triangles, (c + 1) * per_chunk), in,
-                      options, volume, tiles_x);
+    // The shading mode is chosen here, once per frame: setup and the tile loop are compiled
+    // for each shader.
+    dispatch(options.shading, [&](auto shader) {
+        using Shader = typename decltype(shader)::type;
+        r.setup_stage<Shader>(in, frame);
+        r.tile_stage<Shader>(in, options, camera, frame, out);
     });
-    r.stats.setup_ms = ms_since(setup_start);
-    r.stats.input_triangles = triangles;
-    r.stats.raster_triangles = 0;
-    for (std::size_t c = 0; c < chunk_count; ++c) r.stats.raster_triangles += r.chunks[c].triangles;
-
-    const auto raster_start = Clock::now();
-    const auto tile_rect = [&](std::size_t tile) {
-        const int x0 = int(tile % tiles_x) * kTileSize, y0 = int(tile / tiles_x) * kTileSize;
-        return glm::ivec4(x0, y0, std::min(width, x0 + kTileSize),
-                          std::min(height, y0 + kTileSize));
-    };
-    // A tile no triangle touches is only background: one row of it is made once, then copied.
-    std::uint8_t background_row[kTileSize * 3];
-    write_color(background_row, options.background);
-    for (int i = 1; i < kTileSize; ++i) std::copy_n(background_row, 3, background_row + i * 3);
-    const auto tile_is_empty = [&](std::size_t tile) {
-        for (std::size_t c = 0; c < chunk_count; ++c)
-            if (!r.chunks[c].empty(tile)) return false;
-        return true;
-    };
-    const auto fill_background = [&](const glm::ivec4& rect) {
-        for (int y = rect.y; y < rect.w; ++y)
-            std::copy_n(background_row, std::size_t(rect.z - rect.x) * 3, out.at(rect.x, y));
-    };
-    const auto shade = [&](const std::uint32_t* ids, std::size_t stride, const glm::ivec4& rect) {
-        dispatch(options.shading, [&](auto mode) {
-            if (options.wireframe)
-                r.shade_tile<mode.value, true>(in, options, ids, stride, rect, out);
-            else
-                r.shade_tile<mode.value, false>(in, options, ids, stride, rect, out);
-        });
-    };
-    // Rasterizes a tile into its thread's tile buffer, and keeps it in the frame's visibility
-    // buffer when that is wanted; false for a tile no triangle touches.
-    const auto rasterize = [&](std::size_t tile, const glm::ivec4& rect, TileBuffer& buffer) {
-        if (tile_is_empty(tile)) {
-            if (keep_visibility) {
-                buffer.clear(kNoTriangle);
-                r.store_visibility(buffer, rect);
-            }
-            return false;
-        }
-        r.rasterize_tile(tile, chunk_count, rect, buffer);
-        if (keep_visibility) r.store_visibility(buffer, rect);
-        return true;
-    };
-    if (depth_view) {
-        // The depth view needs the visible depth range before it shades anything.
-        r.pool.parallel_for_workers(tiles, [&](std::size_t tile, int worker) {
-            rasterize(tile, tile_rect(tile), r.tile_buffers[std::size_t(worker)]);
-        });
-        visible_depth_range(r.visibility, camera, in.depth_near, in.depth_far);
-        r.pool.parallel_for(tiles, [&](std::size_t tile) {
-            const glm::ivec4 rect = tile_rect(tile);
-            if (tile_is_empty(tile)) return fill_background(rect);
-            shade(&r.visibility.triangle[std::size_t(rect.y) * width + rect.x], std::size_t(width),
-                  rect);
-        });
-    } else {
-        r.pool.parallel_for_workers(tiles, [&](std::size_t tile, int worker) {
-            const glm::ivec4 rect = tile_rect(tile);
-            TileBuffer& buffer = r.tile_buffers[std::size_t(worker)];
-            if (rasterize(tile, rect, buffer))
-                shade(buffer.triangle, kTileSize, rect);
-            else
-                fill_background(rect);
-        });
-    }
-    r.stats.raster_shade_ms = ms_since(raster_start);
     r.stats.total_ms = ms_since(start);
 }
 

@@ -17,6 +17,7 @@ namespace baryon::raster {
 // Teaching views: barycentric shows (alpha, beta, gamma) as (R, G, B); normal shows the
 // world-space rendering normal as n * 0.5 + 0.5; depth shows linear view depth as grey,
 // white at the nearest and black at the farthest visible depth (or RenderOptions::depth_range).
+// Each mode is drawn by one shader object (raster/detail/shaders.h, which says how to add one).
 enum class ShadingMode { flat, gouraud, phong, unlit, barycentric, normal, depth };
 
 // Every mode, in the order above.

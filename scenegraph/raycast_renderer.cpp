@@ -5,6 +5,7 @@
 #include <glm/matrix.hpp>
 
 #include "core/thread_pool.h"
+#include "raster/detail/shaders.h"
 #include "raster/detail/shading.h"
 
 namespace baryon::scene {
@@ -54,6 +55,56 @@ struct PixelHit {
     bool back_facing = false;
 };
 
+// The hit's colour by the rasterizer's shader objects: the same shader, with the corners lit as
+// setup lights them, and an unlit material's triangle in a lit mode drawn unlit.
+template <class Shader>
+glm::vec3 shade_hit(const raster::ShadingInputs& in, const PixelHit& h) {
+    if (Shader::kLit && in.is_unlit(h.triangle))
+        return raster::shade_point<raster::UnlitShader>(in, h.triangle, h.barycentric,
+                                                        h.back_facing, nullptr);
+    glm::vec3 corners[3];
+    if constexpr (Shader::kCorners) Shader::light_corners(in, h.triangle, h.back_facing, corners);
+    return raster::shade_point<Shader>(in, h.triangle, h.barycentric, h.back_facing, corners);
+}
+
+// What the ray through the centre of pixel (x, y) hits, and the window depth there (left as it
+// is where nothing is hit).
+PixelHit cast_pixel(const RaycastScene& rays, const Flattened& flat, const PixelRays& pixel_rays,
+                    const glm::mat4& clip_from_world, int x, int y, float& depth) {
+    PixelHit h;
+    const Ray ray = pixel_rays.ray(raster::Viewport::centre(x), raster::Viewport::centre(y));
+    const auto hit = rays.intersect(ray);
+    if (!hit) return h;
+    const raster::TriangleSoup& soup = flat.soup;
+    const Instance& instance = flat.instances[hit->object];
+    h.triangle = instance.first_triangle + hit->triangle;
+    // flatten() writes a mirrored instance's triangles as (0, 2, 1).
+    h.barycentric = instance.world_from_model.flips_handedness()
+                        ? glm::vec3(hit->barycentric.x, hit->barycentric.z, hit->barycentric.y)
+                        : hit->barycentric;
+    const glm::uvec3 idx = soup.triangles[h.triangle];
+    const glm::vec3 p0 = soup.positions[idx.x];
+    const glm::vec3 ng = glm::cross(soup.positions[idx.y] - p0, soup.positions[idx.z] - p0);
+    h.back_facing = glm::dot(ng, ray.direction) > 0.0f;
+    const glm::vec4 clip = clip_from_world * glm::vec4(ray.origin + hit->t * ray.direction, 1.0f);
+    depth = raster::Viewport::window_depth(clip);
+    return h;
+}
+
+// The wireframe over `color` at pixel (x, y) of the triangle with corners `idx`, as the
+// rasterizer draws it.
+glm::vec3 with_wireframe(const glm::vec3& color, const glm::uvec3& idx,
+                         const raster::TriangleSoup& soup, const glm::mat4& clip_from_world,
+                         const raster::Viewport& viewport, int x, int y, const glm::vec3& wire) {
+    const raster::HomogeneousEdges edges =
+        raster::homogeneous_edges(clip_from_world * glm::vec4(soup.positions[idx.x], 1.0f),
+                                  clip_from_world * glm::vec4(soup.positions[idx.y], 1.0f),
+                                  clip_from_world * glm::vec4(soup.positions[idx.z], 1.0f));
+    const glm::vec3 q(viewport.ndc_x(x), viewport.ndc_y(y), 1.0f);
+    return raster::overlay_wireframe(color, edges, q, viewport.half_width(), viewport.half_height(),
+                                     wire);
+}
+
 }  // namespace
 
 void render_raycast(const RaycastScene& rays, const Flattened& flat, const raster::Camera& camera,
@@ -82,27 +133,9 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
         const int y1 = std::min(height, int(task + 1) * kRowsPerTask);
         for (int y = int(task) * kRowsPerTask; y < y1; ++y)
             for (int x = 0; x < width; ++x) {
-                const Ray ray =
-                    pixel_rays.ray(raster::Viewport::centre(x), raster::Viewport::centre(y));
-                const auto hit = rays.intersect(ray);
-                if (!hit) continue;
-                const Instance& instance = flat.instances[hit->object];
-                PixelHit& h = hits[std::size_t(y) * width + x];
-                h.triangle = instance.first_triangle + hit->triangle;
-                // flatten() writes a mirrored instance's triangles as (0, 2, 1).
-                h.barycentric =
-                    instance.world_from_model.flips_handedness()
-                        ? glm::vec3(hit->barycentric.x, hit->barycentric.z, hit->barycentric.y)
-                        : hit->barycentric;
-                const glm::uvec3 idx = soup.triangles[h.triangle];
-                const glm::vec3 p0 = soup.positions[idx.x];
-                const glm::vec3 ng =
-                    glm::cross(soup.positions[idx.y] - p0, soup.positions[idx.z] - p0);
-                h.back_facing = glm::dot(ng, ray.direction) > 0.0f;
-                const glm::vec4 clip =
-                    clip_from_world * glm::vec4(ray.origin + hit->t * ray.direction, 1.0f);
-                vis.depth[std::size_t(y) * width + x] = raster::Viewport::window_depth(clip);
-                vis.triangle[std::size_t(y) * width + x] = h.triangle;
+                const std::size_t i = std::size_t(y) * width + x;
+                hits[i] = cast_pixel(rays, flat, pixel_rays, clip_from_world, x, y, vis.depth[i]);
+                vis.triangle[i] = hits[i].triangle;
             }
     });
 
@@ -112,8 +145,8 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
         in.set_depth_range(*options.depth_range);
     else if (options.shading == raster::ShadingMode::depth)
         raster::visible_depth_range(vis, camera, in.depth_near, in.depth_far);
-    const float half_w = viewport.half_width(), half_h = viewport.half_height();
-    raster::dispatch(options.shading, [&](auto mode) {
+    raster::dispatch(options.shading, [&](auto shader) {
+        using Shader = typename decltype(shader)::type;
         pool.parallel_for(tasks, [&](std::size_t task) {
             const int y1 = std::min(height, int(task + 1) * kRowsPerTask);
             for (int y = int(task) * kRowsPerTask; y < y1; ++y)
@@ -124,28 +157,11 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
                         raster::write_color(px, options.background);
                         continue;
                     }
-                    glm::vec3 color;
-                    if (raster::is_lit_mode(mode.value) && in.is_unlit(h.triangle)) {
-                        color = raster::shade<raster::ShadingMode::unlit>(
-                            in, h.triangle, h.barycentric, h.back_facing, nullptr);
-                    } else {
-                        glm::vec3 corners[3];
-                        if (raster::needs_triangle_lighting(options.shading))
-                            raster::light_triangle(in, h.triangle, options.shading, h.back_facing,
-                                                   corners);
-                        color = raster::shade<mode.value>(in, h.triangle, h.barycentric,
-                                                          h.back_facing, corners);
-                    }
-                    if (options.wireframe) {
-                        const glm::uvec3 idx = soup.triangles[h.triangle];
-                        const raster::HomogeneousEdges edges = raster::homogeneous_edges(
-                            clip_from_world * glm::vec4(soup.positions[idx.x], 1.0f),
-                            clip_from_world * glm::vec4(soup.positions[idx.y], 1.0f),
-                            clip_from_world * glm::vec4(soup.positions[idx.z], 1.0f));
-                        const glm::vec3 q(viewport.ndc_x(x), viewport.ndc_y(y), 1.0f);
-                        color = raster::overlay_wireframe(color, edges, q, half_w, half_h,
-                                                          options.wireframe_color);
-                    }
+                    glm::vec3 color = shade_hit<Shader>(in, h);
+                    if (options.wireframe)
+                        color =
+                            with_wireframe(color, soup.triangles[h.triangle], soup, clip_from_world,
+                                           viewport, x, y, options.wireframe_color);
                     raster::write_color(px, color);
                 }
         });

@@ -1,5 +1,5 @@
-// The second renderer: one ray per pixel centre through the same camera, shaded with the same
-// shading code as the rasterizer (raster/detail/shading.h). It exists to check the rasterizer (see
+// The second renderer: one ray per pixel centre through the same camera, shaded by the
+// rasterizer's own shader objects. It exists to check the rasterizer (see
 // raster/crosscheck.h) and to answer "what is under this pixel" (picking).
 #pragma once
 

@@ -8,8 +8,10 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/simd.h"
 #include "golden_scenes.h"
 #include "raster/detail/shade_run.h"
+#include "raster/detail/shaders.h"
 #include "raster/detail/shading.h"
 #include "raster/detail/tile_raster.h"
 #include "raster/lighting.h"
@@ -171,6 +173,7 @@ TEST_CASE("a triangle with a one-pixel box is resolved in setup exactly as the l
     CHECK(kept < single);  // both outcomes were seen
 }
 
+#if BARYON_SIMD
 TEST_CASE("eight pixels shaded together give the bytes of eight pixels shaded alone") {
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> u(-1.5f, 1.5f), w(0.3f, 4.0f), colour(-0.2f, 1.3f);
@@ -194,16 +197,18 @@ TEST_CASE("eight pixels shaded together give the bytes of eight pixels shaded al
         for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
         const float ndc_y = u(rng);
         std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
-        shade_gouraud_run(edges, corners, ndc_x, ndc_y, together);
+        GouraudShader::shade_run(in, GouraudShader::triangle(in, 0, false, corners), edges, ndc_x,
+                                 ndc_y, together);
         for (int i = 0; i < kShadeRun; ++i) {
             const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
-            write_color(alone + 3 * i, shade<ShadingMode::gouraud>(in, 0, b, false, corners));
+            write_color(alone + 3 * i, shade_point<GouraudShader>(in, 0, b, false, corners));
             lit_pixels += alone[3 * i] > 0 && alone[3 * i] < 255;
         }
         REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
     }
     CHECK(lit_pixels > 1000);  // not only clamped values were compared
 }
+#endif
 
 TEST_CASE("large triangles kept outside the bins still draw in triangle order") {
     // Triangles of every size, some covering the whole image (kept in the chunk's list of large
@@ -258,6 +263,7 @@ TEST_CASE("large triangles kept outside the bins still draw in triangle order") 
     CHECK(shown.size() > 10);  // many triangles take part, large and small
 }
 
+#if BARYON_SIMD
 TEST_CASE("eight vertices lit together give the bits of eight vertices lit alone") {
     std::mt19937 rng(9);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -290,6 +296,7 @@ TEST_CASE("eight vertices lit together give the bits of eight vertices lit alone
         }
     }
 }
+#endif
 
 TEST_CASE("the renderer's parallel soup check refuses what validate() refuses, with its message") {
     // Large enough for many blocks, with a fault late in the vertices and one early in the
@@ -336,6 +343,7 @@ TEST_CASE("the renderer's parallel soup check refuses what validate() refuses, w
     CHECK(both().find("vertex 200000 has material 3 of 1") != std::string::npos);
 }
 
+#if BARYON_SIMD
 TEST_CASE("eight pixels shaded together in phong give the bytes of eight pixels shaded alone") {
     std::mt19937 rng(13);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f), w(0.5f, 3.0f);
@@ -373,27 +381,17 @@ TEST_CASE("eight pixels shaded together in phong give the bytes of eight pixels 
                                 {u(rng), u(rng), u(rng), w(rng)},
                                 {u(rng), u(rng), u(rng), w(rng)}};
         const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
-        PhongTriangle t;
-        t.has_normals = normals;
-        t.has_colors = colors;
-        for (int k = 0; k < 3; ++k) {
-            t.position[k] = soup.positions[k];
-            if (normals) t.normal[k] = soup.normals[k];
-            if (colors) t.color[k] = soup.colors[k];
-        }
-        t.back_facing = round % 3 == 1;
-        t.material = &soup.materials[0];
-        const glm::vec3 view = -in.forward;
+        const bool back_facing = round % 3 == 1;
+        const PhongShader::Triangle t = PhongShader::triangle(in, 0, back_facing, nullptr);
         float ndc_x[kShadeRun];
         const float start = u(rng), step = 0.02f * w(rng);
         for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
         const float ndc_y = u(rng);
         std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
-        shade_phong_run(edges, t, in.lighting, in.eye, in.orthographic ? &view : nullptr, ndc_x,
-                        ndc_y, together);
+        PhongShader::shade_run(in, t, edges, ndc_x, ndc_y, together);
         for (int i = 0; i < kShadeRun; ++i) {
             const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
-            write_color(alone + 3 * i, shade<ShadingMode::phong>(in, 0, b, t.back_facing, nullptr));
+            write_color(alone + 3 * i, shade_point<PhongShader>(in, 0, b, back_facing, nullptr));
             lit_pixels += alone[3 * i] > 0 && alone[3 * i] < 255;
         }
         CAPTURE(round);
@@ -401,3 +399,62 @@ TEST_CASE("eight pixels shaded together in phong give the bytes of eight pixels 
     }
     CHECK(lit_pixels > 1000);
 }
+#endif
+
+#if BARYON_SIMD
+TEST_CASE("every shader's eight-wide shade gives the bytes of its one-pixel shade") {
+    // One template per shader serves both widths; this checks what the compiler made of the
+    // vector instance, for every mode, including those whose runs the tile loop does not use.
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), w(0.5f, 3.0f);
+    TriangleSoup soup;
+    for (int k = 0; k < 3; ++k) {
+        soup.positions.push_back(2.0f * glm::vec3(u(rng), u(rng), u(rng)));
+        soup.normals.push_back(glm::normalize(glm::vec3(u(rng), u(rng), u(rng))));
+        soup.colors.push_back(glm::vec3(0.5f + 0.5f * u(rng), 0.8f, 0.5f + 0.5f * u(rng)));
+    }
+    soup.triangles = {glm::uvec3(0, 1, 2)};
+    soup.object_ids = {0};
+    soup.material_ids = {0};
+    Material m;
+    m.specular = 0.6f;
+    m.shininess = 31.0f;
+    soup.materials = {m};
+    Camera camera;
+    camera.eye = {0.2f, 0.3f, 5.0f};
+    ShadingInputs in(soup, camera, two_lights());
+    in.set_depth_range({3.0f, 7.0f});
+    int shaded = 0;
+    for (const ShadingMode mode : kShadingModes) {
+        dispatch(mode, [&](auto shader) {
+            using Shader = typename decltype(shader)::type;
+            for (int round = 0; round < 300; ++round) {
+                const bool back_facing = round % 2 == 1;
+                glm::vec3 corners[3] = {{0.9f, 0.1f, 0.4f}, {0.2f, 0.8f, 0.3f}, {0.5f, 0.5f, 1.1f}};
+                if constexpr (Shader::kCorners) Shader::light_corners(in, 0, back_facing, corners);
+                const auto tri = Shader::triangle(in, 0, back_facing, corners);
+                const glm::vec4 c[3] = {{u(rng), u(rng), u(rng), w(rng)},
+                                        {u(rng), u(rng), u(rng), w(rng)},
+                                        {u(rng), u(rng), u(rng), w(rng)}};
+                const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
+                float ndc_x[kShadeRun];
+                const float start = u(rng), step = 0.02f * w(rng);
+                for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
+                const float ndc_y = u(rng);
+                std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
+                shade_lanes<Shader>(in, tri, edges, ndc_x, ndc_y, together);
+                for (int i = 0; i < kShadeRun; ++i) {
+                    const glm::vec3 b =
+                        perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
+                    write_color(alone + 3 * i, shade_point<Shader>(in, 0, b, back_facing, corners));
+                    shaded += alone[3 * i] > 0 && alone[3 * i] < 255;
+                }
+                CAPTURE(to_string(mode));
+                CAPTURE(round);
+                REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
+            }
+        });
+    }
+    CHECK(shaded > 5000);  // not only clamped values were compared
+}
+#endif

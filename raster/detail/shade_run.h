@@ -1,47 +1,76 @@
-// Gouraud shading of eight neighbouring pixels of one row that show the same triangle, in SIMD:
-// the same operations in the same order as perspective_barycentric(), shade<gouraud>() and
-// write_color() on each pixel, so the bytes are identical to the one-pixel path. Compiled for
-// AVX2 and for baseline x86-64, picked when the program loads.
+// Eight neighbouring pixels of one row that show the same triangle, shaded together: the
+// perspective-correct barycentric coordinates, the shader's shade<Floats>() and the write of the
+// bytes, each the same operations in the same order as perspective_barycentric(),
+// shade<float>() and write_color() on each pixel, so the bytes are identical to the one-pixel
+// path. A shader with kRuns defines its shade_run() in shade_run.cpp as shade_lanes() of itself,
+// compiled for AVX2 and for the baseline and picked when the program loads. Nothing here exists
+// when BARYON_SIMD is 0.
 #pragma once
 
 #include <cstdint>
-#include <glm/vec3.hpp>
 
 #include "raster/barycentric.h"
-#include "raster/lighting.h"
-#include "raster/material.h"
+#include "raster/detail/lanes.h"
+#include "raster/detail/shaders.h"
 
 namespace baryon::raster {
 
-constexpr int kShadeRun = 8;
+#if BARYON_SIMD
 
-// `ndc_x`: the eight pixel centres' x in normalised device coordinates; `ndc_y` their row's y.
-// `corners`: the triangle's three lit corners. Writes 8 RGB pixels to `out`.
-void shade_gouraud_run(const HomogeneousEdges& edges, const glm::vec3 corners[3],
-                       const float* ndc_x, float ndc_y, std::uint8_t* out);
+// perspective_barycentric() of the eight pixel centres (ndc_x[i], ndc_y) in lanes.
+BARYON_INLINE Vec3<Floats> barycentric_lanes(const HomogeneousEdges& edges, const float* ndc_x,
+                                             float ndc_y) {
+    const Floats qx = Floats::load(ndc_x);
+    // dot(e, q) with q = (x, y, 1), summed as glm sums: (e.x*x + e.y*y) + e.z*1.
+    Floats b[3];
+    for (int i = 0; i < 3; ++i) {
+        const glm::vec3& e = edges.e[i];
+        b[i] = (e.x * qx + e.y * ndc_y) + e.z * 1.0f;
+    }
+    const Floats sum = (b[0] + b[1]) + b[2];
+    const FloatMask degenerate = sum == 0.0f;
+    for (int i = 0; i < 3; ++i) {
+        b[i] = b[i] / sum;
+        b[i] = select(b[i] < 0.0f, Floats(0.0f), b[i]);  // glm::max(v, 0): (v < 0) ? 0 : v
+    }
+    const Floats clamped_sum = (b[0] + b[1]) + b[2];
+    for (int i = 0; i < 3; ++i) b[i] = select(degenerate, Floats(1.0f / 3.0f), b[i] / clamped_sum);
+    return {b[0], b[1], b[2]};
+}
 
-// What shade<phong>() reads of one triangle, gathered once for its runs of pixels.
-struct PhongTriangle {
-    glm::vec3 position[3];
-    glm::vec3 normal[3];  // rendering normals, when has_normals
-    glm::vec3 color[3];   // vertex colours, when has_colors
-    bool has_normals = false, has_colors = false;
-    bool back_facing = false;
-    const Material* material = nullptr;
-};
+// to_byte() per lane: NaN and v <= 0 give 0, v >= 1 gives 255, else v * 255 + 0.5 truncated.
+// (Raw vectors go in and out by reference: by value their ABI would differ between the clones.)
+BARYON_INLINE void byte_lanes(const Floats& f, VectorInts& out) {
+    const VectorFloats& v = f.v;
+    const VectorFloats scaled = v * 255.0f + 0.5f;
+    const VectorInts truncated = __builtin_convertvector(
+        v > 0.0f ? (v >= 1.0f ? VectorFloats{} : scaled) : VectorFloats{}, VectorInts);
+    out = v > 0.0f ? (v >= 1.0f ? VectorInts{} + 255 : truncated) : VectorInts{};
+}
 
-// Phong shading of eight pixels of one row that show the same triangle, byte-identical to
-// shade<phong>() and write_color() on each. `to_eye` as for light_vertices_two_sided().
-void shade_phong_run(const HomogeneousEdges& edges, const PhongTriangle& triangle,
-                     const Lighting& lighting, const glm::vec3& eye, const glm::vec3* to_eye,
-                     const float* ndc_x, float ndc_y, std::uint8_t* out);
+// write_color() of eight pixels.
+BARYON_INLINE void write_lanes(const Vec3<Floats>& color, std::uint8_t* out) {
+    VectorInts r, g, b;
+    byte_lanes(color.x, r);
+    byte_lanes(color.y, g);
+    byte_lanes(color.z, b);
+    for (int i = 0; i < kShadeRun; ++i) {
+        out[3 * i + 0] = std::uint8_t(r[i]);
+        out[3 * i + 1] = std::uint8_t(g[i]);
+        out[3 * i + 2] = std::uint8_t(b[i]);
+    }
+}
 
-// blinn_phong_two_sided() for eight vertices of one material at once, bit for bit: positions
-// p, unit normals n and vertex colours (null: white) of vertices [0, 8), `to_eye` the constant
-// direction towards the eye of an orthographic camera or null for a perspective one at `eye`.
-// Writes front and back for vertex i to out[2 i] and out[2 i + 1].
-void light_vertices_two_sided(const Material& m, const Lighting& lighting, const glm::vec3* p,
-                              const glm::vec3* n, const glm::vec3* colors, const glm::vec3& eye,
-                              const glm::vec3* to_eye, glm::vec3* out);
+// Shader's colours of the eight pixel centres (ndc_x[i], ndc_y) of triangle `tri`, whose
+// homogeneous edges are `edges`, as 8 RGB pixels to `out`.
+template <class Shader>
+BARYON_INLINE void shade_lanes(const ShadingInputs& in, const typename Shader::Triangle& tri,
+                               const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
+                               std::uint8_t* out) {
+    write_lanes(Shader::template shade<Floats>(in, tri, barycentric_lanes(edges, ndc_x, ndc_y)),
+                out);
+}
+
+#endif  // BARYON_SIMD
 
 }  // namespace baryon::raster

@@ -11,6 +11,7 @@ namespace baryon::raster {
 
 namespace {
 
+#if BARYON_SIMD
 constexpr int kBlock = kRasterBlock;  // block edge in pixels, and the lanes of one row
 
 using Lanes = std::int32_t __attribute__((vector_size(kBlock * sizeof(std::int32_t))));
@@ -82,6 +83,7 @@ BARYON_TARGET_CLONES void rasterize_blocks(const ScreenTriangle& t, std::uint32_
         }
     }
 }
+#endif  // BARYON_SIMD
 
 }  // namespace
 
@@ -106,6 +108,9 @@ void rasterize_in_tile(const ScreenTriangle& t, std::uint32_t id, int x0, int y0
     const int bx0 = std::max(x0, t.min_x), by0 = std::max(y0, t.min_y);
     const int bx1 = std::min(x1 - 1, t.max_x), by1 = std::min(y1 - 1, t.max_y);
     if (bx0 > bx1 || by0 > by1) return;
+#if !BARYON_SIMD
+    rasterize_in_tile_reference(t, id, x0, y0, x1, y1, tile);
+#else
     // A box of a few pixels is cheaper to walk one pixel at a time than to set up as a block.
     if ((bx1 - bx0 + 1) * (by1 - by0 + 1) <= kSmallBox) {
         rasterize_in_tile_reference(t, id, x0, y0, x1, y1, tile);
@@ -118,6 +123,7 @@ void rasterize_in_tile(const ScreenTriangle& t, std::uint32_t id, int x0, int y0
         }
     }
     rasterize_blocks(t, id, x0, y0, bx0 - x0, by0 - y0, bx1 - x0, by1 - y0, tile);
+#endif
 }
 
 }  // namespace baryon::raster

@@ -1,0 +1,313 @@
+// The shader objects: one type per ShadingMode (tinyrenderer's IShader, with templates instead
+// of virtual calls). Each says what it reads of a triangle, gathered once per triangle, and how
+// it shades at barycentric coordinates b, written once over T so that one pixel (T = float) and
+// eight (T = Floats) are the same source. The rasterizer's tile loop and the ray caster know no
+// mode: they pick the type once per frame with dispatch() and ask it.
+//
+// A shader type has:
+//   kMode         the ShadingMode it draws
+//   kLit          it lights; an unlit material's triangles are drawn by UnlitShader instead
+//   kCorners      it lights the triangle's corners before shading (light_corners(), at setup)
+//   kBarycentric  shade() reads b (false: the colour is the triangle's alone)
+//   kRuns         the tile loop shades eight pixels of one triangle in a row with shade_run()
+//   Triangle      what it reads of one triangle: triangle(in, t, back_facing, corners)
+//   shade<T>()    the colour at b
+// Adding a mode: its value in ShadingMode (render_options.h, named in render_options.cpp), one
+// type here, and that type in Shaders below. With kRuns it also declares shade_run() and defines
+// it in shade_run.cpp as one line, so that the run is compiled for AVX2 as well.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <iterator>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+
+#include "raster/barycentric.h"
+#include "raster/detail/blinn_phong.h"
+#include "raster/detail/lanes.h"
+#include "raster/detail/shading.h"
+#include "raster/render_options.h"
+
+namespace baryon::raster {
+
+namespace shader_parts {
+
+// The triangle's corners in world space, rendering normals and vertex colours, for the shaders
+// that interpolate them.
+struct Corners {
+    glm::vec3 position[3];
+    glm::vec3 normal[3];  // when has_normals
+    glm::vec3 color[3];   // when has_colors
+    bool has_normals = false, has_colors = false;
+
+    Corners() = default;
+    Corners(const ShadingInputs& in, std::uint32_t t) {
+        const TriangleSoup& soup = *in.soup;
+        const glm::uvec3 idx = soup.triangles[t];
+        has_normals = !soup.normals.empty();
+        has_colors = !soup.colors.empty();
+        for (int k = 0; k < 3; ++k) {
+            position[k] = soup.positions[idx[k]];
+            if (has_normals) normal[k] = soup.normals[idx[k]];
+            if (has_colors) color[k] = soup.colors[idx[k]];
+        }
+    }
+};
+
+// Base colour times the interpolated vertex colour.
+template <class T>
+BARYON_INLINE Vec3<T> albedo(const glm::vec3& base_color, const Corners& c, const Vec3<T>& b) {
+    Vec3<T> a = splat<T>(base_color);
+    if (c.has_colors) {
+        const Vec3<T> tint = interpolate(b, c.color);
+        a = {a.x * tint.x, a.y * tint.y, a.z * tint.z};
+    }
+    return a;
+}
+
+// The interpolated rendering normal renormalised, the geometric one where it vanishes or where
+// there is none.
+template <class T>
+BARYON_INLINE Vec3<T> shading_normal(const Corners& c, const Vec3<T>& b) {
+    if (!c.has_normals)
+        return splat<T>(unit_geometric_normal(c.position[0], c.position[1], c.position[2]));
+    const Vec3<T> n = interpolate(b, c.normal);
+    const T length = sqrt_of(dot(n, n));
+    const MaskOf<T> usable = length > 1e-12f;
+    const Vec3<T> unit{n.x / length, n.y / length, n.z / length};
+    if (all(usable)) return unit;
+    return select(usable, unit,
+                  splat<T>(unit_geometric_normal(c.position[0], c.position[1], c.position[2])));
+}
+
+// std::clamp(v, 0, 1), as min(max(v, 0), 1).
+template <class T>
+BARYON_INLINE T clamp01(const T& v) {
+    const T low = select(v < 0.0f, T(0.0f), v);
+    return select(1.0f < low, T(1.0f), low);
+}
+
+}  // namespace shader_parts
+
+// base colour x interpolated vertex colours, unlit.
+struct UnlitShader {
+    static constexpr ShadingMode kMode = ShadingMode::unlit;
+    static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
+    struct Triangle {
+        shader_parts::Corners corners;
+        glm::vec3 base_color;
+    };
+    static Triangle triangle(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*) {
+        return {shader_parts::Corners(in, t), in.material(t).base_color};
+    }
+    template <class T>
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
+                                       const Vec3<T>& b) {
+        return shader_parts::albedo(tri.base_color, tri.corners, b);
+    }
+};
+
+// The face lit once, at its centroid with the geometric normal.
+struct FlatShader {
+    static constexpr ShadingMode kMode = ShadingMode::flat;
+    static constexpr bool kLit = true, kCorners = true, kBarycentric = false, kRuns = false;
+    struct Triangle {
+        glm::vec3 color;
+    };
+    static void light_corners(const ShadingInputs& in, std::uint32_t t, bool back_facing,
+                              glm::vec3 corners[3]);
+    static Triangle triangle(const ShadingInputs&, std::uint32_t, bool, const glm::vec3* corners) {
+        return {corners[0]};
+    }
+    template <class T>
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri, const Vec3<T>&) {
+        return splat<T>(tri.color);
+    }
+};
+
+// Lit at the corners (each with its own rendering normal), the colours interpolated. The
+// rasterizer may light each vertex once instead, front and back (kVertexLighting), when every
+// vertex has one material and a normal.
+struct GouraudShader {
+    static constexpr ShadingMode kMode = ShadingMode::gouraud;
+    static constexpr bool kLit = true, kCorners = true, kBarycentric = true, kRuns = true;
+    static constexpr bool kVertexLighting = true;
+    struct Triangle {
+        glm::vec3 corner[3];
+    };
+    static void light_corners(const ShadingInputs& in, std::uint32_t t, bool back_facing,
+                              glm::vec3 corners[3]);
+    static Triangle triangle(const ShadingInputs&, std::uint32_t, bool, const glm::vec3* corners) {
+        return {{corners[0], corners[1], corners[2]}};
+    }
+    template <class T>
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
+                                       const Vec3<T>& b) {
+        return interpolate(b, tri.corner);
+    }
+#if BARYON_SIMD
+    static void shade_run(const ShadingInputs& in, const Triangle& tri,
+                          const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
+                          std::uint8_t* out);
+#endif
+};
+
+// Rendering normals interpolated and renormalised, lit per pixel; turned towards the viewer on
+// a triangle seen from behind.
+struct PhongShader {
+    static constexpr ShadingMode kMode = ShadingMode::phong;
+    static constexpr bool kLit = true, kCorners = false, kBarycentric = true, kRuns = true;
+    struct Triangle {
+        shader_parts::Corners corners;
+        const Material* material;
+        bool back_facing;
+    };
+    static Triangle triangle(const ShadingInputs& in, std::uint32_t t, bool back_facing,
+                             const glm::vec3*) {
+        return {shader_parts::Corners(in, t), &in.material(t), back_facing};
+    }
+    template <class T>
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Triangle& tri,
+                                       const Vec3<T>& b) {
+        const Material& m = *tri.material;
+        const Vec3<T> albedo = shader_parts::albedo(m.base_color, tri.corners, b);
+        Vec3<T> n = shader_parts::shading_normal(tri.corners, b);
+        if (tri.back_facing) n = negate(n);
+        const Vec3<T> view = in.orthographic
+                                 ? splat<T>(-in.forward)
+                                 : unit_towards(in.eye, interpolate(b, tri.corners.position));
+        return blinn_phong_lanes(m, albedo, n, view, in.lighting);
+    }
+#if BARYON_SIMD
+    static void shade_run(const ShadingInputs& in, const Triangle& tri,
+                          const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
+                          std::uint8_t* out);
+#endif
+};
+
+// Teaching view: (alpha, beta, gamma) as (R, G, B).
+struct BarycentricShader {
+    static constexpr ShadingMode kMode = ShadingMode::barycentric;
+    static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
+    struct Triangle {};
+    static Triangle triangle(const ShadingInputs&, std::uint32_t, bool, const glm::vec3*) {
+        return {};
+    }
+    template <class T>
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle&, const Vec3<T>& b) {
+        return b;
+    }
+};
+
+// Teaching view: the world-space rendering normal, unturned, as n * 0.5 + 0.5.
+struct NormalShader {
+    static constexpr ShadingMode kMode = ShadingMode::normal;
+    static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
+    using Triangle = shader_parts::Corners;
+    static Triangle triangle(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*) {
+        return shader_parts::Corners(in, t);
+    }
+    template <class T>
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
+                                       const Vec3<T>& b) {
+        const Vec3<T> n = shader_parts::shading_normal(tri, b);
+        return {n.x * 0.5f + 0.5f, n.y * 0.5f + 0.5f, n.z * 0.5f + 0.5f};
+    }
+};
+
+// Teaching view: linear view depth as grey, white at in.depth_near, black at in.depth_far.
+struct DepthShader {
+    static constexpr ShadingMode kMode = ShadingMode::depth;
+    static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
+    struct Triangle {
+        glm::vec3 position[3];
+    };
+    static Triangle triangle(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*) {
+        const glm::uvec3 idx = in.soup->triangles[t];
+        return {{in.soup->positions[idx.x], in.soup->positions[idx.y], in.soup->positions[idx.z]}};
+    }
+    template <class T>
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Triangle& tri,
+                                       const Vec3<T>& b) {
+        const Vec3<T> p = interpolate(b, tri.position);
+        const Vec3<T> from_eye{p.x - in.eye.x, p.y - in.eye.y, p.z - in.eye.z};
+        const T depth = dot(from_eye, in.forward);
+        const float span = std::max(in.depth_far - in.depth_near, 1e-20f);
+        const T grey = shader_parts::clamp01(T(1.0f) - (depth - in.depth_near) / span);
+        return {grey, grey, grey};
+    }
+};
+
+// Every shader, in the order of kShadingModes.
+using Shaders = std::tuple<FlatShader, GouraudShader, PhongShader, UnlitShader, BarycentricShader,
+                           NormalShader, DepthShader>;
+
+namespace shader_parts {
+template <std::size_t... i>
+constexpr bool lists_every_mode(std::index_sequence<i...>) {
+    return sizeof...(i) == std::size(kShadingModes) &&
+           ((std::tuple_element_t<i, Shaders>::kMode == kShadingModes[i]) && ...);
+}
+}  // namespace shader_parts
+static_assert(
+    shader_parts::lists_every_mode(std::make_index_sequence<std::tuple_size_v<Shaders>>{}),
+    "Shaders lists one shader per ShadingMode, in the order of kShadingModes");
+
+// Shader's corners may be lit once per vertex, front and back, instead of per triangle
+// (kVertexLighting, which only Gouraud declares).
+template <class Shader>
+constexpr bool lights_vertices() {
+    if constexpr (requires { Shader::kVertexLighting; })
+        return Shader::kVertexLighting;
+    else
+        return false;
+}
+
+// Calls f(std::type_identity<Shader>{}) for the shader of the runtime `mode`: one choice per
+// frame, so that the per-pixel code is compiled once per shader with no branch on the mode.
+template <class F>
+inline void dispatch(ShadingMode mode, F&& f) {
+    [&]<std::size_t... i>(std::index_sequence<i...>) {
+        (void)((std::tuple_element_t<i, Shaders>::kMode == mode
+                    ? (f(std::type_identity<std::tuple_element_t<i, Shaders>>{}), true)
+                    : false) ||
+               ...);
+    }
+    (std::make_index_sequence<std::tuple_size_v<Shaders>>{});
+}
+
+// The colour that Shader gives triangle t at barycentric coordinates b, seen from behind when
+// back_facing; `corners` is what light_corners() gave, for the shaders with kCorners. For
+// callers that shade one point of a triangle at a time (the ray caster).
+template <class Shader>
+inline glm::vec3 shade_point(const ShadingInputs& in, std::uint32_t t, const glm::vec3& b,
+                             bool back_facing, const glm::vec3* corners) {
+    const typename Shader::Triangle tri = Shader::triangle(in, t, back_facing, corners);
+    return to_glm(Shader::template shade<float>(in, tri, from_glm<float>(b)));
+}
+
+// Gouraud's light at vertex v with material m, front and back (the soup has rendering normals).
+inline void light_vertex_two_sided(const ShadingInputs& in, std::uint32_t v, const Material& m,
+                                   glm::vec3& front, glm::vec3& back) {
+    const TriangleSoup& soup = *in.soup;
+    Vec3<float> f, k;
+    blinn_phong_two_sided_lanes(m, from_glm<float>(m.base_color * in.vertex_color(v)),
+                                from_glm<float>(soup.normals[v]),
+                                from_glm<float>(in.to_eye(soup.positions[v])), in.lighting, f, k);
+    front = to_glm(f);
+    back = to_glm(k);
+}
+
+#if BARYON_SIMD
+// light_vertex_two_sided() for eight vertices of one material at once, bit for bit: positions
+// p, unit normals n and vertex colours (null: white) of vertices [0, 8), `to_eye` the constant
+// direction towards the eye of an orthographic camera or null for a perspective one at `eye`.
+// Writes front and back for vertex i to out[2 i] and out[2 i + 1].
+void light_vertices_two_sided(const Material& m, const Lighting& lighting, const glm::vec3* p,
+                              const glm::vec3* n, const glm::vec3* colors, const glm::vec3& eye,
+                              const glm::vec3* to_eye, glm::vec3* out);
+#endif
+
+}  // namespace baryon::raster
