@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/memory.h"
+#include "raster/limits.h"
 
 namespace baryon::raster {
 
@@ -16,6 +17,7 @@ namespace baryon::raster {
 // Teaching views: barycentric shows (alpha, beta, gamma) as (R, G, B); normal shows the
 // world-space rendering normal as n * 0.5 + 0.5; depth shows linear view depth as grey,
 // white at the nearest and black at the farthest visible depth (or RenderOptions::depth_range).
+// Each mode is drawn by one shader object (raster/detail/shaders.h, which says how to add one).
 enum class ShadingMode { flat, gouraud, phong, unlit, barycentric, normal, depth };
 
 // Every mode, in the order above.
@@ -25,10 +27,6 @@ inline constexpr ShadingMode kShadingModes[] = {
 
 const char* to_string(ShadingMode mode);
 std::optional<ShadingMode> parse_shading_mode(const std::string& name);
-
-// The largest image side. Fixed: the rasterizer's fixed-point coordinates and guard band are
-// sized for it. Within it, the memory an image needs is checked as well (below).
-constexpr int kMaxImageDimension = 16384;
 
 // What a render keeps in memory, for the checks made before anything is allocated. Per pixel:
 // 3 bytes of image, 8 of visibility buffer (depth and triangle id) and up to 9 for encoding the

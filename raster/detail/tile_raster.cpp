@@ -11,18 +11,15 @@ namespace baryon::raster {
 
 namespace {
 
-constexpr int kBlock = 8;  // block edge in pixels, and the lanes of one row
+#if BARYON_SIMD
+constexpr int kBlock = kRasterBlock;  // block edge in pixels, and the lanes of one row
 
 using Lanes = std::int32_t __attribute__((vector_size(kBlock * sizeof(std::int32_t))));
 using Floats = float __attribute__((vector_size(kBlock * sizeof(float))));
 
-// An edge crossing an 8 x 8 block takes both signs there, so its values in the block are bounded
-// by its spread across the block, (|A| + |B|) * 7 with A, B its steps per pixel. Below this
-// slope (|a| + |b| in sub-pixel units, about 4096 pixels of edge) that spread fits in 32 bits
-// and the vector lanes are exact; steeper edges are drawn by the reference loop.
+// A box of at most this many pixels is walked by the reference loop, as is a triangle with an
+// edge steeper than kMaxVectorSlope (limits.h).
 constexpr int kSmallBox = 6;
-constexpr std::int64_t kMaxVectorSlope = std::int64_t{1} << 20;
-static_assert(kMaxVectorSlope * kSubpixelScale * (kBlock - 1) < (std::int64_t{1} << 31));
 
 // The triangle's pixel box in tile coordinates, [lx0, lx1] x [ly0, ly1] inclusive, walked in
 // blocks of 8 x 8. Compiled twice, for AVX2 and for baseline x86-64; the loader picks one.
@@ -86,6 +83,7 @@ BARYON_TARGET_CLONES void rasterize_blocks(const ScreenTriangle& t, std::uint32_
         }
     }
 }
+#endif  // BARYON_SIMD
 
 }  // namespace
 
@@ -110,6 +108,9 @@ void rasterize_in_tile(const ScreenTriangle& t, std::uint32_t id, int x0, int y0
     const int bx0 = std::max(x0, t.min_x), by0 = std::max(y0, t.min_y);
     const int bx1 = std::min(x1 - 1, t.max_x), by1 = std::min(y1 - 1, t.max_y);
     if (bx0 > bx1 || by0 > by1) return;
+#if !BARYON_SIMD
+    rasterize_in_tile_reference(t, id, x0, y0, x1, y1, tile);
+#else
     // A box of a few pixels is cheaper to walk one pixel at a time than to set up as a block.
     if ((bx1 - bx0 + 1) * (by1 - by0 + 1) <= kSmallBox) {
         rasterize_in_tile_reference(t, id, x0, y0, x1, y1, tile);
@@ -122,6 +123,7 @@ void rasterize_in_tile(const ScreenTriangle& t, std::uint32_t id, int x0, int y0
         }
     }
     rasterize_blocks(t, id, x0, y0, bx0 - x0, by0 - y0, bx1 - x0, by1 - y0, tile);
+#endif
 }
 
 }  // namespace baryon::raster
