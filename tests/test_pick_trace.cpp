@@ -162,9 +162,14 @@ TEST_CASE("pick's shading normal is the blend of flatten's world vertex normals,
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
     int checked = 0;
     for (int i = 0; i < 100; ++i) {
+        // One draw per declaration: the order in which a call's arguments are evaluated is
+        // unspecified (GCC takes them right to left on x86-64, left to right on aarch64), and
+        // the rays must be the same on every machine. y before x, as x86-64 drew them.
+        const float origin_y = 5 * u(rng), origin_x = 5 * u(rng);
+        const float direction_y = 0.3f * u(rng), direction_x = 0.3f * u(rng);
         Ray ray;
-        ray.origin = glm::vec3(5 * u(rng), 5 * u(rng), 5.0f);
-        ray.direction = glm::vec3(0.3f * u(rng), 0.3f * u(rng), -1.0f);
+        ray.origin = glm::vec3(origin_x, origin_y, 5.0f);
+        ray.direction = glm::vec3(direction_x, direction_y, -1.0f);
         const std::optional<Hit> hit = rays.raycast(ray);
         if (!hit) continue;
         const glm::uvec3 t = flat.soup.triangles[hit->triangle];  // one instance, not mirrored
