@@ -83,7 +83,9 @@ add_library(baryon_scenegraph STATIC
   scenegraph/bvh.cpp
   scenegraph/default_scene.cpp
   scenegraph/flatten.cpp
+  scenegraph/io/checked_json.cpp
   scenegraph/io/gltf.cpp
+  scenegraph/io/gltf_check.cpp
   scenegraph/io/input_file.cpp
   scenegraph/io/json_scene.cpp
   scenegraph/io/load.cpp

@@ -108,8 +108,8 @@ CompareRequest parse_compare_args(const std::vector<std::string>& argv) {
 }
 
 // Trouble (as opposed to a difference) exits 2, unlike baryon::Error elsewhere in the CLI.
-int trouble(const std::string& message) {
-    std::cerr << "baryon: error: " << message << '\n';
+int trouble(const Error& e) {
+    std::cerr << "baryon: error: " << compose(e.place(), e.problem()) << '\n';
     return 2;
 }
 
@@ -152,12 +152,14 @@ int compare_command(const std::vector<std::string>& argv) {
         expected = raster::read_png(r.files[0]);
         actual = raster::read_png(r.files[1]);
     } catch (const Error& e) {
-        return trouble(e.what());
+        return trouble(e);
     }
     try {
         difference = raster::compare(expected, actual, r.tolerance.threshold);
     } catch (const Error& e) {
-        return trouble(r.files[0].string() + ", " + r.files[1].string() + ": " + e.what());
+        // The size check does not know the files' names.
+        return trouble(Error(in_file(e.place(), r.files[0].string() + ", " + r.files[1].string()),
+                             e.problem()));
     }
     const bool passed = raster::within(difference, r.tolerance);
 
@@ -167,7 +169,7 @@ int compare_command(const std::vector<std::string>& argv) {
             if (r.side_by_side) diff = raster::side_by_side(expected, actual, diff);
             raster::write_png(diff, *r.diff);
         } catch (const Error& e) {
-            return trouble(e.what());
+            return trouble(e);
         }
     }
 

@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
         std::cerr << "baryon: " << e.what() << '\n';
         return 2;
     } catch (const baryon::Error& e) {
-        std::cerr << "baryon: error: " << e.what() << '\n';
+        std::cerr << "baryon: error: " << baryon::compose(e.place(), e.problem()) << '\n';
         return 1;
     } catch (const std::bad_alloc&) {
         std::cerr << "baryon: error: out of memory\n";

@@ -291,7 +291,8 @@ PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions&
         try {
             scene::apply_pose(p.scene, f.sets[i]);
         } catch (const scene::PoseError& e) {
-            throw UsageError("--set " + f.set_texts[i] + ": " + file + ": " + e.what());
+            throw UsageError("--set " + f.set_texts[i] + ": " +
+                             compose(in_file(e.place(), file), e.problem()));
         }
     }
     p.load_ms = ms_since(load_start);
@@ -319,10 +320,16 @@ PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions&
         p.flat =
             scene::flatten(p.scene, scene::FlattenOptions{limit - image_bytes, f.normal_transform});
     } catch (const Error& e) {
-        // flatten() speaks of "scene: ..."; the user knows it by its file.
-        std::string message = e.what();
-        if (message.rfind("scene: ", 0) == 0) message.erase(0, 7);
-        throw Error(file + ": " + message);
+        // flatten() names the scene "scene"; the user knows it by its file.
+        Place place = e.place();
+        std::string problem = e.problem();
+        // The form that carries its place in the text: "scene: what".
+        if (place.empty() && problem.starts_with("scene: ")) {
+            place.file = "scene";
+            problem.erase(0, 7);
+        }
+        if (place.file == "scene") place.file.clear();
+        throw Error(in_file(place, file), problem);
     }
     p.flatten_ms = ms_since(flatten_start);
     p.normal_transform = f.normal_transform;

@@ -1,28 +1,21 @@
 // glTF 2.0 through tinygltf 2.7. tinygltf parses; this file distrusts what it gets back.
 //
-// tinygltf 2.7 silently ignores an optional property of the wrong type (a string "scene" leaves
-// no default scene, an object "primitives" leaves a mesh with none), drops a primitive that fails
-// to parse, casts every index to int (so 4294967296 becomes 0), never checks that an accessor
-// lies inside its buffer view, that a node, mesh or camera index is in range or that the
-// hierarchy is acyclic, reads glTF 1.0 files as if they were 2.0 ones, recurses over `extras`
-// and `extensions` (100 000 nested arrays crash it with a stack overflow), looks for external
-// files in the current folder when they are not beside the glTF file, and says only "Invalid
-// glTF binary." of a truncated .glb. So before tinygltf sees a file, it is read here: its size,
-// the GLB header, the JSON's nesting depth, the glTF version, the type of every core property,
-// the required extensions, the buffer views and the external buffer files are checked. After
-// tinygltf, every index, count, offset, stride and number is checked again before it is used.
+// tinygltf 2.7 silently ignores an optional property of the wrong type, drops a primitive that
+// fails to parse, casts every index to int (so 4294967296 becomes 0), never checks that an
+// accessor lies inside its buffer view, that a node, mesh or camera index is in range or that
+// the hierarchy is acyclic, and looks for external files in the current folder when they are
+// not beside the glTF file. So the file is read and checked first (gltf_check.h), tinygltf
+// parses those very bytes from memory, and every index, count, offset, stride and number it
+// returns is checked again here before it is used.
 #include "scenegraph/io/gltf.h"
 
 #include <tiny_gltf.h>
 
 #include <algorithm>
 #include <bit>
-#include <cctype>
-#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/gtc/constants.hpp>
@@ -30,562 +23,21 @@
 #include <glm/trigonometric.hpp>
 #include <initializer_list>
 #include <limits>
-#include <nlohmann/json.hpp>
-#include <span>
 #include <string_view>
-#include <system_error>
 #include <utility>
 
 #include "core/error.h"
+#include "scenegraph/io/checked_json.h"
+#include "scenegraph/io/gltf_check.h"
 #include "scenegraph/io/input_file.h"
 
 namespace baryon::scene {
 namespace {
 
 namespace fs = std::filesystem;
-using json = nlohmann::json;
 
 // Accessor data is read with memcpy into host floats and integers; glTF is little-endian.
 static_assert(std::endian::native == std::endian::little, "the glTF reader assumes little-endian");
-
-// ---------------------------------------------------------------------------------------------
-// The file, before tinygltf.
-
-std::vector<unsigned char> read_file(const fs::path& path, const std::string& where) {
-    std::error_code ec;
-    const std::uintmax_t size = fs::file_size(path, ec);
-    if (ec) throw Error(where + ": cannot open (" + ec.message() + ")");
-    if (size == 0) throw Error(where + ": the file is empty");
-    // tinygltf keeps sizes in 32-bit unsigned ints.
-    if (size >= std::numeric_limits<std::uint32_t>::max())
-        throw Error(where + ": the file is larger than 4 GiB, which tinygltf cannot read");
-    std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(where + ": cannot open");
-    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (in.gcount() != static_cast<std::streamsize>(bytes.size()))
-        throw Error(where + ": cannot read the whole file");
-    return bytes;
-}
-
-std::uint32_t read_u32(const std::vector<unsigned char>& bytes, std::size_t offset) {
-    std::uint32_t v;
-    std::memcpy(&v, bytes.data() + offset, 4);
-    return v;
-}
-
-bool has_glb_magic(const std::vector<unsigned char>& bytes) {
-    return bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-}
-
-// The JSON chunk of a .glb, after checking the header against the file's real size: tinygltf
-// checks these too, but says only "Invalid glTF binary." for all of them.
-std::string_view glb_json(const std::vector<unsigned char>& bytes, const std::string& where) {
-    if (!has_glb_magic(bytes))
-        throw Error(where + ": not a binary glTF file (it does not start with 'glTF')");
-    if (bytes.size() < 12)
-        throw Error(where + ": truncated: " + std::to_string(bytes.size()) +
-                    " bytes, shorter than the 12-byte binary glTF header");
-    const std::uint32_t version = read_u32(bytes, 4);
-    if (version == 1)
-        throw Error(where + ": glTF 1.0 is not supported, only glTF 2.0 (binary glTF version 1)");
-    if (version != 2)
-        throw Error(where + ": binary glTF version " + std::to_string(version) +
-                    " is not supported, only 2");
-    const std::uint32_t length = read_u32(bytes, 8);
-    if (length > bytes.size())
-        throw Error(where + ": truncated: the header says " + std::to_string(length) +
-                    " bytes, the file has " + std::to_string(bytes.size()));
-    if (length < 20)
-        throw Error(where + ": truncated: " + std::to_string(length) +
-                    " bytes leave no room for the JSON chunk");
-    const std::uint32_t json_length = read_u32(bytes, 12);
-    if (read_u32(bytes, 16) != 0x4E4F534Au)  // "JSON"
-        throw Error(where + ": the first chunk of a binary glTF must be its JSON");
-    if (json_length > length - 20)
-        throw Error(where + ": truncated: the JSON chunk of " + std::to_string(json_length) +
-                    " bytes runs past the end of the " + std::to_string(length) + "-byte file");
-    return {reinterpret_cast<const char*>(bytes.data()) + 20, json_length};
-}
-
-// tinygltf turns `extras` and `extensions` into its own values by recursion, and a few
-// thousand nested arrays overflow the stack; real glTF nests a handful of levels.
-constexpr int kMaxJsonNesting = 256;
-
-void check_nesting(std::string_view text, const std::string& where) {
-    int depth = 0;
-    bool in_string = false;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-        const char c = text[i];
-        if (in_string) {
-            if (c == '\\')
-                ++i;
-            else if (c == '"')
-                in_string = false;
-        } else if (c == '"') {
-            in_string = true;
-        } else if (c == '[' || c == '{') {
-            if (++depth > kMaxJsonNesting)
-                throw Error(where + ": the JSON is nested more than " +
-                            std::to_string(kMaxJsonNesting) + " levels deep");
-        } else if (c == ']' || c == '}') {
-            --depth;
-        }
-    }
-}
-
-json parse_json(std::string_view text, const std::string& where) {
-    try {
-        return json::parse(text.begin(), text.end());
-    } catch (const json::exception& e) {
-        // "[json.exception.parse_error.101] parse error at line 1, column 2: ..." without the tag.
-        std::string_view message = e.what();
-        if (message.starts_with("[json.exception.")) {
-            const std::size_t close = message.find("] ");
-            if (close != std::string_view::npos) message.remove_prefix(close + 2);
-        }
-        throw Error(where + ": not valid JSON: " + std::string(message));
-    }
-}
-
-// glTF 1.0 files say so in asset.version (some as the number 1), or keep their scenes, meshes
-// and nodes in objects keyed by id instead of arrays.
-void check_version(const json& doc, const std::string& where) {
-    if (!doc.is_object()) throw Error(where + ": the JSON root is not an object");
-    const auto asset = doc.find("asset");
-    const json* version = nullptr;
-    if (asset != doc.end() && asset->is_object()) {
-        const auto it = asset->find("version");
-        if (it != asset->end()) version = &*it;
-    }
-    const std::string v = !version               ? std::string()
-                          : version->is_string() ? version->get<std::string>()
-                                                 : version->dump();
-    if (v == "1" || v.starts_with("1."))
-        throw Error(where + ": glTF 1.0 is not supported, only glTF 2.0 (asset.version is " +
-                    (version->is_string() ? "\"" + v + "\"" : v) + ")");
-    for (const char* key : {"scenes", "nodes", "meshes", "accessors"}) {
-        const auto it = doc.find(key);
-        if (it != doc.end() && it->is_object())
-            throw Error(where + ": glTF 1.0 is not supported, only glTF 2.0 ('" + key +
-                        "' is an object, as in glTF 1.0)");
-    }
-    if (asset == doc.end() || !asset->is_object())
-        throw Error(where + ": asset: missing, or not an object (every glTF 2.0 file has one)");
-    if (!version || !version->is_string())
-        throw Error(where + ": asset.version: missing, or not a string");
-    if (!v.starts_with("2."))
-        throw Error(where + ": glTF version \"" + v + "\" is not supported, only 2.0");
-    const auto min_version = asset->find("minVersion");
-    if (min_version != asset->end() && min_version->is_string() &&
-        min_version->get_ref<const std::string&>() != "2.0")
-        throw Error(where + ": the file needs glTF " + min_version->get<std::string>() +
-                    ", only glTF 2.0 is supported");
-}
-
-// ---------------------------------------------------------------------------------------------
-// The types of the core glTF 2.0 properties, after the JSON schema of the specification.
-// tinygltf ignores a wrongly typed optional property without a word; these tables let every
-// one of them be reported with its JSON path. Unknown properties are allowed, as the schema
-// allows them.
-
-enum class Kind {
-    object,  // the listed fields; every object may also carry `extensions` and `extras`
-    map,     // an object whose every value has `element`'s type
-    array,   // every element has `element`'s type
-    string,
-    number,
-    boolean,
-    integer,  // an enum value such as componentType: an integer that fits an int
-    index,    // a glTF id: an integer in [0, INT_MAX] (tinygltf keeps ids in ints)
-    size,     // a byte offset, length or count: a non-negative integer
-};
-
-struct Type;
-struct Field {
-    std::string_view name;
-    const Type* type;
-    bool required = false;
-};
-struct Type {
-    Kind kind;
-    std::span<const Field> fields = {};
-    const Type* element = nullptr;
-};
-
-constexpr Type kString{Kind::string};
-constexpr Type kNumber{Kind::number};
-constexpr Type kBoolean{Kind::boolean};
-constexpr Type kInteger{Kind::integer};
-constexpr Type kIndex{Kind::index};
-constexpr Type kSize{Kind::size};
-constexpr Type kStrings{Kind::array, {}, &kString};
-constexpr Type kNumbers{Kind::array, {}, &kNumber};
-constexpr Type kIndices{Kind::array, {}, &kIndex};
-constexpr Type kIndexMap{Kind::map, {}, &kIndex};
-constexpr Type kIndexMaps{Kind::array, {}, &kIndexMap};
-constexpr Type kPlainObject{Kind::object};
-// extension.schema.json: every value of an `extensions` object is itself an object.
-constexpr Type kExtensions{Kind::map, {}, &kPlainObject};
-
-constexpr Field kAssetFields[] = {{"copyright", &kString},
-                                  {"generator", &kString},
-                                  {"version", &kString, true},
-                                  {"minVersion", &kString}};
-constexpr Type kAsset{Kind::object, kAssetFields};
-
-constexpr Field kBufferFields[] = {
-    {"uri", &kString}, {"byteLength", &kSize, true}, {"name", &kString}};
-constexpr Type kBuffer{Kind::object, kBufferFields};
-
-constexpr Field kBufferViewFields[] = {{"buffer", &kIndex, true},    {"byteOffset", &kSize},
-                                       {"byteLength", &kSize, true}, {"byteStride", &kSize},
-                                       {"target", &kInteger},        {"name", &kString}};
-constexpr Type kBufferView{Kind::object, kBufferViewFields};
-
-constexpr Field kSparseIndicesFields[] = {
-    {"bufferView", &kIndex, true}, {"byteOffset", &kSize}, {"componentType", &kInteger, true}};
-constexpr Type kSparseIndices{Kind::object, kSparseIndicesFields};
-constexpr Field kSparseValuesFields[] = {{"bufferView", &kIndex, true}, {"byteOffset", &kSize}};
-constexpr Type kSparseValues{Kind::object, kSparseValuesFields};
-constexpr Field kSparseFields[] = {
-    {"count", &kSize, true}, {"indices", &kSparseIndices, true}, {"values", &kSparseValues, true}};
-constexpr Type kSparse{Kind::object, kSparseFields};
-
-constexpr Field kAccessorFields[] = {
-    {"bufferView", &kIndex},   {"byteOffset", &kSize},  {"componentType", &kInteger, true},
-    {"normalized", &kBoolean}, {"count", &kSize, true}, {"type", &kString, true},
-    {"max", &kNumbers},        {"min", &kNumbers},      {"sparse", &kSparse},
-    {"name", &kString}};
-constexpr Type kAccessor{Kind::object, kAccessorFields};
-
-constexpr Field kTextureInfoFields[] = {{"index", &kIndex, true}, {"texCoord", &kIndex}};
-constexpr Type kTextureInfo{Kind::object, kTextureInfoFields};
-constexpr Field kNormalTextureInfoFields[] = {
-    {"index", &kIndex, true}, {"texCoord", &kIndex}, {"scale", &kNumber}};
-constexpr Type kNormalTextureInfo{Kind::object, kNormalTextureInfoFields};
-constexpr Field kOcclusionTextureInfoFields[] = {
-    {"index", &kIndex, true}, {"texCoord", &kIndex}, {"strength", &kNumber}};
-constexpr Type kOcclusionTextureInfo{Kind::object, kOcclusionTextureInfoFields};
-
-constexpr Field kPbrFields[] = {{"baseColorFactor", &kNumbers},
-                                {"baseColorTexture", &kTextureInfo},
-                                {"metallicFactor", &kNumber},
-                                {"roughnessFactor", &kNumber},
-                                {"metallicRoughnessTexture", &kTextureInfo}};
-constexpr Type kPbr{Kind::object, kPbrFields};
-
-constexpr Field kMaterialFields[] = {{"name", &kString},
-                                     {"pbrMetallicRoughness", &kPbr},
-                                     {"normalTexture", &kNormalTextureInfo},
-                                     {"occlusionTexture", &kOcclusionTextureInfo},
-                                     {"emissiveTexture", &kTextureInfo},
-                                     {"emissiveFactor", &kNumbers},
-                                     {"alphaMode", &kString},
-                                     {"alphaCutoff", &kNumber},
-                                     {"doubleSided", &kBoolean}};
-constexpr Type kMaterial{Kind::object, kMaterialFields};
-
-constexpr Field kPrimitiveFields[] = {{"attributes", &kIndexMap, true},
-                                      {"indices", &kIndex},
-                                      {"material", &kIndex},
-                                      {"mode", &kInteger},
-                                      {"targets", &kIndexMaps}};
-constexpr Type kPrimitive{Kind::object, kPrimitiveFields};
-constexpr Type kPrimitives{Kind::array, {}, &kPrimitive};
-
-constexpr Field kMeshFields[] = {
-    {"primitives", &kPrimitives, true}, {"weights", &kNumbers}, {"name", &kString}};
-constexpr Type kMesh{Kind::object, kMeshFields};
-
-constexpr Field kNodeFields[] = {{"camera", &kIndex},    {"children", &kIndices},
-                                 {"skin", &kIndex},      {"matrix", &kNumbers},
-                                 {"mesh", &kIndex},      {"rotation", &kNumbers},
-                                 {"scale", &kNumbers},   {"translation", &kNumbers},
-                                 {"weights", &kNumbers}, {"name", &kString}};
-constexpr Type kNode{Kind::object, kNodeFields};
-
-constexpr Field kSceneFields[] = {{"nodes", &kIndices}, {"name", &kString}};
-constexpr Type kScene{Kind::object, kSceneFields};
-
-constexpr Field kOrthographicFields[] = {{"xmag", &kNumber, true},
-                                         {"ymag", &kNumber, true},
-                                         {"zfar", &kNumber, true},
-                                         {"znear", &kNumber, true}};
-constexpr Type kOrthographic{Kind::object, kOrthographicFields};
-constexpr Field kPerspectiveFields[] = {{"aspectRatio", &kNumber},
-                                        {"yfov", &kNumber, true},
-                                        {"zfar", &kNumber},
-                                        {"znear", &kNumber, true}};
-constexpr Type kPerspective{Kind::object, kPerspectiveFields};
-constexpr Field kCameraFields[] = {{"orthographic", &kOrthographic},
-                                   {"perspective", &kPerspective},
-                                   {"type", &kString, true},
-                                   {"name", &kString}};
-constexpr Type kCamera{Kind::object, kCameraFields};
-
-constexpr Field kImageFields[] = {
-    {"uri", &kString}, {"mimeType", &kString}, {"bufferView", &kIndex}, {"name", &kString}};
-constexpr Type kImage{Kind::object, kImageFields};
-
-constexpr Field kSamplerFields[] = {{"magFilter", &kInteger},
-                                    {"minFilter", &kInteger},
-                                    {"wrapS", &kInteger},
-                                    {"wrapT", &kInteger},
-                                    {"name", &kString}};
-constexpr Type kSampler{Kind::object, kSamplerFields};
-
-constexpr Field kTextureFields[] = {{"sampler", &kIndex}, {"source", &kIndex}, {"name", &kString}};
-constexpr Type kTexture{Kind::object, kTextureFields};
-
-constexpr Field kSkinFields[] = {{"inverseBindMatrices", &kIndex},
-                                 {"skeleton", &kIndex},
-                                 {"joints", &kIndices, true},
-                                 {"name", &kString}};
-constexpr Type kSkin{Kind::object, kSkinFields};
-
-constexpr Field kChannelTargetFields[] = {{"node", &kIndex}, {"path", &kString, true}};
-constexpr Type kChannelTarget{Kind::object, kChannelTargetFields};
-constexpr Field kChannelFields[] = {{"sampler", &kIndex, true}, {"target", &kChannelTarget, true}};
-constexpr Type kChannel{Kind::object, kChannelFields};
-constexpr Field kAnimationSamplerFields[] = {
-    {"input", &kIndex, true}, {"interpolation", &kString}, {"output", &kIndex, true}};
-constexpr Type kAnimationSampler{Kind::object, kAnimationSamplerFields};
-constexpr Type kChannels{Kind::array, {}, &kChannel};
-constexpr Type kAnimationSamplers{Kind::array, {}, &kAnimationSampler};
-constexpr Field kAnimationFields[] = {
-    {"channels", &kChannels, true}, {"samplers", &kAnimationSamplers, true}, {"name", &kString}};
-constexpr Type kAnimation{Kind::object, kAnimationFields};
-
-constexpr Type kAccessors{Kind::array, {}, &kAccessor};
-constexpr Type kAnimations{Kind::array, {}, &kAnimation};
-constexpr Type kBuffers{Kind::array, {}, &kBuffer};
-constexpr Type kBufferViews{Kind::array, {}, &kBufferView};
-constexpr Type kCameras{Kind::array, {}, &kCamera};
-constexpr Type kImages{Kind::array, {}, &kImage};
-constexpr Type kMaterials{Kind::array, {}, &kMaterial};
-constexpr Type kMeshes{Kind::array, {}, &kMesh};
-constexpr Type kNodes{Kind::array, {}, &kNode};
-constexpr Type kSamplers{Kind::array, {}, &kSampler};
-constexpr Type kScenes{Kind::array, {}, &kScene};
-constexpr Type kSkins{Kind::array, {}, &kSkin};
-constexpr Type kTextures{Kind::array, {}, &kTexture};
-
-constexpr Field kRootFields[] = {{"extensionsUsed", &kStrings},  {"extensionsRequired", &kStrings},
-                                 {"accessors", &kAccessors},     {"animations", &kAnimations},
-                                 {"asset", &kAsset, true},       {"buffers", &kBuffers},
-                                 {"bufferViews", &kBufferViews}, {"cameras", &kCameras},
-                                 {"images", &kImages},           {"materials", &kMaterials},
-                                 {"meshes", &kMeshes},           {"nodes", &kNodes},
-                                 {"samplers", &kSamplers},       {"scene", &kIndex},
-                                 {"scenes", &kScenes},           {"skins", &kSkins},
-                                 {"textures", &kTextures}};
-constexpr Type kRoot{Kind::object, kRootFields};
-
-std::string describe(const json& value) {
-    switch (value.type()) {
-        case json::value_t::object:
-            return "an object";
-        case json::value_t::array:
-            return "an array";
-        case json::value_t::string: {
-            const std::string& s = value.get_ref<const std::string&>();
-            return "the string \"" + (s.size() > 40 ? s.substr(0, 40) + "..." : s) + "\"";
-        }
-        case json::value_t::boolean:
-            return value.get<bool>() ? "true" : "false";
-        case json::value_t::null:
-            return "null";
-        default:
-            return value.dump();  // a number, as written
-    }
-}
-
-bool fits_index(const json& v) {
-    if (!v.is_number_integer()) return false;
-    if (v.is_number_unsigned()) return v.get<std::uint64_t>() <= INT_MAX;
-    const auto i = v.get<std::int64_t>();
-    return i >= 0 && i <= INT_MAX;
-}
-
-bool fits_int(const json& v) {
-    if (!v.is_number_integer()) return false;
-    if (v.is_number_unsigned()) return v.get<std::uint64_t>() <= INT_MAX;
-    const auto i = v.get<std::int64_t>();
-    return i >= INT_MIN && i <= INT_MAX;
-}
-
-// Walks a document along the tables above. The recursion follows the tables, which are at most
-// six levels deep, never the document: arrays are looped over, and the contents of extension
-// objects and extras are not descended into.
-class SchemaCheck {
-  public:
-    explicit SchemaCheck(const std::string& where) : where_(where) {}
-
-    void check(const json& value, const Type& type) {
-        switch (type.kind) {
-            case Kind::object:
-                if (!value.is_object()) fail(value, "an object");
-                // What is there is checked before what is missing: a wrongly typed field says
-                // more about what went wrong than an absent one.
-                for (const Field& field : type.fields)
-                    if (const auto it = value.find(field.name); it != value.end())
-                        descend(field.name, *it, *field.type);
-                for (const Field& field : type.fields)
-                    if (field.required && !value.contains(field.name))
-                        throw Error(where_ + ": " + place() + ": the required '" +
-                                    std::string(field.name) + "' is missing");
-                if (const auto it = value.find("extensions"); it != value.end())
-                    descend("extensions", *it, kExtensions);
-                return;
-            case Kind::map:
-                if (!value.is_object()) fail(value, "an object");
-                for (const auto& [key, element] : value.items())
-                    descend(key, element, *type.element);
-                return;
-            case Kind::array:
-                if (!value.is_array()) fail(value, "an array");
-                for (std::size_t i = 0; i < value.size(); ++i) {
-                    const std::size_t mark = path_.size();
-                    path_ += "[" + std::to_string(i) + "]";
-                    check(value[i], *type.element);
-                    path_.resize(mark);
-                }
-                return;
-            case Kind::string:
-                if (!value.is_string()) fail(value, "a string");
-                return;
-            case Kind::number:
-                if (!value.is_number()) fail(value, "a number");
-                return;
-            case Kind::boolean:
-                if (!value.is_boolean()) fail(value, "true or false");
-                return;
-            case Kind::integer:
-                if (!fits_int(value)) fail(value, "an integer");
-                return;
-            case Kind::index:
-                if (!fits_index(value)) fail(value, "an index (an integer from 0 to 2147483647)");
-                return;
-            case Kind::size:
-                if (!value.is_number_integer() ||
-                    (!value.is_number_unsigned() && value.get<std::int64_t>() < 0))
-                    fail(value, "a non-negative integer");
-                return;
-        }
-    }
-
-  private:
-    void descend(std::string_view key, const json& value, const Type& type) {
-        const std::size_t mark = path_.size();
-        if (!path_.empty()) path_ += '.';
-        path_ += key;
-        check(value, type);
-        path_.resize(mark);
-    }
-
-    std::string place() const { return path_.empty() ? "the JSON root" : path_; }
-
-    [[noreturn]] void fail(const json& value, const char* expected) const {
-        throw Error(where_ + ": " + place() + ": expected " + expected + ", got " +
-                    describe(value));
-    }
-
-    const std::string& where_;
-    std::string path_;
-};
-
-// Extensions a file may require. Those that change geometry make the file unreadable without
-// them; the rest change materials or metadata, which Baryon approximates anyway.
-void check_required_extensions(const json& doc, const std::string& where,
-                               std::vector<std::string>& found) {
-    const auto required = doc.find("extensionsRequired");
-    if (required == doc.end()) return;
-    for (const json& e : *required) {
-        const std::string& name = e.get_ref<const std::string&>();
-        if (name == "KHR_draco_mesh_compression")
-            throw Error(where +
-                        ": Draco-compressed meshes (KHR_draco_mesh_compression) are not "
-                        "supported");
-        if (name == "EXT_meshopt_compression" || name == "KHR_meshopt_compression")
-            throw Error(where + ": meshopt-compressed buffers (" + name + ") are not supported");
-        if (name == "KHR_mesh_quantization")
-            throw Error(where + ": quantized meshes (KHR_mesh_quantization) are not supported");
-        found.push_back("required extension " + name + " is not supported; it is ignored");
-    }
-}
-
-// tinygltf's reading of a URI: '+' is a space, %XY a byte.
-std::string url_decode(const std::string& uri) {
-    const auto hex = [](char c) -> int {
-        if (c >= '0' && c <= '9') return c - '0';
-        if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-        if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-        return 0;
-    };
-    std::string out;
-    for (std::size_t i = 0; i < uri.size(); ++i) {
-        if (uri[i] == '+') {
-            out += ' ';
-        } else if (uri[i] == '%' && uri.size() > i + 2) {
-            out += static_cast<char>(hex(uri[i + 1]) * 16 + hex(uri[i + 2]));
-            i += 2;
-        } else {
-            out += uri[i];
-        }
-    }
-    return out;
-}
-
-// An external buffer must be a file beside the glTF file. tinygltf would also look in the
-// current folder, and say only "File not found".
-void check_external_buffers(const json& doc, const fs::path& folder, const std::string& where) {
-    const auto buffers = doc.find("buffers");
-    if (buffers == doc.end()) return;
-    for (std::size_t i = 0; i < buffers->size(); ++i) {
-        const json& buffer = (*buffers)[i];
-        const auto uri = buffer.find("uri");
-        if (uri == buffer.end()) continue;
-        const std::string& text = uri->get_ref<const std::string&>();
-        if (text.starts_with("data:")) continue;
-        const std::string name = url_decode(text);
-        const std::string place = where + ": buffers[" + std::to_string(i) + "]: '" + text + "'";
-        if (name.empty() || name.find('\0') != std::string::npos)
-            throw Error(place + " is not a usable file name");
-        std::error_code ec;
-        // Joined as tinygltf joins them (folder + "/" + name), even when name starts with '/'.
-        const fs::path file =
-            folder.empty() ? fs::path(name) : fs::path(folder.string() + "/" + name);
-        if (!fs::is_regular_file(file, ec))
-            throw Error(place + ": cannot open " + file.string() +
-                        (fs::exists(file, ec) ? " (not a regular file)" : " (no such file)"));
-    }
-}
-
-// Every buffer view must lie inside its buffer. tinygltf takes the address of an image's bytes in
-// its view without checking; a loaded buffer always holds exactly byteLength bytes, so the
-// declared lengths decide.
-void check_buffer_views(const json& doc, const std::string& where) {
-    const auto views = doc.find("bufferViews");
-    if (views == doc.end()) return;
-    const auto buffers = doc.find("buffers");
-    const std::size_t buffer_count = buffers == doc.end() ? 0 : buffers->size();
-    for (std::size_t i = 0; i < views->size(); ++i) {
-        const json& view = (*views)[i];
-        const std::string at = where + ": bufferViews[" + std::to_string(i) + "]";
-        const auto buffer = view.at("buffer").get<std::size_t>();
-        if (buffer >= buffer_count)
-            throw Error(at + ": buffer " + std::to_string(buffer) + " does not exist (" +
-                        std::to_string(buffer_count) + " buffers)");
-        const auto size = (*buffers)[buffer].at("byteLength").get<std::uint64_t>();
-        const auto length = view.at("byteLength").get<std::uint64_t>();
-        const auto offset = view.value("byteOffset", std::uint64_t{0});
-        if (length > size || offset > size - length)
-            throw Error(at + ": " + std::to_string(length) + " bytes from byte " +
-                        std::to_string(offset) + " do not fit in buffers[" +
-                        std::to_string(buffer) + "] (" + std::to_string(size) + " bytes)");
-    }
-}
 
 // Textures are not used yet: the images are neither decoded nor kept.
 bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
@@ -613,25 +65,58 @@ std::string joined(const std::vector<std::string>& lines) {
     return out;
 }
 
-tinygltf::Model run_tinygltf(const fs::path& path, bool binary, const std::string& where,
-                             std::vector<std::string>& found) {
+// tinygltf's file access for the external buffers and images a glTF file names: through the
+// checked read, so a pipe or a device is refused instead of read for ever; paths are used as
+// they are (no expansion of "~" or "$VAR"), and nothing is ever written.
+bool file_exists(const std::string& path, void*) {
+    std::error_code ec;
+    return fs::exists(path, ec);
+}
+std::string path_as_is(const std::string& path, void*) {
+    return path;
+}
+bool read_checked(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                  void*) {
+    try {
+        const std::string bytes = read_input_file(path, path);
+        out->assign(bytes.begin(), bytes.end());
+        return true;
+    } catch (const Error& e) {
+        if (err) *err += e.problem();
+        return false;
+    }
+}
+bool never_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err += "writing is not allowed";
+    return false;
+}
+
+// tinygltf parses the checked bytes; external files are looked up beside the glTF file.
+tinygltf::Model run_tinygltf(const CheckedGltf& file, const fs::path& folder,
+                             const std::string& where, std::vector<std::string>& found) {
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(&skip_image, nullptr);
+    loader.SetFsCallbacks({&file_exists, &path_as_is, &read_checked, &never_write, nullptr});
     tinygltf::Model model;
     std::string err;
     std::string warn;
     bool ok = false;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(file.bytes.data());
+    // gltf_check keeps files under 4 GiB, so the size fits tinygltf's unsigned int.
+    const auto size = static_cast<unsigned int>(file.bytes.size());
+    const std::string base_dir = folder.string();
     try {
-        ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
-                    : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
+        ok = file.binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes, size, base_dir)
+                         : loader.LoadASCIIFromString(&model, &err, &warn, file.bytes.data(), size,
+                                                      base_dir);
     } catch (const std::exception& e) {
-        throw Error(where + ": tinygltf failed: " + e.what());
+        throw Error(Place{where}, std::string("tinygltf failed: ") + e.what());
     }
     // tinygltf may also report an error and carry on (a primitive it could not parse is dropped);
-    // the checks above should leave it nothing to complain about, so any complaint is fatal.
+    // the checks before should leave it nothing to complain about, so any complaint is fatal.
     const std::vector<std::string> errors = message_lines(err);
     if (!ok || !errors.empty())
-        throw Error(where + ": " + (errors.empty() ? "tinygltf failed" : joined(errors)));
+        throw Error(Place{where}, errors.empty() ? "tinygltf failed" : joined(errors));
     for (std::string& line : message_lines(warn)) found.push_back(std::move(line));
     return model;
 }
@@ -746,46 +231,46 @@ class Reader {
     AccessorView view(int index, const std::string& place, const char* what,
                       std::initializer_list<int> types,
                       std::initializer_list<int> component_types) const {
-        const std::string context = where_ + ": " + place + ": " + what;
+        const Place context(where_, place + ": " + what);
         if (index < 0 || static_cast<std::size_t>(index) >= model_.accessors.size())
-            throw Error(context + ": accessor " + std::to_string(index) + " does not exist (" +
-                        std::to_string(model_.accessors.size()) + " accessors)");
+            throw Error(context, "accessor " + std::to_string(index) + " does not exist (" +
+                                     std::to_string(model_.accessors.size()) + " accessors)");
         const tinygltf::Accessor& a = model_.accessors[static_cast<std::size_t>(index)];
-        const std::string at =
-            context + ": accessors[" + std::to_string(index) + "]" + quoted(a.name);
-        if (a.sparse.isSparse) throw Error(at + ": sparse accessors are not supported");
+        const Place at(where_, context.path + ": accessors" + index_step(index) + quoted(a.name));
+        if (a.sparse.isSparse) throw Error(at, "sparse accessors are not supported");
         if (std::find(types.begin(), types.end(), a.type) == types.end() ||
             std::find(component_types.begin(), component_types.end(), a.componentType) ==
                 component_types.end())
-            throw Error(at + ": " + what + " must be " + list_or(types, type_name) + " of " +
-                        list_or(component_types, component_name) + ", not " + type_name(a.type) +
-                        " of " + component_name(a.componentType));
+            throw Error(at, std::string(what) + " must be " + list_or(types, type_name) + " of " +
+                                list_or(component_types, component_name) + ", not " +
+                                type_name(a.type) + " of " + component_name(a.componentType));
         if (a.bufferView < 0)
-            throw Error(at + ": has no bufferView (accessors without data are not supported)");
+            throw Error(at, "has no bufferView (accessors without data are not supported)");
         if (static_cast<std::size_t>(a.bufferView) >= model_.bufferViews.size())
-            throw Error(at + ": bufferView " + std::to_string(a.bufferView) + " does not exist (" +
-                        std::to_string(model_.bufferViews.size()) + " buffer views)");
+            throw Error(at, "bufferView " + std::to_string(a.bufferView) + " does not exist (" +
+                                std::to_string(model_.bufferViews.size()) + " buffer views)");
         const tinygltf::BufferView& v = model_.bufferViews[static_cast<std::size_t>(a.bufferView)];
         const std::string view_at = "bufferViews[" + std::to_string(a.bufferView) + "]";
         if (v.buffer < 0 || static_cast<std::size_t>(v.buffer) >= model_.buffers.size())
-            throw Error(at + ": " + view_at + ": buffer " + std::to_string(v.buffer) +
-                        " does not exist (" + std::to_string(model_.buffers.size()) + " buffers)");
+            throw Error(at, view_at + ": buffer " + std::to_string(v.buffer) + " does not exist (" +
+                                std::to_string(model_.buffers.size()) + " buffers)");
         const std::vector<unsigned char>& data =
             model_.buffers[static_cast<std::size_t>(v.buffer)].data;
         // Every comparison below is arranged so that nothing can overflow: sizes are subtracted
         // only from larger ones, and count * stride is never formed.
         if (v.byteLength > data.size() || v.byteOffset > data.size() - v.byteLength)
-            throw Error(at + ": " + view_at + " (" + std::to_string(v.byteLength) +
-                        " bytes from byte " + std::to_string(v.byteOffset) +
-                        ") does not fit in buffers[" + std::to_string(v.buffer) + "] (" +
-                        std::to_string(data.size()) + " bytes)");
+            throw Error(at, view_at + " (" + std::to_string(v.byteLength) + " bytes from byte " +
+                                std::to_string(v.byteOffset) + ") does not fit in buffers[" +
+                                std::to_string(v.buffer) + "] (" + std::to_string(data.size()) +
+                                " bytes)");
         const int components = type_components(a.type);
         const std::size_t element =
             component_size(a.componentType) * static_cast<std::size_t>(components);
         const std::size_t stride = v.byteStride == 0 ? element : v.byteStride;
         if (stride < element)
-            throw Error(at + ": " + view_at + ": byteStride " + std::to_string(stride) +
-                        " is smaller than one element (" + std::to_string(element) + " bytes)");
+            throw Error(at, view_at + ": byteStride " + std::to_string(stride) +
+                                " is smaller than one element (" + std::to_string(element) +
+                                " bytes)");
         AccessorView out;
         out.stride = stride;
         out.count = a.count;
@@ -796,11 +281,10 @@ class Reader {
         const bool fits = a.byteOffset <= v.byteLength && element <= v.byteLength - a.byteOffset &&
                           (a.count - 1) <= (v.byteLength - a.byteOffset - element) / stride;
         if (!fits)
-            throw Error(at + ": " + std::to_string(a.count) + " elements of " +
-                        std::to_string(element) + " bytes, " + std::to_string(stride) +
-                        " bytes apart from byte " + std::to_string(a.byteOffset) +
-                        ", do not fit in " + view_at + " (" + std::to_string(v.byteLength) +
-                        " bytes)");
+            throw Error(at, std::to_string(a.count) + " elements of " + std::to_string(element) +
+                                " bytes, " + std::to_string(stride) + " bytes apart from byte " +
+                                std::to_string(a.byteOffset) + ", do not fit in " + view_at + " (" +
+                                std::to_string(v.byteLength) + " bytes)");
         out.first = data.data() + v.byteOffset + a.byteOffset;
         return out;
     }
@@ -856,11 +340,11 @@ glm::vec3 clamp_unit(const glm::vec3& c) {
     return glm::clamp(c, glm::vec3(0.0f), glm::vec3(1.0f));
 }
 
-std::vector<glm::vec3> read_vec3s(const AccessorView& view, const std::string& at) {
+std::vector<glm::vec3> read_vec3s(const AccessorView& view, const Place& at) {
     std::vector<glm::vec3> out(view.count);
     for (std::size_t i = 0; i < view.count; ++i) {
         out[i] = glm::vec3(component(view, i, 0), component(view, i, 1), component(view, i, 2));
-        if (!finite(out[i])) throw Error(at + ": element " + std::to_string(i) + " is not finite");
+        if (!finite(out[i])) throw Error(at, "element " + std::to_string(i) + " is not finite");
     }
     return out;
 }
@@ -901,79 +385,109 @@ std::vector<glm::uvec3> assemble(int mode, const std::vector<std::uint32_t>& v,
     return triangles;
 }
 
-// One glTF primitive as one Mesh, or nothing for points and lines.
-std::optional<Mesh> convert_primitive(const Reader& reader, const tinygltf::Primitive& primitive,
-                                      const std::string& mesh_name, const std::string& place,
-                                      PrimitiveNotes& notes) {
-    const std::string& where = reader.where();
+// Whether a primitive is drawn: triangles, strips and fans are; points and lines are counted and
+// skipped; anything else is an error.
+bool draws_triangles(const tinygltf::Primitive& primitive, const Place& at, PrimitiveNotes& notes) {
     if (primitive.extensions.count("KHR_draco_mesh_compression"))
-        throw Error(where + ": " + place +
-                    ": Draco-compressed meshes (KHR_draco_mesh_compression) are not supported");
+        throw Error(at, "Draco-compressed meshes (KHR_draco_mesh_compression) are not supported");
     switch (primitive.mode) {
         case TINYGLTF_MODE_POINTS:
         case TINYGLTF_MODE_LINE:
         case TINYGLTF_MODE_LINE_LOOP:
         case TINYGLTF_MODE_LINE_STRIP:
             ++notes.skipped;
-            return std::nullopt;
+            return false;
         case TINYGLTF_MODE_TRIANGLES:
         case TINYGLTF_MODE_TRIANGLE_STRIP:
         case TINYGLTF_MODE_TRIANGLE_FAN:
-            break;
+            return true;
         default:
-            throw Error(where + ": " + place + ": mode " + std::to_string(primitive.mode) +
-                        " is not a glTF primitive mode (0 to 6)");
+            throw Error(at, "mode " + std::to_string(primitive.mode) +
+                                " is not a glTF primitive mode (0 to 6)");
     }
-    const auto attribute = [&](const char* name) -> std::optional<int> {
-        const auto it = primitive.attributes.find(name);
-        if (it == primitive.attributes.end()) return std::nullopt;
+}
+
+// One glTF primitive as one Mesh: its positions, the vertex order made triangles, and the normals
+// and colours it has, each accessor checked against the positions.
+class PrimitiveConverter {
+  public:
+    PrimitiveConverter(const Reader& reader, const tinygltf::Primitive& primitive,
+                       const std::string& place, PrimitiveNotes& notes)
+        : reader_(reader), primitive_(primitive), place_(place), notes_(notes) {}
+
+    Mesh convert(const std::string& mesh_name) {
+        Mesh mesh;
+        mesh.name = mesh_name;
+        read_positions(mesh);
+        mesh.triangles =
+            assemble(primitive_.mode, vertex_order(mesh.positions.size()), place_, notes_);
+        const bool has_normals = read_normals(mesh);
+        read_colors(mesh);
+        // The specification: "When normals are not specified, client implementations MUST
+        // calculate flat normals."
+        if (!has_normals) mesh = faceted(mesh);
+        return mesh;
+    }
+
+  private:
+    std::optional<int> attribute(const char* name) const {
+        const auto it = primitive_.attributes.find(name);
+        if (it == primitive_.attributes.end()) return std::nullopt;
         return it->second;
-    };
-    const auto accessor_place = [&](const char* what, int index) {
-        return where + ": " + place + ": " + what + ": accessors[" + std::to_string(index) + "]";
-    };
+    }
 
-    Mesh mesh;
-    mesh.name = mesh_name;
-    const std::optional<int> position = attribute("POSITION");
-    if (!position) throw Error(where + ": " + place + ": has no POSITION attribute");
-    const AccessorView positions = reader.view(*position, place, "POSITION", {TINYGLTF_TYPE_VEC3},
-                                               {TINYGLTF_COMPONENT_TYPE_FLOAT});
-    if (positions.count > std::numeric_limits<std::uint32_t>::max())
-        throw Error(accessor_place("POSITION", *position) + ": more than 4 billion vertices");
-    mesh.positions = read_vec3s(positions, accessor_place("POSITION", *position));
-    const std::size_t n = mesh.positions.size();
+    Place accessor_place(const char* what, int index) const {
+        return Place(reader_.where(), place_ + ": " + what + ": accessors" + index_step(index));
+    }
 
-    std::vector<std::uint32_t> order;
-    if (primitive.indices >= 0) {
-        const AccessorView indices = reader.view(
-            primitive.indices, place, "indices", {TINYGLTF_TYPE_SCALAR},
+    void same_count(const AccessorView& view, const char* what, int index, std::size_t n) const {
+        if (view.count != n)
+            throw Error(
+                accessor_place(what, index),
+                std::to_string(view.count) + " elements, but POSITION has " + std::to_string(n));
+    }
+
+    void read_positions(Mesh& mesh) const {
+        const std::optional<int> position = attribute("POSITION");
+        if (!position) throw Error(Place(reader_.where(), place_), "has no POSITION attribute");
+        const AccessorView positions = reader_.view(
+            *position, place_, "POSITION", {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+        if (positions.count > std::numeric_limits<std::uint32_t>::max())
+            throw Error(accessor_place("POSITION", *position), "more than 4 billion vertices");
+        mesh.positions = read_vec3s(positions, accessor_place("POSITION", *position));
+    }
+
+    // The indices, checked against the `n` positions, or 0 to n-1 without them.
+    std::vector<std::uint32_t> vertex_order(std::size_t n) const {
+        std::vector<std::uint32_t> order;
+        if (primitive_.indices < 0) {
+            order.resize(n);
+            for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+            return order;
+        }
+        const AccessorView indices = reader_.view(
+            primitive_.indices, place_, "indices", {TINYGLTF_TYPE_SCALAR},
             {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
              TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT});
         order.resize(indices.count);
         for (std::size_t i = 0; i < indices.count; ++i) {
             order[i] = index_at(indices, i);
             if (order[i] >= n)
-                throw Error(accessor_place("indices", primitive.indices) + ": index " +
-                            std::to_string(order[i]) + " (element " + std::to_string(i) +
-                            ") is out of range: POSITION has " + counted(n, "vertex", "vertices"));
+                throw Error(accessor_place("indices", primitive_.indices),
+                            "index " + std::to_string(order[i]) + " (element " + std::to_string(i) +
+                                ") is out of range: POSITION has " +
+                                counted(n, "vertex", "vertices"));
         }
-    } else {
-        order.resize(n);
-        for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+        return order;
     }
-    mesh.triangles = assemble(primitive.mode, order, place, notes);
 
-    const auto same_count = [&](const AccessorView& view, const char* what, int index) {
-        if (view.count != n)
-            throw Error(accessor_place(what, index) + ": " + std::to_string(view.count) +
-                        " elements, but POSITION has " + std::to_string(n));
-    };
-    const std::optional<int> normal = attribute("NORMAL");
-    if (normal) {
-        const AccessorView normals = reader.view(*normal, place, "NORMAL", {TINYGLTF_TYPE_VEC3},
-                                                 {TINYGLTF_COMPONENT_TYPE_FLOAT});
-        same_count(normals, "NORMAL", *normal);
+    bool read_normals(Mesh& mesh) const {
+        const std::optional<int> normal = attribute("NORMAL");
+        if (!normal) return false;
+        const std::size_t n = mesh.positions.size();
+        const AccessorView normals = reader_.view(*normal, place_, "NORMAL", {TINYGLTF_TYPE_VEC3},
+                                                  {TINYGLTF_COMPONENT_TYPE_FLOAT});
+        same_count(normals, "NORMAL", *normal, n);
         mesh.normals = read_vec3s(normals, accessor_place("NORMAL", *normal));
         std::vector<std::size_t> unusable;
         for (std::size_t i = 0; i < n; ++i) {
@@ -988,53 +502,66 @@ std::optional<Mesh> convert_primitive(const Reader& reader, const tinygltf::Prim
         if (!unusable.empty()) {
             const std::vector<glm::vec3> computed = area_weighted_normals(mesh);
             for (const std::size_t i : unusable) mesh.normals[i] = computed[i];
-            notes.replaced_normals += unusable.size();
+            notes_.replaced_normals += unusable.size();
         }
+        return true;
     }
-    if (const std::optional<int> color = attribute("COLOR_0")) {
+
+    void read_colors(Mesh& mesh) const {
+        const std::optional<int> color = attribute("COLOR_0");
+        if (!color) return;
         const AccessorView colors =
-            reader.view(*color, place, "COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
-                        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                         TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
-        same_count(colors, "COLOR_0", *color);
+            reader_.view(*color, place_, "COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
+                         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                          TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+        same_count(colors, "COLOR_0", *color, mesh.positions.size());
         if (colors.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT && !colors.normalized)
-            throw Error(accessor_place("COLOR_0", *color) + ": " +
+            throw Error(accessor_place("COLOR_0", *color),
                         component_name(colors.component_type) +
-                        " colours must be normalized (0 to 1)");
+                            std::string(" colours must be normalized (0 to 1)"));
         // Alpha, the fourth component of a VEC4, is ignored: Baryon draws opaque surfaces.
         mesh.colors = read_vec3s(colors, accessor_place("COLOR_0", *color));
         for (glm::vec3& c : mesh.colors) c = clamp_unit(c);
     }
-    // The specification: "When normals are not specified, client implementations MUST calculate
-    // flat normals."
-    if (!normal) mesh = faceted(mesh);
-    return mesh;
+
+    const Reader& reader_;
+    const tinygltf::Primitive& primitive_;
+    const std::string& place_;  // the mesh and primitive: "meshes[0] 'arm' primitives[1]"
+    PrimitiveNotes& notes_;
+};
+
+// One glTF primitive as one Mesh, or nothing for points and lines.
+std::optional<Mesh> convert_primitive(const Reader& reader, const tinygltf::Primitive& primitive,
+                                      const std::string& mesh_name, const std::string& place,
+                                      PrimitiveNotes& notes) {
+    if (!draws_triangles(primitive, Place(reader.where(), place), notes)) return std::nullopt;
+    return PrimitiveConverter(reader, primitive, place, notes).convert(mesh_name);
 }
 
-float to_float(double value, const std::string& what) {
-    if (!std::isfinite(value) || std::fabs(value) > std::numeric_limits<float>::max())
-        throw Error(what + ": " + std::to_string(value) + " is not a finite float");
-    return static_cast<float>(value);
+// `value` as a float; `what` (a property of `at`) for the message.
+float to_float(double value, const Place& at, const std::string& what) {
+    return checked_float(value, [&](const std::string& problem) {
+        throw Error(Place(at.file, at.path + ": " + what), problem);
+    });
 }
 
 raster::Material convert_material(const tinygltf::Material& m, std::size_t i,
                                   const std::string& where) {
-    const std::string at = where + ": materials[" + std::to_string(i) + "]" + quoted(m.name);
+    const Place at(where, "materials" + index_step(i) + quoted(m.name));
     raster::Material material;
     material.name = m.name.empty() ? "material_" + std::to_string(i) : m.name;
     const tinygltf::PbrMetallicRoughness& pbr = m.pbrMetallicRoughness;
     if (pbr.baseColorFactor.size() != 4)
-        throw Error(at + ": baseColorFactor needs 4 numbers, not " +
-                    std::to_string(pbr.baseColorFactor.size()));
+        throw Error(at, "baseColorFactor needs 4 numbers, not " +
+                            std::to_string(pbr.baseColorFactor.size()));
     glm::vec3 base;
-    for (int c = 0; c < 3; ++c)
-        base[c] = to_float(pbr.baseColorFactor[c], at + ": baseColorFactor");
+    for (int c = 0; c < 3; ++c) base[c] = to_float(pbr.baseColorFactor[c], at, "baseColorFactor");
     material.base_color = clamp_unit(base);
     // KHR_materials_unlit: base colour x vertex colour, no lighting, which is what unlit means.
     material.unlit = m.extensions.count("KHR_materials_unlit") != 0;
     const float roughness =
-        std::clamp(to_float(pbr.roughnessFactor, at + ": roughnessFactor"), 0.0f, 1.0f);
-    to_float(pbr.metallicFactor, at + ": metallicFactor");  // checked, not used
+        std::clamp(to_float(pbr.roughnessFactor, at, "roughnessFactor"), 0.0f, 1.0f);
+    to_float(pbr.metallicFactor, at, "metallicFactor");  // checked, not used
     // Blinn-Phong from roughness: a smooth surface gets a strong, tight highlight, a rough one
     // none. Strength 0.5 * (1 - roughness) (0.25, the default material's, at roughness 0.5); the
     // exponent from the usual mapping alpha = roughness^2, n = 2 / alpha^2 - 2 (30 at roughness
@@ -1047,86 +574,63 @@ raster::Material convert_material(const tinygltf::Material& m, std::size_t i,
     return material;
 }
 
-// Which optional camera numbers the file gave: tinygltf writes 0 for an absent zfar or
-// aspectRatio, which cannot be told from a 0 in the file.
-struct CameraFacts {
-    bool has_zfar = false;
-    bool has_aspect = false;
-};
-
-std::vector<CameraFacts> camera_facts(const json& doc) {
-    std::vector<CameraFacts> facts;
-    const auto cameras = doc.find("cameras");
-    if (cameras == doc.end()) return facts;
-    for (const json& camera : *cameras) {
-        CameraFacts f;
-        if (const auto p = camera.find("perspective"); p != camera.end()) {
-            f.has_zfar = p->contains("zfar");
-            f.has_aspect = p->contains("aspectRatio");
-        }
-        facts.push_back(f);
-    }
-    return facts;
-}
-
 CameraNode convert_camera(const tinygltf::Camera& c, std::size_t i, const CameraFacts& facts,
                           const std::string& where) {
-    const std::string at = where + ": cameras[" + std::to_string(i) + "]" + quoted(c.name);
+    const Place at(where, "cameras" + index_step(i) + quoted(c.name));
     CameraNode camera;
     camera.name = c.name;
     if (c.type == "perspective") {
         const tinygltf::PerspectiveCamera& p = c.perspective;
         camera.projection = raster::Projection::perspective;
-        const float yfov = to_float(p.yfov, at + ": yfov");
+        const float yfov = to_float(p.yfov, at, "yfov");
         if (!(yfov > 0.0f && yfov < glm::pi<float>()))
-            throw Error(at + ": yfov " + std::to_string(p.yfov) +
-                        " is not between 0 and pi radians");
+            throw Error(at, "yfov " + std::to_string(p.yfov) + " is not between 0 and pi radians");
         camera.yfov_degrees = glm::degrees(yfov);
-        camera.znear = to_float(p.znear, at + ": znear");
+        camera.znear = to_float(p.znear, at, "znear");
         if (!(camera.znear > 0.0f))
-            throw Error(at + ": znear " + std::to_string(p.znear) + " must be greater than 0");
+            throw Error(at, "znear " + std::to_string(p.znear) + " must be greater than 0");
         if (facts.has_zfar) {
-            camera.zfar = to_float(p.zfar, at + ": zfar");
+            camera.zfar = to_float(p.zfar, at, "zfar");
             if (!(*camera.zfar > camera.znear))
-                throw Error(at + ": zfar " + std::to_string(p.zfar) +
-                            " must be greater than znear " + std::to_string(p.znear));
+                throw Error(at, "zfar " + std::to_string(p.zfar) + " must be greater than znear " +
+                                    std::to_string(p.znear));
         }
         if (facts.has_aspect) {
-            camera.aspect = to_float(p.aspectRatio, at + ": aspectRatio");
+            camera.aspect = to_float(p.aspectRatio, at, "aspectRatio");
             if (!(*camera.aspect > 0.0f))
-                throw Error(at + ": aspectRatio " + std::to_string(p.aspectRatio) +
-                            " must be greater than 0");
+                throw Error(
+                    at, "aspectRatio " + std::to_string(p.aspectRatio) + " must be greater than 0");
         }
     } else if (c.type == "orthographic") {
         const tinygltf::OrthographicCamera& o = c.orthographic;
         camera.projection = raster::Projection::orthographic;
-        camera.xmag = to_float(o.xmag, at + ": xmag");
-        camera.ymag = to_float(o.ymag, at + ": ymag");
+        camera.xmag = to_float(o.xmag, at, "xmag");
+        camera.ymag = to_float(o.ymag, at, "ymag");
         if (camera.xmag == 0.0f || camera.ymag == 0.0f)
-            throw Error(at + ": xmag and ymag must not be 0");
+            throw Error(at, "xmag and ymag must not be 0");
         // The specification allows an orthographic near plane at 0, and requires a far plane.
-        camera.znear = to_float(o.znear, at + ": znear");
+        camera.znear = to_float(o.znear, at, "znear");
         if (!(camera.znear >= 0.0f))
-            throw Error(at + ": znear " + std::to_string(o.znear) + " must not be negative");
-        camera.zfar = to_float(o.zfar, at + ": zfar");
+            throw Error(at, "znear " + std::to_string(o.znear) + " must not be negative");
+        camera.zfar = to_float(o.zfar, at, "zfar");
         if (!(*camera.zfar > camera.znear))
-            throw Error(at + ": zfar " + std::to_string(o.zfar) + " must be greater than znear " +
-                        std::to_string(o.znear));
+            throw Error(at, "zfar " + std::to_string(o.zfar) + " must be greater than znear " +
+                                std::to_string(o.znear));
     } else {
-        throw Error(at + ": type \"" + c.type + "\" is neither perspective nor orthographic");
+        throw Error(at, "type \"" + c.type + "\" is neither perspective nor orthographic");
     }
     return camera;
 }
 
-LocalTransform convert_transform(const tinygltf::Node& node, const std::string& at) {
+LocalTransform convert_transform(const tinygltf::Node& node, const Place& at) {
     const auto numbers = [&](const std::vector<double>& values, std::size_t expected,
                              const char* what) {
         if (values.size() != expected)
-            throw Error(at + ": " + what + " needs " + std::to_string(expected) + " numbers, not " +
-                        std::to_string(values.size()));
+            throw Error(at, std::string(what) + " needs " + std::to_string(expected) +
+                                " numbers, not " + std::to_string(values.size()));
         std::vector<float> out(expected);
         for (std::size_t k = 0; k < expected; ++k)
-            out[k] = to_float(values[k], at + ": " + what + "[" + std::to_string(k) + "]");
+            out[k] = to_float(values[k], at, what + index_step(k));
         return out;
     };
     if (!node.matrix.empty()) {
@@ -1145,8 +649,8 @@ LocalTransform convert_transform(const tinygltf::Node& node, const std::string& 
         const float length = glm::length(q);
         // Exporters write unit quaternions to a few digits; a rotation is what they mean.
         if (!(length > 0.0f) || !std::isfinite(length))
-            throw Error(at + ": rotation is not a unit quaternion (its length is " +
-                        std::to_string(length) + ")");
+            throw Error(at, "rotation is not a unit quaternion (its length is " +
+                                std::to_string(length) + ")");
         local.rotation = q / length;
     }
     if (!node.scale.empty()) {
@@ -1205,8 +709,8 @@ void check_acyclic(const Scene& scene, const std::string& where) {
                     if (inside) cycle.push_back(f.node);
                 }
                 cycle.push_back(child);
-                throw Error(where + ": node cycle: " + cycle_string(scene, cycle) +
-                            " (a node is its own ancestor)");
+                throw Error(Place(where), "node cycle: " + cycle_string(scene, cycle) +
+                                              " (a node is its own ancestor)");
             }
             if (state[child] == unseen) {
                 state[child] = on_path;
@@ -1216,62 +720,36 @@ void check_acyclic(const Scene& scene, const std::string& where) {
     }
 }
 
-}  // namespace
-
-Scene load_gltf(const std::filesystem::path& path, std::optional<int> scene_index,
-                std::vector<std::string>* warnings) {
-    const std::string where = path.string();
-    check_openable(path, where);
-    const std::vector<unsigned char> bytes = read_file(path, where);
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    // A binary file named .gltf is read as what it is; a .glb must be binary.
-    const bool binary = ext == ".glb" || has_glb_magic(bytes);
-    const std::string_view text =
-        binary ? glb_json(bytes, where)
-               : std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-
-    std::vector<std::string> found;  // warnings, without the file name yet
-    check_nesting(text, where);
-    std::vector<CameraFacts> facts;
-    {
-        const json doc = parse_json(text, where);
-        check_version(doc, where);
-        SchemaCheck(where).check(doc, kRoot);
-        check_required_extensions(doc, where, found);
-        check_external_buffers(doc, path.parent_path(), where);
-        check_buffer_views(doc, where);
-        facts = camera_facts(doc);
-    }
-    const tinygltf::Model model = run_tinygltf(path, binary, where, found);
-
-    Scene scene;
-
-    // Materials; the default one is added once, at the end, if some primitive has none.
+// Materials, in file order; the default one is added at the end, if some primitive has none.
+void convert_materials(const tinygltf::Model& model, const std::string& where, Scene& scene) {
     for (std::size_t i = 0; i < model.materials.size(); ++i)
         scene.add_material(convert_material(model.materials[i], i, where));
-    std::optional<std::uint32_t> default_material;
+}
 
-    // Meshes: one Mesh per triangle primitive, so a glTF mesh is a list of them.
+// Meshes: one Mesh per triangle primitive, so a glTF mesh is a list of them (indexed by glTF
+// mesh).
+std::vector<std::vector<MeshId>> convert_meshes(const tinygltf::Model& model,
+                                                const std::string& where, Scene& scene,
+                                                PrimitiveNotes& notes) {
     const Reader reader(model, where);
-    PrimitiveNotes notes;
+    std::optional<std::uint32_t> default_material;
     std::vector<std::vector<MeshId>> meshes_of(model.meshes.size());
     for (std::size_t m = 0; m < model.meshes.size(); ++m) {
         const tinygltf::Mesh& gm = model.meshes[m];
         const std::string base = gm.name.empty() ? "mesh_" + std::to_string(m) : gm.name;
         for (std::size_t k = 0; k < gm.primitives.size(); ++k) {
             const tinygltf::Primitive& primitive = gm.primitives[k];
-            const std::string place = "meshes[" + std::to_string(m) + "]" + quoted(gm.name) +
-                                      " primitives[" + std::to_string(k) + "]";
+            const std::string place =
+                "meshes" + index_step(m) + quoted(gm.name) + " primitives" + index_step(k);
             std::optional<Mesh> mesh =
                 convert_primitive(reader, primitive, base + "/" + std::to_string(k), place, notes);
             if (!mesh) continue;
             if (primitive.material >= 0) {
                 if (static_cast<std::size_t>(primitive.material) >= model.materials.size())
-                    throw Error(where + ": " + place + ": material " +
-                                std::to_string(primitive.material) + " does not exist (" +
-                                counted(model.materials.size(), "material", "materials") + ")");
+                    throw Error(Place(where, place),
+                                "material " + std::to_string(primitive.material) +
+                                    " does not exist (" +
+                                    counted(model.materials.size(), "material", "materials") + ")");
                 mesh->material = static_cast<std::uint32_t>(primitive.material);
             } else {
                 if (!default_material) default_material = scene.add_material({});
@@ -1280,73 +758,81 @@ Scene load_gltf(const std::filesystem::path& path, std::optional<int> scene_inde
             meshes_of[m].push_back(scene.add_mesh(std::move(*mesh)));
         }
     }
+    return meshes_of;
+}
 
-    std::vector<CameraNode> cameras;
-    for (std::size_t i = 0; i < model.cameras.size(); ++i)
-        cameras.push_back(convert_camera(model.cameras[i], i,
-                                         i < facts.size() ? facts[i] : CameraFacts{}, where));
-
-    // Nodes, with the glTF indices as ids.
+// Nodes, with the glTF indices as ids; the cameras they carry become the scene's cameras.
+void convert_nodes(const tinygltf::Model& model, const std::vector<std::vector<MeshId>>& meshes_of,
+                   const std::vector<CameraNode>& cameras, const std::string& where, Scene& scene) {
     const std::size_t node_count = model.nodes.size();
-    if (node_count > std::numeric_limits<NodeId>::max()) throw Error(where + ": too many nodes");
+    if (node_count > std::numeric_limits<NodeId>::max())
+        throw Error(Place(where), "too many nodes");
     scene.nodes.resize(node_count);
     for (std::size_t i = 0; i < node_count; ++i) {
         const tinygltf::Node& gn = model.nodes[i];
-        const std::string at = where + ": nodes[" + std::to_string(i) + "]" + quoted(gn.name);
+        const Place at(where, "nodes" + index_step(i) + quoted(gn.name));
         Node& node = scene.nodes[i];
         node.name = gn.name.empty() ? "node_" + std::to_string(i) : gn.name;
         node.local = convert_transform(gn, at);
         node.children.reserve(gn.children.size());
         for (const int child : gn.children) {
             if (child < 0 || static_cast<std::size_t>(child) >= node_count)
-                throw Error(at + ": child " + std::to_string(child) + " does not exist (" +
-                            counted(node_count, "node", "nodes") + ")");
+                throw Error(at, "child " + std::to_string(child) + " does not exist (" +
+                                    counted(node_count, "node", "nodes") + ")");
             node.children.push_back(static_cast<NodeId>(child));
         }
         if (gn.mesh >= 0) {
             if (static_cast<std::size_t>(gn.mesh) >= model.meshes.size())
-                throw Error(at + ": mesh " + std::to_string(gn.mesh) + " does not exist (" +
-                            counted(model.meshes.size(), "mesh", "meshes") + ")");
+                throw Error(at, "mesh " + std::to_string(gn.mesh) + " does not exist (" +
+                                    counted(model.meshes.size(), "mesh", "meshes") + ")");
             node.meshes = meshes_of[static_cast<std::size_t>(gn.mesh)];
         }
         if (gn.camera >= 0) {
             if (static_cast<std::size_t>(gn.camera) >= cameras.size())
-                throw Error(at + ": camera " + std::to_string(gn.camera) + " does not exist (" +
-                            counted(cameras.size(), "camera", "cameras") + ")");
+                throw Error(at, "camera " + std::to_string(gn.camera) + " does not exist (" +
+                                    counted(cameras.size(), "camera", "cameras") + ")");
             CameraNode camera = cameras[static_cast<std::size_t>(gn.camera)];
             if (camera.name.empty()) camera.name = node.name;
             camera.node = static_cast<NodeId>(i);
             scene.cameras.push_back(std::move(camera));
         }
     }
-    check_acyclic(scene, where);
+}
 
-    // The scene: the one asked for, else the file's own, else the first.
-    if (model.scenes.empty()) throw Error(where + ": the file has no scene (no 'scenes')");
+// The roots of the scene asked for, else of the file's own, else of the first.
+void choose_scene(const tinygltf::Model& model, std::optional<int> scene_index,
+                  const std::string& where, Scene& scene) {
+    if (model.scenes.empty()) throw Error(Place(where), "the file has no scene (no 'scenes')");
     const auto scene_count = static_cast<long long>(model.scenes.size());
+    const std::string scenes = counted(model.scenes.size(), "scene", "scenes");
     long long chosen = 0;
     if (scene_index) {
         chosen = *scene_index;
         if (chosen < 0 || chosen >= scene_count)
-            throw Error(where + ": scene " + std::to_string(chosen) + " does not exist (" +
-                        counted(model.scenes.size(), "scene", "scenes") + ")");
+            throw Error(Place(where),
+                        "scene " + std::to_string(chosen) + " does not exist (" + scenes + ")");
     } else if (model.defaultScene >= 0) {
         chosen = model.defaultScene;
         if (chosen >= scene_count)
-            throw Error(where + ": scene: the default scene " + std::to_string(chosen) +
-                        " does not exist (" + counted(model.scenes.size(), "scene", "scenes") +
-                        ")");
+            throw Error(Place(where, "scene"), "the default scene " + std::to_string(chosen) +
+                                                   " does not exist (" + scenes + ")");
     }
     const tinygltf::Scene& gs = model.scenes[static_cast<std::size_t>(chosen)];
+    const std::size_t node_count = model.nodes.size();
     for (std::size_t k = 0; k < gs.nodes.size(); ++k) {
         const int root = gs.nodes[k];
         if (root < 0 || static_cast<std::size_t>(root) >= node_count)
-            throw Error(where + ": scenes[" + std::to_string(chosen) + "].nodes[" +
-                        std::to_string(k) + "]: node " + std::to_string(root) +
-                        " does not exist (" + counted(node_count, "node", "nodes") + ")");
+            throw Error(Place(where, "scenes" + index_step(static_cast<std::size_t>(chosen)) +
+                                         ".nodes" + index_step(k)),
+                        "node " + std::to_string(root) + " does not exist (" +
+                            counted(node_count, "node", "nodes") + ")");
         scene.roots.push_back(static_cast<NodeId>(root));
     }
+}
 
+// What was skipped or approximated, once each.
+void note_ignored(const tinygltf::Model& model, PrimitiveNotes& notes,
+                  std::vector<std::string>& found) {
     if (notes.skipped > 0)
         found.push_back("skipped " + counted(notes.skipped, "primitive", "primitives") +
                         " drawn as points or lines: only triangles are drawn");
@@ -1362,6 +848,30 @@ Scene load_gltf(const std::filesystem::path& path, std::optional<int> scene_inde
                         " (meshes are drawn in their bind pose)");
     if (!model.animations.empty())
         found.push_back("animation(s) ignored: " + std::to_string(model.animations.size()));
+}
+
+}  // namespace
+
+Scene load_gltf(const std::filesystem::path& path, std::optional<int> scene_index,
+                std::vector<std::string>* warnings) {
+    const std::string where = path.string();
+    CheckedGltf file = read_checked_gltf(path, where);
+    std::vector<std::string> found = std::move(file.warnings);  // without the file name yet
+    const tinygltf::Model model = run_tinygltf(file, path.parent_path(), where, found);
+    file.bytes = {};  // tinygltf has copied what it keeps
+
+    Scene scene;
+    convert_materials(model, where, scene);
+    PrimitiveNotes notes;
+    const std::vector<std::vector<MeshId>> meshes_of = convert_meshes(model, where, scene, notes);
+    std::vector<CameraNode> cameras;
+    for (std::size_t i = 0; i < model.cameras.size(); ++i)
+        cameras.push_back(convert_camera(
+            model.cameras[i], i, i < file.cameras.size() ? file.cameras[i] : CameraFacts{}, where));
+    convert_nodes(model, meshes_of, cameras, where, scene);
+    check_acyclic(scene, where);
+    choose_scene(model, scene_index, where, scene);
+    note_ignored(model, notes, found);
 
     // A safety net: the checks above should leave nothing for check_mesh to find.
     for (const Mesh& mesh : scene.meshes) check_mesh(mesh, where);

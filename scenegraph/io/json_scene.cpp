@@ -4,21 +4,19 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <functional>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/trigonometric.hpp>
 #include <initializer_list>
-#include <iterator>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "core/error.h"
+#include "scenegraph/io/checked_json.h"
 #include "scenegraph/io/input_file.h"
 #include "scenegraph/io/load.h"
 #include "scenegraph/primitives.h"
@@ -28,7 +26,6 @@ namespace baryon::scene {
 namespace {
 
 namespace fs = std::filesystem;
-using Json = nlohmann::json;
 
 constexpr std::uint64_t kFormatVersion = 1;
 // How many JSON scene files may include one another ("file" meshes), outermost included.
@@ -54,26 +51,6 @@ struct Includes {
 };
 
 // ---- JSON paths --------------------------------------------------------------------------
-
-bool is_plain_key(const std::string& key) {
-    if (key.empty() || std::isdigit(static_cast<unsigned char>(key[0]))) return false;
-    return std::all_of(key.begin(), key.end(),
-                       [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
-}
-
-std::string quote(const std::string& text) {
-    return Json(text).dump(-1, ' ', false, Json::error_handler_t::replace);
-}
-
-// `.key`, or `["odd key"]` for keys that would not read back unambiguously.
-std::string key_step(const std::string& key) {
-    if (is_plain_key(key)) return "." + key;
-    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) about "[" + quote(key).
-    std::string step = "[";
-    step += quote(key);
-    step += ']';
-    return step;
-}
 
 // Keys that carry notes for people: skipped everywhere, never an error.
 bool is_note(const std::string& key) {
@@ -142,15 +119,12 @@ class Where {
     Where key(const std::string& k) const {
         Where w = *this;
         const bool first = tail_.empty() && !records_;
-        w.tail_ += first && is_plain_key(k) ? k : key_step(k);
+        w.tail_ += key_step(k, first);
         return w;
     }
     Where at(std::size_t i) const {
-        // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) about "[" + to_string(i).
         Where w = *this;
-        w.tail_ += '[';
-        w.tail_ += std::to_string(i);
-        w.tail_ += ']';
+        w.tail_ += index_step(i);
         return w;
     }
     std::string str() const { return records_ ? node_path(*records_, record_) + tail_ : tail_; }
@@ -167,38 +141,6 @@ class Where {
 };
 
 // ---- values ------------------------------------------------------------------------------
-
-std::string shorten(std::string text, std::size_t limit = 40) {
-    if (text.size() > limit) text = text.substr(0, limit) + "...";
-    return text;
-}
-
-// "a string (\"abc\")", "an object", ...: what was found where something else belonged.
-std::string describe(const Json& j) {
-    const auto dumped = [&] {
-        return shorten(j.dump(-1, ' ', false, Json::error_handler_t::replace));
-    };
-    switch (j.type()) {
-        case Json::value_t::object:
-            return "an object";
-        case Json::value_t::array:
-            return "an array";
-        case Json::value_t::string:
-            return "a string (" + dumped() + ")";
-        case Json::value_t::boolean:
-            return "a boolean (" + dumped() + ")";
-        case Json::value_t::null:
-            return "null";
-        default:
-            return "a number (" + dumped() + ")";
-    }
-}
-
-std::string number_text(double v) {
-    std::ostringstream out;
-    out << v;
-    return out.str();
-}
 
 std::string lower(std::string text) {
     std::transform(text.begin(), text.end(), text.begin(),
@@ -226,15 +168,14 @@ class Loader {
 
   private:
     [[noreturn]] void fail(const Where& where, const std::string& what) const {
-        const std::string place = where.str();
-        throw Error(file_ + ": " + (place.empty() ? "" : place + ": ") + what);
+        throw Error(Place(file_, where.str()), what);
     }
-    [[noreturn]] void fail_file(const std::string& what) const { throw Error(file_ + ": " + what); }
+    [[noreturn]] void fail_file(const std::string& what) const { throw Error(Place(file_), what); }
 
     Json parse(const std::string& text) const;
 
     void expect_object(const Json& j, const Where& w, const char* what = "an object") const {
-        if (!j.is_object()) fail(w, std::string("expected ") + what + ", got " + describe(j));
+        if (!j.is_object()) fail(w, expected(what, j));
     }
     void check_keys(const Json& j, const Where& w, std::initializer_list<const char*> keys) const;
     // expect_object, then check_keys.
@@ -244,15 +185,15 @@ class Loader {
         check_keys(j, w, keys);
     }
     const Json& array(const Json& j, const Where& w, const char* what = "an array") const {
-        if (!j.is_array()) fail(w, std::string("expected ") + what + ", got " + describe(j));
+        if (!j.is_array()) fail(w, expected(what, j));
         return j;
     }
     const std::string& string(const Json& j, const Where& w) const {
-        if (!j.is_string()) fail(w, "expected a string, got " + describe(j));
+        if (!j.is_string()) fail(w, expected("a string", j));
         return j.get_ref<const std::string&>();
     }
     bool boolean(const Json& j, const Where& w) const {
-        if (!j.is_boolean()) fail(w, "expected true or false, got " + describe(j));
+        if (!j.is_boolean()) fail(w, expected("true or false", j));
         return j.get<bool>();
     }
     float number(const Json& j, const Where& w) const;
@@ -315,13 +256,7 @@ void Loader::check_keys(const Json& j, const Where& w,
 }
 
 float Loader::number(const Json& j, const Where& w) const {
-    if (!j.is_number()) fail(w, "expected a number, got " + describe(j));
-    const double v = j.get<double>();
-    // The JSON parser already refuses NaN and infinities, but a finite double may still be
-    // beyond what a float holds (1e39).
-    if (!std::isfinite(v) || std::abs(v) > double(std::numeric_limits<float>::max()))
-        fail(w, number_text(v) + " is out of range (not finite as a 32-bit float)");
-    return static_cast<float>(v);
+    return read_float(j, [&](const std::string& problem) { fail(w, problem); });
 }
 
 float Loader::positive(const Json& j, const Where& w) const {
@@ -339,30 +274,7 @@ float Loader::non_negative(const Json& j, const Where& w) const {
 int Loader::integer(const Json& j, const Where& w, std::int64_t lo, std::int64_t hi) const {
     // Counts take any int and leave their minimum to the primitives: only the upper bound of
     // such a range is worth a word.
-    const auto out_of_range = [&](const std::string& value) {
-        fail(w, (lo == std::numeric_limits<int>::min()
-                     ? "must be at most " + std::to_string(hi)
-                     : "must be between " + std::to_string(lo) + " and " + std::to_string(hi)) +
-                    ", got " + value);
-    };
-    if (j.is_number_unsigned()) {
-        const auto v = j.get<std::uint64_t>();
-        if (v > static_cast<std::uint64_t>(hi)) out_of_range(std::to_string(v));
-        return static_cast<int>(v);
-    }
-    if (j.is_number_integer()) {
-        const auto v = j.get<std::int64_t>();
-        if (v < lo || v > hi) out_of_range(std::to_string(v));
-        return static_cast<int>(v);
-    }
-    if (j.is_number_float()) {
-        // 32.0 from a tool that writes every number as a double is still 32.
-        const double v = j.get<double>();
-        if (v != std::floor(v)) fail(w, "expected an integer, got " + number_text(v));
-        if (!(v >= double(lo) && v <= double(hi))) out_of_range(number_text(v));
-        return static_cast<int>(v);
-    }
-    fail(w, "expected an integer, got " + describe(j));
+    return read_int(j, lo, hi, [&](const std::string& problem) { fail(w, problem); });
 }
 
 glm::vec3 Loader::vec3(const Json& j, const Where& w) const {
@@ -498,13 +410,8 @@ class KeyChecker {
         const auto step = [&](std::size_t i) {
             const bool last = i + 1 == steps;
             const std::string& k = last ? key : open_[i].key;
-            if (!last && open_[i].is_array) {
-                std::string index = "[";  // not "[" + ...: GCC 12 warns falsely (-Wrestrict)
-                index += std::to_string(open_[i].next_index - 1);
-                index += ']';
-                return index;
-            }
-            return i == 0 && is_plain_key(k) ? k : key_step(k);
+            if (!last && open_[i].is_array) return index_step(open_[i].next_index - 1);
+            return key_step(k, i == 0);
         };
         std::string path;
         for (std::size_t i = 0; i < steps; ++i) {
@@ -548,23 +455,18 @@ Json Loader::parse(const std::string& text) const {
 }
 
 Scene Loader::load() {
-    check_openable(path_, file_);
-    std::ifstream in(path_, std::ios::binary);
-    if (!in) fail_file("cannot open");
-    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    if (in.bad()) fail_file("cannot read");
+    const std::string text = InputFile(path_, file_).read("cannot read");
     if (text.find_first_not_of(" \t\r\n") == std::string::npos)
         fail_file("the file is empty (a Baryon scene is a JSON object with \"baryon\": 1)");
 
     const Json root = parse(text);
     const Where top;
-    if (!root.is_object())
-        fail_file("expected a JSON object at the top level, got " + describe(root));
+    if (!root.is_object()) fail_file(expected("a JSON object at the top level", root));
     const Json* version = member(root, "baryon");
     if (!version)
         fail_file("not a Baryon scene: the key \"baryon\" (the format version, 1) is missing");
     if (!version->is_number_integer())
-        fail(top.key("baryon"), "expected the format version 1, got " + describe(*version));
+        fail(top.key("baryon"), expected("the format version 1", *version));
     if (!version->is_number_unsigned() || version->get<std::uint64_t>() != kFormatVersion)
         fail(top.key("baryon"), "unsupported format version " + version->dump() +
                                     " (this Baryon reads version " +
@@ -639,8 +541,7 @@ void Loader::read_lights(const Json& j, const Where& w) {
     raster::Lighting lighting;
     if (const Json* v = member(j, "ambient")) {
         if (!v->is_number() && !v->is_array())
-            fail(w.key("ambient"),
-                 "expected a number or an array of 3 numbers, got " + describe(*v));
+            fail(w.key("ambient"), expected("a number or an array of 3 numbers", *v));
         lighting.ambient = v->is_number() ? glm::vec3(non_negative(*v, w.key("ambient")))
                                           : color(*v, w.key("ambient"));
     }
@@ -993,8 +894,7 @@ LocalTransform Loader::read_transform(const Json& j, const Where& w) const {
     }
     if (scale) {
         if (!scale->is_number() && !scale->is_array())
-            fail(w.key("scale"),
-                 "expected a number or an array of 3 numbers, got " + describe(*scale));
+            fail(w.key("scale"), expected("a number or an array of 3 numbers", *scale));
         local.scale = scale->is_number() ? glm::vec3(number(*scale, w.key("scale")))
                                          : vec3(*scale, w.key("scale"));
     }
@@ -1092,8 +992,7 @@ void Loader::read_node(std::uint32_t r, std::vector<std::uint32_t>& stack) {
                 records_.push_back(Record{&c, r, index, {}, {}, {}});
                 records_[r].children.push_back(Child{index, nullptr, id});
             } else {
-                fail(cw.at(i),
-                     "expected a node name (a string) or a node (an object), got " + describe(c));
+                fail(cw.at(i), expected("a node name (a string) or a node (an object)", c));
             }
         }
         for (std::size_t id = records_.size(); id-- > first_inline;)

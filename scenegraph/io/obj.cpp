@@ -13,12 +13,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <fstream>
 #include <glm/geometric.hpp>
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <string_view>
 #include <system_error>
 #include <unordered_map>
@@ -51,29 +49,26 @@ bool has_keyword(std::string_view line, std::string_view keyword) {
            is_blank(line[keyword.size()]);
 }
 
-// Calls `visit(line_number, line)` for each line until it returns false. Lines end at "\n",
-// "\r\n" or a lone "\r", and a line is cut at its first NUL because tinyobjloader reads each line
-// as a C string; so line numbers agree with tinyobjloader's own messages. Returns false when the
-// file cannot be opened.
+// Calls `visit(line_number, line)` for each line of `text` until it returns false. Lines end at
+// "\n", "\r\n" or a lone "\r", and a line is cut at its first NUL because tinyobjloader reads
+// each line as a C string; so line numbers agree with tinyobjloader's own messages.
 template <typename Visit>
-bool for_each_line(const fs::path& path, Visit&& visit) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return false;
-    std::string chunk;
+void for_each_line(std::string_view text, Visit&& visit) {
     std::size_t line_number = 0;
-    while (std::getline(in, chunk)) {
-        std::string_view rest(chunk);
+    while (!text.empty()) {
+        const std::size_t newline = text.find('\n');
+        std::string_view rest = text.substr(0, newline);
+        text.remove_prefix(newline == std::string_view::npos ? text.size() : newline + 1);
         for (;;) {
             const std::size_t cr = rest.find('\r');
             std::string_view line = rest.substr(0, cr);
             line = line.substr(0, line.find('\0'));
-            if (!visit(++line_number, line)) return true;
+            if (!visit(++line_number, line)) return;
             // A "\r" that is the last character of the chunk is the first half of "\r\n".
             if (cr == std::string_view::npos || cr + 1 == rest.size()) break;
             rest.remove_prefix(cr + 1);
         }
     }
-    return true;
 }
 
 // Calls `visit(word)` for each blank-separated word of `text` until it returns false.
@@ -140,8 +135,8 @@ void check_exponents(std::string_view line, std::size_t line_number, const std::
     for_each_word(line, [&](std::string_view word) {
         if (word.front() == '#') return false;  // a comment
         if (has_overflowing_exponent(word))
-            throw Error(where + ": line " + std::to_string(line_number) + ": '" +
-                        std::string(word) + "' has an exponent out of range");
+            throw Error(Place{where, {}, line_number},
+                        "'" + std::string(word) + "' has an exponent out of range");
         return true;
     });
 }
@@ -164,8 +159,8 @@ void check_skin_weights(std::string_view line, std::size_t line_number, const st
         while (digits.size() > 1 && digits.front() == '0') digits.remove_prefix(1);
         const std::size_t point = std::min(digits.find('.'), digits.size());
         if (word.find_first_of("eE") != std::string_view::npos || point > 9)
-            throw Error(where + ": line " + std::to_string(line_number) +
-                        ": vertex weight joint '" + std::string(word) + "' is out of range");
+            throw Error(Place{where, {}, line_number},
+                        "vertex weight joint '" + std::string(word) + "' is out of range");
         return true;
     });
 }
@@ -181,11 +176,11 @@ struct TextFacts {
 // spellings and whether vertices carry colours ("v" and "vn" lines), numbers whose exponent
 // would overflow its parser (every line), and skin-weight joints it could not convert ("vw"
 // lines). Throws on the first bad number.
-TextFacts scan_text(const fs::path& path, const std::string& where) {
+TextFacts scan_text(std::string_view text, const std::string& where) {
     TextFacts facts;
     std::size_t vertices = 0;
     std::size_t normals = 0;
-    const bool opened = for_each_line(path, [&](std::size_t line_number, std::string_view line) {
+    for_each_line(text, [&](std::size_t line_number, std::string_view line) {
         line = trim_leading_blanks(line);
         check_exponents(line, line_number, where);
         check_skin_weights(line, line_number, where);
@@ -196,25 +191,24 @@ TextFacts scan_text(const fs::path& path, const std::string& where) {
         for_each_word(line.substr(vertex ? 1 : 2), [&](std::string_view word) {
             if (word.front() == '#') return false;  // a trailing comment
             if (spells_non_finite(word))
-                throw Error(where + ": " + (vertex ? "vertex " : "normal ") +
-                            std::to_string(number) + " (line " + std::to_string(line_number) +
-                            "): '" + std::string(word) + "' is not a finite number");
+                throw Error(Place{where, (vertex ? "vertex " : "normal ") + std::to_string(number),
+                                  line_number},
+                            "'" + std::string(word) + "' is not a finite number");
             ++values;
             return true;
         });
         if (vertex && values >= 6) facts.has_vertex_colors = true;
         return true;
     });
-    if (!opened) throw Error(where + ": cannot open");
     return facts;
 }
 
 // The line of the `number`-th (1-based) line starting with `keyword`. Only for error messages.
-std::optional<std::size_t> line_of(const fs::path& path, std::string_view keyword,
+std::optional<std::size_t> line_of(std::string_view text, std::string_view keyword,
                                    std::size_t number) {
     std::optional<std::size_t> found;
     std::size_t seen = 0;
-    for_each_line(path, [&](std::size_t line_number, std::string_view line) {
+    for_each_line(text, [&](std::size_t line_number, std::string_view line) {
         if (has_keyword(trim_leading_blanks(line), keyword) && ++seen == number)
             found = line_number;
         return !found;
@@ -246,16 +240,23 @@ std::optional<std::string> index_problem(int index, std::size_t so_far, std::siz
     return problem + " (relative to the " + counted(so_far, what, many) + " above it)";
 }
 
-// Only on the error path: reads the file again to find the first face whose vertex or normal index
-// is out of range, and says where it is ("face 3 (line 12): vertex index 9 out of range ..."). The
-// triangles tinyobjloader returns cannot be traced back to lines, and it drops some bad faces.
-std::optional<std::string> locate_bad_face(const fs::path& path, std::size_t num_positions,
-                                           std::size_t num_normals) {
-    std::optional<std::string> found;
+// A face whose vertex or normal index is out of range, and where it is.
+struct BadFace {
+    std::size_t face;  // 1-based
+    std::size_t line;
+    std::string problem;
+};
+
+// Only on the error path: reads the text again to find the first face whose vertex or normal
+// index is out of range ("face 3 (line 12): vertex index 9 out of range ..."). The triangles
+// tinyobjloader returns cannot be traced back to lines, and it drops some bad faces.
+std::optional<BadFace> locate_bad_face(std::string_view text, std::size_t num_positions,
+                                       std::size_t num_normals) {
+    std::optional<BadFace> found;
     std::size_t vertices = 0;
     std::size_t normals = 0;
     std::size_t faces = 0;
-    for_each_line(path, [&](std::size_t line_number, std::string_view line) {
+    for_each_line(text, [&](std::size_t line_number, std::string_view line) {
         line = trim_leading_blanks(line);
         if (has_keyword(line, "v")) ++vertices;
         if (has_keyword(line, "vn")) ++normals;
@@ -271,9 +272,7 @@ std::optional<std::string> locate_bad_face(const fs::path& path, std::size_t num
             if (!problem && slash2 != std::string_view::npos)
                 problem = index_problem(read_index(corner.substr(slash2 + 1)), normals, num_normals,
                                         "normal", "normals");
-            if (problem)
-                found = "face " + std::to_string(faces) + " (line " + std::to_string(line_number) +
-                        "): " + *problem;
+            if (problem) found = BadFace{faces, line_number, std::move(*problem)};
             return !found;
         });
         return !found;
@@ -353,16 +352,20 @@ glm::vec3 vec3_at(const std::vector<tinyobj::real_t>& values, std::size_t i) {
                      static_cast<float>(values[3 * i + 2]));
 }
 
-std::string at_line(const fs::path& path, std::string_view keyword, std::size_t number) {
-    const std::optional<std::size_t> line = line_of(path, keyword, number);
-    return line ? " (line " + std::to_string(*line) + ")" : std::string();
+// The place of the `number`-th (1-based) "v" or "vn" line: "vertex 3 (line 9)".
+Place element_place(const std::string& where, std::string_view text, const char* what,
+                    std::string_view keyword, std::size_t number) {
+    return Place{where, what + std::string(" ") + std::to_string(number),
+                 line_of(text, keyword, number)};
 }
 
 // The three floats of a .mtl colour, checked.
 glm::vec3 mtl_color(const tinyobj::real_t (&c)[3], const std::string& where,
                     const std::string& material, const char* key) {
     const glm::vec3 v(static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]));
-    if (!finite(v)) throw Error(where + ": material '" + material + "': " + key + " is not finite");
+    if (!finite(v))
+        throw Error(Place{where, "material '" + material + "'"},
+                    key + std::string(" is not finite"));
     return v;
 }
 
@@ -375,7 +378,8 @@ raster::Material to_material(const tinyobj::material_t& m, const std::string& wh
     material.base_color = clamp_unit(mtl_color(m.diffuse, where, m.name, "Kd"));
     const glm::vec3 ks = mtl_color(m.specular, where, m.name, "Ks");
     const auto ns = static_cast<float>(m.shininess);
-    if (!std::isfinite(ns)) throw Error(where + ": material '" + m.name + "': Ns is not finite");
+    if (!std::isfinite(ns))
+        throw Error(Place{where, "material '" + m.name + "'"}, "Ns is not finite");
     // tinyobjloader does not say which keys a material had; it starts every material at Ks 0 0 0
     // and Ns 1. So Ns != 1 means Ns was given, and Ks counts as given when it is non-zero or comes
     // with an Ns (exporters write the two together, and "Ks 0 0 0" there means no highlight). A
@@ -398,19 +402,20 @@ class MaterialFiles : public tinyobj::MaterialReader {
                     std::map<std::string, int>* names, std::string* warn,
                     std::string* err) override {
         const fs::path file = folder_ / name;
-        std::error_code ec;
-        const fs::file_status status = fs::status(file, ec);
         const auto skip = [&](const char* why) {
             if (warn) *warn += "material library '" + name + "' " + why + "\n";
             return false;
         };
-        if (status.type() == fs::file_type::not_found) return skip("not found");
-        if (!fs::is_regular_file(status)) return skip("is not a regular file");
-        std::ifstream in(file, std::ios::binary);
-        if (!in) return skip("cannot be opened");
+        if (const std::optional<InputProblem> problem = input_problem(file))
+            return skip(problem->kind == InputProblem::Kind::missing ? "not found"
+                                                                     : "is not a regular file");
         // Read once: scanned here for what tinyobjloader does not tell, then parsed by it.
-        const std::string text{std::istreambuf_iterator<char>(in),
-                               std::istreambuf_iterator<char>()};
+        std::string text;
+        try {
+            text = read_input_file(file, file.string());
+        } catch (const Error&) {
+            return skip("cannot be opened");
+        }
         std::size_t line_number = 0;
         for (std::string_view rest(text); !rest.empty();) {
             const std::size_t end = std::min(rest.find_first_of("\r\n"), rest.size());
@@ -420,7 +425,7 @@ class MaterialFiles : public tinyobj::MaterialReader {
             rest.remove_prefix(std::min(end + (crlf ? 2 : 1), rest.size()));
         }
         note_illumination(text);
-        std::istringstream mtl(text);
+        MemoryStream mtl(text);
         tinyobj::LoadMtl(names, materials, &mtl, warn, err);
         return true;
     }
@@ -433,7 +438,7 @@ class MaterialFiles : public tinyobj::MaterialReader {
     // illum line: the lines are read here as its parser reads them (trailing blanks and CR
     // trimmed, leading blanks skipped, the name the rest of the "newmtl" line).
     void note_illumination(const std::string& text) {
-        std::istringstream lines(text);
+        MemoryStream lines(text);
         std::string line, current;
         const auto blank = [](char c) { return c == ' ' || c == '\t'; };
         while (std::getline(lines, line)) {
@@ -474,215 +479,278 @@ struct Group {
     std::vector<std::array<Corner, 3>> triangles;
 };
 
-}  // namespace
-
-Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warnings) {
-    const std::string where = path.string();
-    check_openable(path, where);
-    const TextFacts facts = scan_text(path, where);
-
+// What tinyobjloader made of the text.
+struct ParsedObj {
     tinyobj::attrib_t attrib;
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
-    std::string tinyobj_warnings, tinyobj_errors;
     std::set<std::string> unlit_materials;
-    {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw Error(where + ": cannot open");
-        MaterialFiles material_files(path.parent_path());
-        const bool ok =
-            tinyobj::LoadObj(&attrib, &shapes, &materials, &tinyobj_warnings, &tinyobj_errors, &in,
-                             &material_files, /*triangulate=*/true, /*vertex colours=*/true);
-        if (!ok) {
-            const std::vector<std::string> errors = message_lines(tinyobj_errors);
-            throw Error(where + ": " + (errors.empty() ? "cannot read" : joined(errors, "; ")));
-        }
-        unlit_materials = material_files.unlit();
-    }
-    const TinyobjNotes notes = sort_notes(tinyobj_warnings + "\n" + tinyobj_errors);
+    TinyobjNotes notes;
+};
 
+ParsedObj parse_obj(std::string_view text, const fs::path& folder, const std::string& where) {
+    ParsedObj parsed;
+    std::string tinyobj_warnings, tinyobj_errors;
+    MemoryStream in(text);
+    MaterialFiles material_files(folder);
+    const bool ok = tinyobj::LoadObj(&parsed.attrib, &parsed.shapes, &parsed.materials,
+                                     &tinyobj_warnings, &tinyobj_errors, &in, &material_files,
+                                     /*triangulate=*/true, /*vertex colours=*/true);
+    if (!ok) {
+        const std::vector<std::string> errors = message_lines(tinyobj_errors);
+        throw Error(Place{where}, errors.empty() ? "cannot read" : joined(errors, "; "));
+    }
+    parsed.unlit_materials = material_files.unlit();
+    parsed.notes = sort_notes(tinyobj_warnings + "\n" + tinyobj_errors);
+    return parsed;
+}
+
+// The numbers of the file, checked in file order, and what they allow.
+struct CheckedNumbers {
+    bool keep_colors = false;
+    std::vector<glm::vec3> unit_normals;
+    std::vector<char> normal_usable;  // 0: zero length, so unusable
+};
+
+CheckedNumbers check_numbers(const tinyobj::attrib_t& attrib, bool text_has_colors,
+                             std::string_view text, const std::string& where) {
     const std::size_t num_positions = attrib.vertices.size() / 3;
     const std::size_t num_normals = attrib.normals.size() / 3;
-    // Ranges are compared as ints, the type of tinyobjloader's indices; a count beyond INT_MAX
-    // cannot be indexed anyway.
-    const auto int_positions = static_cast<long long>(num_positions);
-    const auto int_normals = static_cast<long long>(num_normals);
-
-    // Every number, in file order.
     for (std::size_t i = 0; i < num_positions; ++i)
         if (!finite(vec3_at(attrib.vertices, i)))
-            throw Error(where + ": vertex " + std::to_string(i + 1) + at_line(path, "v", i + 1) +
-                        ": position is not finite");
+            throw Error(element_place(where, text, "vertex", "v", i + 1), "position is not finite");
     const bool colors_usable = attrib.colors.size() == attrib.vertices.size();
     bool any_non_white = false;
     if (colors_usable) {
         for (std::size_t i = 0; i < num_positions; ++i) {
             const glm::vec3 c = vec3_at(attrib.colors, i);
             if (!finite(c))
-                throw Error(where + ": vertex " + std::to_string(i + 1) +
-                            at_line(path, "v", i + 1) + ": colour is not finite");
+                throw Error(element_place(where, text, "vertex", "v", i + 1),
+                            "colour is not finite");
             any_non_white = any_non_white || c != glm::vec3(1.0f);
         }
     }
+    CheckedNumbers checked;
     // Colours are kept when the text had them; a colour other than white also counts, in case the
     // scan and tinyobjloader ever disagree about what a colour is. (Absent colours are white, which
     // multiplies the base colour by 1, so a wrong "yes" costs memory, never a wrong picture.)
-    const bool keep_colors = colors_usable && (facts.has_vertex_colors || any_non_white);
-
-    std::vector<glm::vec3> unit_normals(num_normals);
-    std::vector<char> normal_usable(num_normals, 0);  // 0: zero length, so unusable
+    checked.keep_colors = colors_usable && (text_has_colors || any_non_white);
+    checked.unit_normals.resize(num_normals);
+    checked.normal_usable.assign(num_normals, 0);
     for (std::size_t i = 0; i < num_normals; ++i) {
         const glm::vec3 n = vec3_at(attrib.normals, i);
         if (!finite(n))
-            throw Error(where + ": normal " + std::to_string(i + 1) + at_line(path, "vn", i + 1) +
-                        ": not finite");
+            throw Error(element_place(where, text, "normal", "vn", i + 1), "not finite");
         if (const auto unit = unit_normal(n)) {
-            unit_normals[i] = *unit;
-            normal_usable[i] = 1;
+            checked.unit_normals[i] = *unit;
+            checked.normal_usable[i] = 1;
         }
     }
+    return checked;
+}
 
-    // Every index; and the triangles, grouped by material in order of first use.
-    const auto fail_index = [&](const std::string& fallback) {
-        if (const auto located = locate_bad_face(path, num_positions, num_normals))
-            throw Error(where + ": " + *located);
-        throw Error(where + ": " + fallback);
-    };
-    if (notes.dropped_bad_face)
-        fail_index("a face has a vertex index out of range (file has " +
-                   counted(num_positions, "vertex", "vertices") + ")");
+// The triangles of every shape, each index checked, grouped by material in order of first use;
+// and the points and lines, which are not drawn.
+struct Faces {
     std::vector<Group> groups;
-    std::map<int, std::size_t> group_of_material;
     std::size_t points = 0;
     std::size_t lines = 0;
-    for (const tinyobj::shape_t& shape : shapes) {
-        points += shape.points.indices.size();
-        lines += shape.lines.num_line_vertices.size();
+};
+
+class FaceGatherer {
+  public:
+    FaceGatherer(const ParsedObj& parsed, std::string_view text, const std::string& where)
+        : parsed_(parsed),
+          text_(text),
+          where_(where),
+          num_positions_(parsed.attrib.vertices.size() / 3),
+          num_normals_(parsed.attrib.normals.size() / 3) {}
+
+    Faces gather() {
+        if (parsed_.notes.dropped_bad_face)
+            fail_index({}, "a face has a vertex index out of range (file has " +
+                               counted(num_positions_, "vertex", "vertices") + ")");
+        for (const tinyobj::shape_t& shape : parsed_.shapes) {
+            faces_.points += shape.points.indices.size();
+            faces_.lines += shape.lines.num_line_vertices.size();
+            std::size_t offset = 0;
+            for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f)
+                offset = add_face(shape, f, offset);
+        }
+        return std::move(faces_);
+    }
+
+  private:
+    // Throws naming the first bad face in the text, else `path` and `problem`.
+    [[noreturn]] void fail_index(std::string path, const std::string& problem) const {
+        if (const auto bad = locate_bad_face(text_, num_positions_, num_normals_))
+            throw Error(Place{where_, "face " + std::to_string(bad->face), bad->line},
+                        bad->problem);
+        throw Error(Place{where_, std::move(path)}, problem);
+    }
+
+    // Face `f` of `shape`, whose corners start at `offset`; returns where the next face starts.
+    std::size_t add_face(const tinyobj::shape_t& shape, std::size_t f, std::size_t offset) {
         const tinyobj::mesh_t& mesh = shape.mesh;
-        std::size_t offset = 0;
-        for (std::size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
-            // Only built for a message: this loop runs once per triangle.
-            const auto place = [&] {
-                return "shape '" + shape.name + "', triangle " + std::to_string(f + 1) + ": ";
-            };
-            const std::size_t count = mesh.num_face_vertices[f];
-            if (offset + count > mesh.indices.size())
-                throw Error(where + ": " + place() + "more corners than tinyobjloader stored");
-            const int material_id = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
-            if (material_id < -1 || material_id >= static_cast<long long>(materials.size()))
-                throw Error(where + ": " + place() + "material " + std::to_string(material_id) +
-                            " out of range (" + std::to_string(materials.size()) + " materials)");
-            std::array<Corner, 3> corner{};
-            std::size_t corners = 0;
-            for (std::size_t k = 0; k < count; ++k) {
-                const tinyobj::index_t& index = mesh.indices[offset + k];
-                if (index.vertex_index < 0 || index.vertex_index >= int_positions)
-                    fail_index(place() +
-                               (index.vertex_index < 0
+        // Only built for a message: this runs once per triangle.
+        const auto place = [&] {
+            return "shape '" + shape.name + "', triangle " + std::to_string(f + 1);
+        };
+        const std::size_t count = mesh.num_face_vertices[f];
+        if (offset + count > mesh.indices.size())
+            throw Error(Place{where_, place()}, "more corners than tinyobjloader stored");
+        const int material_id = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
+        const std::size_t materials = parsed_.materials.size();
+        if (material_id < -1 || material_id >= static_cast<long long>(materials))
+            throw Error(Place{where_, place()}, "material " + std::to_string(material_id) +
+                                                    " out of range (" + std::to_string(materials) +
+                                                    " materials)");
+        std::array<Corner, 3> corner{};
+        std::size_t corners = 0;
+        for (std::size_t k = 0; k < count; ++k) {
+            const Corner c = checked_corner(mesh.indices[offset + k], place);
+            // tinyobjloader emits triangles only; a longer face would be fanned here.
+            if (corners < 3) {
+                corner[corners++] = c;
+            } else {
+                corner[1] = corner[2];
+                corner[2] = c;
+            }
+            if (corners == 3) {
+                auto [it, added] =
+                    group_of_material_.try_emplace(material_id, faces_.groups.size());
+                if (added) faces_.groups.push_back(Group{material_id, {}});
+                faces_.groups[it->second].triangles.push_back(corner);
+            }
+        }
+        return offset + count;
+    }
+
+    template <typename PlaceText>
+    Corner checked_corner(const tinyobj::index_t& index, const PlaceText& place) const {
+        // Ranges are compared as ints, the type of tinyobjloader's indices; a count beyond
+        // INT_MAX cannot be indexed anyway.
+        if (index.vertex_index < 0 || index.vertex_index >= static_cast<long long>(num_positions_))
+            fail_index(place(), index.vertex_index < 0
                                     ? std::string("a relative vertex index reaches before the "
                                                   "first vertex")
                                     : "vertex index " + std::to_string(index.vertex_index + 1) +
                                           " out of range (file has " +
-                                          counted(num_positions, "vertex", "vertices") + ")"));
-                // -1 is "no normal"; a relative index resolving to exactly -1 looks the same, and
-                // then this corner gets a computed normal.
-                if (index.normal_index < -1)
-                    fail_index(place() + "a relative normal index reaches before the first normal");
-                if (index.normal_index >= int_normals)
-                    fail_index(place() + "normal index " + std::to_string(index.normal_index + 1) +
-                               " out of range (file has " +
-                               counted(num_normals, "normal", "normals") + ")");
-                // tinyobjloader emits triangles only; a longer face would be fanned here.
-                const Corner c{index.vertex_index, index.normal_index};
-                if (corners < 3) {
-                    corner[corners++] = c;
-                } else {
-                    corner[1] = corner[2];
-                    corner[2] = c;
-                }
-                if (corners == 3) {
-                    auto [it, added] = group_of_material.try_emplace(material_id, groups.size());
-                    if (added) groups.push_back(Group{material_id, {}});
-                    groups[it->second].triangles.push_back(corner);
-                }
-            }
-            offset += count;
-        }
+                                          counted(num_positions_, "vertex", "vertices") + ")");
+        // -1 is "no normal"; a relative index resolving to exactly -1 looks the same, and then
+        // this corner gets a computed normal.
+        if (index.normal_index < -1)
+            fail_index(place(), "a relative normal index reaches before the first normal");
+        if (index.normal_index >= static_cast<long long>(num_normals_))
+            fail_index(place(), "normal index " + std::to_string(index.normal_index + 1) +
+                                    " out of range (file has " +
+                                    counted(num_normals_, "normal", "normals") + ")");
+        return Corner{index.vertex_index, index.normal_index};
     }
 
-    std::vector<std::string> found;  // warnings, without the file name yet
-    for (const auto& [message, times] : notes.warnings)
-        found.push_back(message + (times > 1 ? " (" + std::to_string(times) + " times)" : ""));
-    if (notes.degenerate_faces > 0 || points > 0 || lines > 0) {
-        std::vector<std::string> parts;
-        if (notes.degenerate_faces > 0)
-            parts.push_back(counted(notes.degenerate_faces, "face", "faces") +
-                            " with fewer than 3 vertices");
-        if (points > 0) parts.push_back(counted(points, "point", "points"));
-        if (lines > 0) parts.push_back(counted(lines, "line", "lines"));
-        std::string list = parts.back();
-        if (parts.size() > 1)
-            list = joined({parts.begin(), parts.end() - 1}, ", ") + " and " + list;
-        found.push_back("skipped " + list + ": only faces are drawn");
+    const ParsedObj& parsed_;
+    std::string_view text_;
+    const std::string& where_;
+    std::size_t num_positions_;
+    std::size_t num_normals_;
+    Faces faces_;
+    std::map<int, std::size_t> group_of_material_;
+};
+
+// "skipped 2 faces with fewer than 3 vertices, 1 point and 3 lines: only faces are drawn".
+std::optional<std::string> skipped_warning(std::size_t degenerate_faces, std::size_t points,
+                                           std::size_t lines) {
+    if (degenerate_faces == 0 && points == 0 && lines == 0) return std::nullopt;
+    std::vector<std::string> parts;
+    if (degenerate_faces > 0)
+        parts.push_back(counted(degenerate_faces, "face", "faces") + " with fewer than 3 vertices");
+    if (points > 0) parts.push_back(counted(points, "point", "points"));
+    if (lines > 0) parts.push_back(counted(lines, "line", "lines"));
+    std::string list = parts.back();
+    if (parts.size() > 1) list = joined({parts.begin(), parts.end() - 1}, ", ") + " and " + list;
+    return "skipped " + list + ": only faces are drawn";
+}
+
+// The mesh of one material group. A mesh uses the file's normals only when every corner has a
+// usable one; otherwise all of its normals are computed, so that a mesh is never half given,
+// half computed.
+Mesh build_mesh(const Group& group, const tinyobj::attrib_t& attrib, const CheckedNumbers& numbers,
+                std::string name, std::vector<std::string>& found) {
+    Mesh mesh;
+    mesh.name = std::move(name);
+    bool given_normals = true;
+    bool some_given = false;
+    for (const auto& triangle : group.triangles)
+        for (const Corner& c : triangle) {
+            const bool usable = c.normal >= 0 && numbers.normal_usable[c.normal];
+            given_normals = given_normals && usable;
+            some_given = some_given || c.normal >= 0;
+        }
+    if (!given_normals && some_given)
+        found.push_back("mesh '" + mesh.name +
+                        "': some corners lack a usable normal, so all its normals are computed");
+
+    // One vertex per distinct (position, normal) pair. With computed normals the normal index
+    // is left out of the key, so corners sharing a position share one smooth normal.
+    std::unordered_map<std::uint64_t, std::uint32_t> vertex_of;
+    vertex_of.reserve(group.triangles.size() * 2);
+    mesh.triangles.reserve(group.triangles.size());
+    for (const auto& triangle : group.triangles) {
+        glm::uvec3 t;
+        for (int k = 0; k < 3; ++k) {
+            const Corner& c = triangle[k];
+            const int normal = given_normals ? c.normal : -1;
+            const std::uint64_t key = (static_cast<std::uint64_t>(c.position) << 32) |
+                                      static_cast<std::uint32_t>(normal + 1);
+            const auto next = static_cast<std::uint32_t>(mesh.positions.size());
+            auto [it, added] = vertex_of.try_emplace(key, next);
+            if (added) {
+                const auto p = static_cast<std::size_t>(c.position);
+                mesh.positions.push_back(vec3_at(attrib.vertices, p));
+                if (given_normals) mesh.normals.push_back(numbers.unit_normals[c.normal]);
+                if (numbers.keep_colors)
+                    mesh.colors.push_back(clamp_unit(vec3_at(attrib.colors, p)));
+            }
+            t[k] = it->second;
+        }
+        mesh.triangles.push_back(t);
     }
+    if (!given_normals) mesh.normals = area_weighted_normals(mesh);
+    return mesh;
+}
+
+}  // namespace
+
+Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warnings) {
+    const std::string where = path.string();
+    // The one read of the file: the scans below and tinyobjloader all parse these bytes.
+    const std::string text = read_input_file(path, where);
+    const TextFacts facts = scan_text(text, where);
+    const ParsedObj parsed = parse_obj(text, path.parent_path(), where);
+    const CheckedNumbers numbers =
+        check_numbers(parsed.attrib, facts.has_vertex_colors, text, where);
+    const Faces faces = FaceGatherer(parsed, text, where).gather();
+
+    std::vector<std::string> found;  // warnings, without the file name yet
+    for (const auto& [message, times] : parsed.notes.warnings)
+        found.push_back(message + (times > 1 ? " (" + std::to_string(times) + " times)" : ""));
+    if (auto skipped = skipped_warning(parsed.notes.degenerate_faces, faces.points, faces.lines))
+        found.push_back(std::move(*skipped));
 
     Scene scene;
     const std::string stem = path.stem().string();
     const NodeId root = scene.add_node(stem);
-    for (const Group& group : groups) {
+    for (const Group& group : faces.groups) {
         raster::Material material =
             group.material_id < 0
                 ? raster::Material{}
-                : to_material(materials[group.material_id], where, unlit_materials);
-        Mesh mesh;
-        mesh.name = stem + "/" + material.name;
-
-        // A mesh uses the file's normals only when every corner has a usable one; otherwise all
-        // of its normals are computed, so that a mesh is never half given, half computed.
-        bool given_normals = true;
-        bool some_given = false;
-        for (const auto& triangle : group.triangles)
-            for (const Corner& c : triangle) {
-                const bool usable = c.normal >= 0 && normal_usable[c.normal];
-                given_normals = given_normals && usable;
-                some_given = some_given || c.normal >= 0;
-            }
-        if (!given_normals && some_given)
-            found.push_back("mesh '" + mesh.name +
-                            "': some corners lack a usable normal, so all its normals are "
-                            "computed");
-
-        // One vertex per distinct (position, normal) pair. With computed normals the normal index
-        // is left out of the key, so corners sharing a position share one smooth normal.
-        std::unordered_map<std::uint64_t, std::uint32_t> vertex_of;
-        vertex_of.reserve(group.triangles.size() * 2);
-        mesh.triangles.reserve(group.triangles.size());
-        for (const auto& triangle : group.triangles) {
-            glm::uvec3 t;
-            for (int k = 0; k < 3; ++k) {
-                const Corner& c = triangle[k];
-                const int normal = given_normals ? c.normal : -1;
-                const std::uint64_t key = (static_cast<std::uint64_t>(c.position) << 32) |
-                                          static_cast<std::uint32_t>(normal + 1);
-                const auto next = static_cast<std::uint32_t>(mesh.positions.size());
-                auto [it, added] = vertex_of.try_emplace(key, next);
-                if (added) {
-                    const auto p = static_cast<std::size_t>(c.position);
-                    mesh.positions.push_back(vec3_at(attrib.vertices, p));
-                    if (given_normals) mesh.normals.push_back(unit_normals[c.normal]);
-                    if (keep_colors) mesh.colors.push_back(clamp_unit(vec3_at(attrib.colors, p)));
-                }
-                t[k] = it->second;
-            }
-            mesh.triangles.push_back(t);
-        }
-        if (!given_normals) mesh.normals = area_weighted_normals(mesh);
-
+                : to_material(parsed.materials[group.material_id], where, parsed.unlit_materials);
+        Mesh mesh = build_mesh(group, parsed.attrib, numbers, stem + "/" + material.name, found);
         check_mesh(mesh, where);
         mesh.material = scene.add_material(std::move(material));
         scene.add_instance(root, scene.add_mesh(std::move(mesh)));
     }
-    if (groups.empty()) found.push_back("contains no faces");
+    if (faces.groups.empty()) found.push_back("contains no faces");
 
     if (warnings)
         for (const std::string& message : found) warnings->push_back(where + ": " + message);

@@ -1,0 +1,32 @@
+// What a glTF file must pass before tinygltf sees it, because tinygltf would crash on it, read
+// it wrongly or say only "Invalid glTF binary.": its size, the GLB header, the JSON's nesting
+// depth and syntax, the glTF version, the type of every core property (after the schema of the
+// specification), the required extensions, the buffer views and the external buffer files.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace baryon::scene {
+
+// Which optional camera numbers the file gave: tinygltf writes 0 for an absent zfar or
+// aspectRatio, which cannot be told from a 0 in the file.
+struct CameraFacts {
+    bool has_zfar = false;
+    bool has_aspect = false;
+};
+
+// A glTF file read once and checked. tinygltf is handed `bytes`, never the path.
+struct CheckedGltf {
+    std::string bytes;                  // the whole file
+    bool binary = false;                // a .glb (by name or by its magic number)
+    std::vector<CameraFacts> cameras;   // one per "cameras" entry
+    std::vector<std::string> warnings;  // without the file name
+};
+
+// Throws baryon::Error with `where` as the file and the JSON path of the problem.
+CheckedGltf read_checked_gltf(const std::filesystem::path& path, const std::string& where);
+
+}  // namespace baryon::scene
