@@ -23,6 +23,8 @@
 #include <glm/trigonometric.hpp>
 #include <initializer_list>
 #include <limits>
+#include <numeric>
+#include <span>
 #include <string_view>
 #include <utility>
 
@@ -30,6 +32,7 @@
 #include "scenegraph/io/checked_json.h"
 #include "scenegraph/io/gltf_check.h"
 #include "scenegraph/io/input_file.h"
+#include "scenegraph/walk.h"
 
 namespace baryon::scene {
 namespace {
@@ -677,47 +680,25 @@ std::string cycle_string(const Scene& scene, const std::vector<NodeId>& cycle) {
     return out;
 }
 
-// Iterative depth-first search over every node, so a chain of any depth is fine; a child that
-// is on the current path closes a cycle. A child reached a second time from another parent (a
-// shared subtree) is not a cycle.
+// Every node is walked (not only from the roots: nodes in a cycle may all be children), with
+// the one scene walk, so a chain of any depth is fine; a child that is on the current path closes
+// a cycle. A child reached a second time from another parent (a shared subtree) is not a cycle.
 void check_acyclic(const Scene& scene, const std::string& where) {
-    enum : std::uint8_t { unseen, on_path, finished };
-    std::vector<std::uint8_t> state(scene.nodes.size(), unseen);
-    struct Frame {
-        NodeId node;
-        std::size_t next_child;
-    };
-    std::vector<Frame> stack;
-    for (NodeId start = 0; start < scene.nodes.size(); ++start) {
-        if (state[start] != unseen) continue;
-        state[start] = on_path;
-        stack.push_back({start, 0});
-        while (!stack.empty()) {
-            Frame& top = stack.back();
-            const std::vector<NodeId>& children = scene.nodes[top.node].children;
-            if (top.next_child == children.size()) {
-                state[top.node] = finished;
-                stack.pop_back();
-                continue;
-            }
-            const NodeId child = children[top.next_child++];
-            if (state[child] == on_path) {
-                std::vector<NodeId> cycle;
-                bool inside = false;
-                for (const Frame& f : stack) {
-                    inside = inside || f.node == child;
-                    if (inside) cycle.push_back(f.node);
-                }
-                cycle.push_back(child);
-                throw Error(Place(where), "node cycle: " + cycle_string(scene, cycle) +
-                                              " (a node is its own ancestor)");
-            }
-            if (state[child] == unseen) {
-                state[child] = on_path;
-                stack.push_back({child, 0});
-            }
+    struct Visitor {
+        const Scene& scene;
+        const std::string& where;
+
+        const std::vector<NodeId>& children(NodeId id) const { return scene.nodes[id].children; }
+        void cycle(const WalkCycle<NodeId>& c) const {
+            const std::span<const NodeId> loop = c.loop();
+            throw Error(Place(where),
+                        "node cycle: " + cycle_string(scene, {loop.begin(), loop.end()}) +
+                            " (a node is its own ancestor)");
         }
-    }
+    };
+    std::vector<NodeId> every_node(scene.nodes.size());
+    std::iota(every_node.begin(), every_node.end(), NodeId{0});
+    walk(Shared::once, every_node, Visitor{scene, where});
 }
 
 // Materials, in file order; the default one is added at the end, if some primitive has none.

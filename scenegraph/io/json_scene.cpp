@@ -11,7 +11,9 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <optional>
+#include <span>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -20,6 +22,7 @@
 #include "scenegraph/io/input_file.h"
 #include "scenegraph/io/load.h"
 #include "scenegraph/primitives.h"
+#include "scenegraph/walk.h"
 
 namespace baryon::scene {
 
@@ -77,7 +80,8 @@ struct Record {
     std::uint32_t index;   // in "nodes", or in the parent's "children"
     std::vector<MeshEntry*> meshes;
     std::vector<Child> children;
-    std::optional<std::uint32_t> material;  // the node's "material": its subtree's override
+    std::vector<std::uint32_t> inline_children;  // the records of the inline ones, in order
+    std::optional<std::uint32_t> material;       // the node's "material": its subtree's override
 };
 
 // The JSON path of a node: built only when a message needs it, since an inline hierarchy may be
@@ -217,9 +221,10 @@ class Loader {
     std::uint32_t material_named(const Json& j, const Where& w) const;
     Scene read_file_mesh(const Json& j, const Where& w);
     void read_nodes(const Json& j, const Where& w);
-    void read_node(std::uint32_t r, std::vector<std::uint32_t>& stack);
+    void read_node(std::uint32_t r);
     LocalTransform read_transform(const Json& j, const Where& w) const;
     void reject_cycles() const;
+    [[noreturn]] void fail_cycle(const WalkCycle<std::uint32_t>& cycle) const;
     void attach_meshes();
 
     std::uint32_t default_material();
@@ -905,17 +910,24 @@ void Loader::read_nodes(const Json& j, const Where& w) {
     const Json& list = array(j, w, "an array of nodes");
     if (list.size() >= kTopLevel) fail(w, "too many nodes");
     for (std::size_t i = 0; i < list.size(); ++i)
-        records_.push_back(Record{&list[i], kTopLevel, static_cast<std::uint32_t>(i), {}, {}, {}});
+        records_.push_back(
+            Record{&list[i], kTopLevel, static_cast<std::uint32_t>(i), {}, {}, {}, {}});
 
-    // Every node, inline ones included, in document order, with an explicit stack: a file may
-    // nest inline children 100 000 levels deep.
-    std::vector<std::uint32_t> stack;
-    for (std::size_t i = list.size(); i-- > 0;) stack.push_back(static_cast<std::uint32_t>(i));
-    while (!stack.empty()) {
-        const std::uint32_t r = stack.back();
-        stack.pop_back();
-        read_node(r, stack);
-    }
+    // Every node, inline ones included, in document order, with the one scene walk: a file may
+    // nest inline children 100 000 levels deep. The inline children of a node are known once it
+    // is read, which is when the walk asks for them.
+    struct Reading {
+        Loader& loader;
+        const std::vector<std::uint32_t>& children(std::uint32_t r) const {
+            return loader.records_[r].inline_children;
+        }
+        void enter(std::span<const std::uint32_t> path) const { loader.read_node(path.back()); }
+        // Inline children form a tree, never a loop.
+        void cycle(const WalkCycle<std::uint32_t>&) const {}
+    };
+    std::vector<std::uint32_t> top_level(list.size());
+    std::iota(top_level.begin(), top_level.end(), std::uint32_t{0});
+    walk(Shared::once, top_level, Reading{*this});
 
     // Names resolve once every node is known: a reference may point forwards or into another
     // node's inline children.
@@ -948,7 +960,7 @@ void Loader::read_nodes(const Json& j, const Where& w) {
         if (!is_child[r]) scene_.roots.push_back(r);
 }
 
-void Loader::read_node(std::uint32_t r, std::vector<std::uint32_t>& stack) {
+void Loader::read_node(std::uint32_t r) {
     const Where w(&records_, r);
     const Json& j = *records_[r].json;
     check_object(j, w,
@@ -980,7 +992,6 @@ void Loader::read_node(std::uint32_t r, std::vector<std::uint32_t>& stack) {
     if (const Json* v = member(j, "children")) {
         const Where cw = w.key("children");
         const Json& children = array(*v, cw, "an array of node names and nodes");
-        const std::size_t first_inline = records_.size();
         for (std::size_t i = 0; i < children.size(); ++i) {
             const Json& c = children[i];
             const auto index = static_cast<std::uint32_t>(i);
@@ -989,74 +1000,54 @@ void Loader::read_node(std::uint32_t r, std::vector<std::uint32_t>& stack) {
             } else if (c.is_object()) {
                 if (records_.size() >= kTopLevel - 1) fail(cw.at(i), "too many nodes");
                 const auto id = static_cast<std::uint32_t>(records_.size());
-                records_.push_back(Record{&c, r, index, {}, {}, {}});
+                records_.push_back(Record{&c, r, index, {}, {}, {}, {}});
                 records_[r].children.push_back(Child{index, nullptr, id});
+                records_[r].inline_children.push_back(id);
             } else {
                 fail(cw.at(i), expected("a node name (a string) or a node (an object)", c));
             }
         }
-        for (std::size_t id = records_.size(); id-- > first_inline;)
-            stack.push_back(static_cast<std::uint32_t>(id));
     }
 }
 
 void Loader::reject_cycles() const {
-    // Depth-first over every node (not only from the roots: nodes in a cycle may all be
-    // children, leaving no root to start from), with an explicit stack.
-    enum : std::uint8_t { unseen, on_stack, done };
-    std::vector<std::uint8_t> state(records_.size(), unseen);
-    std::vector<std::uint32_t> position(records_.size(), 0);  // in `stack`, while on it
-    struct Frame {
-        std::uint32_t node;
-        std::size_t next_child;
+    // Every node is walked (not only from the roots: nodes in a cycle may all be children).
+    struct Checking {
+        const Loader& loader;
+        const std::vector<NodeId>& children(std::uint32_t r) const {
+            return loader.scene_.nodes[r].children;
+        }
+        void cycle(const WalkCycle<std::uint32_t>& c) const { loader.fail_cycle(c); }
     };
-    std::vector<Frame> stack;
+    std::vector<std::uint32_t> every_node(records_.size());
+    std::iota(every_node.begin(), every_node.end(), std::uint32_t{0});
+    walk(Shared::once, every_node, Checking{*this});
+}
+
+// A child that is its own ancestor: every node around the loop is named, and the place is the
+// child's entry in its parent's "children".
+void Loader::fail_cycle(const WalkCycle<std::uint32_t>& cycle) const {
     const auto label = [&](std::uint32_t r) {
         const std::string& name = scene_.nodes[r].name;
         if (!name.empty()) return quote(name);
         return node_path(records_, r);
     };
-    for (std::uint32_t start = 0; start < records_.size(); ++start) {
-        if (state[start] != unseen) continue;
-        state[start] = on_stack;
-        stack.push_back({start, 0});
-        while (!stack.empty()) {
-            Frame& top = stack.back();
-            const std::vector<NodeId>& children = scene_.nodes[top.node].children;
-            if (top.next_child == children.size()) {
-                state[top.node] = done;
-                stack.pop_back();
-                continue;
-            }
-            const std::size_t k = top.next_child++;
-            const NodeId child = children[k];
-            if (state[child] == done) continue;
-            if (state[child] == unseen) {
-                state[child] = on_stack;
-                position[child] = static_cast<std::uint32_t>(stack.size());
-                stack.push_back({child, 0});
-                continue;
-            }
-            // A child that is its own ancestor: name every node around the loop.
-            std::vector<std::uint32_t> loop;
-            for (std::size_t i = position[child]; i < stack.size(); ++i)
-                loop.push_back(stack[i].node);
-            loop.push_back(child);
-            std::string text;
-            constexpr std::size_t kShown = 6;
-            for (std::size_t i = 0; i < loop.size(); ++i) {
-                if (loop.size() > 3 * kShown && i == kShown) {
-                    text += " -> <" + std::to_string(loop.size() - 2 * kShown) + " more>";
-                    i = loop.size() - kShown - 1;
-                    continue;
-                }
-                text += (i == 0 ? "" : " -> ") + label(loop[i]);
-            }
-            const Record& rec = records_[top.node];
-            fail(Where(&records_, top.node).key("children").at(rec.children[k].json_index),
-                 "node cycle: " + text + " (a node cannot be its own ancestor)");
+    const std::span<const std::uint32_t> loop = cycle.loop();
+    std::string text;
+    constexpr std::size_t kShown = 6;
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+        if (loop.size() > 3 * kShown && i == kShown) {
+            text += " -> <" + std::to_string(loop.size() - 2 * kShown) + " more>";
+            i = loop.size() - kShown - 1;
+            continue;
         }
+        text += (i == 0 ? "" : " -> ") + label(loop[i]);
     }
+    const std::uint32_t parent = cycle.path[cycle.path.size() - 2];
+    fail(Where(&records_, parent)
+             .key("children")
+             .at(records_[parent].children[cycle.slot].json_index),
+         "node cycle: " + text + " (a node cannot be its own ancestor)");
 }
 
 void Loader::attach_meshes() {
