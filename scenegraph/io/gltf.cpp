@@ -81,8 +81,9 @@ std::string path_as_is(const std::string& path, void*) {
 bool read_checked(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                   void*) {
     try {
-        const std::string bytes = read_input_file(path, path);
-        out->assign(bytes.begin(), bytes.end());
+        InputFile file(path, path);
+        out->resize(static_cast<std::size_t>(file.size()));
+        file.read_into({reinterpret_cast<char*>(out->data()), out->size()});
         return true;
     } catch (const Error& e) {
         if (err) *err += e.problem();

@@ -45,10 +45,14 @@ InputFile::InputFile(const fs::path& path, std::string where) : where_(std::move
 
 std::string InputFile::read(const char* failure) {
     std::string bytes(static_cast<std::size_t>(size_), '\0');
-    in_.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (in_.gcount() != static_cast<std::streamsize>(bytes.size()))
-        throw Error(Place{where_}, failure);
+    read_into(bytes, failure);
     return bytes;
+}
+
+void InputFile::read_into(std::span<char> out, const char* failure) {
+    in_.read(out.data(), static_cast<std::streamsize>(out.size()));
+    if (in_.gcount() != static_cast<std::streamsize>(out.size()))
+        throw Error(Place(where_), failure);
 }
 
 std::string read_input_file(const fs::path& path, const std::string& where) {

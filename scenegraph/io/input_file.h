@@ -8,6 +8,7 @@
 #include <fstream>
 #include <istream>
 #include <optional>
+#include <span>
 #include <streambuf>
 #include <string>
 #include <string_view>
@@ -38,6 +39,8 @@ class InputFile {
     // The whole file. Throws baryon::Error {`where`, `failure`} when fewer than size() bytes
     // could be read.
     std::string read(const char* failure = "cannot read the whole file");
+    // The same into `out`, which holds size() bytes: for a caller that owns its buffer.
+    void read_into(std::span<char> out, const char* failure = "cannot read the whole file");
 
   private:
     std::string where_;
