@@ -214,6 +214,8 @@ struct PathWalker {
     bool follow(NodeId id) const { return wanted(id); }
     void enter(std::span<const NodeId> path) {
         const glm::mat4 local = scene.nodes[path.back()].local.parent_from_local();
+        // A root's world is I * local, not local itself: the product differs in the sign of
+        // a zero and where local is not finite, and flatten()'s bits must not change.
         const glm::mat4 world = worlds.empty() ? glm::mat4(1.0f) * local : worlds.back() * local;
         visit(path, world);
         worlds.push_back(world);

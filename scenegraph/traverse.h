@@ -1,7 +1,8 @@
-// The one walk over a scene graph that flatten() and the ray caster share: every mesh instance
+// The walk over a scene's paths that flatten() and the ray caster share: every mesh instance
 // reached along a path from a root, in depth-first order, with its world transform (the product
-// of the local transforms along the path). Nothing here recurses on the input's structure: a
-// chain a million nodes deep costs a million stack entries on the heap, not a million frames.
+// of the local transforms along the path). Built on walk() (scenegraph/walk.h), so nothing here
+// recurses on the input's structure: a chain a million nodes deep costs a million stack entries
+// on the heap, not a million frames.
 //
 // Before walking, the walk counts what it would produce (count_instances) and refuses a scene
 // whose instances would not fit in memory, so that a graph of shared subtrees that multiplies
