@@ -292,10 +292,10 @@ void Renderer::Impl::light_vertices(const ShadingInputs& in) {
     const TriangleSoup& soup = *in.soup;
     const std::size_t n = soup.positions.size();
     resize_for_writing(vertex_lit, n * 2);
-    const glm::vec3 orthographic_view = -in.forward;
     for_each_vertex_block(n, [&](std::size_t begin, std::size_t end) {
         std::size_t v = begin;
 #if BARYON_SIMD
+        const glm::vec3 orthographic_view = -in.forward;
         for (; v + kShadeRun <= end; v += kShadeRun) {
             const std::uint32_t* ids = &soup.vertex_materials[v];
             if (!std::all_of(ids + 1, ids + kShadeRun,
@@ -423,21 +423,24 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     // Neighbouring pixels mostly show the same triangle: what the shader reads of it is kept.
     std::uint32_t current = kNoTriangle;
     bool current_unlit = false;  // the current triangle's material is unlit (lit shaders only)
+    // Copied: pixel writes could alias `in` as far as the compiler knows, and the loop below
+    // then reloads a member each pixel where a local stays in a register.
+    const bool any_unlit = Shader::kLit && in.any_unlit;
     HomogeneousEdges edges{};
+    glm::vec3 gathered[3];  // corners lit per vertex, for the current triangle
     typename Shader::Triangle triangle{};
     typename UnlitShader::Triangle unlit_triangle{};
     const auto select = [&](std::uint32_t t) {
         if (t == current) return;
         current = t;
         const glm::uvec3 idx = soup.triangles[t];
-        if constexpr (Shader::kLit) current_unlit = in.is_unlit(t);
+        if (any_unlit) current_unlit = in.is_unlit(t);
         if (Shader::kBarycentric || wireframe || current_unlit)
             edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
         if (current_unlit) {
             unlit_triangle = UnlitShader::triangle(in, t, false, nullptr);
             return;
         }
-        glm::vec3 gathered[3];
         triangle =
             Shader::triangle(in, t, back_facing[t] != 0, lit_corners<Shader>(t, idx, gathered));
     };
@@ -467,7 +470,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                 continue;
             }
             select(t);
-            if (Shader::kLit && current_unlit) {
+            if (any_unlit && current_unlit) {
                 shade_pixel.template operator()<UnlitShader>(unlit_triangle, x, ndc_y, px);
                 ++x;
                 continue;

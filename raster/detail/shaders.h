@@ -135,12 +135,12 @@ struct GouraudShader {
     static constexpr bool kLit = true, kCorners = true, kBarycentric = true, kRuns = true;
     static constexpr bool kVertexLighting = true;
     struct Triangle {
-        glm::vec3 corner[3];
+        const glm::vec3* corner;  // the three lit corners, read where they were lit
     };
     static void light_corners(const ShadingInputs& in, std::uint32_t t, bool back_facing,
                               glm::vec3 corners[3]);
     static Triangle triangle(const ShadingInputs&, std::uint32_t, bool, const glm::vec3* corners) {
-        return {{corners[0], corners[1], corners[2]}};
+        return {corners};
     }
     template <class T>
     BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
