@@ -410,6 +410,9 @@ const glm::vec3* Renderer::Impl::lit_corners(std::uint32_t t, const glm::uvec3& 
     }
 }
 
+// The per-pixel lambda of shade_tile() is inlined into its loop like the code it replaced.
+#define BARYON_INLINE_LAMBDA __attribute__((always_inline))
+
 template <class Shader, bool wireframe>
 void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& options,
                                 const std::uint32_t* ids, std::size_t stride,
@@ -447,7 +450,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     // One pixel of the current triangle, shaded by S (Shader, or UnlitShader for an unlit
     // material's triangle in a lit mode).
     const auto shade_pixel = [&]<class S>(const typename S::Triangle& tri, int x, float ndc_y,
-                                          std::uint8_t* px) {
+                                          std::uint8_t* px) BARYON_INLINE_LAMBDA {
         const glm::vec3 q(column_ndc[std::size_t(x)], ndc_y, 1.0f);
         Vec3<float> b{};
         if constexpr (S::kBarycentric) b = from_glm<float>(perspective_barycentric(edges, q));
