@@ -431,8 +431,9 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     const bool any_unlit = Shader::kLit && in.any_unlit;
     HomogeneousEdges edges{};
     glm::vec3 gathered[3];  // corners lit per vertex, for the current triangle
-    typename Shader::Triangle triangle{};
-    typename UnlitShader::Triangle unlit_triangle{};
+    // Made once and gathered into in place: one slot per shader, no copy per triangle.
+    typename Shader::Triangle triangle(in);
+    typename UnlitShader::Triangle unlit_triangle(in);
     const auto select = [&](std::uint32_t t) {
         if (t == current) return;
         current = t;
@@ -441,11 +442,10 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
         if (Shader::kBarycentric || wireframe || current_unlit)
             edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
         if (current_unlit) {
-            unlit_triangle = UnlitShader::triangle(in, t, false, nullptr);
+            UnlitShader::gather(in, t, false, nullptr, unlit_triangle);
             return;
         }
-        triangle =
-            Shader::triangle(in, t, back_facing[t] != 0, lit_corners<Shader>(t, idx, gathered));
+        Shader::gather(in, t, back_facing[t] != 0, lit_corners<Shader>(t, idx, gathered), triangle);
     };
     // One pixel of the current triangle, shaded by S (Shader, or UnlitShader for an unlit
     // material's triangle in a lit mode).

@@ -197,8 +197,8 @@ TEST_CASE("eight pixels shaded together give the bytes of eight pixels shaded al
         for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
         const float ndc_y = u(rng);
         std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
-        GouraudShader::shade_run(in, GouraudShader::triangle(in, 0, false, corners), edges, ndc_x,
-                                 ndc_y, together);
+        GouraudShader::shade_run(in, triangle_of<GouraudShader>(in, 0, false, corners), edges,
+                                 ndc_x, ndc_y, together);
         for (int i = 0; i < kShadeRun; ++i) {
             const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
             write_color(alone + 3 * i, shade_point<GouraudShader>(in, 0, b, false, corners));
@@ -382,7 +382,7 @@ TEST_CASE("eight pixels shaded together in phong give the bytes of eight pixels 
                                 {u(rng), u(rng), u(rng), w(rng)}};
         const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
         const bool back_facing = round % 3 == 1;
-        const PhongShader::Triangle t = PhongShader::triangle(in, 0, back_facing, nullptr);
+        const PhongShader::Triangle t = triangle_of<PhongShader>(in, 0, back_facing, nullptr);
         float ndc_x[kShadeRun];
         const float start = u(rng), step = 0.02f * w(rng);
         for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
@@ -432,7 +432,7 @@ TEST_CASE("every shader's eight-wide shade gives the bytes of its one-pixel shad
                 const bool back_facing = round % 2 == 1;
                 glm::vec3 corners[3] = {{0.9f, 0.1f, 0.4f}, {0.2f, 0.8f, 0.3f}, {0.5f, 0.5f, 1.1f}};
                 if constexpr (Shader::kCorners) Shader::light_corners(in, 0, back_facing, corners);
-                const auto tri = Shader::triangle(in, 0, back_facing, corners);
+                const auto tri = triangle_of<Shader>(in, 0, back_facing, corners);
                 const glm::vec4 c[3] = {{u(rng), u(rng), u(rng), w(rng)},
                                         {u(rng), u(rng), u(rng), w(rng)},
                                         {u(rng), u(rng), u(rng), w(rng)}};

@@ -10,7 +10,9 @@
 //   kCorners      it lights the triangle's corners before shading (light_corners(), at setup)
 //   kBarycentric  shade() reads b (false: the colour is the triangle's alone)
 //   kRuns         the tile loop shades eight pixels of one triangle in a row with shade_run()
-//   Triangle      what it reads of one triangle: triangle(in, t, back_facing, corners)
+//   Triangle      what it reads of one triangle, made once per mesh as Triangle(in) (what every
+//                 triangle shares, such as whether there are normals) and then filled in place
+//                 by gather(in, t, back_facing, corners, tri) for each triangle it shades
 //   shade<T>()    the colour at b
 // Adding a mode: its value in ShadingMode (render_options.h, named in render_options.cpp), one
 // type here, and that type in Shaders below. With kRuns it also declares shade_run() and defines
@@ -37,17 +39,18 @@ namespace shader_parts {
 // The triangle's corners in world space, rendering normals and vertex colours, for the shaders
 // that interpolate them.
 struct Corners {
-    glm::vec3 position[3];
-    glm::vec3 normal[3];  // when has_normals
-    glm::vec3 color[3];   // when has_colors
+    glm::vec3 position[3]{};
+    glm::vec3 normal[3]{};  // when has_normals
+    glm::vec3 color[3]{};   // when has_colors
     bool has_normals = false, has_colors = false;
 
-    Corners() = default;
-    Corners(const ShadingInputs& in, std::uint32_t t) {
+    // The mesh's: set once, not per triangle.
+    explicit Corners(const ShadingInputs& in)
+        : has_normals(!in.soup->normals.empty()), has_colors(!in.soup->colors.empty()) {}
+    // Triangle t's corners, in place: the tile loop gathers one per triangle it meets.
+    void gather(const ShadingInputs& in, std::uint32_t t) {
         const TriangleSoup& soup = *in.soup;
         const glm::uvec3 idx = soup.triangles[t];
-        has_normals = !soup.normals.empty();
-        has_colors = !soup.colors.empty();
         for (int k = 0; k < 3; ++k) {
             position[k] = soup.positions[idx[k]];
             if (has_normals) normal[k] = soup.normals[idx[k]];
@@ -97,10 +100,13 @@ struct UnlitShader {
     static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
     struct Triangle {
         shader_parts::Corners corners;
-        glm::vec3 base_color;
+        glm::vec3 base_color{0.0f};
+        explicit Triangle(const ShadingInputs& in) : corners(in) {}
     };
-    static Triangle triangle(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*) {
-        return {shader_parts::Corners(in, t), in.material(t).base_color};
+    static void gather(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*,
+                       Triangle& tri) {
+        tri.corners.gather(in, t);
+        tri.base_color = in.material(t).base_color;
     }
     template <class T>
     BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
@@ -114,12 +120,14 @@ struct FlatShader {
     static constexpr ShadingMode kMode = ShadingMode::flat;
     static constexpr bool kLit = true, kCorners = true, kBarycentric = false, kRuns = false;
     struct Triangle {
-        glm::vec3 color;
+        glm::vec3 color{0.0f};
+        explicit Triangle(const ShadingInputs&) {}
     };
     static void light_corners(const ShadingInputs& in, std::uint32_t t, bool back_facing,
                               glm::vec3 corners[3]);
-    static Triangle triangle(const ShadingInputs&, std::uint32_t, bool, const glm::vec3* corners) {
-        return {corners[0]};
+    static void gather(const ShadingInputs&, std::uint32_t, bool, const glm::vec3* corners,
+                       Triangle& tri) {
+        tri.color = corners[0];
     }
     template <class T>
     BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri, const Vec3<T>&) {
@@ -135,12 +143,14 @@ struct GouraudShader {
     static constexpr bool kLit = true, kCorners = true, kBarycentric = true, kRuns = true;
     static constexpr bool kVertexLighting = true;
     struct Triangle {
-        const glm::vec3* corner;  // the three lit corners, read where they were lit
+        const glm::vec3* corner = nullptr;  // the three lit corners, read where they were lit
+        explicit Triangle(const ShadingInputs&) {}
     };
     static void light_corners(const ShadingInputs& in, std::uint32_t t, bool back_facing,
                               glm::vec3 corners[3]);
-    static Triangle triangle(const ShadingInputs&, std::uint32_t, bool, const glm::vec3* corners) {
-        return {corners};
+    static void gather(const ShadingInputs&, std::uint32_t, bool, const glm::vec3* corners,
+                       Triangle& tri) {
+        tri.corner = corners;
     }
     template <class T>
     BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
@@ -161,12 +171,15 @@ struct PhongShader {
     static constexpr bool kLit = true, kCorners = false, kBarycentric = true, kRuns = true;
     struct Triangle {
         shader_parts::Corners corners;
-        const Material* material;
-        bool back_facing;
+        const Material* material = nullptr;
+        bool back_facing = false;
+        explicit Triangle(const ShadingInputs& in) : corners(in) {}
     };
-    static Triangle triangle(const ShadingInputs& in, std::uint32_t t, bool back_facing,
-                             const glm::vec3*) {
-        return {shader_parts::Corners(in, t), &in.material(t), back_facing};
+    static void gather(const ShadingInputs& in, std::uint32_t t, bool back_facing, const glm::vec3*,
+                       Triangle& tri) {
+        tri.corners.gather(in, t);
+        tri.material = &in.material(t);
+        tri.back_facing = back_facing;
     }
     template <class T>
     BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Triangle& tri,
@@ -191,10 +204,10 @@ struct PhongShader {
 struct BarycentricShader {
     static constexpr ShadingMode kMode = ShadingMode::barycentric;
     static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
-    struct Triangle {};
-    static Triangle triangle(const ShadingInputs&, std::uint32_t, bool, const glm::vec3*) {
-        return {};
-    }
+    struct Triangle {
+        explicit Triangle(const ShadingInputs&) {}
+    };
+    static void gather(const ShadingInputs&, std::uint32_t, bool, const glm::vec3*, Triangle&) {}
     template <class T>
     BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle&, const Vec3<T>& b) {
         return b;
@@ -206,8 +219,9 @@ struct NormalShader {
     static constexpr ShadingMode kMode = ShadingMode::normal;
     static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
     using Triangle = shader_parts::Corners;
-    static Triangle triangle(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*) {
-        return shader_parts::Corners(in, t);
+    static void gather(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*,
+                       Triangle& tri) {
+        tri.gather(in, t);
     }
     template <class T>
     BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
@@ -222,11 +236,13 @@ struct DepthShader {
     static constexpr ShadingMode kMode = ShadingMode::depth;
     static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
     struct Triangle {
-        glm::vec3 position[3];
+        glm::vec3 position[3]{};
+        explicit Triangle(const ShadingInputs&) {}
     };
-    static Triangle triangle(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*) {
+    static void gather(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*,
+                       Triangle& tri) {
         const glm::uvec3 idx = in.soup->triangles[t];
-        return {{in.soup->positions[idx.x], in.soup->positions[idx.y], in.soup->positions[idx.z]}};
+        for (int k = 0; k < 3; ++k) tri.position[k] = in.soup->positions[idx[k]];
     }
     template <class T>
     BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Triangle& tri,
@@ -278,13 +294,23 @@ inline void dispatch(ShadingMode mode, F&& f) {
     (std::make_index_sequence<std::tuple_size_v<Shaders>>{});
 }
 
-// The colour that Shader gives triangle t at barycentric coordinates b, seen from behind when
-// back_facing; `corners` is what light_corners() gave, for the shaders with kCorners. For
+// What Shader reads of triangle t, seen from behind when back_facing; `corners` is what
+// light_corners() gave, for the shaders with kCorners. For callers that meet a triangle once
+// (the ray caster, tests); the tile loop gathers into one Triangle in place instead.
+template <class Shader>
+inline typename Shader::Triangle triangle_of(const ShadingInputs& in, std::uint32_t t,
+                                             bool back_facing, const glm::vec3* corners) {
+    typename Shader::Triangle tri(in);
+    Shader::gather(in, t, back_facing, corners, tri);
+    return tri;
+}
+
+// The colour that Shader gives triangle t at barycentric coordinates b (see triangle_of()). For
 // callers that shade one point of a triangle at a time (the ray caster).
 template <class Shader>
 inline glm::vec3 shade_point(const ShadingInputs& in, std::uint32_t t, const glm::vec3& b,
                              bool back_facing, const glm::vec3* corners) {
-    const typename Shader::Triangle tri = Shader::triangle(in, t, back_facing, corners);
+    const typename Shader::Triangle tri = triangle_of<Shader>(in, t, back_facing, corners);
     return to_glm(Shader::template shade<float>(in, tri, from_glm<float>(b)));
 }
 
