@@ -70,9 +70,11 @@ inline bool snap_vertex(const glm::vec3& screen, std::int32_t& x, std::int32_t& 
 
 // The accept/reject decision for three snapped corners: false when the triangle has no area,
 // covers no pixel centre of the width x height viewport's bounding box, or is back-facing and
-// `cull_backfaces` is set. Otherwise fills `out` (all but `source`).
-inline bool accept_snapped(const std::int32_t x[3], const std::int32_t y[3], const float z[3],
-                           int width, int height, bool cull_backfaces, SnappedTriangle& out) {
+// `cull_backfaces` is set. Otherwise fills `out` (all but `source`). Always inlined: the setup
+// loop is compiled once per shader, and with that many callers it was left a call per triangle.
+[[gnu::always_inline]] inline bool accept_snapped(const std::int32_t x[3], const std::int32_t y[3],
+                                                  const float z[3], int width, int height,
+                                                  bool cull_backfaces, SnappedTriangle& out) {
     // Twice the signed area; with y down, a triangle that is counter-clockwise in OpenGL's
     // y-up window (front-facing) comes out negative here.
     const std::int64_t signed_area2 =
