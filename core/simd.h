@@ -8,10 +8,11 @@
 #define BARYON_SIMD 1
 #endif
 
-// target_clones needs GCC or clang on x86-64 with ifunc support (glibc); elsewhere a vector path
-// is compiled once, for the target's baseline.
-#if BARYON_SIMD && defined(__x86_64__) && defined(__GLIBC__) && \
-    (defined(__GNUC__) || defined(__clang__))
+// target_clones needs GCC on x86-64 with ifunc support (glibc); elsewhere a vector path is
+// compiled once, for the target's baseline. Not clang: clang 14 leaves out the clones of a member
+// function that its own translation unit does not call (an undefined reference at link time).
+#if BARYON_SIMD && defined(__x86_64__) && defined(__GLIBC__) && defined(__GNUC__) && \
+    !defined(__clang__)
 #define BARYON_TARGET_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define BARYON_TARGET_CLONES
