@@ -65,6 +65,7 @@ add_library(baryon_raster STATIC
   raster/camera.cpp
   raster/caption.cpp
   raster/detail/clip.cpp
+  raster/color_space.cpp
   raster/compare.cpp
   raster/crosscheck.cpp
   raster/image.cpp
@@ -73,6 +74,7 @@ add_library(baryon_raster STATIC
   raster/panels.cpp
   raster/rasterizer.cpp
   raster/render_options.cpp
+  raster/samples.cpp
   raster/detail/setup.cpp
   raster/detail/shade_run.cpp
   raster/detail/tile_raster.cpp

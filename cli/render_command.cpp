@@ -14,6 +14,7 @@
 #include "raster/crosscheck.h"
 #include "raster/panels.h"
 #include "raster/rasterizer.h"
+#include "raster/samples.h"
 #include "scenegraph/builtin_scenes.h"
 #include "scenegraph/raycast.h"
 #include "scenegraph/raycast_renderer.h"
@@ -35,6 +36,11 @@ built-in robot arm scene. Colours are linear components in 0..1.
                           outside; 0 <= NEAR < FAR (default: the nearest and farthest visible
                           depth)
   --background R,G,B      background colour (default: 0.08,0.09,0.11, or the scene file's)
+  --samples N             samples per pixel: 1, 2, 4, 8 or 16 (default: 1), at the standard
+                          positions; each visible triangle is shaded once per pixel and the
+                          samples averaged in linear light (multisample anti-aliasing)
+  --color-space S         how colour is written: srgb or linear (default: srgb for the lit
+                          modes and unlit, linear for barycentric, normal and depth)
   --wireframe             draw triangle edges over any mode, about one pixel wide
   --wireframe-color R,G,B colour of the wireframe (default: 0,0,0)
   --compare FLAG=V1,V2,.. render the same view once per value of one render flag and put the
@@ -158,6 +164,15 @@ bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r) {
     } else if (flag == "-o" || flag == "--output") {
         r.output = args.value(flag);
         if (r.output.empty()) throw UsageError(flag + " needs a file name");
+    } else if (flag == "--samples") {
+        r.options.samples = parse_int(flag, args.value(flag));
+        if (!raster::is_sample_count(r.options.samples))
+            throw UsageError("--samples must be 1, 2, 4, 8 or 16");
+    } else if (flag == "--color-space") {
+        const std::string name = args.value(flag);
+        r.options.color_space = raster::parse_color_space(name);
+        if (!r.options.color_space)
+            throw UsageError("--color-space: unknown colour space '" + name + "' (srgb, linear)");
     } else if (flag == "--wireframe") {
         args.no_value(flag);
         r.options.wireframe = true;

@@ -238,10 +238,10 @@ const scene::CameraNode& find_camera(const scene::Scene& s, const std::string& w
 }  // namespace
 
 namespace {
-std::uint64_t image_memory_for(int width, int height, int panels) {
+std::uint64_t image_memory_for(int width, int height, int samples, int panels) {
     // Panels side by side: each panel's own image, then the composed one and its PNG.
     if (panels <= 0) return 0;  // no image is made (info)
-    const std::uint64_t one = raster::image_memory(width, height);
+    const std::uint64_t one = raster::image_memory(width, height, samples);
     if (panels == 1) return one;
     return one * std::uint64_t(panels) +
            std::uint64_t(width) * std::uint64_t(height) * 3u * std::uint64_t(panels);
@@ -304,7 +304,8 @@ PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions&
     // The image first, before anything is allocated for the scene: all of it must fit.
     const std::uint64_t limit = baryon::resolve_memory_limit(f.memory_limit.value_or(0));
     p.options.memory_limit = limit;
-    const std::uint64_t image_bytes = image_memory_for(p.options.width, p.options.height, panels);
+    const std::uint64_t image_bytes =
+        image_memory_for(p.options.width, p.options.height, p.options.samples, panels);
     if (image_bytes > limit) {
         const std::string size = std::to_string(p.options.width) + "x" +
                                  std::to_string(p.options.height) +

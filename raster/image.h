@@ -10,6 +10,7 @@
 
 #include "core/memory.h"
 #include "core/output_file.h"
+#include "raster/color_space.h"
 
 namespace baryon::raster {
 
@@ -17,6 +18,9 @@ struct Image {
     int width = 0;
     int height = 0;
     std::vector<std::uint8_t> pixels;  // width * height * 3, row-major from the top
+    // How the bytes encode linear colour: what draws over the image (overlays) decodes, blends
+    // in linear light and encodes again. compare() and PNG files see the bytes only.
+    ColorSpace encoding = ColorSpace::linear;
 
     Image() = default;
     Image(int w, int h) : width(w), height(h) {
@@ -30,13 +34,6 @@ struct Image {
         return glm::vec3(p[0], p[1], p[2]) / 255.0f;
     }
 };
-
-// A linear colour component as a byte: value * 255, rounded, clamped (NaN becomes 0).
-inline std::uint8_t to_byte(float v) {
-    if (!(v > 0.0f)) return 0;
-    if (v >= 1.0f) return 255;
-    return static_cast<std::uint8_t>(v * 255.0f + 0.5f);
-}
 
 // The image `factor` times as wide and as tall, each pixel a factor x factor block (nearest
 // neighbour, no smoothing): single pixels become visible on a slide. Throws baryon::Error for a

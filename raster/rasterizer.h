@@ -24,16 +24,22 @@ namespace baryon::raster {
 
 constexpr std::uint32_t kNoTriangle = 0xffffffffu;
 
-// Per pixel: the window depth and the soup index of the visible triangle (kNoTriangle where
-// only background shows).
+// Per sample of each pixel: the window depth and the soup index of the visible triangle
+// (kNoTriangle where only background shows). With one sample, the sample is the pixel centre.
+// Stored as one plane per sample: sample s of pixel (x, y) is at (s * height + y) * width + x.
 struct VisibilityBuffer {
     int width = 0;
     int height = 0;
+    int samples = 1;
     std::vector<float> depth;
     std::vector<std::uint32_t> triangle;
 
-    std::uint32_t triangle_at(int x, int y) const { return triangle[std::size_t(y) * width + x]; }
-    float depth_at(int x, int y) const { return depth[std::size_t(y) * width + x]; }
+    std::size_t index(int x, int y, int s = 0) const {
+        return (std::size_t(s) * std::size_t(height) + std::size_t(y)) * std::size_t(width) +
+               std::size_t(x);
+    }
+    std::uint32_t triangle_at(int x, int y, int s = 0) const { return triangle[index(x, y, s)]; }
+    float depth_at(int x, int y, int s = 0) const { return depth[index(x, y, s)]; }
 };
 
 struct FrameStats {

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/memory.h"
+#include "raster/samples.h"
 
 namespace baryon::raster {
 
@@ -34,8 +35,24 @@ std::optional<ShadingMode> parse_shading_mode(const std::string& name) {
     return std::nullopt;
 }
 
-std::uint64_t image_memory(int width, int height) {
-    return std::uint64_t(std::max(width, 0)) * std::uint64_t(std::max(height, 0)) * kBytesPerPixel;
+std::uint64_t image_memory(int width, int height, int samples) {
+    return std::uint64_t(std::max(width, 0)) * std::uint64_t(std::max(height, 0)) *
+           (kBytesPerPixel + kBytesPerExtraSample * std::uint64_t(std::max(samples - 1, 0)));
+}
+
+ColorSpace default_color_space(ShadingMode mode) {
+    switch (mode) {
+        case ShadingMode::barycentric:
+        case ShadingMode::normal:
+        case ShadingMode::depth:
+            return ColorSpace::linear;
+        default:
+            return ColorSpace::srgb;
+    }
+}
+
+ColorSpace output_color_space(const RenderOptions& options) {
+    return options.color_space ? *options.color_space : default_color_space(options.shading);
 }
 
 void check_options(const RenderOptions& o) {
@@ -44,7 +61,9 @@ void check_options(const RenderOptions& o) {
         throw Error("image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                     " is outside 1x1 .. " + std::to_string(kMaxImageDimension) + "x" +
                     std::to_string(kMaxImageDimension));
-    const std::uint64_t need = image_memory(o.width, o.height);
+    if (!is_sample_count(o.samples))
+        throw Error("sample count " + std::to_string(o.samples) + " is not 1, 2, 4, 8 or 16");
+    const std::uint64_t need = image_memory(o.width, o.height, o.samples);
     const std::uint64_t limit = resolve_memory_limit(o.memory_limit);
     if (need > limit)
         throw Error("image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/memory.h"
+#include "raster/color_space.h"
 #include "raster/limits.h"
 
 namespace baryon::raster {
@@ -29,17 +30,20 @@ const char* to_string(ShadingMode mode);
 std::optional<ShadingMode> parse_shading_mode(const std::string& name);
 
 // What a render keeps in memory, for the checks made before anything is allocated. Per pixel:
-// 3 bytes of image, 8 of visibility buffer (depth and triangle id) and up to 9 for encoding the
-// PNG (stb's filtered copy and compressed stream); a render of 8192 x 8192 peaks at about 14.
+// 3 bytes of image, 8 of visibility buffer (depth and triangle id) per sample and up to 9 for
+// encoding the PNG (stb's filtered copy and compressed stream); a render of 8192 x 8192 peaks at
+// about 14 with one sample.
 constexpr std::uint64_t kBytesPerPixel = 20;
+constexpr std::uint64_t kBytesPerExtraSample = 8;
 // Per vertex and per triangle of a flattened scene: the soup (position, normal, colour,
 // material; indices, object and material ids) and the renderer's working copies (clip and
 // screen positions, lit corners, the triangle as set up and binned into one tile).
 constexpr std::uint64_t kBytesPerVertex = 96;
 constexpr std::uint64_t kBytesPerTriangle = 128;
 
-// kBytesPerPixel per pixel, without overflow.
-std::uint64_t image_memory(int width, int height);
+// kBytesPerPixel per pixel and kBytesPerExtraSample per sample beyond the first, without
+// overflow.
+std::uint64_t image_memory(int width, int height, int samples = 1);
 
 // A range of view depths (distance from the eye along the viewing axis), near < far.
 struct DepthRange {
@@ -61,15 +65,29 @@ struct RenderOptions {
     // outside. Unset: the frame's nearest and farthest covered pixel, so the ramp spans what is
     // seen (a large ground plane then sets the far end and flattens the contrast of the rest).
     std::optional<DepthRange> depth_range;
+    // Samples per pixel: 1, 2, 4, 8 or 16 (raster/samples.h). Coverage and depth are decided
+    // per sample at the standard positions; each visible triangle is shaded once per pixel and
+    // the samples are averaged in linear light.
+    int samples = 1;
+    // How the image's bytes encode linear colour. Unset: sRGB for the lit modes and unlit, linear
+    // for the teaching views that show data (barycentric, normal, depth), whose numbers are the
+    // point (see output_color_space()).
+    std::optional<ColorSpace> color_space;
     int threads = 0;  // <= 0: one per hardware thread; the image is the same for any count
     // Bytes the render may use; 0: default_memory_limit(). An image whose image_memory() is
     // larger is refused before anything is allocated.
     std::uint64_t memory_limit = 0;
 };
 
-// Throws baryon::Error for sizes outside 1..kMaxImageDimension, an image that needs more than
-// the memory limit, a non-finite background, or a depth range that is not 0 <= near < far.
-// Everything finite.
+// options.color_space, or the default for its shading mode.
+ColorSpace output_color_space(const RenderOptions& options);
+// The default colour space of a shading mode: sRGB where the picture is lit (or unlit) colour,
+// linear where it shows numbers.
+ColorSpace default_color_space(ShadingMode mode);
+
+// Throws baryon::Error for sizes outside 1..kMaxImageDimension, a sample count that is not 1, 2,
+// 4, 8 or 16, an image that needs more than the memory limit, a non-finite background, or a depth
+// range that is not 0 <= near < far. Everything finite.
 void check_options(const RenderOptions& options);
 
 }  // namespace baryon::raster
