@@ -13,6 +13,7 @@
 #include "cli/report.h"
 #include "cli/scene_flags.h"
 #include "raster/rasterizer.h"
+#include "raster/samples.h"
 #include "scenegraph/raycast.h"
 #include "scenegraph/raycast_renderer.h"
 
@@ -22,7 +23,7 @@ namespace {
 
 const char* const kBenchHelp =
     R"help(usage: baryon bench SCENE [--size WxH] [--shading MODE] [--frames N] [--threads N]
-                    [camera flags as render] [--json]
+                    [--samples N] [--color-space srgb|linear] [camera flags as render] [--json]
 
 Loads and flattens SCENE once, renders --frames frames (default 20) at --size (default
 1920x1080) with every stage of the renderer, and prints the median, fastest and slowest frame,
@@ -34,6 +35,8 @@ of about N triangles) or builtin:grid:N (N tiny triangles filling the view).
   --renderer NAME         raster (default) or raycast (one ray per pixel centre; the report
                           then adds million rays per second, mrays_per_s, and the BVH build time)
   --threads N             worker threads (default: all cores)
+  --samples N             samples per pixel, as render: 1, 2, 4, 8 or 16 (default: 1)
+  --color-space NAME      srgb or linear, as render (default: the shading mode's)
   --cull-backfaces        as render
   --json                  print one JSON object
 )help"
@@ -71,6 +74,16 @@ int bench_command(const std::vector<std::string>& argv) {
             base.threads = parse_int(flag, args.value(flag));
             if (base.threads < 1 || base.threads > 256)
                 throw UsageError("--threads must be between 1 and 256");
+        } else if (flag == "--samples") {
+            base.samples = parse_int(flag, args.value(flag));
+            if (!raster::is_sample_count(base.samples))
+                throw UsageError("--samples must be 1, 2, 4, 8 or 16");
+        } else if (flag == "--color-space") {
+            const std::string name = args.value(flag);
+            base.color_space = raster::parse_color_space(name);
+            if (!base.color_space)
+                throw UsageError("--color-space: unknown colour space '" + name +
+                                 "' (srgb, linear)");
         } else if (flag == "--renderer") {
             const std::string name = args.value(flag);
             if (name != "raster" && name != "raycast")
@@ -131,6 +144,8 @@ int bench_command(const std::vector<std::string>& argv) {
     out["width"] = p.options.width;
     out["height"] = p.options.height;
     out["shading"] = raster::to_string(p.options.shading);
+    out["samples"] = p.options.samples;
+    out["color_space"] = raster::to_string(raster::output_color_space(p.options));
     out["renderer"] = raycast ? "raycast" : "raster";
     out["threads"] = renderer.threads();
     out["frames"] = frames;

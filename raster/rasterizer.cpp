@@ -13,12 +13,14 @@
 #include "core/thread_pool.h"
 #include "raster/barycentric.h"
 #include "raster/detail/clip.h"
+#include "raster/detail/resolve.h"
 #include "raster/detail/setup.h"
 #include "raster/detail/shade_run.h"
 #include "raster/detail/shaders.h"
 #include "raster/detail/shading.h"
 #include "raster/detail/tile_raster.h"
 #include "raster/limits.h"
+#include "raster/samples.h"
 #include "raster/viewport.h"
 
 namespace baryon::raster {
@@ -113,6 +115,12 @@ struct Frame {
     // The depth view reads the whole frame's visibility before it shades, unless its range is
     // given; so the visibility buffer is kept for it whatever the renderer was asked.
     bool depth_view, keep_visibility;
+    // Samples per pixel, each one's offset from the pixel centre, and their spread (binning
+    // takes the union of the samples' boxes).
+    int samples;
+    SampleOffset offsets[kMaxSamples];
+    SampleSpread spread;
+    ColorSpace encoding;
 
     Frame(const RenderOptions& options, std::size_t triangle_count, int threads, bool keep)
         : width(options.width),
@@ -129,7 +137,12 @@ struct Frame {
           per_chunk(std::max(kMinChunkTriangles, (triangles + 4 * threads - 1) / (4 * threads))),
           chunk_count((triangles + per_chunk - 1) / per_chunk),
           depth_view(options.shading == ShadingMode::depth && !options.depth_range),
-          keep_visibility(keep || depth_view) {}
+          keep_visibility(keep || depth_view),
+          samples(options.samples),
+          spread(sample_spread(samples)),
+          encoding(output_color_space(options)) {
+        for (int s = 0; s < samples; ++s) offsets[s] = sample_offset(samples, s);
+    }
 
     // Tile `tile`'s pixels [x0, x1) x [y0, y1) as (x0, y0, x1, y1).
     glm::ivec4 tile_rect(std::size_t tile) const {
@@ -140,24 +153,29 @@ struct Frame {
 };
 
 // False when the tile's rectangle [x0, x1) x [y0, y1) lies wholly outside one of the
-// triangle's edges, judged at the pixel centre where each edge function is largest.
-bool tile_may_overlap(const ScreenTriangle& t, int x0, int y0, int x1, int y1) {
+// triangle's edges, judged at the pixel centre where each edge function is largest, moved as far
+// as a sample may lie from it (`spread`) in the direction where the edge function grows.
+bool tile_may_overlap(const ScreenTriangle& t, int x0, int y0, int x1, int y1,
+                      const SampleSpread& spread = {}) {
     for (const EdgeFunction& e : t.edge) {
-        const std::int64_t px = pixel_centre(e.a > 0 ? x1 - 1 : x0);
-        const std::int64_t py = pixel_centre(e.b > 0 ? y1 - 1 : y0);
+        const std::int64_t px =
+            e.a > 0 ? pixel_centre(x1 - 1) + spread.max_dx : pixel_centre(x0) + spread.min_dx;
+        const std::int64_t py =
+            e.b > 0 ? pixel_centre(y1 - 1) + spread.max_dy : pixel_centre(y0) + spread.min_dy;
         if (e.at(px, py) < 0) return false;
     }
     return true;
 }
 
 // Bins `s`: to its one tile, to each tile it may cover when it spans a few, or to the chunk's
-// list of large triangles; a triangle with a one-pixel box that misses the pixel's centre is
-// dropped instead.
+// list of large triangles; with one sample, a triangle with a one-pixel box that misses the
+// pixel's centre is dropped instead.
 void bin_triangle(Chunk& chunk, SnappedTriangle s, const Frame& frame) {
     const int tiles_x = frame.tiles_x, width = frame.width, height = frame.height;
     const int tx0 = s.min_x / kTileSize, tx1 = s.max_x / kTileSize;
     const int ty0 = s.min_y / kTileSize, ty1 = s.max_y / kTileSize;
-    if (s.min_x == s.max_x && s.min_y == s.max_y && !resolve_single_pixel(s)) return;
+    if (frame.samples == 1 && s.min_x == s.max_x && s.min_y == s.max_y && !resolve_single_pixel(s))
+        return;
     ++chunk.triangles;
     if (tx0 == tx1 && ty0 == ty1) {
         chunk.push(std::size_t(ty0) * tiles_x + tx0, s);
@@ -175,12 +193,38 @@ void bin_triangle(Chunk& chunk, SnappedTriangle s, const Frame& frame) {
     if (test_tiles) expand_edges(s, edges);
     for (int ty = ty0; ty <= ty1; ++ty)
         for (int tx = tx0; tx <= tx1; ++tx) {
-            if (test_tiles && !tile_may_overlap(edges, tx * kTileSize, ty * kTileSize,
-                                                std::min(width, (tx + 1) * kTileSize),
-                                                std::min(height, (ty + 1) * kTileSize)))
+            if (test_tiles &&
+                !tile_may_overlap(edges, tx * kTileSize, ty * kTileSize,
+                                  std::min(width, (tx + 1) * kTileSize),
+                                  std::min(height, (ty + 1) * kTileSize), frame.spread))
                 continue;
             chunk.push(std::size_t(ty) * tiles_x + tx, s);
         }
+}
+
+// Draws `t` into one plane of a tile: `t` as set up, or moved to a sample (shift_to_sample()).
+// A large triangle, kept for every tile, is first tested against this one (`test_overlap`).
+void draw_in_plane(const SnappedTriangle& t, const glm::ivec4& rect, TileBuffer& plane,
+                   bool test_overlap) {
+    if (t.max_x < rect.x || t.min_x >= rect.z || t.max_y < rect.y || t.min_y >= rect.w) return;
+    ScreenTriangle s;
+    expand_edges(t, s);
+    if (test_overlap && !tile_may_overlap(s, rect.x, rect.y, rect.z, rect.w)) return;
+    expand_depth(t, s);
+    rasterize_in_tile(s, t.source, rect.x, rect.y, rect.z, rect.w, plane);
+}
+
+// Draws `t` into the tile's plane of each sample: sample s's plane gets `t` moved by minus
+// sample s's offset, whose pixel centres are where `t` covers sample s, so every sample is
+// decided by the same edge functions, fill rule and depth plane as a pixel centre.
+void draw_samples(const SnappedTriangle& t, const glm::ivec4& rect, TileBuffer* planes,
+                  const Frame& frame, bool test_overlap) {
+    if (frame.samples == 1) return draw_in_plane(t, rect, planes[0], test_overlap);
+    for (int s = 0; s < frame.samples; ++s) {
+        SnappedTriangle shifted;
+        if (shift_to_sample(t, frame.offsets[s], frame.width, frame.height, shifted))
+            draw_in_plane(shifted, rect, planes[s], test_overlap);
+    }
 }
 
 }  // namespace
@@ -204,7 +248,8 @@ struct Renderer::Impl {
     ThreadPool pool;
     bool keep_visibility = true;
     VisibilityBuffer visibility;
-    std::vector<TileBuffer> tile_buffers;      // one per thread
+    // Per thread, one tile buffer per sample: grown when the sample count grows, never per frame.
+    std::vector<std::vector<TileBuffer>> tile_buffers;
     std::vector<std::exception_ptr> failures;  // validate_soup(): per block
     FrameStats stats;
     std::vector<glm::vec4> clip;
@@ -247,22 +292,23 @@ struct Renderer::Impl {
     bool setup_clipped(Chunk& chunk, std::uint32_t t, const glm::uvec3& idx, unsigned codes,
                        const Frame& frame);
     bool tile_is_empty(std::size_t tile, const Frame& frame) const;
-    // Rasterizes a tile into `buffer`, and keeps it in the frame's visibility buffer when that
-    // is wanted; false for a tile no triangle touches.
-    bool rasterize(std::size_t tile, const glm::ivec4& rect, TileBuffer& buffer,
+    // Rasterizes a tile into `planes` (one per sample), and keeps it in the frame's visibility
+    // buffer when that is wanted; false for a tile no triangle touches.
+    bool rasterize(std::size_t tile, const glm::ivec4& rect, TileBuffer* planes,
                    const Frame& frame);
-    void rasterize_tile(std::size_t tile, std::size_t chunk_count, const glm::ivec4& rect,
-                        TileBuffer& buffer) const;
-    void store_visibility(const TileBuffer& buffer, const glm::ivec4& rect);
+    void rasterize_tile(std::size_t tile, const Frame& frame, const glm::ivec4& rect,
+                        TileBuffer* planes) const;
+    void store_visibility(const TileBuffer* planes, int samples, const glm::ivec4& rect);
     // The corners Shader's triangle t reads, lit at setup or per vertex (kCorners).
     template <class Shader>
     const glm::vec3* lit_corners(std::uint32_t t, const glm::uvec3& idx,
                                  glm::vec3 gathered[3]) const;
-    // Shades [x0, x1) x [y0, y1) from `ids`, the visible triangle of pixel (x0, y0), whose
-    // rows are `stride` apart.
+    // Shades [x0, x1) x [y0, y1) from planes[s], the visible triangle of sample s of pixel
+    // (x0, y0) onwards, whose rows are `stride` apart.
     template <class Shader, bool wireframe>
-    void shade_tile(const ShadingInputs& in, const RenderOptions& options, const std::uint32_t* ids,
-                    std::size_t stride, const glm::ivec4& rect, Image& out) const;
+    void shade_tile(const ShadingInputs& in, const RenderOptions& options,
+                    const std::uint32_t* const* planes, std::size_t stride, const glm::ivec4& rect,
+                    Image& out) const;
 };
 
 // validate() spread over the pool. Each block records its first failure; the first failing
@@ -351,7 +397,8 @@ bool Renderer::Impl::setup_clipped(Chunk& chunk, std::uint32_t t, const glm::uve
     for (int k = 1; k + 1 < count; ++k) {
         const glm::vec3 fan[3] = {screen_polygon[0], screen_polygon[k], screen_polygon[k + 1]};
         SnappedTriangle s;
-        if (!snap_triangle(fan, frame.width, frame.height, frame.cull_backfaces, s)) continue;
+        if (!snap_triangle(fan, frame.width, frame.height, frame.cull_backfaces, s, frame.spread))
+            continue;
         s.source = t;
         bin_triangle(chunk, s, frame);
         back_facing[t] = s.back_facing;
@@ -380,7 +427,8 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
             const std::int32_t x[3] = {v0.x, v1.x, v2.x}, y[3] = {v0.y, v1.y, v2.y};
             const float z[3] = {v0.z, v1.z, v2.z};
             SnappedTriangle s;
-            if (accept_snapped(x, y, z, frame.width, frame.height, frame.cull_backfaces, s)) {
+            if (accept_snapped(x, y, z, frame.width, frame.height, frame.cull_backfaces, s,
+                               frame.spread)) {
                 s.source = source;
                 bin_triangle(chunk, s, frame);
                 back_facing[t] = s.back_facing;
@@ -415,19 +463,21 @@ const glm::vec3* Renderer::Impl::lit_corners(std::uint32_t t, const glm::uvec3& 
 
 template <class Shader, bool wireframe>
 void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& options,
-                                const std::uint32_t* ids, std::size_t stride,
+                                const std::uint32_t* const* planes, std::size_t stride,
                                 const glm::ivec4& rect, Image& out) const {
     const int x0 = rect.x, y0 = rect.y, x1 = rect.z, y1 = rect.w;
     const TriangleSoup& soup = *in.soup;
     const Viewport viewport(options.width, options.height);
     const float half_w = viewport.half_width(), half_h = viewport.half_height();
+    // Copied: pixel writes could alias `in` as far as the compiler knows, and the loop below
+    // then reloads a member each pixel where a local stays in a register.
+    const ColorSpace encoding = in.encoding;
+    const int samples = options.samples;
     std::uint8_t background[3];
-    write_color(background, options.background);
+    write_color(background, options.background, encoding);
     // Neighbouring pixels mostly show the same triangle: what the shader reads of it is kept.
     std::uint32_t current = kNoTriangle;
     bool current_unlit = false;  // the current triangle's material is unlit (lit shaders only)
-    // Copied: pixel writes could alias `in` as far as the compiler knows, and the loop below
-    // then reloads a member each pixel where a local stays in a register.
     const bool any_unlit = Shader::kLit && in.any_unlit;
     HomogeneousEdges edges{};
     glm::vec3 gathered[3];  // corners lit per vertex, for the current triangle
@@ -447,24 +497,72 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
         }
         Shader::gather(in, t, back_facing[t] != 0, lit_corners<Shader>(t, idx, gathered), triangle);
     };
-    // One pixel of the current triangle, shaded by S (Shader, or UnlitShader for an unlit
-    // material's triangle in a lit mode).
-    const auto shade_pixel = [&]<class S>(const typename S::Triangle& tri, int x, float ndc_y,
-                                          std::uint8_t* px) BARYON_INLINE_LAMBDA {
-        const glm::vec3 q(column_ndc[std::size_t(x)], ndc_y, 1.0f);
-        Vec3<float> b{};
-        if constexpr (S::kBarycentric) b = from_glm<float>(perspective_barycentric(edges, q));
-        glm::vec3 color = to_glm(S::template shade<float>(in, tri, b));
-        if constexpr (wireframe)
-            color = overlay_wireframe(color, edges, q, half_w, half_h, options.wireframe_color);
-        write_color(px, color);
+    // The current triangle's colour at q (NDC), by Shader or by UnlitShader for an unlit
+    // material's triangle in a lit mode.
+    const auto shade_at = [&](const glm::vec3& q) BARYON_INLINE_LAMBDA {
+        const auto at = [&]<class S>(const typename S::Triangle& tri) BARYON_INLINE_LAMBDA {
+            Vec3<float> b{};
+            if constexpr (S::kBarycentric) b = from_glm<float>(perspective_barycentric(edges, q));
+            return to_glm(S::template shade<float>(in, tri, b));
+        };
+        if (any_unlit && current_unlit) return at.template operator()<UnlitShader>(unlit_triangle);
+        return at.template operator()<Shader>(triangle);
     };
+    // Sample s of pixel (x, y) in NDC; the centre, for one sample, is column_ndc and ndc_y.
+    glm::vec2 points[kMaxSamples];
+    for (int s = 0; s < samples; ++s) points[s] = sample_point(samples, s);
+    const auto sample_ndc = [&](int x, int y, glm::vec2 p) {
+        return glm::vec3((float(x) + p.x) / half_w - 1.0f, 1.0f - (float(y) + p.y) / half_h, 1.0f);
+    };
+    // The wireframe over the current triangle's colour at its samples in `mask` (at the centre
+    // with one sample, as overlay_wireframe() has always drawn it).
+    const auto wire = [&](glm::vec3 color, int x, int y, const glm::vec3& centre,
+                          std::uint32_t mask) {
+        if (samples == 1)
+            return overlay_wireframe(color, edges, centre, half_w, half_h, options.wireframe_color);
+        glm::vec3 q[kMaxSamples];
+        int count = 0;
+        for (int s = 0; s < samples; ++s)
+            if (mask & (1u << s)) q[count++] = sample_ndc(x, y, points[s]);
+        return overlay_wireframe_samples(color, edges, q, count, half_w, half_h,
+                                         options.wireframe_color);
+    };
+    const std::uint32_t all_samples = (1u << samples) - 1u;
+    // A pixel whose samples show more than one triangle (or background): resolve_samples(),
+    // each triangle shaded at the centroid of its samples.
+    const auto resolve = [&](const std::uint32_t* const* rows, int x, int y, std::uint8_t* px) {
+        std::uint32_t ids[kMaxSamples];
+        for (int s = 0; s < samples; ++s) ids[s] = rows[s][x - x0];
+        const glm::vec3 c = resolve_samples(ids, 1, samples, options.background,
+                                            [&](std::uint32_t t, glm::vec2 p, std::uint32_t m) {
+                                                select(t);
+                                                const glm::vec3 q = sample_ndc(x, y, p);
+                                                glm::vec3 color = shade_at(q);
+                                                if constexpr (wireframe)
+                                                    color = wire(color, x, y, q, m);
+                                                return color;
+                                            });
+        write_color(px, c, encoding);
+    };
+    const std::uint32_t* rows[kMaxSamples];
     for (int y = y0; y < y1; ++y) {
         const float ndc_y = viewport.ndc_y(y);
-        const std::uint32_t* row = ids + std::size_t(y - y0) * stride;
+        for (int s = 0; s < samples; ++s) rows[s] = planes[s] + std::size_t(y - y0) * stride;
+        const std::uint32_t* row = rows[0];
+        // Every sample of pixel i (from x0) shows t.
+        const auto uniform = [&](int i, std::uint32_t t) {
+            for (int s = 1; s < samples; ++s)
+                if (rows[s][i] != t) return false;
+            return true;
+        };
         for (int x = x0; x < x1;) {
             std::uint8_t* px = out.at(x, y);
             const std::uint32_t t = row[x - x0];
+            if (samples > 1 && !uniform(x - x0, t)) {
+                resolve(rows, x, y, px);
+                ++x;
+                continue;
+            }
             if (t == kNoTriangle) {
                 px[0] = background[0];
                 px[1] = background[1];
@@ -473,86 +571,89 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                 continue;
             }
             select(t);
-            if (any_unlit && current_unlit) {
-                shade_pixel.template operator()<UnlitShader>(unlit_triangle, x, ndc_y, px);
-                ++x;
-                continue;
-            }
 #if BARYON_SIMD
             if constexpr (Shader::kRuns && !wireframe) {
                 // Eight pixels of one triangle in a row are shaded together.
-                if (x + kShadeRun <= x1 &&
-                    std::all_of(row + (x - x0) + 1, row + (x - x0) + kShadeRun,
-                                [t](std::uint32_t u) { return u == t; })) {
+                const int i = x - x0;
+                if (x + kShadeRun <= x1 && !(any_unlit && current_unlit) &&
+                    std::all_of(row + i + 1, row + i + kShadeRun,
+                                [t](std::uint32_t u) { return u == t; }) &&
+                    (samples == 1 || [&] {
+                        for (int k = 1; k < kShadeRun; ++k)
+                            if (!uniform(i + k, t)) return false;
+                        return true;
+                    }())) {
                     Shader::shade_run(in, triangle, edges, &column_ndc[std::size_t(x)], ndc_y, px);
                     x += kShadeRun;
                     continue;
                 }
             }
 #endif
-            shade_pixel.template operator()<Shader>(triangle, x, ndc_y, px);
+            const glm::vec3 q(column_ndc[std::size_t(x)], ndc_y, 1.0f);
+            glm::vec3 color = shade_at(q);
+            if constexpr (wireframe) color = wire(color, x, y, q, all_samples);
+            write_color(px, color, encoding);
             ++x;
         }
     }
 }
 
-void Renderer::Impl::rasterize_tile(std::size_t tile, std::size_t chunk_count,
-                                    const glm::ivec4& rect, TileBuffer& buffer) const {
-    buffer.clear(kNoTriangle);
+void Renderer::Impl::rasterize_tile(std::size_t tile, const Frame& frame, const glm::ivec4& rect,
+                                    TileBuffer* planes) const {
+    for (int s = 0; s < frame.samples; ++s) planes[s].clear(kNoTriangle);
     // Chunks in order, triangles in order within each: the submission order, whichever thread
     // set them up. With a strict less-than, equal depths keep the earlier triangle.
     // Each chunk's binned and large triangles are merged by triangle index.
-    for (std::size_t c = 0; c < chunk_count; ++c) {
+    for (std::size_t c = 0; c < frame.chunk_count; ++c) {
         const std::vector<SnappedTriangle>& large = chunks[c].large;
         std::size_t next_large = 0;
         const auto draw_large_before = [&](std::uint32_t source) {
-            for (; next_large < large.size() && large[next_large].source < source; ++next_large) {
-                ScreenTriangle s;
-                expand_edges(large[next_large], s);
-                if (!tile_may_overlap(s, rect.x, rect.y, rect.z, rect.w)) continue;
-                expand_depth(large[next_large], s);
-                rasterize_in_tile(s, large[next_large].source, rect.x, rect.y, rect.z, rect.w,
-                                  buffer);
-            }
+            for (; next_large < large.size() && large[next_large].source < source; ++next_large)
+                draw_samples(large[next_large], rect, planes, frame, true);
         };
         chunks[c].for_each(tile, [&](const SnappedTriangle& snapped) {
             draw_large_before(snapped.source);
             if (snapped.single_pixel) {
                 const int p = (snapped.min_y - rect.y) * kTileSize + (snapped.min_x - rect.x);
-                if (snapped.z[0] < buffer.depth[p]) {
-                    buffer.depth[p] = snapped.z[0];
-                    buffer.triangle[p] = snapped.source;
+                if (snapped.z[0] < planes[0].depth[p]) {
+                    planes[0].depth[p] = snapped.z[0];
+                    planes[0].triangle[p] = snapped.source;
                 }
                 return;
             }
-            ScreenTriangle s;
-            expand_triangle(snapped, s);
-            rasterize_in_tile(s, snapped.source, rect.x, rect.y, rect.z, rect.w, buffer);
+            draw_samples(snapped, rect, planes, frame, false);
         });
         draw_large_before(kNoTriangle);
     }
 }
 
-void Renderer::Impl::store_visibility(const TileBuffer& buffer, const glm::ivec4& rect) {
-    for (int y = rect.y; y < rect.w; ++y) {
-        const std::size_t row = std::size_t(y) * visibility.width + rect.x;
-        const int from = (y - rect.y) * kTileSize;
-        std::copy_n(buffer.depth + from, rect.z - rect.x, visibility.depth.begin() + row);
-        std::copy_n(buffer.triangle + from, rect.z - rect.x, visibility.triangle.begin() + row);
-    }
+void Renderer::Impl::store_visibility(const TileBuffer* planes, int samples,
+                                      const glm::ivec4& rect) {
+    for (int s = 0; s < samples; ++s)
+        for (int y = rect.y; y < rect.w; ++y) {
+            const std::size_t row = visibility.index(rect.x, y, s);
+            const int from = (y - rect.y) * kTileSize;
+            std::copy_n(planes[s].depth + from, rect.z - rect.x, visibility.depth.begin() + row);
+            std::copy_n(planes[s].triangle + from, rect.z - rect.x,
+                        visibility.triangle.begin() + row);
+        }
 }
 
 // The frame's buffers at its size: the image, the visibility buffer (or none), a tile buffer
-// per thread.
+// per sample and thread.
 void Renderer::Impl::begin_frame(const Frame& frame, Image& out) {
     if (out.width != frame.width || out.height != frame.height)
         out = Image(frame.width, frame.height);
-    const std::size_t pixels = std::size_t(frame.width) * frame.height;
+    out.encoding = frame.encoding;
+    const std::size_t samples = std::size_t(frame.width) * frame.height * frame.samples;
     visibility.width = frame.keep_visibility ? frame.width : 0;
     visibility.height = frame.keep_visibility ? frame.height : 0;
-    resize_for_writing(visibility.depth, frame.keep_visibility ? pixels : 0);
-    resize_for_writing(visibility.triangle, frame.keep_visibility ? pixels : 0);
+    visibility.samples = frame.samples;
+    resize_for_writing(visibility.depth, frame.keep_visibility ? samples : 0);
+    resize_for_writing(visibility.triangle, frame.keep_visibility ? samples : 0);
     tile_buffers.resize(std::size_t(pool.size()));
+    for (std::vector<TileBuffer>& planes : tile_buffers)
+        if (planes.size() < std::size_t(frame.samples)) planes.resize(std::size_t(frame.samples));
 }
 
 // Lighting that Shader needs before the tiles (per vertex or per triangle), clipping, setup and
@@ -592,17 +693,17 @@ bool Renderer::Impl::tile_is_empty(std::size_t tile, const Frame& frame) const {
     return true;
 }
 
-bool Renderer::Impl::rasterize(std::size_t tile, const glm::ivec4& rect, TileBuffer& buffer,
+bool Renderer::Impl::rasterize(std::size_t tile, const glm::ivec4& rect, TileBuffer* planes,
                                const Frame& frame) {
     if (tile_is_empty(tile, frame)) {
         if (frame.keep_visibility) {
-            buffer.clear(kNoTriangle);
-            store_visibility(buffer, rect);
+            for (int s = 0; s < frame.samples; ++s) planes[s].clear(kNoTriangle);
+            store_visibility(planes, frame.samples, rect);
         }
         return false;
     }
-    rasterize_tile(tile, frame.chunk_count, rect, buffer);
-    if (frame.keep_visibility) store_visibility(buffer, rect);
+    rasterize_tile(tile, frame, rect, planes);
+    if (frame.keep_visibility) store_visibility(planes, frame.samples, rect);
     return true;
 }
 
@@ -615,36 +716,40 @@ void Renderer::Impl::tile_stage(ShadingInputs& in, const RenderOptions& options,
     const auto raster_start = Clock::now();
     // A tile no triangle touches is only background: one row of it is made once, then copied.
     std::uint8_t background_row[kTileSize * 3];
-    write_color(background_row, options.background);
+    write_color(background_row, options.background, frame.encoding);
     for (int i = 1; i < kTileSize; ++i) std::copy_n(background_row, 3, background_row + i * 3);
     const auto fill_background = [&](const glm::ivec4& rect) {
         for (int y = rect.y; y < rect.w; ++y)
             std::copy_n(background_row, std::size_t(rect.z - rect.x) * 3, out.at(rect.x, y));
     };
-    const auto shade = [&](const std::uint32_t* ids, std::size_t stride, const glm::ivec4& rect) {
+    const auto shade = [&](const std::uint32_t* const* planes, std::size_t stride,
+                           const glm::ivec4& rect) {
         if (options.wireframe)
-            shade_tile<Shader, true>(in, options, ids, stride, rect, out);
+            shade_tile<Shader, true>(in, options, planes, stride, rect, out);
         else
-            shade_tile<Shader, false>(in, options, ids, stride, rect, out);
+            shade_tile<Shader, false>(in, options, planes, stride, rect, out);
     };
     if (frame.depth_view) {
         pool.parallel_for_workers(frame.tiles, [&](std::size_t tile, int worker) {
-            rasterize(tile, frame.tile_rect(tile), tile_buffers[std::size_t(worker)], frame);
+            rasterize(tile, frame.tile_rect(tile), tile_buffers[std::size_t(worker)].data(), frame);
         });
         visible_depth_range(visibility, camera, in.depth_near, in.depth_far);
         pool.parallel_for(frame.tiles, [&](std::size_t tile) {
             const glm::ivec4 rect = frame.tile_rect(tile);
             if (tile_is_empty(tile, frame)) return fill_background(rect);
-            shade(&visibility.triangle[std::size_t(rect.y) * frame.width + rect.x],
-                  std::size_t(frame.width), rect);
+            const std::uint32_t* planes[kMaxSamples];
+            for (int s = 0; s < frame.samples; ++s)
+                planes[s] = &visibility.triangle[visibility.index(rect.x, rect.y, s)];
+            shade(planes, std::size_t(frame.width), rect);
         });
     } else {
         pool.parallel_for_workers(frame.tiles, [&](std::size_t tile, int worker) {
             const glm::ivec4 rect = frame.tile_rect(tile);
-            if (rasterize(tile, rect, tile_buffers[std::size_t(worker)], frame))
-                shade(tile_buffers[std::size_t(worker)].triangle, kTileSize, rect);
-            else
-                fill_background(rect);
+            TileBuffer* buffers = tile_buffers[std::size_t(worker)].data();
+            if (!rasterize(tile, rect, buffers, frame)) return fill_background(rect);
+            const std::uint32_t* planes[kMaxSamples];
+            for (int s = 0; s < frame.samples; ++s) planes[s] = buffers[s].triangle;
+            shade(planes, kTileSize, rect);
         });
     }
     stats.raster_shade_ms = ms_since(raster_start);
@@ -677,6 +782,7 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     const Frame frame(options, soup.triangles.size(), r.pool.size(), r.keep_visibility);
     r.begin_frame(frame, out);
     ShadingInputs in(soup, camera, lighting);
+    in.encoding = frame.encoding;
     if (options.depth_range) in.set_depth_range(*options.depth_range);
     r.vertex_stage(soup, camera.clip_from_world(frame.viewport.aspect()), frame);
     r.stats.vertex_ms = ms_since(start);

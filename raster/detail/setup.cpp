@@ -17,12 +17,45 @@ bool is_top_left(std::int64_t dx, std::int64_t dy) {
 }  // namespace
 
 bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
-                   SnappedTriangle& out) {
+                   SnappedTriangle& out, const SampleSpread& spread) {
     std::int32_t x[3], y[3];
     for (int i = 0; i < 3; ++i)
         if (!snap_vertex(screen[i], x[i], y[i])) return false;
     const float z[3] = {screen[0].z, screen[1].z, screen[2].z};
-    return accept_snapped(x, y, z, width, height, cull_backfaces, out);
+    return accept_snapped(x, y, z, width, height, cull_backfaces, out, spread);
+}
+
+SampleSpread sample_spread(int samples) {
+    SampleSpread spread;
+    for (int s = 0; s < samples; ++s) {
+        const SampleOffset o = sample_offset(samples, s);
+        spread.min_dx = std::min(spread.min_dx, o.dx);
+        spread.max_dx = std::max(spread.max_dx, o.dx);
+        spread.min_dy = std::min(spread.min_dy, o.dy);
+        spread.max_dy = std::max(spread.max_dy, o.dy);
+    }
+    return spread;
+}
+
+bool shift_to_sample(const SnappedTriangle& t, SampleOffset offset, int width, int height,
+                     SnappedTriangle& out) {
+    out = t;
+    for (int i = 0; i < 3; ++i) {
+        out.x[i] = t.x[i] - offset.dx;
+        out.y[i] = t.y[i] - offset.dy;
+    }
+    const std::int32_t lo_x = std::min(out.x[0], std::min(out.x[1], out.x[2]));
+    const std::int32_t hi_x = std::max(out.x[0], std::max(out.x[1], out.x[2]));
+    const std::int32_t lo_y = std::min(out.y[0], std::min(out.y[1], out.y[2]));
+    const std::int32_t hi_y = std::max(out.y[0], std::max(out.y[1], out.y[2]));
+    std::int16_t box[4];
+    if (!sample_box(lo_x, hi_x, lo_y, hi_y, SampleSpread{}, width, height, box)) return false;
+    out.min_x = box[0];
+    out.min_y = box[1];
+    out.max_x = box[2];
+    out.max_y = box[3];
+    out.single_pixel = false;
+    return true;
 }
 
 void expand_edges(const SnappedTriangle& t, ScreenTriangle& out) {

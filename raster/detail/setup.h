@@ -10,6 +10,7 @@
 #include <glm/vec3.hpp>
 
 #include "raster/limits.h"
+#include "raster/samples.h"
 
 namespace baryon::raster {
 
@@ -68,13 +69,48 @@ inline bool snap_vertex(const glm::vec3& screen, std::int32_t& x, std::int32_t& 
     return true;
 }
 
+// How far the samples of a pixel lie from its centre, in sub-pixel units (sample_offset()): the
+// smallest and largest offsets over the samples, all zero for one sample.
+struct SampleSpread {
+    std::int32_t min_dx = 0, max_dx = 0, min_dy = 0, max_dy = 0;
+};
+SampleSpread sample_spread(int samples);
+
+// The pixels of the width x height viewport that have a sample inside the box [lo_x, hi_x] x
+// [lo_y, hi_y] (fixed point), inclusive; false when there are none. Sample positions are
+// centre + offset with offsets within `spread`, so with no spread these are the pixel centres.
+[[gnu::always_inline]] inline bool sample_box(std::int32_t lo_x, std::int32_t hi_x,
+                                              std::int32_t lo_y, std::int32_t hi_y,
+                                              const SampleSpread& spread, int width, int height,
+                                              std::int16_t box[4]) {
+    // The first and last pixel centres inside [lo - max offset, hi - min offset]: centres sit at
+    // i * 256 + 128, and an arithmetic shift right divides by 256 rounding towards minus
+    // infinity.
+    constexpr std::int32_t half = std::int32_t(kSubpixelScale / 2);
+    constexpr std::int32_t up = std::int32_t(kSubpixelScale) - 1 - half;
+    const std::int32_t min_x = std::max(0, (lo_x - spread.max_dx + up) >> kSubpixelBits);
+    const std::int32_t min_y = std::max(0, (lo_y - spread.max_dy + up) >> kSubpixelBits);
+    const std::int32_t max_x = std::min(width - 1, (hi_x - spread.min_dx - half) >> kSubpixelBits);
+    const std::int32_t max_y = std::min(height - 1, (hi_y - spread.min_dy - half) >> kSubpixelBits);
+    if (min_x > max_x || min_y > max_y) return false;
+    box[0] = std::int16_t(min_x);
+    box[1] = std::int16_t(min_y);
+    box[2] = std::int16_t(max_x);
+    box[3] = std::int16_t(max_y);
+    return true;
+}
+
 // The accept/reject decision for three snapped corners: false when the triangle has no area,
-// covers no pixel centre of the width x height viewport's bounding box, or is back-facing and
-// `cull_backfaces` is set. Otherwise fills `out` (all but `source`). Always inlined: the setup
-// loop is compiled once per shader, and with that many callers it was left a call per triangle.
+// covers no sample of the width x height viewport's bounding box (a pixel centre with no
+// `spread`), or is back-facing and `cull_backfaces` is set. Otherwise fills `out` (all but
+// `source`), its box the pixels with a sample in the bounding box: the union of the boxes of
+// the samples, since a thin triangle can cover samples of pixels whose centres it misses.
+// Always inlined: the setup loop is compiled once per shader, and with that many callers it was
+// left a call per triangle.
 [[gnu::always_inline]] inline bool accept_snapped(const std::int32_t x[3], const std::int32_t y[3],
                                                   const float z[3], int width, int height,
-                                                  bool cull_backfaces, SnappedTriangle& out) {
+                                                  bool cull_backfaces, SnappedTriangle& out,
+                                                  const SampleSpread& spread = {}) {
     // Twice the signed area; with y down, a triangle that is counter-clockwise in OpenGL's
     // y-up window (front-facing) comes out negative here.
     const std::int64_t signed_area2 =
@@ -83,28 +119,21 @@ inline bool snap_vertex(const glm::vec3& screen, std::int32_t& x, std::int32_t& 
     const bool back_facing = signed_area2 > 0;
     if (cull_backfaces && back_facing) return false;
 
-    // The first and last pixel centres inside [lo, hi]: centres sit at i * 256 + 128, and an
-    // arithmetic shift right divides by 256 rounding towards minus infinity.
-    constexpr std::int32_t half = std::int32_t(kSubpixelScale / 2);
-    constexpr std::int32_t up = std::int32_t(kSubpixelScale) - 1 - half;
     const std::int32_t lo_x = std::min(x[0], std::min(x[1], x[2]));
     const std::int32_t hi_x = std::max(x[0], std::max(x[1], x[2]));
     const std::int32_t lo_y = std::min(y[0], std::min(y[1], y[2]));
     const std::int32_t hi_y = std::max(y[0], std::max(y[1], y[2]));
-    const std::int32_t min_x = std::max(0, (lo_x + up) >> kSubpixelBits);
-    const std::int32_t min_y = std::max(0, (lo_y + up) >> kSubpixelBits);
-    const std::int32_t max_x = std::min(width - 1, (hi_x - half) >> kSubpixelBits);
-    const std::int32_t max_y = std::min(height - 1, (hi_y - half) >> kSubpixelBits);
-    if (min_x > max_x || min_y > max_y) return false;
+    std::int16_t box[4];
+    if (!sample_box(lo_x, hi_x, lo_y, hi_y, spread, width, height, box)) return false;
     for (int i = 0; i < 3; ++i) {
         out.x[i] = x[i];
         out.y[i] = y[i];
         out.z[i] = z[i];
     }
-    out.min_x = std::int16_t(min_x);
-    out.min_y = std::int16_t(min_y);
-    out.max_x = std::int16_t(max_x);
-    out.max_y = std::int16_t(max_y);
+    out.min_x = box[0];
+    out.min_y = box[1];
+    out.max_x = box[2];
+    out.max_y = box[3];
     out.back_facing = back_facing;
     out.single_pixel = false;
     return true;
@@ -121,7 +150,7 @@ bool setup_triangle(const glm::vec3 screen[3], int width, int height, bool cull_
 // setup_triangle() in two steps: snapping and the accept/reject decision, then the edge
 // functions and the depth plane. Together they give exactly setup_triangle()'s result.
 bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
-                   SnappedTriangle& out);
+                   SnappedTriangle& out, const SampleSpread& spread = {});
 void expand_triangle(const SnappedTriangle& snapped, ScreenTriangle& out);
 // expand_triangle() in its two parts, for callers that may not need the depth plane: the edge
 // functions (with area, box and facing), then the depth plane, which needs them.
@@ -133,6 +162,13 @@ void expand_depth(const SnappedTriangle& snapped, ScreenTriangle& out);
 // at all; otherwise marks it single_pixel with its depth there, exactly as
 // for_each_covered_pixel() would give it.
 bool resolve_single_pixel(SnappedTriangle& snapped);
+
+// `t` moved by minus `offset` (a sample's offset from the pixel centre), with its box the pixels
+// of the width x height viewport whose centres lie in its bounding box: it covers the centre of
+// pixel p exactly where `t` covers that sample of p, since moving the corners is exact in fixed
+// point, and its depth plane is t's evaluated at the sample. False when no centre is in the box.
+bool shift_to_sample(const SnappedTriangle& t, SampleOffset offset, int width, int height,
+                     SnappedTriangle& out);
 
 // Calls visit(x, y, depth) for every pixel of the rectangle [x0, x1) x [y0, y1) whose centre the
 // triangle covers. The same function serves the renderer and the coverage tests.

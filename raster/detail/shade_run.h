@@ -48,8 +48,17 @@ BARYON_INLINE void byte_lanes(const Floats& f, VectorInts& out) {
     out = v > 0.0f ? (v >= 1.0f ? VectorInts{} + 255 : truncated) : VectorInts{};
 }
 
-// write_color() of eight pixels.
-BARYON_INLINE void write_lanes(const Vec3<Floats>& color, std::uint8_t* out) {
+// write_color() of eight pixels, encoded in `space`. sRGB is looked up lane by lane with the
+// scalar srgb_byte(), so both paths give the same bytes by construction.
+BARYON_INLINE void write_lanes(const Vec3<Floats>& color, ColorSpace space, std::uint8_t* out) {
+    if (space == ColorSpace::srgb) {
+        for (int i = 0; i < kShadeRun; ++i) {
+            out[3 * i + 0] = srgb_byte(color.x.v[i]);
+            out[3 * i + 1] = srgb_byte(color.y.v[i]);
+            out[3 * i + 2] = srgb_byte(color.z.v[i]);
+        }
+        return;
+    }
     VectorInts r, g, b;
     byte_lanes(color.x, r);
     byte_lanes(color.y, g);
@@ -62,13 +71,13 @@ BARYON_INLINE void write_lanes(const Vec3<Floats>& color, std::uint8_t* out) {
 }
 
 // Shader's colours of the eight pixel centres (ndc_x[i], ndc_y) of triangle `tri`, whose
-// homogeneous edges are `edges`, as 8 RGB pixels to `out`.
+// homogeneous edges are `edges`, as 8 RGB pixels to `out`, encoded in in.encoding.
 template <class Shader>
 BARYON_INLINE void shade_lanes(const ShadingInputs& in, const typename Shader::Triangle& tri,
                                const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
                                std::uint8_t* out) {
     write_lanes(Shader::template shade<Floats>(in, tri, barycentric_lanes(edges, ndc_x, ndc_y)),
-                out);
+                in.encoding, out);
 }
 
 #endif  // BARYON_SIMD

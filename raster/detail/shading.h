@@ -17,6 +17,7 @@
 
 #include "raster/barycentric.h"
 #include "raster/camera.h"
+#include "raster/color_space.h"
 #include "raster/image.h"
 #include "raster/lighting.h"
 #include "raster/render_options.h"
@@ -46,6 +47,8 @@ struct ShadingInputs {
     bool orthographic = false;
     // The depth view's range along `forward`: white at depth_near, black at depth_far.
     float depth_near = 0.1f, depth_far = 100.0f;
+    // How the shaded colours are written as bytes (output_color_space()).
+    ColorSpace encoding = ColorSpace::linear;
 
     ShadingInputs() = default;
     // The depth range starts as the camera's near..far; renderers set it to the options'
@@ -85,21 +88,43 @@ struct ShadingInputs {
 // The wireframe overlay: `color` blended towards `wire` where the pixel centre `q` (normalised
 // device coordinates) lies near one of the triangle's edges, measured in screen pixels. Each of
 // the two triangles at an edge draws its own half: full strength up to a quarter pixel from the
-// edge, fading out by three quarters, so an edge is about one pixel wide.
-inline glm::vec3 overlay_wireframe(const glm::vec3& color, const HomogeneousEdges& edges,
-                                   const glm::vec3& q, float half_width, float half_height,
-                                   const glm::vec3& wire) {
+// edge, fading out by three quarters, so an edge is about one pixel wide. wire_strength() is the
+// blend factor at q.
+inline float wire_strength(const HomogeneousEdges& edges, const glm::vec3& q, float half_width,
+                           float half_height) {
     float d = edge_distance_pixels(edges.e[0], q, half_width, half_height);
     d = std::min(d, edge_distance_pixels(edges.e[1], q, half_width, half_height));
     d = std::min(d, edge_distance_pixels(edges.e[2], q, half_width, half_height));
-    const float alpha = std::clamp(1.5f - 2.0f * d, 0.0f, 1.0f);
-    return color + (wire - color) * alpha;
+    return std::clamp(1.5f - 2.0f * d, 0.0f, 1.0f);
+}
+inline glm::vec3 overlay_wireframe(const glm::vec3& color, const HomogeneousEdges& edges,
+                                   const glm::vec3& q, float half_width, float half_height,
+                                   const glm::vec3& wire) {
+    return color + (wire - color) * wire_strength(edges, q, half_width, half_height);
+}
+
+// The wireframe at the sample rate: the wire's strength is taken at each of the `count` sample
+// points q[] (NDC) where the triangle is visible and averaged, so that a wire crossing a pixel
+// covers the share of its samples that it reaches, as the triangles' own edges do.
+inline glm::vec3 overlay_wireframe_samples(const glm::vec3& color, const HomogeneousEdges& edges,
+                                           const glm::vec3* q, int count, float half_width,
+                                           float half_height, const glm::vec3& wire) {
+    float strength = 0.0f;
+    for (int i = 0; i < count; ++i) strength += wire_strength(edges, q[i], half_width, half_height);
+    return color + (wire - color) * (strength / float(count));
 }
 
 inline void write_color(std::uint8_t* out, const glm::vec3& c) {
     out[0] = to_byte(c.x);
     out[1] = to_byte(c.y);
     out[2] = to_byte(c.z);
+}
+// A linear colour encoded in `space` (color_space.h).
+inline void write_color(std::uint8_t* out, const glm::vec3& c, ColorSpace space) {
+    if (space == ColorSpace::linear) return write_color(out, c);
+    out[0] = srgb_byte(c.x);
+    out[1] = srgb_byte(c.y);
+    out[2] = srgb_byte(c.z);
 }
 
 }  // namespace baryon::raster
