@@ -118,7 +118,7 @@ struct Frame {
     // Samples per pixel, each one's offset from the pixel centre, and their spread (binning
     // takes the union of the samples' boxes).
     int samples;
-    SampleOffset offsets[kMaxSamples];
+    SamplePattern pattern;
     SampleSpread spread;
     ColorSpace encoding;
 
@@ -139,10 +139,9 @@ struct Frame {
           depth_view(options.shading == ShadingMode::depth && !options.depth_range),
           keep_visibility(keep || depth_view),
           samples(options.samples),
+          pattern(samples),
           spread(sample_spread(samples)),
-          encoding(output_color_space(options)) {
-        for (int s = 0; s < samples; ++s) offsets[s] = sample_offset(samples, s);
-    }
+          encoding(output_color_space(options)) {}
 
     // Tile `tile`'s pixels [x0, x1) x [y0, y1) as (x0, y0, x1, y1).
     glm::ivec4 tile_rect(std::size_t tile) const {
@@ -202,29 +201,20 @@ void bin_triangle(Chunk& chunk, SnappedTriangle s, const Frame& frame) {
         }
 }
 
-// Draws `t` into one plane of a tile: `t` as set up, or moved to a sample (shift_to_sample()).
-// A large triangle, kept for every tile, is first tested against this one (`test_overlap`).
-void draw_in_plane(const SnappedTriangle& t, const glm::ivec4& rect, TileBuffer& plane,
-                   bool test_overlap) {
-    if (t.max_x < rect.x || t.min_x >= rect.z || t.max_y < rect.y || t.min_y >= rect.w) return;
-    ScreenTriangle s;
-    expand_edges(t, s);
-    if (test_overlap && !tile_may_overlap(s, rect.x, rect.y, rect.z, rect.w)) return;
-    expand_depth(t, s);
-    rasterize_in_tile(s, t.source, rect.x, rect.y, rect.z, rect.w, plane);
-}
-
-// Draws `t` into the tile's plane of each sample: sample s's plane gets `t` moved by minus
-// sample s's offset, whose pixel centres are where `t` covers sample s, so every sample is
-// decided by the same edge functions, fill rule and depth plane as a pixel centre.
+// Draws `t` into the tile's sample planes (rasterize_samples_in_tile(): plane s gets `t` moved to
+// sample s). A large triangle, kept for every tile, is first tested against this one
+// (`test_overlap`).
 void draw_samples(const SnappedTriangle& t, const glm::ivec4& rect, TileBuffer* planes,
                   const Frame& frame, bool test_overlap) {
-    if (frame.samples == 1) return draw_in_plane(t, rect, planes[0], test_overlap);
-    for (int s = 0; s < frame.samples; ++s) {
-        SnappedTriangle shifted;
-        if (shift_to_sample(t, frame.offsets[s], frame.width, frame.height, shifted))
-            draw_in_plane(shifted, rect, planes[s], test_overlap);
-    }
+    ScreenTriangle s;
+    expand_edges(t, s);
+    if (test_overlap && !tile_may_overlap(s, rect.x, rect.y, rect.z, rect.w, frame.spread)) return;
+    expand_depth(t, s);
+    if (frame.pattern.count == 1)
+        rasterize_in_tile(s, t.source, rect.x, rect.y, rect.z, rect.w, planes[0]);
+    else
+        rasterize_samples_in_tile(s, frame.pattern, t.source, rect.x, rect.y, rect.z, rect.w,
+                                  planes);
 }
 
 }  // namespace

@@ -430,6 +430,8 @@ TEST_CASE("every shader's eight-wide shade gives the bytes of its one-pixel shad
             using Shader = typename decltype(shader)::type;
             for (int round = 0; round < 300; ++round) {
                 const bool back_facing = round % 2 == 1;
+                // Both encodings: sRGB is looked up per lane, linear rounded in lanes.
+                in.encoding = round % 3 == 0 ? ColorSpace::linear : ColorSpace::srgb;
                 glm::vec3 corners[3] = {{0.9f, 0.1f, 0.4f}, {0.2f, 0.8f, 0.3f}, {0.5f, 0.5f, 1.1f}};
                 if constexpr (Shader::kCorners) Shader::light_corners(in, 0, back_facing, corners);
                 const auto tri = triangle_of<Shader>(in, 0, back_facing, corners);
@@ -446,7 +448,8 @@ TEST_CASE("every shader's eight-wide shade gives the bytes of its one-pixel shad
                 for (int i = 0; i < kShadeRun; ++i) {
                     const glm::vec3 b =
                         perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
-                    write_color(alone + 3 * i, shade_point<Shader>(in, 0, b, back_facing, corners));
+                    write_color(alone + 3 * i, shade_point<Shader>(in, 0, b, back_facing, corners),
+                                in.encoding);
                     shaded += alone[3 * i] > 0 && alone[3 * i] < 255;
                 }
                 CAPTURE(to_string(mode));

@@ -37,27 +37,6 @@ SampleSpread sample_spread(int samples) {
     return spread;
 }
 
-bool shift_to_sample(const SnappedTriangle& t, SampleOffset offset, int width, int height,
-                     SnappedTriangle& out) {
-    out = t;
-    for (int i = 0; i < 3; ++i) {
-        out.x[i] = t.x[i] - offset.dx;
-        out.y[i] = t.y[i] - offset.dy;
-    }
-    const std::int32_t lo_x = std::min(out.x[0], std::min(out.x[1], out.x[2]));
-    const std::int32_t hi_x = std::max(out.x[0], std::max(out.x[1], out.x[2]));
-    const std::int32_t lo_y = std::min(out.y[0], std::min(out.y[1], out.y[2]));
-    const std::int32_t hi_y = std::max(out.y[0], std::max(out.y[1], out.y[2]));
-    std::int16_t box[4];
-    if (!sample_box(lo_x, hi_x, lo_y, hi_y, SampleSpread{}, width, height, box)) return false;
-    out.min_x = box[0];
-    out.min_y = box[1];
-    out.max_x = box[2];
-    out.max_y = box[3];
-    out.single_pixel = false;
-    return true;
-}
-
 void expand_edges(const SnappedTriangle& t, ScreenTriangle& out) {
     const std::int64_t x[3] = {t.x[0], t.x[1], t.x[2]}, y[3] = {t.y[0], t.y[1], t.y[2]};
     const std::int64_t signed_area2 = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
@@ -103,6 +82,15 @@ void expand_depth(const SnappedTriangle& t, ScreenTriangle& out) {
     out.z_origin = float(z0);
     out.z_dx = float(dzdx);
     out.z_dy = float(dzdy);
+    out.z_origin_exact = z0;
+    out.z_dx_exact = dzdx;
+    out.z_dy_exact = dzdy;
+}
+
+void shift_to_sample(const ScreenTriangle& t, SampleOffset offset, ScreenTriangle& out) {
+    out = t;
+    out.z_origin = sample_depth_origin(t, offset);
+    for (EdgeFunction& e : out.edge) e.c += e.a * offset.dx + e.b * offset.dy;
 }
 
 void expand_triangle(const SnappedTriangle& t, ScreenTriangle& out) {

@@ -28,6 +28,8 @@ struct ScreenTriangle {
     int min_x = 0, min_y = 0, max_x = -1, max_y = -1;  // covered pixels, inclusive, in viewport
     float z_origin = 0.0f;           // window depth at the centre of pixel (min_x, min_y)
     float z_dx = 0.0f, z_dy = 0.0f;  // depth change per pixel step
+    // The same plane in double, from which the samples' depth origins are taken.
+    double z_origin_exact = 0.0, z_dx_exact = 0.0, z_dy_exact = 0.0;
     bool back_facing = false;  // clockwise on screen, i.e. seen from behind its geometric normal
 };
 
@@ -163,12 +165,20 @@ void expand_depth(const SnappedTriangle& snapped, ScreenTriangle& out);
 // for_each_covered_pixel() would give it.
 bool resolve_single_pixel(SnappedTriangle& snapped);
 
-// `t` moved by minus `offset` (a sample's offset from the pixel centre), with its box the pixels
-// of the width x height viewport whose centres lie in its bounding box: it covers the centre of
-// pixel p exactly where `t` covers that sample of p, since moving the corners is exact in fixed
-// point, and its depth plane is t's evaluated at the sample. False when no centre is in the box.
-bool shift_to_sample(const SnappedTriangle& t, SampleOffset offset, int width, int height,
-                     SnappedTriangle& out);
+// `out` = `t` moved by minus `offset`, a sample's offset from the pixel
+// centre: it covers the centre of pixel p exactly where `t` covers that sample of p, since the
+// move is exact in fixed point (each edge constant gains a * dx + b * dy, the fill-rule bias
+// stays). Its box stays t's, which binning made the union of the samples' boxes, and its depth
+// plane is t's with the origin evaluated at the moved corner, so that every sample's depth is
+// taken from the same corner.
+void shift_to_sample(const ScreenTriangle& t, SampleOffset offset, ScreenTriangle& out);
+// The depth origin of shift_to_sample()'s triangle: t's depth plane (in double) at the centre of
+// its box corner moved by `offset`, rounded to float; t's own z_origin for no offset.
+inline float sample_depth_origin(const ScreenTriangle& t, SampleOffset offset) {
+    constexpr double kPerSubpixel = 1.0 / double(kSubpixelScale);
+    return float(t.z_origin_exact + t.z_dx_exact * (double(offset.dx) * kPerSubpixel) +
+                 t.z_dy_exact * (double(offset.dy) * kPerSubpixel));
+}
 
 // Calls visit(x, y, depth) for every pixel of the rectangle [x0, x1) x [y0, y1) whose centre the
 // triangle covers. The same function serves the renderer and the coverage tests.

@@ -1,6 +1,7 @@
 #include "raster/detail/tile_raster.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -124,6 +125,89 @@ void rasterize_in_tile(const ScreenTriangle& t, std::uint32_t id, int x0, int y0
     }
     rasterize_blocks(t, id, x0, y0, bx0 - x0, by0 - y0, bx1 - x0, by1 - y0, tile);
 #endif
+}
+
+namespace {
+
+// The pixels of a box this small are walked once for all samples.
+constexpr int kSmallSampleBox = 9;
+
+// Every sample of each pixel of the box [bx0, bx1] x [by0, by1] (image coordinates, at most
+// kSmallSampleBox pixels), each sample's edge values the pixel centre's plus that sample's step,
+// and its depth as for_each_covered_pixel() gives it for the triangle moved to the sample. The
+// depth origins are computed only for the samples that some pixel has covered.
+void rasterize_small_samples(const ScreenTriangle& t, const SamplePattern& pattern,
+                             std::uint32_t id, int x0, int y0, int bx0, int by0, int bx1, int by1,
+                             TileBuffer* planes) {
+    const int n = pattern.count;
+    std::int64_t step[kMaxSamples][3];
+    for (int s = 0; s < n; ++s)
+        for (int k = 0; k < 3; ++k)
+            step[s][k] = t.edge[k].a * pattern.offset[s].dx + t.edge[k].b * pattern.offset[s].dy;
+    std::uint32_t covered[kSmallSampleBox];
+    std::uint32_t any = 0;
+    int i = 0;
+    for (int y = by0; y <= by1; ++y)
+        for (int x = bx0; x <= bx1; ++x, ++i) {
+            const std::int64_t px = pixel_centre(x), py = pixel_centre(y);
+            const std::int64_t e0 = t.edge[0].at(px, py), e1 = t.edge[1].at(px, py),
+                               e2 = t.edge[2].at(px, py);
+            std::uint32_t mask = 0;
+            for (int s = 0; s < n; ++s)
+                mask |=
+                    std::uint32_t(((e0 + step[s][0]) | (e1 + step[s][1]) | (e2 + step[s][2])) >= 0)
+                    << s;
+            covered[i] = mask;
+            any |= mask;
+        }
+    if (any == 0) return;
+    float z_origin[kMaxSamples];
+    for (std::uint32_t mask = any; mask != 0; mask &= mask - 1) {
+        const int s = std::countr_zero(mask);
+        z_origin[s] = sample_depth_origin(t, pattern.offset[s]);
+    }
+    i = 0;
+    for (int y = by0; y <= by1; ++y)
+        for (int x = bx0; x <= bx1; ++x, ++i) {
+            const float fy = float(y - t.min_y), fx = float(x - t.min_x);
+            const int p = (y - y0) * kTileSize + (x - x0);
+            for (std::uint32_t mask = covered[i]; mask != 0; mask &= mask - 1) {
+                const int s = std::countr_zero(mask);
+                const float z_row = z_origin[s] + t.z_dy * fy;
+                const float z = z_row + t.z_dx * fx;
+                if (z < planes[s].depth[p]) {
+                    planes[s].depth[p] = z;
+                    planes[s].triangle[p] = id;
+                }
+            }
+        }
+}
+
+}  // namespace
+
+void rasterize_samples_in_tile(const ScreenTriangle& t, const SamplePattern& pattern,
+                               std::uint32_t id, int x0, int y0, int x1, int y1,
+                               TileBuffer* planes) {
+    const int bx0 = std::max(x0, t.min_x), by0 = std::max(y0, t.min_y);
+    const int bx1 = std::min(x1 - 1, t.max_x), by1 = std::min(y1 - 1, t.max_y);
+    if (bx0 > bx1 || by0 > by1) return;
+    if ((bx1 - bx0 + 1) * (by1 - by0 + 1) <= kSmallSampleBox)
+        return rasterize_small_samples(t, pattern, id, x0, y0, bx0, by0, bx1, by1, planes);
+    for (int s = 0; s < pattern.count; ++s) {
+        ScreenTriangle moved;
+        shift_to_sample(t, pattern.offset[s], moved);
+        rasterize_in_tile(moved, id, x0, y0, x1, y1, planes[s]);
+    }
+}
+
+void rasterize_samples_in_tile_reference(const ScreenTriangle& t, const SamplePattern& pattern,
+                                         std::uint32_t id, int x0, int y0, int x1, int y1,
+                                         TileBuffer* planes) {
+    for (int s = 0; s < pattern.count; ++s) {
+        ScreenTriangle moved;
+        shift_to_sample(t, pattern.offset[s], moved);
+        rasterize_in_tile_reference(moved, id, x0, y0, x1, y1, planes[s]);
+    }
 }
 
 }  // namespace baryon::raster

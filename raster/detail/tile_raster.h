@@ -6,13 +6,15 @@
 // tested pixel by pixel, eight pixels of a row at a time in SIMD. The vector code is compiled
 // for AVX2 and for baseline x86-64 and picked when the program loads, so the binary runs on any
 // x86-64. for_each_covered_pixel() (setup.h) stays the one-pixel-at-a-time reference; both give
-// exactly the same pixels and depths.
+// exactly the same pixels and depths. With several samples per pixel, each sample has its own
+// plane, drawn by the same code with the triangle moved to the sample.
 #pragma once
 
 #include <cstdint>
 
 #include "raster/detail/setup.h"
 #include "raster/limits.h"
+#include "raster/samples.h"
 
 namespace baryon::raster {
 
@@ -36,5 +38,27 @@ void rasterize_in_tile(const ScreenTriangle& t, std::uint32_t id, int x0, int y0
 // The same through for_each_covered_pixel(), one pixel at a time: the reference in tests.
 void rasterize_in_tile_reference(const ScreenTriangle& t, std::uint32_t id, int x0, int y0, int x1,
                                  int y1, TileBuffer& tile);
+
+// The samples of every pixel: how many, and each one's offset from the centre.
+struct SamplePattern {
+    int count = 1;
+    SampleOffset offset[kMaxSamples]{};
+    explicit SamplePattern(int samples) : count(samples) {
+        for (int s = 0; s < samples; ++s) offset[s] = sample_offset(samples, s);
+    }
+};
+
+// rasterize_in_tile() per sample: triangle `t`, its box the union of the samples' boxes, drawn
+// into planes[s] for each sample s of `pattern` as the triangle moved to that sample
+// (shift_to_sample()). A box of a few pixels is walked once, testing every sample of each pixel
+// from the same edge values, instead of once per sample; the result is the same.
+void rasterize_samples_in_tile(const ScreenTriangle& t, const SamplePattern& pattern,
+                               std::uint32_t id, int x0, int y0, int x1, int y1,
+                               TileBuffer* planes);
+
+// The same, each sample through rasterize_in_tile_reference(): the reference in tests.
+void rasterize_samples_in_tile_reference(const ScreenTriangle& t, const SamplePattern& pattern,
+                                         std::uint32_t id, int x0, int y0, int x1, int y1,
+                                         TileBuffer* planes);
 
 }  // namespace baryon::raster
