@@ -88,6 +88,18 @@ TEST_CASE("golden: a scene crossing the near plane in every lit mode") {
     check_all_modes("near_plane", near_plane_crossing());
 }
 
+TEST_CASE("golden: every golden scene multisampled at 4x in phong, and the default at 16x") {
+    raster::RenderOptions o = options(ShadingMode::phong);
+    o.samples = 4;
+    check_golden("default_phong_4x", render(default_scene(), o));
+    check_golden("sphere_coarse_phong_4x", render(sphere(12, 6), o));
+    check_golden("sphere_fine_phong_4x", render(sphere(64, 32), o));
+    check_golden("instanced_phong_4x", render(instanced(), o));
+    check_golden("near_plane_phong_4x", render(near_plane_crossing(), o));
+    o.samples = 16;
+    check_golden("default_phong_16x", render(default_scene(), o));
+}
+
 TEST_CASE("golden: the teaching views") {
     const GoldenScene coarse = sphere(12, 6);
     const GoldenScene world = default_scene();

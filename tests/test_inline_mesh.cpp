@@ -139,7 +139,9 @@ TEST_CASE("a one-triangle JSON scene renders its triangle where its corners proj
     // shows its own colour (unlit: the vertex colours interpolated).
     const fs::path out = scratch("one_triangle.png");
     const std::string file = (kSource / "examples/scenes/one_triangle.json").string();
-    REQUIRE(run_baryon("render " + file + " --size 64x48 -o " + out.string()).code == 0);
+    // Linear bytes: the corners' weights are read from the colours.
+    REQUIRE(run_baryon("render " + file + " --size 64x48 --color-space linear -o " + out.string())
+                .code == 0);
     const baryon::raster::Image image = baryon::raster::read_png(out);
     const auto pixel = [&](int x, int y) {
         const std::uint8_t* p = &image.pixels[(std::size_t(y) * 64 + x) * 3];

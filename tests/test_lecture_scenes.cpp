@@ -16,7 +16,9 @@ namespace {
 const fs::path kLecture = fs::path(BARYON_SOURCE_DIR) / "examples/scenes/lecture";
 
 // The shared-edge square seen one world unit per pixel, as in the handout.
-const std::string kEdgeView = " --size 16x16 --orthographic --eye 8,8,5 --target 8,8,0 ";
+// Linear bytes: the colours only tell the two triangles apart.
+const std::string kEdgeView =
+    " --size 16x16 --orthographic --eye 8,8,5 --target 8,8,0 --color-space linear ";
 
 bool is_orange(const std::uint8_t* p) {
     return p[0] > 200 && p[2] < 60;

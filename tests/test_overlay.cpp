@@ -181,6 +181,8 @@ TEST_CASE("depth-tested overlays agree between the rasterizer and the ray caster
     o.width = 128;
     o.height = 96;
     o.threads = 2;
+    // Linear bytes: the claim is where the overlay lands, whatever the encoding.
+    o.color_space = raster::ColorSpace::linear;
     raster::Renderer renderer(o.threads);
     raster::Image raster_base, ray_base;
     renderer.render(flat.soup, coarse.camera, coarse.lighting, o, raster_base);
@@ -496,7 +498,7 @@ TEST_CASE("render with overlays and labels: the rasterizer and the ray caster gi
     const fs::path a = scratch("raster.png"), b = scratch("raycast.png");
     const std::string flags =
         "builtin:sphere:200 --size 160x120 --shading flat --overlay normals --overlay "
-        "face-normals --normal-length 0.3 --label 0,1.2,0=top ";
+        "face-normals --normal-length 0.3 --label 0,1.2,0=top --color-space linear ";
     REQUIRE(run_baryon("render " + flags + "-o " + a.string()).code == 0);
     REQUIRE(run_baryon("render --renderer raycast " + flags + "-o " + b.string()).code == 0);
     const raster::Image x = raster::read_png(a), y = raster::read_png(b);

@@ -89,7 +89,10 @@ TEST_CASE("interpolation is perspective-correct: a receding quad shows its 3-D m
     const int size = 201;
     raster::Renderer renderer(1);
     raster::Image image;
-    renderer.render(soup, camera_at_origin(), {}, options(size, size, ShadingMode::unlit), image);
+    // Linear bytes: the attribute's value is read back from the pixels.
+    raster::RenderOptions o = options(size, size, ShadingMode::unlit);
+    o.color_space = raster::ColorSpace::linear;
+    renderer.render(soup, camera_at_origin(), {}, o, image);
     int checked = 0;
     double worst_affine_error = 0.0;
     for (int y = size / 2 + 1; y < size; ++y) {
