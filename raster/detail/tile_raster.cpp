@@ -133,13 +133,14 @@ namespace {
 constexpr int kSmallSampleBox = 9;
 
 // Every sample of each pixel of the box [bx0, bx1] x [by0, by1] (image coordinates, at most
-// kSmallSampleBox pixels), each sample's edge values the pixel centre's plus that sample's step,
+// kSmallSampleBox pixels) for n samples (a constant, so that the loops over samples unroll),
+// each sample's edge values the pixel centre's plus that sample's step,
 // and its depth as for_each_covered_pixel() gives it for the triangle moved to the sample. The
 // depth origins are computed only for the samples that some pixel has covered.
+template <int n>
 void rasterize_small_samples(const ScreenTriangle& t, const SamplePattern& pattern,
                              std::uint32_t id, int x0, int y0, int bx0, int by0, int bx1, int by1,
                              TileBuffer* planes) {
-    const int n = pattern.count;
     std::int64_t step[kMaxSamples][3];
     for (int s = 0; s < n; ++s)
         for (int k = 0; k < 3; ++k)
@@ -191,8 +192,23 @@ void rasterize_samples_in_tile(const ScreenTriangle& t, const SamplePattern& pat
     const int bx0 = std::max(x0, t.min_x), by0 = std::max(y0, t.min_y);
     const int bx1 = std::min(x1 - 1, t.max_x), by1 = std::min(y1 - 1, t.max_y);
     if (bx0 > bx1 || by0 > by1) return;
-    if ((bx1 - bx0 + 1) * (by1 - by0 + 1) <= kSmallSampleBox)
-        return rasterize_small_samples(t, pattern, id, x0, y0, bx0, by0, bx1, by1, planes);
+    if ((bx1 - bx0 + 1) * (by1 - by0 + 1) <= kSmallSampleBox) switch (pattern.count) {
+            case 1:
+                return rasterize_small_samples<1>(t, pattern, id, x0, y0, bx0, by0, bx1, by1,
+                                                  planes);
+            case 2:
+                return rasterize_small_samples<2>(t, pattern, id, x0, y0, bx0, by0, bx1, by1,
+                                                  planes);
+            case 4:
+                return rasterize_small_samples<4>(t, pattern, id, x0, y0, bx0, by0, bx1, by1,
+                                                  planes);
+            case 8:
+                return rasterize_small_samples<8>(t, pattern, id, x0, y0, bx0, by0, bx1, by1,
+                                                  planes);
+            default:
+                return rasterize_small_samples<16>(t, pattern, id, x0, y0, bx0, by0, bx1, by1,
+                                                   planes);
+        }
     for (int s = 0; s < pattern.count; ++s) {
         ScreenTriangle moved;
         shift_to_sample(t, pattern.offset[s], moved);
