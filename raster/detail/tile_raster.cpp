@@ -184,6 +184,13 @@ void rasterize_small_samples(const ScreenTriangle& t, const SamplePattern& patte
         }
 }
 
+// rasterize_small_samples() for 1, 2, 4, 8 and 16 samples, by log2 of the count.
+using SmallSampleWalk = void (*)(const ScreenTriangle&, const SamplePattern&, std::uint32_t, int,
+                                 int, int, int, int, int, TileBuffer*);
+constexpr SmallSampleWalk kSmallSampleWalks[] = {
+    rasterize_small_samples<1>, rasterize_small_samples<2>, rasterize_small_samples<4>,
+    rasterize_small_samples<8>, rasterize_small_samples<16>};
+
 }  // namespace
 
 void rasterize_samples_in_tile(const ScreenTriangle& t, const SamplePattern& pattern,
@@ -192,23 +199,9 @@ void rasterize_samples_in_tile(const ScreenTriangle& t, const SamplePattern& pat
     const int bx0 = std::max(x0, t.min_x), by0 = std::max(y0, t.min_y);
     const int bx1 = std::min(x1 - 1, t.max_x), by1 = std::min(y1 - 1, t.max_y);
     if (bx0 > bx1 || by0 > by1) return;
-    if ((bx1 - bx0 + 1) * (by1 - by0 + 1) <= kSmallSampleBox) switch (pattern.count) {
-            case 1:
-                return rasterize_small_samples<1>(t, pattern, id, x0, y0, bx0, by0, bx1, by1,
-                                                  planes);
-            case 2:
-                return rasterize_small_samples<2>(t, pattern, id, x0, y0, bx0, by0, bx1, by1,
-                                                  planes);
-            case 4:
-                return rasterize_small_samples<4>(t, pattern, id, x0, y0, bx0, by0, bx1, by1,
-                                                  planes);
-            case 8:
-                return rasterize_small_samples<8>(t, pattern, id, x0, y0, bx0, by0, bx1, by1,
-                                                  planes);
-            default:
-                return rasterize_small_samples<16>(t, pattern, id, x0, y0, bx0, by0, bx1, by1,
-                                                   planes);
-        }
+    if ((bx1 - bx0 + 1) * (by1 - by0 + 1) <= kSmallSampleBox)
+        return kSmallSampleWalks[std::countr_zero(unsigned(pattern.count))](
+            t, pattern, id, x0, y0, bx0, by0, bx1, by1, planes);
     for (int s = 0; s < pattern.count; ++s) {
         ScreenTriangle moved;
         shift_to_sample(t, pattern.offset[s], moved);
