@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "core/error.h"
 #include "raster/detail/shading.h"
@@ -12,6 +13,9 @@ Crosscheck crosscheck(const VisibilityBuffer& a, const VisibilityBuffer& b,
                       const TriangleSoup& soup, const Camera& camera) {
     if (a.width != b.width || a.height != b.height)
         throw Error("crosscheck: visibility buffers differ in size");
+    if (a.samples != b.samples || a.triangle.size() != b.triangle.size())
+        throw Error("crosscheck: visibility buffers differ in samples per pixel (" +
+                    std::to_string(a.samples) + " and " + std::to_string(b.samples) + ")");
     Crosscheck c;
     c.disagreement = Image(a.width, a.height);
     for (std::size_t i = 0; i < a.triangle.size(); ++i) {
