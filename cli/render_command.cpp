@@ -61,13 +61,15 @@ built-in robot arm scene. Colours are linear components in 0..1.
                           difference image beside the output (OUT.diff.png) and exit 1
   --reference-threshold T largest channel difference (0..1) a pixel may have and still match
                           (default: 2/255)
-  --renderer NAME         raster (default) or raycast: one ray per pixel centre through the
-                          same camera, shaded by the same code
-  --crosscheck            render with both renderers and report, per pixel, whether they see
-                          the same triangle; -o writes the disagreement image (grey: agree,
-                          orange: other triangle of the same object, red: other object, blue:
-                          only one sees something); exit 1 below the threshold
-  --crosscheck-threshold F  the fraction of covered pixels that must agree (default: 0.999)
+  --renderer NAME         raster (default) or raycast: one ray per sample position (the
+                          pixel centre at --samples 1) through the same camera, shaded and
+                          resolved by the same code
+  --crosscheck            render with both renderers (at --samples) and report, per sample,
+                          whether they see the same triangle; -o writes the disagreement
+                          image, each pixel its worst sample (black: background, grey: agree,
+                          orange: other triangle of the same object, blue: only one sees
+                          something, red: other object); exit 1 below the threshold
+  --crosscheck-threshold F  the fraction of covered samples that must agree (default: 0.999)
   --cull-backfaces        skip triangles seen from behind (off by default)
   --threads N             worker threads (default: all cores); the image is the same for any N
   --stats                 print triangle counts and the time of each stage to stderr
@@ -277,8 +279,8 @@ raster::Image zoomed(raster::Image image, int zoom, std::uint64_t memory_limit) 
     return raster::magnify(image, zoom);
 }
 
-// --crosscheck: both renderers, then the per-pixel comparison; the disagreement image is the
-// output.
+// --crosscheck: both renderers at the options' samples per pixel, then the per-sample
+// comparison; the disagreement image is the output.
 int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const RenderRequest& r,
                    raster::PngOutput& output) {
     raster::Image raster_image, ray_image;
@@ -293,12 +295,15 @@ int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const Ren
         raster::crosscheck(renderer.visibility(), ray_visibility, p.flat.soup, p.camera);
     output.commit(zoomed(c.disagreement, r.zoom, p.options.memory_limit));
     const bool pass = c.agreement >= r.crosscheck_threshold;
+    // Counts are of samples; at one sample per pixel they are pixels, and say so.
+    const std::string counted =
+        c.samples == 1 ? "pixels" : "samples (" + std::to_string(c.samples) + " per pixel)";
     std::printf(
-        "crosscheck: %zu covered pixels; same triangle %.4f%% (%zu), same object %.4f%% (%zu); "
+        "crosscheck: %zu covered %s; same triangle %.4f%% (%zu), same object %.4f%% (%zu); "
         "largest depth difference %.6g; %s (threshold %.4f%%); disagreement image: %s\n",
-        c.covered, 100.0 * c.agreement, c.same_triangle, 100.0 * c.object_agreement, c.same_object,
-        c.max_depth_difference, pass ? "agree" : "DISAGREE", 100.0 * r.crosscheck_threshold,
-        r.output.c_str());
+        c.covered, counted.c_str(), 100.0 * c.agreement, c.same_triangle,
+        100.0 * c.object_agreement, c.same_object, c.max_depth_difference,
+        pass ? "agree" : "DISAGREE", 100.0 * r.crosscheck_threshold, r.output.c_str());
     return pass ? 0 : 1;
 }
 

@@ -5,6 +5,7 @@
 #include <glm/matrix.hpp>
 
 #include "core/thread_pool.h"
+#include "raster/detail/resolve.h"
 #include "raster/detail/shaders.h"
 #include "raster/detail/shading.h"
 
@@ -67,42 +68,149 @@ glm::vec3 shade_hit(const raster::ShadingInputs& in, const PixelHit& h) {
     return raster::shade_point<Shader>(in, h.triangle, h.barycentric, h.back_facing, corners);
 }
 
-// What the ray through the centre of pixel (x, y) hits, and the window depth there (left as it
-// is where nothing is hit).
-PixelHit cast_pixel(const RaycastScene& rays, const Flattened& flat, const PixelRays& pixel_rays,
-                    const glm::mat4& clip_from_world, int x, int y, float& depth) {
+// The soup triangle's geometric normal (p2 - p1) x (p3 - p1), not normalised: only its sign
+// against a ray's direction matters (facing).
+glm::vec3 facing_normal(const raster::TriangleSoup& soup, std::uint32_t t) {
+    const glm::uvec3 idx = soup.triangles[t];
+    const glm::vec3 p0 = soup.positions[idx.x];
+    return glm::cross(soup.positions[idx.y] - p0, soup.positions[idx.z] - p0);
+}
+
+// What the ray through the point (px, py) of the image hits, and the window depth there (left as
+// it is where nothing is hit).
+PixelHit cast_point(const RaycastScene& rays, const Flattened& flat, const PixelRays& pixel_rays,
+                    const glm::mat4& clip_from_world, float px, float py, float& depth) {
     PixelHit h;
-    const Ray ray = pixel_rays.ray(raster::Viewport::centre(x), raster::Viewport::centre(y));
+    const Ray ray = pixel_rays.ray(px, py);
     const auto hit = rays.intersect(ray);
     if (!hit) return h;
-    const raster::TriangleSoup& soup = flat.soup;
     const Instance& instance = flat.instances[hit->object];
     h.triangle = instance.first_triangle + hit->triangle;
     // flatten() writes a mirrored instance's triangles as (0, 2, 1).
     h.barycentric = instance.world_from_model.flips_handedness()
                         ? glm::vec3(hit->barycentric.x, hit->barycentric.z, hit->barycentric.y)
                         : hit->barycentric;
-    const glm::uvec3 idx = soup.triangles[h.triangle];
-    const glm::vec3 p0 = soup.positions[idx.x];
-    const glm::vec3 ng = glm::cross(soup.positions[idx.y] - p0, soup.positions[idx.z] - p0);
-    h.back_facing = glm::dot(ng, ray.direction) > 0.0f;
+    h.back_facing = glm::dot(facing_normal(flat.soup, h.triangle), ray.direction) > 0.0f;
     const glm::vec4 clip = clip_from_world * glm::vec4(ray.origin + hit->t * ray.direction, 1.0f);
     depth = raster::Viewport::window_depth(clip);
     return h;
 }
 
-// The wireframe over `color` at pixel (x, y) of the triangle with corners `idx`, as the
-// rasterizer draws it.
-glm::vec3 with_wireframe(const glm::vec3& color, const glm::uvec3& idx,
-                         const raster::TriangleSoup& soup, const glm::mat4& clip_from_world,
-                         const raster::Viewport& viewport, int x, int y, const glm::vec3& wire) {
-    const raster::HomogeneousEdges edges =
-        raster::homogeneous_edges(clip_from_world * glm::vec4(soup.positions[idx.x], 1.0f),
-                                  clip_from_world * glm::vec4(soup.positions[idx.y], 1.0f),
-                                  clip_from_world * glm::vec4(soup.positions[idx.z], 1.0f));
-    const glm::vec3 q(viewport.ndc_x(x), viewport.ndc_y(y), 1.0f);
-    return raster::overlay_wireframe(color, edges, q, viewport.half_width(), viewport.half_height(),
-                                     wire);
+// The point (px, py) of the image in normalised device coordinates, as (x, y, 1); at a pixel
+// centre exactly Viewport::ndc_x and ndc_y, as the rasterizer shades.
+glm::vec3 ndc_point(const raster::Viewport& viewport, float px, float py) {
+    return {px / viewport.half_width() - 1.0f, 1.0f - py / viewport.half_height(), 1.0f};
+}
+
+// The triangle's edges in 2-D homogeneous form, from its corners projected as the rasterizer's
+// vertex stage projects them.
+raster::HomogeneousEdges triangle_edges(const raster::TriangleSoup& soup, std::uint32_t t,
+                                        const glm::mat4& clip_from_world) {
+    const glm::uvec3 idx = soup.triangles[t];
+    return raster::homogeneous_edges(clip_from_world * glm::vec4(soup.positions[idx.x], 1.0f),
+                                     clip_from_world * glm::vec4(soup.positions[idx.y], 1.0f),
+                                     clip_from_world * glm::vec4(soup.positions[idx.z], 1.0f));
+}
+
+// Per pixel: the ray through its centre when that ray hits the triangle every sample shows (with
+// one sample, the sample's own ray), which such a pixel is shaded with; otherwise no triangle.
+struct CastPass {
+    const RaycastScene& rays;
+    const Flattened& flat;
+    const PixelRays& pixel_rays;
+    const glm::mat4& clip_from_world;
+
+    void pixel(int x, int y, raster::VisibilityBuffer& vis, PixelHit& centre) const {
+        const int n = vis.samples;
+        bool one_triangle = true;
+        for (int s = 0; s < n; ++s) {
+            const glm::vec2 p = raster::sample_point(n, s);
+            const std::size_t k = vis.index(x, y, s);
+            const PixelHit h = cast_point(rays, flat, pixel_rays, clip_from_world, float(x) + p.x,
+                                          float(y) + p.y, vis.depth[k]);
+            vis.triangle[k] = h.triangle;
+            if (s == 0) centre = h;
+            one_triangle = one_triangle && h.triangle == centre.triangle;
+        }
+        if (n == 1 || centre.triangle == raster::kNoTriangle) return;
+        const std::uint32_t t = centre.triangle;
+        centre = PixelHit{};
+        if (!one_triangle) return;
+        float depth = 0.0f;
+        const PixelHit h =
+            cast_point(rays, flat, pixel_rays, clip_from_world, raster::Viewport::centre(x),
+                       raster::Viewport::centre(y), depth);
+        if (h.triangle == t) centre = h;
+    }
+};
+
+// Shades pixel (x, y) from its samples' triangles with Shader: the resolve of the rasterizer.
+template <class Shader>
+struct ShadePass {
+    const raster::ShadingInputs& in;
+    const raster::RenderOptions& options;
+    const PixelRays& pixel_rays;
+    const raster::Viewport& viewport;
+    const glm::mat4& clip_from_world;
+
+    glm::vec3 pixel(int x, int y, const raster::VisibilityBuffer& vis,
+                    const PixelHit& centre) const {
+        const int n = vis.samples;
+        const std::uint32_t all = (std::uint32_t(1) << n) - 1u;
+        const auto shade = [&](std::uint32_t t, const glm::vec2& point, std::uint32_t mask) {
+            const float px = float(x) + point.x, py = float(y) + point.y;
+            PixelHit h;
+            if (mask == all && centre.triangle == t) {
+                h = centre;
+            } else {
+                // The point of the triangle's plane seen through (px, py), as the rasterizer
+                // interpolates there.
+                h.triangle = t;
+                h.barycentric = raster::perspective_barycentric(
+                    triangle_edges(*in.soup, t, clip_from_world), ndc_point(viewport, px, py));
+                h.back_facing =
+                    glm::dot(facing_normal(*in.soup, t), pixel_rays.ray(px, py).direction) > 0.0f;
+            }
+            const glm::vec3 color = shade_hit<Shader>(in, h);
+            return options.wireframe ? with_wireframe(color, t, x, y, n, mask) : color;
+        };
+        return raster::resolve_samples(&vis.triangle[vis.index(x, y)], vis.index(0, 0, 1), n,
+                                       options.background, shade);
+    }
+
+    // The wireframe over `color` at the samples in `mask` of pixel (x, y), as the rasterizer
+    // draws it: at one sample the blend at the pixel centre; at several, the wire's strength at
+    // each sample averaged and the colour blended once by that, so that a wire covers the share
+    // of the samples it reaches.
+    glm::vec3 with_wireframe(const glm::vec3& color, std::uint32_t t, int x, int y, int n,
+                             std::uint32_t mask) const {
+        const raster::HomogeneousEdges edges = triangle_edges(*in.soup, t, clip_from_world);
+        const float half_w = viewport.half_width(), half_h = viewport.half_height();
+        const auto sample_ndc = [&](int s) {
+            const glm::vec2 p = raster::sample_point(n, s);
+            return ndc_point(viewport, float(x) + p.x, float(y) + p.y);
+        };
+        if (n == 1)
+            return raster::overlay_wireframe(color, edges, sample_ndc(0), half_w, half_h,
+                                             options.wireframe_color);
+        float strength = 0.0f;
+        int count = 0;
+        for (int s = 0; s < n; ++s) {
+            if (!(mask & (std::uint32_t(1) << s))) continue;
+            // The blend of 0 towards 1 is the blend factor itself.
+            strength += raster::overlay_wireframe(glm::vec3(0.0f), edges, sample_ndc(s), half_w,
+                                                  half_h, glm::vec3(1.0f))
+                            .x;
+            ++count;
+        }
+        return color + (options.wireframe_color - color) * (strength / float(count));
+    }
+};
+
+void write_encoded(std::uint8_t* px, const glm::vec3& c, raster::ColorSpace space) {
+    px[0] = raster::encode_byte(c.x, space);
+    px[1] = raster::encode_byte(c.y, space);
+    px[2] = raster::encode_byte(c.z, space);
 }
 
 }  // namespace
@@ -112,58 +220,45 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
                     raster::Image& out, raster::VisibilityBuffer& vis) {
     raster::check_options(options);
     raster::check_camera(camera);
-    const int width = options.width, height = options.height;
+    const int width = options.width, height = options.height, n = options.samples;
     const std::size_t pixels = std::size_t(width) * height;
     if (out.width != width || out.height != height) out = raster::Image(width, height);
+    out.encoding = raster::output_color_space(options);
     vis.width = width;
     vis.height = height;
-    vis.depth.assign(pixels, INFINITY);
-    vis.triangle.assign(pixels, raster::kNoTriangle);
-    std::vector<PixelHit> hits(pixels);
+    vis.samples = n;
+    vis.depth.assign(pixels * std::size_t(n), INFINITY);
+    vis.triangle.assign(pixels * std::size_t(n), raster::kNoTriangle);
+    std::vector<PixelHit> centres(pixels);
 
-    const raster::TriangleSoup& soup = flat.soup;
     const raster::Viewport viewport(width, height);
     const glm::mat4 clip_from_world = camera.clip_from_world(viewport.aspect());
     const PixelRays pixel_rays(camera, width, height);
     baryon::ThreadPool pool(options.threads);
     const std::size_t tasks = (std::size_t(height) + kRowsPerTask - 1) / kRowsPerTask;
+    const auto for_each_pixel = [&](auto&& f) {
+        pool.parallel_for(tasks, [&](std::size_t task) {
+            const int y1 = std::min(height, int(task + 1) * kRowsPerTask);
+            for (int y = int(task) * kRowsPerTask; y < y1; ++y)
+                for (int x = 0; x < width; ++x) f(x, y, std::size_t(y) * width + x);
+        });
+    };
 
-    // Pass 1: what each pixel centre's ray hits, as a visibility buffer.
-    pool.parallel_for(tasks, [&](std::size_t task) {
-        const int y1 = std::min(height, int(task + 1) * kRowsPerTask);
-        for (int y = int(task) * kRowsPerTask; y < y1; ++y)
-            for (int x = 0; x < width; ++x) {
-                const std::size_t i = std::size_t(y) * width + x;
-                hits[i] = cast_pixel(rays, flat, pixel_rays, clip_from_world, x, y, vis.depth[i]);
-                vis.triangle[i] = hits[i].triangle;
-            }
-    });
+    // Pass 1: what each sample's ray hits, as a visibility buffer.
+    const CastPass cast{rays, flat, pixel_rays, clip_from_world};
+    for_each_pixel([&](int x, int y, std::size_t i) { cast.pixel(x, y, vis, centres[i]); });
 
-    // Pass 2: shade each pixel with the rasterizer's shading code.
-    raster::ShadingInputs in(soup, camera, lighting);
+    // Pass 2: shade each pixel with the rasterizer's shading code and resolve.
+    raster::ShadingInputs in(flat.soup, camera, lighting);
     if (options.depth_range)
         in.set_depth_range(*options.depth_range);
     else if (options.shading == raster::ShadingMode::depth)
         raster::visible_depth_range(vis, camera, in.depth_near, in.depth_far);
     raster::dispatch(options.shading, [&](auto shader) {
         using Shader = typename decltype(shader)::type;
-        pool.parallel_for(tasks, [&](std::size_t task) {
-            const int y1 = std::min(height, int(task + 1) * kRowsPerTask);
-            for (int y = int(task) * kRowsPerTask; y < y1; ++y)
-                for (int x = 0; x < width; ++x) {
-                    const PixelHit& h = hits[std::size_t(y) * width + x];
-                    std::uint8_t* px = out.at(x, y);
-                    if (h.triangle == raster::kNoTriangle) {
-                        raster::write_color(px, options.background);
-                        continue;
-                    }
-                    glm::vec3 color = shade_hit<Shader>(in, h);
-                    if (options.wireframe)
-                        color =
-                            with_wireframe(color, soup.triangles[h.triangle], soup, clip_from_world,
-                                           viewport, x, y, options.wireframe_color);
-                    raster::write_color(px, color);
-                }
+        const ShadePass<Shader> shade{in, options, pixel_rays, viewport, clip_from_world};
+        for_each_pixel([&](int x, int y, std::size_t i) {
+            write_encoded(out.at(x, y), shade.pixel(x, y, vis, centres[i]), out.encoding);
         });
     });
 }

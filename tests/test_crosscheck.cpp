@@ -1,11 +1,17 @@
-// The rasterizer checked by the ray caster: both decide, for every pixel centre, which triangle
-// is visible, by entirely different routes (integer edge functions in screen space vs. rays
-// taken into each instance's model space). They must agree almost everywhere.
+// The rasterizer checked by the ray caster: both decide, for every sample of every pixel (the
+// pixel centre at one sample), which triangle is visible, by entirely different routes (integer
+// edge functions in screen space vs. rays taken into each instance's model space). They must
+// agree almost everywhere, at every sample count.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 
+#include "cli_support.h"
+#include "core/error.h"
 #include "golden_scenes.h"
+#include "raster/compare.h"
 #include "raster/crosscheck.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/io/load.h"
@@ -16,20 +22,39 @@ using namespace baryon::test;
 
 namespace {
 
-raster::Crosscheck check(const scene::Scene& graph, const raster::Camera& camera,
-                         const raster::Lighting& lighting, int w = 256, int h = 192) {
+// Both renderers' images and visibility at the same options.
+struct Both {
+    raster::Image raster_image, ray_image;
+    raster::VisibilityBuffer raster_visibility, ray_visibility;
+    raster::Crosscheck check;
+};
+
+Both render_both(const scene::Scene& graph, const raster::Camera& camera,
+                 const raster::Lighting& lighting, const raster::RenderOptions& o) {
     const scene::Flattened flat = scene::flatten(graph);
+    raster::Renderer renderer(2);
+    Both both;
+    renderer.render(flat.soup, camera, lighting, o, both.raster_image);
+    both.raster_visibility = renderer.visibility();
+    const scene::RaycastScene rays(graph);
+    scene::render_raycast(rays, flat, camera, lighting, o, both.ray_image, both.ray_visibility);
+    both.check = raster::crosscheck(both.raster_visibility, both.ray_visibility, flat.soup, camera);
+    return both;
+}
+
+raster::RenderOptions sized(int w, int h, int samples = 1) {
     raster::RenderOptions o;
     o.width = w;
     o.height = h;
+    o.samples = samples;
     o.threads = 2;
-    raster::Renderer renderer(2);
-    raster::Image a, b;
-    renderer.render(flat.soup, camera, lighting, o, a);
-    const scene::RaycastScene rays(graph);
-    raster::VisibilityBuffer ray_visibility;
-    scene::render_raycast(rays, flat, camera, lighting, o, b, ray_visibility);
-    return raster::crosscheck(renderer.visibility(), ray_visibility, flat.soup, camera);
+    return o;
+}
+
+raster::Crosscheck check(const scene::Scene& graph, const raster::Camera& camera,
+                         const raster::Lighting& lighting, int w = 256, int h = 192,
+                         int samples = 1) {
+    return render_both(graph, camera, lighting, sized(w, h, samples)).check;
 }
 
 void require_agreement(const char* name, const raster::Crosscheck& c) {
@@ -116,4 +141,165 @@ TEST_CASE("the pixel ray goes through the pixel centre of the rasterizer's proje
         CHECK(glm::dot(ray.t_min * ray.direction, forward) == doctest::Approx(g.camera.near));
         CHECK(glm::dot(ray.t_max * ray.direction, forward) == doctest::Approx(g.camera.far));
     }
+}
+
+TEST_CASE("the cross-check counts samples and paints each pixel with its worst sample") {
+    // Two pixels of four samples; triangles 0 and 1 are one object, triangle 2 another.
+    raster::TriangleSoup soup;
+    soup.object_ids = {0, 0, 1};
+    const std::uint32_t none = raster::kNoTriangle;
+    const auto buffer = [](std::vector<std::uint32_t> ids, std::vector<float> depth) {
+        raster::VisibilityBuffer v;
+        v.width = 2;
+        v.height = 1;
+        v.samples = 4;
+        v.triangle = std::move(ids);
+        v.depth = std::move(depth);
+        return v;
+    };
+    // Sample-major: pixel 0's samples are at 0, 2, 4, 6 and pixel 1's at 1, 3, 5, 7.
+    // Pixel 0: background in both, the same triangle, another of the same object, one only.
+    // Pixel 1: the same triangle three times (one 0.25 deeper), then another object.
+    const raster::VisibilityBuffer a =
+        buffer({none, 0, 0, 0, 0, 0, 0, 0}, {1, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f});
+    const raster::VisibilityBuffer b =
+        buffer({none, 0, 0, 0, 1, 0, none, 2}, {1, 0.5f, 0.5f, 0.5f, 0.5f, 0.75f, 1, 0.5f});
+    raster::Camera camera;
+    camera.projection = raster::Projection::orthographic;
+    camera.near = 1.0f;
+    camera.far = 3.0f;
+    const raster::Crosscheck c = raster::crosscheck(a, b, soup, camera);
+    CHECK(c.samples == 4);
+    CHECK(c.covered == 7);
+    CHECK(c.same_triangle == 4);
+    CHECK(c.same_object == 5);
+    CHECK(c.agreement == doctest::Approx(4.0 / 7.0));
+    // Window depth 0.5 and 0.75 of an orthographic camera from 1 to 3: view depths 2 and 2.5.
+    CHECK(c.max_depth_difference == doctest::Approx(0.5));
+    const std::uint8_t* blue = c.disagreement.at(0, 0);
+    const std::uint8_t* red = c.disagreement.at(1, 0);
+    CHECK((blue[2] > 200 && blue[0] < 100));
+    CHECK((red[0] > 200 && red[2] < 100));
+    // At one sample per pixel a pixel is its one sample.
+    raster::VisibilityBuffer one = a, other = b;
+    one.samples = other.samples = 1;
+    one.width = other.width = 8;
+    const raster::Crosscheck d = raster::crosscheck(one, other, soup, camera);
+    CHECK(d.covered == 7);
+    CHECK(d.same_triangle == 4);
+    const std::uint8_t grey[3] = {115, 115, 115}, orange[3] = {255, 153, 26};
+    CHECK(std::equal(grey, grey + 3, d.disagreement.at(1, 0)));
+    CHECK(std::equal(orange, orange + 3, d.disagreement.at(4, 0)));
+    const std::uint8_t* black = d.disagreement.at(0, 0);
+    CHECK((black[0] == 0 && black[1] == 0 && black[2] == 0));
+    // Buffers of different sample counts are not compared.
+    raster::VisibilityBuffer twice = b;
+    twice.samples = 2;
+    twice.width = 4;
+    CHECK_THROWS_AS(raster::crosscheck(a, twice, soup, camera), Error);
+}
+
+TEST_CASE("rasterizer and ray caster agree per sample at 4x and 16x, as well as at one sample") {
+    const auto agree_at_every_count = [](const char* name, const scene::Scene& graph,
+                                         const raster::Camera& camera,
+                                         const raster::Lighting& lighting, int w, int h) {
+        CAPTURE(name);
+        const raster::Crosscheck one = check(graph, camera, lighting, w, h, 1);
+        for (const int n : {4, 16}) {
+            CAPTURE(n);
+            const raster::Crosscheck c = check(graph, camera, lighting, w, h, n);
+            CAPTURE(one.agreement);
+            CAPTURE(c.agreement);
+            CHECK(c.samples == n);
+            // About n samples for each covered pixel.
+            CHECK(double(c.covered) > 0.95 * double(n) * double(one.covered));
+            CHECK(c.agreement >= one.agreement);
+            CHECK(c.object_agreement >= one.object_agreement);
+            CHECK(c.max_depth_difference < 1e-2);
+        }
+    };
+    for (const auto& [name, g] :
+         {std::pair{"default", default_scene()}, std::pair{"sphere_coarse", sphere(12, 6)},
+          std::pair{"sphere_fine", sphere(64, 32)}, std::pair{"instanced", instanced()},
+          std::pair{"near_plane", near_plane_crossing()}})
+        agree_at_every_count(name, g.graph, g.camera, g.lighting, 256, 192);
+    // The lecture's scenes, each through its own camera.
+    const std::filesystem::path lecture =
+        std::filesystem::path(BARYON_SOURCE_DIR) / "examples/scenes/lecture";
+    for (const char* file : {"ellipsoid.json", "coarse_sphere.json", "triangle.json"}) {
+        const scene::Scene s = scene::load_scene(lecture / file);
+        const raster::Bounds box = raster::bounds(scene::flatten(s).soup);
+        const raster::Camera camera =
+            raster::choose_camera(s.camera, box.lo, box.hi, 256.0f / 192.0f, {});
+        agree_at_every_count(file, s, camera,
+                             s.lighting.value_or(raster::Lighting::default_lighting()), 256, 192);
+    }
+    // The shared-edge square one world unit per pixel: at one sample the two renderers break
+    // the tie on the diagonal's pixel centres differently (the top-left rule against the ray
+    // caster's lower triangle); the standard positions of 4x lie off the diagonal.
+    const scene::Scene square = scene::load_scene(lecture / "shared_edge.obj");
+    raster::Camera edge_view;
+    edge_view.projection = raster::Projection::orthographic;
+    edge_view.eye = {8, 8, 5};
+    edge_view.target = {8, 8, 0};
+    edge_view.ortho_height = 16.0f;
+    edge_view.near = 1.0f;
+    edge_view.far = 10.0f;
+    const raster::Lighting light = raster::Lighting::default_lighting();
+    CHECK(check(square, edge_view, light, 16, 16, 1).same_triangle == 240);
+    CHECK(check(square, edge_view, light, 16, 16, 4).agreement == 1.0);
+    agree_at_every_count("shared_edge.obj", square, edge_view, light, 16, 16);
+}
+
+TEST_CASE(
+    "the ray-cast image at 4x is the rasterizer's: close everywhere, the same where they agree "
+    "at every sample") {
+    for (const auto& [name, g] :
+         {std::pair{"default", default_scene()}, std::pair{"sphere_coarse", sphere(12, 6)},
+          std::pair{"instanced", instanced()}, std::pair{"near_plane", near_plane_crossing()}})
+        for (const raster::ShadingMode mode :
+             {raster::ShadingMode::phong, raster::ShadingMode::gouraud,
+              raster::ShadingMode::barycentric}) {
+            CAPTURE(name);
+            CAPTURE(raster::to_string(mode));
+            raster::RenderOptions o = sized(256, 192, 4);
+            o.shading = mode;
+            const Both both = render_both(g.graph, g.camera, g.lighting, o);
+            CHECK(both.ray_image.encoding == both.raster_image.encoding);
+            const raster::ImageDifference d =
+                raster::compare(both.raster_image, both.ray_image, 1.0f / 255.0f);
+            CHECK(d.psnr_db > 40.0);
+            std::size_t agreeing = 0, equal = 0;
+            int largest = 0;
+            for (int y = 0; y < o.height; ++y)
+                for (int x = 0; x < o.width; ++x) {
+                    bool agree = true;
+                    for (int s = 0; s < o.samples; ++s)
+                        agree = agree && both.raster_visibility.triangle_at(x, y, s) ==
+                                             both.ray_visibility.triangle_at(x, y, s);
+                    if (!agree) continue;
+                    ++agreeing;
+                    const std::uint8_t *p = both.raster_image.at(x, y),
+                                       *q = both.ray_image.at(x, y);
+                    equal += std::equal(p, p + 3, q);
+                    for (int k = 0; k < 3; ++k) largest = std::max(largest, std::abs(p[k] - q[k]));
+                }
+            CAPTURE(agreeing);
+            CAPTURE(equal);
+            CHECK(agreeing > std::size_t(o.width * o.height) * 9 / 10);
+            CHECK(largest <= 1);
+            CHECK(equal >= agreeing * 99 / 100);
+        }
+}
+
+TEST_CASE("render --crosscheck --samples 4 checks both renderers at every sample") {
+    const std::filesystem::path out = scratch("crosscheck4.png");
+    const Run r = run_baryon("render --crosscheck --samples 4 --size 128x96 -o " + out.string());
+    CHECK(r.code == 0);
+    CHECK(r.out.find("covered samples (4 per pixel); same triangle") != std::string::npos);
+    CHECK(r.out.find("agree") != std::string::npos);
+    const raster::Image image = raster::read_png(out);
+    CHECK(image.width == 128);
+    const Run one = run_baryon("render --crosscheck --size 128x96 -o " + out.string());
+    CHECK(one.out.find("covered pixels; same triangle") != std::string::npos);
 }

@@ -126,13 +126,28 @@ int baryon::fuzz::raycast_input(const std::uint8_t* data, std::size_t size) {
             (void)rays.raycast(pixel_ray(camera, options.width, options.height, px, any_float(in)));
         }
 
+        // Read last, so that earlier inputs keep their meaning: the samples per pixel of both
+        // renders.
+        static constexpr int kSampleCounts[] = {1, 2, 4, 8, 16};
+        options.samples = in.pick(kSampleCounts);
         baryon::raster::Image traced;
         baryon::raster::VisibilityBuffer traced_vis;
         render_raycast(rays, flat, camera, lighting, options, traced, traced_vis);
+        const std::size_t samples =
+            std::size_t(options.width) * std::size_t(options.height) * std::size_t(options.samples);
+        if (traced_vis.samples != options.samples || traced_vis.triangle.size() != samples ||
+            traced_vis.depth.size() != samples ||
+            traced.pixels.size() != std::size_t(options.width) * options.height * 3)
+            std::abort();
+        for (const std::uint32_t t : traced_vis.triangle)
+            if (t != baryon::raster::kNoTriangle && t >= flat.soup.triangle_count()) std::abort();
         static baryon::raster::Renderer renderer(1);
         baryon::raster::Image image;
         renderer.render(flat.soup, camera, lighting, options, image);
-        (void)baryon::raster::crosscheck(renderer.visibility(), traced_vis, flat.soup, camera);
+        const baryon::raster::Crosscheck c =
+            baryon::raster::crosscheck(renderer.visibility(), traced_vis, flat.soup, camera);
+        if (c.covered > samples || c.same_object > c.covered || c.same_triangle > c.same_object)
+            std::abort();
     } catch (const baryon::Error&) {
     }
     return 0;
