@@ -5,15 +5,20 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
 
 #include "cli_support.h"
 #include "core/error.h"
 #include "golden_scenes.h"
+#include "raster/barycentric.h"
 #include "raster/compare.h"
 #include "raster/crosscheck.h"
 #include "raster/rasterizer.h"
+#include "raster/samples.h"
+#include "raster/viewport.h"
 #include "scenegraph/io/load.h"
 #include "scenegraph/raycast_renderer.h"
 
@@ -199,30 +204,76 @@ TEST_CASE("the cross-check counts samples and paints each pixel with its worst s
     CHECK_THROWS_AS(raster::crosscheck(a, twice, soup, camera), Error);
 }
 
-TEST_CASE("rasterizer and ray caster agree per sample at 4x and 16x, as well as at one sample") {
-    const auto agree_at_every_count = [](const char* name, const scene::Scene& graph,
-                                         const raster::Camera& camera,
-                                         const raster::Lighting& lighting, int w, int h) {
-        CAPTURE(name);
-        const raster::Crosscheck one = check(graph, camera, lighting, w, h, 1);
-        for (const int n : {4, 16}) {
-            CAPTURE(n);
-            const raster::Crosscheck c = check(graph, camera, lighting, w, h, n);
-            CAPTURE(one.agreement);
-            CAPTURE(c.agreement);
-            CHECK(c.samples == n);
-            // About n samples for each covered pixel.
-            CHECK(double(c.covered) > 0.95 * double(n) * double(one.covered));
-            CHECK(c.agreement >= one.agreement);
-            CHECK(c.object_agreement >= one.object_agreement);
-            CHECK(c.max_depth_difference < 1e-2);
-        }
+// The samples where the two renderers see different triangles but neither of them sees its
+// triangle's edge within 1/256 pixel: a disagreement that the two fill rules (the rasterizer's
+// on vertices snapped to 1/256 pixel, the ray caster's watertight test on the exact ones) do not
+// explain.
+std::size_t disagreements_off_edges(const Both& both, const raster::TriangleSoup& soup,
+                                    const raster::Camera& camera) {
+    const raster::VisibilityBuffer& a = both.raster_visibility;
+    const raster::Viewport viewport(a.width, a.height);
+    const glm::mat4 clip_from_world = camera.clip_from_world(viewport.aspect());
+    const auto edge_distance = [&](std::uint32_t t, const glm::vec3& q) {
+        if (t == raster::kNoTriangle) return INFINITY;
+        const glm::uvec3 idx = soup.triangles[t];
+        const raster::HomogeneousEdges edges =
+            raster::homogeneous_edges(clip_from_world * glm::vec4(soup.positions[idx.x], 1.0f),
+                                      clip_from_world * glm::vec4(soup.positions[idx.y], 1.0f),
+                                      clip_from_world * glm::vec4(soup.positions[idx.z], 1.0f));
+        float d = INFINITY;
+        for (const glm::vec3& e : edges.e)
+            d = std::min(d, raster::edge_distance_pixels(e, q, viewport.half_width(),
+                                                         viewport.half_height()));
+        return d;
     };
+    std::size_t off = 0;
+    for (int s = 0; s < a.samples; ++s)
+        for (int y = 0; y < a.height; ++y)
+            for (int x = 0; x < a.width; ++x) {
+                const std::uint32_t ta = a.triangle_at(x, y, s);
+                const std::uint32_t tb = both.ray_visibility.triangle_at(x, y, s);
+                if (ta == tb) continue;
+                const glm::vec2 p = raster::sample_point(a.samples, s);
+                const glm::vec3 q((float(x) + p.x) / viewport.half_width() - 1.0f,
+                                  1.0f - (float(y) + p.y) / viewport.half_height(), 1.0f);
+                off += std::min(edge_distance(ta, q), edge_distance(tb, q)) > 1.0f / 256.0f;
+            }
+    return off;
+}
+
+TEST_CASE("rasterizer and ray caster agree per sample at 4x and 16x, differing only at edges") {
+    // At every count they agree at all but a few samples, each of them within 1/256 pixel of an
+    // edge of a triangle one of them sees there. Not always at a larger share than at one
+    // sample: 16x puts a sample on the pixel's left side, so a mesh edge along a pixel boundary
+    // (the spheres' meridian through the image centre) is an exact tie at every pixel it runs
+    // through, which the two fill rules break differently (see the shared edge below).
+    const auto agree_at_every_count =
+        [](const std::string& name, const scene::Scene& graph, const raster::Camera& camera,
+           const raster::Lighting& lighting, int w, int h, double least) {
+            CAPTURE(name);
+            const scene::Flattened flat = scene::flatten(graph);
+            std::size_t one = 0;
+            for (const int n : {1, 4, 16}) {
+                CAPTURE(n);
+                const Both both = render_both(graph, camera, lighting, sized(w, h, n));
+                const raster::Crosscheck& c = both.check;
+                CAPTURE(c.agreement);
+                CAPTURE(c.object_agreement);
+                CHECK(c.samples == n);
+                if (n == 1) one = c.covered;
+                // About n samples for each covered pixel.
+                CHECK(double(c.covered) > 0.95 * double(n) * double(one));
+                CHECK(c.agreement >= least);
+                CHECK(c.object_agreement >= least);
+                CHECK(c.max_depth_difference < 1e-2);
+                CHECK(disagreements_off_edges(both, flat.soup, camera) == 0);
+            }
+        };
     for (const auto& [name, g] :
          {std::pair{"default", default_scene()}, std::pair{"sphere_coarse", sphere(12, 6)},
           std::pair{"sphere_fine", sphere(64, 32)}, std::pair{"instanced", instanced()},
           std::pair{"near_plane", near_plane_crossing()}})
-        agree_at_every_count(name, g.graph, g.camera, g.lighting, 256, 192);
+        agree_at_every_count(name, g.graph, g.camera, g.lighting, 256, 192, 0.998);
     // The lecture's scenes, each through its own camera.
     const std::filesystem::path lecture =
         std::filesystem::path(BARYON_SOURCE_DIR) / "examples/scenes/lecture";
@@ -232,11 +283,13 @@ TEST_CASE("rasterizer and ray caster agree per sample at 4x and 16x, as well as 
         const raster::Camera camera =
             raster::choose_camera(s.camera, box.lo, box.hi, 256.0f / 192.0f, {});
         agree_at_every_count(file, s, camera,
-                             s.lighting.value_or(raster::Lighting::default_lighting()), 256, 192);
+                             s.lighting.value_or(raster::Lighting::default_lighting()), 256, 192,
+                             0.998);
     }
     // The shared-edge square one world unit per pixel: at one sample the two renderers break
-    // the tie on the diagonal's pixel centres differently (the top-left rule against the ray
-    // caster's lower triangle); the standard positions of 4x lie off the diagonal.
+    // the tie on the diagonal's 16 pixel centres differently (the top-left rule against the ray
+    // caster's tie-break); no standard position of 4x lies on the diagonal, so there they agree
+    // everywhere.
     const scene::Scene square = scene::load_scene(lecture / "shared_edge.obj");
     raster::Camera edge_view;
     edge_view.projection = raster::Projection::orthographic;
@@ -248,27 +301,38 @@ TEST_CASE("rasterizer and ray caster agree per sample at 4x and 16x, as well as 
     const raster::Lighting light = raster::Lighting::default_lighting();
     CHECK(check(square, edge_view, light, 16, 16, 1).same_triangle == 240);
     CHECK(check(square, edge_view, light, 16, 16, 4).agreement == 1.0);
-    agree_at_every_count("shared_edge.obj", square, edge_view, light, 16, 16);
+    agree_at_every_count("shared_edge.obj", square, edge_view, light, 16, 16, 0.9375);
 }
 
 TEST_CASE(
-    "the ray-cast image at 4x is the rasterizer's: close everywhere, the same where they agree "
-    "at every sample") {
+    "the ray-cast image at 4x and 16x is the rasterizer's: close everywhere, the same where they "
+    "agree at every sample") {
+    struct View {
+        raster::ShadingMode mode;
+        int samples;
+        bool wireframe;
+    };
+    const View views[] = {{raster::ShadingMode::phong, 4, false},
+                          {raster::ShadingMode::gouraud, 4, false},
+                          {raster::ShadingMode::barycentric, 4, false},
+                          {raster::ShadingMode::phong, 4, true},
+                          {raster::ShadingMode::phong, 16, true}};
     for (const auto& [name, g] :
-         {std::pair{"default", default_scene()}, std::pair{"sphere_coarse", sphere(12, 6)},
+         {std::pair{"default", default_scene()}, std::pair{"sphere_fine", sphere(64, 32)},
           std::pair{"instanced", instanced()}, std::pair{"near_plane", near_plane_crossing()}})
-        for (const raster::ShadingMode mode :
-             {raster::ShadingMode::phong, raster::ShadingMode::gouraud,
-              raster::ShadingMode::barycentric}) {
-            CAPTURE(name);
-            CAPTURE(raster::to_string(mode));
-            raster::RenderOptions o = sized(256, 192, 4);
-            o.shading = mode;
+        for (const View& view : views) {
+            CAPTURE(std::string(name));
+            CAPTURE(std::string(raster::to_string(view.mode)));
+            CAPTURE(view.samples);
+            CAPTURE(view.wireframe);
+            raster::RenderOptions o = sized(256, 192, view.samples);
+            o.shading = view.mode;
+            o.wireframe = view.wireframe;
             const Both both = render_both(g.graph, g.camera, g.lighting, o);
             CHECK(both.ray_image.encoding == both.raster_image.encoding);
             const raster::ImageDifference d =
                 raster::compare(both.raster_image, both.ray_image, 1.0f / 255.0f);
-            CHECK(d.psnr_db > 40.0);
+            CHECK(d.psnr_db > 45.0);
             std::size_t agreeing = 0, equal = 0;
             int largest = 0;
             for (int y = 0; y < o.height; ++y)
@@ -286,9 +350,12 @@ TEST_CASE(
                 }
             CAPTURE(agreeing);
             CAPTURE(equal);
-            CHECK(agreeing > std::size_t(o.width * o.height) * 9 / 10);
+            CHECK(agreeing > std::size_t(o.width * o.height) * 99 / 100);
+            // Where both see the same triangles, each pixel is shaded at the same points by the
+            // same code; only the pure pixels' barycentrics come by another route (the ray's hit
+            // against the plane's), and differ in the last bits.
             CHECK(largest <= 1);
-            CHECK(equal >= agreeing * 99 / 100);
+            CHECK(equal >= agreeing * 999 / 1000);
         }
 }
 
