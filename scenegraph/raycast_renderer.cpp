@@ -112,8 +112,10 @@ raster::HomogeneousEdges triangle_edges(const raster::TriangleSoup& soup, std::u
                                      clip_from_world * glm::vec4(soup.positions[idx.z], 1.0f));
 }
 
-// Per pixel: the ray through its centre when that ray hits the triangle every sample shows (with
-// one sample, the sample's own ray), which such a pixel is shaded with; otherwise no triangle.
+// Pass 1 for one pixel: each sample's ray, into the sample planes of the visibility buffer; and
+// `centre`, what such a pixel is shaded with when every sample shows one triangle: the hit of the
+// ray through the pixel centre if it hits that triangle too (with one sample, the sample's own
+// hit), else no triangle.
 struct CastPass {
     const RaycastScene& rays;
     const Flattened& flat;
