@@ -72,6 +72,7 @@ add_library(baryon_raster STATIC
   raster/lighting.cpp
   raster/overlay.cpp
   raster/panels.cpp
+  raster/zoom_view.cpp
   raster/rasterizer.cpp
   raster/render_options.cpp
   raster/samples.cpp

@@ -73,6 +73,8 @@ class PanelDecorations {
     std::vector<raster::Image> caption_panels(std::vector<raster::Image> panels) const;
     // The final image with the caption under the whole of it (one --caption), or unchanged.
     raster::Image caption_image(raster::Image image) const;
+    // The font, when the command needs one (null otherwise).
+    const raster::Font* font() const { return font_ ? &*font_ : nullptr; }
 
   private:
     raster::TextStyle text_style(int panel_height) const;

@@ -15,6 +15,7 @@
 #include "raster/panels.h"
 #include "raster/rasterizer.h"
 #include "raster/samples.h"
+#include "raster/zoom_view.h"
 #include "scenegraph/builtin_scenes.h"
 #include "scenegraph/raycast.h"
 #include "scenegraph/raycast_renderer.h"
@@ -57,6 +58,14 @@ built-in robot arm scene. Colours are linear components in 0..1.
                           block, so single pixels and the edge rules show on a slide
                           (overlays are magnified with it; captions and panel labels are set
                           afterwards, at the magnified size)
+  --zoom X,Y,W,H[@SCALE]  the coverage test magnified: pixels [X, X+W) x [Y, Y+H) of the render,
+                          each SCALE x SCALE screen pixels (4..256; default: about 1024 across
+                          the larger side), with the pixel grid, the pixel centres, every sample
+                          as a dot (filled: covered, hollow: not) and the triangle edges where
+                          the rasterizer snapped them; -o writes this view (a comma tells the
+                          two forms of --zoom apart)
+  --zoom-panel            with --zoom X,Y,W,H: the whole render with the rectangle outlined, and
+                          the zoom view beside it
   --reference GOLDEN.png  compare the render with GOLDEN.png; when they differ, write the
                           difference image beside the output (OUT.diff.png) and exit 1
   --reference-threshold T largest channel difference (0..1) a pixel may have and still match
@@ -101,7 +110,39 @@ struct RenderRequest {
     bool help = false;
     bool stats = false;
     int zoom = 1;
+    std::optional<raster::ZoomRequest> zoom_view;  // --zoom X,Y,W,H[@SCALE]
+    bool zoom_panel = false;
 };
+
+// --zoom X,Y,W,H[@SCALE]: four integers and an optional scale (checked against the image once
+// its size is known).
+raster::ZoomRequest parse_zoom_view(const std::string& flag, const std::string& text) {
+    const std::size_t at = text.find('@');
+    const std::string rect = text.substr(0, at);
+    std::vector<int> numbers;
+    for (std::size_t start = 0;;) {
+        const std::size_t comma = rect.find(',', start);
+        numbers.push_back(parse_int(flag, rect.substr(start, comma - start)));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    if (numbers.size() != 4)
+        throw UsageError(flag + ": expected N or X,Y,W,H[@SCALE], got '" + text + "'");
+    raster::ZoomRequest request;
+    request.rect = {numbers[0], numbers[1], numbers[2], numbers[3]};
+    if (at != std::string::npos) {
+        request.scale = parse_int(flag, text.substr(at + 1));
+        if (request.scale < raster::kMinZoomScale || request.scale > raster::kMaxZoomScale)
+            throw UsageError(flag + ": SCALE must be between " +
+                             std::to_string(raster::kMinZoomScale) + " and " +
+                             std::to_string(raster::kMaxZoomScale) + ", got '" + text + "'");
+    }
+    if (request.rect.width < 1 || request.rect.height < 1)
+        throw UsageError(flag + ": the rectangle " + rect + " is empty (W and H must be >= 1)");
+    if (request.rect.x < 0 || request.rect.y < 0)
+        throw UsageError(flag + ": the rectangle " + rect + " starts outside the image");
+    return request;
+}
 
 // --depth-range NEAR,FAR: two finite view depths, 0 <= NEAR < FAR.
 raster::DepthRange parse_depth_range(const std::string& flag, const std::string& text) {
@@ -153,6 +194,9 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
             "--crosscheck writes its own image: not with overlays, labels or captions");
     if (r.options.cull_backfaces && (r.raycast || r.crosscheck))
         throw UsageError("--cull-backfaces applies to the rasterizer only");
+    if (r.zoom_panel && !r.zoom_view) throw UsageError("--zoom-panel needs --zoom X,Y,W,H");
+    if (r.zoom_view && (r.compare || r.crosscheck))
+        throw UsageError("--zoom X,Y,W,H writes its own image: not with --compare or --crosscheck");
     return r;
 }
 
@@ -179,8 +223,18 @@ bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r) {
     } else if (flag == "--wireframe-color") {
         r.options.wireframe_color = parse_vec3(flag, args.value(flag));
     } else if (flag == "--zoom") {
-        r.zoom = parse_int(flag, args.value(flag));
-        if (r.zoom < 1 || r.zoom > 64) throw UsageError("--zoom must be between 1 and 64");
+        const std::string value = args.value(flag);
+        if (value.find(',') != std::string::npos) {
+            r.zoom_view = parse_zoom_view(flag, value);
+            r.zoom = 1;
+        } else {
+            r.zoom = parse_int(flag, value);
+            if (r.zoom < 1 || r.zoom > 64) throw UsageError("--zoom must be between 1 and 64");
+            r.zoom_view.reset();
+        }
+    } else if (flag == "--zoom-panel") {
+        args.no_value(flag);
+        r.zoom_panel = true;
     } else if (flag == "--depth-range") {
         r.options.depth_range = parse_depth_range(flag, args.value(flag));
     } else if (flag == "--compare" || flag == "--compare-shading") {
@@ -277,6 +331,31 @@ raster::Image zoomed(raster::Image image, int zoom, std::uint64_t memory_limit) 
     return raster::magnify(image, zoom);
 }
 
+// The zoom view's rectangle inside the render, and the view (and panel) within the image limit
+// and, with the render they are made from, within the memory limit: exit 2 before rendering.
+void check_zoom_view(const RenderRequest& r, const raster::RenderOptions& o,
+                     const raster::Font& font) {
+    const raster::ZoomRequest& zoom = *r.zoom_view;
+    try {
+        raster::check_zoom_request(zoom, o.width, o.height);
+    } catch (const Error& e) {
+        throw UsageError(std::string("--") + e.what());
+    }
+    const glm::ivec2 view = raster::zoom_layout(zoom, font).size;
+    const glm::ivec2 out = r.zoom_panel ? raster::zoom_panel_size(o.width, o.height, view) : view;
+    std::uint64_t memory =
+        raster::image_memory(o.width, o.height, o.samples) + raster::image_memory(view.x, view.y);
+    if (r.zoom_panel) memory += raster::image_memory(out.x, out.y);
+    if (out.x > raster::kMaxImageDimension || out.y > raster::kMaxImageDimension ||
+        memory > baryon::resolve_memory_limit(o.memory_limit))
+        throw UsageError("--zoom: the " + std::string(r.zoom_panel ? "panel" : "zoom view") + " (" +
+                         std::to_string(out.x) + "x" + std::to_string(out.y) +
+                         ") is larger than the image limit of " +
+                         std::to_string(raster::kMaxImageDimension) +
+                         " pixels a side or than the memory limit (--memory-limit); zoom into "
+                         "a smaller rectangle or give a smaller @SCALE");
+}
+
 // --crosscheck: both renderers, then the per-pixel comparison; the disagreement image is the
 // output.
 int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const RenderRequest& r,
@@ -330,12 +409,22 @@ void render_view(const RenderRequest& r, const PreparedScene& p, Renderers& rend
         scene::render_raycast(*renderers.rays, p.flat, p.camera, p.lighting, p.options, into,
                               renderers.ray_visibility);
     } else {
-        renderers.raster.set_keep_visibility(needs_visibility(r.decorations));
+        renderers.raster.set_keep_visibility(needs_visibility(r.decorations) ||
+                                             r.zoom_view.has_value());
         renderers.raster.render(p.flat.soup, p.camera, p.lighting, p.options, into);
     }
-    decorations.draw(into, r.decorations, overlay,
-                     r.raycast ? renderers.ray_visibility : renderers.raster.visibility(), p.scene,
-                     p.flat, p.camera, renderers.rays ? &*renderers.rays : nullptr);
+    const raster::VisibilityBuffer& visibility =
+        r.raycast ? renderers.ray_visibility : renderers.raster.visibility();
+    decorations.draw(into, r.decorations, overlay, visibility, p.scene, p.flat, p.camera,
+                     renderers.rays ? &*renderers.rays : nullptr);
+    if (r.zoom_view) {
+        raster::ZoomRequest zoom = *r.zoom_view;
+        zoom.snapped_edges = !r.raycast;  // the ray caster tests the unsnapped triangle
+        const raster::Image view =
+            raster::zoom_view(into, visibility, p.flat.soup, p.camera, zoom, *decorations.font());
+        into = r.zoom_panel ? raster::zoom_panel(into, zoom.rect, view) : view;
+        return;
+    }
     // Magnified before any caption or panel label is set, so that text stays sharp.
     into = zoomed(std::move(into), r.zoom, p.options.memory_limit);
 }
@@ -349,12 +438,12 @@ struct Panel {
 // The render flags a panel may vary: every flag of the help text but the ones that name files,
 // choose what is compared or only change how the run reports.
 std::vector<std::string> comparable_flags() {
-    static const char* const kNot[] = {"-h", "--help", "-o", "--output", "--compare",
-                                       "--compare-shading", "--reference", "--reference-threshold",
-                                       "--crosscheck", "--crosscheck-threshold", "--threads",
-                                       "--stats", "--memory-limit", "--size", "--zoom",
-                                       // Text under the image is the whole command's.
-                                       "--caption", "--compare-captions", "--font", "--font-size"};
+    static const char* const kNot[] = {
+        "-h", "--help", "-o", "--output", "--compare", "--compare-shading", "--reference",
+        "--reference-threshold", "--crosscheck", "--crosscheck-threshold", "--threads", "--stats",
+        "--memory-limit", "--size", "--zoom", "--zoom-panel",
+        // Text under the image is the whole command's.
+        "--caption", "--compare-captions", "--font", "--font-size"};
     std::vector<std::string> flags;
     for (const std::string& flag : flags_in_help(render_help()))
         if (flag.rfind("--", 0) == 0 &&
@@ -449,7 +538,7 @@ int render_command(const std::vector<std::string>& argv) {
         refuse_overwrite(reference_diff_path(r.output), inputs, "the difference image");
     check_overlay_flags(r.decorations, std::max<std::size_t>(1, panels.size()), !panels.empty());
     // The font before anything is written: without one, text cannot be drawn (exit 1).
-    bool needs_font = r.decorations.needs_font();
+    bool needs_font = r.decorations.needs_font() || r.zoom_view.has_value();
     for (const Panel& panel : panels) needs_font |= panel.request.decorations.needs_font();
     const PanelDecorations decorations(r.decorations, std::max<std::size_t>(1, panels.size()),
                                        needs_font);
@@ -462,6 +551,7 @@ int render_command(const std::vector<std::string>& argv) {
     if (panels.empty()) {
         p = prepare(r.scene, r.options);
         for (const std::string& w : p->warnings) std::cerr << "baryon: warning: " << w << '\n';
+        if (r.zoom_view) check_zoom_view(r, p->options, *decorations.font());
         renderers.emplace(p->options.threads);
         // The frame's visibility buffer is only read by the cross-check.
         renderers->raster.set_keep_visibility(r.crosscheck);

@@ -45,6 +45,7 @@ Image magnify(const Image& image, int factor) {
                     " by " + std::to_string(factor) + " is outside 1x1 .. " +
                     std::to_string(kMaxImageDimension) + "x" + std::to_string(kMaxImageDimension));
     Image out(image.width * factor, image.height * factor);
+    out.encoding = image.encoding;
     for (int y = 0; y < out.height; ++y) {
         std::uint8_t* row = out.at(0, y);
         for (int x = 0; x < image.width; ++x)

@@ -7,6 +7,9 @@
 #include <glm/vec4.hpp>
 
 #include "core/error.h"
+#include "raster/detail/blend.h"
+#include "raster/detail/stroke.h"
+#include "raster/samples.h"
 #include "raster/viewport.h"
 
 namespace baryon::raster {
@@ -18,12 +21,6 @@ void Overlay::append(const Overlay& other) {
 }
 
 namespace {
-
-// A point on screen: pixels (row 0 at the top, centres at +0.5) and window depth.
-struct ScreenPoint {
-    glm::vec2 p;
-    float z;
-};
 
 bool finite(const glm::vec4& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
@@ -39,33 +36,40 @@ class Canvas {
     int width() const { return image_.width; }
     int height() const { return image_.height; }
 
-    // Whether a mark at window depth z shows at pixel (x, y): in front of the surface there, or
-    // behind it by less than the tolerance (view depths compared, so the slack is the same
-    // fraction of the distance at every depth).
-    bool visible(int x, int y, float z) const {
-        if (style_.on_top) return true;
-        const std::size_t i = std::size_t(y) * vis_.width + x;
-        if (vis_.triangle[i] == kNoTriangle) return true;
-        const float surface = view_depth(camera_, vis_.depth[i]);
+    // The fraction of pixel (x, y)'s samples at which a mark at window depth z shows: in front
+    // of the surface there, or behind it by less than the tolerance (view depths compared, so
+    // the slack is the same fraction of the distance at every depth). A sample where only
+    // background shows never hides a mark. With one sample this is 0 or 1.
+    float visible(int x, int y, float z) const {
+        if (style_.on_top) return 1.0f;
         const float mark = view_depth(camera_, z);
-        const float slack = camera_.projection == Projection::perspective
-                                ? style_.depth_tolerance * surface
-                                : style_.depth_tolerance * (camera_.far - camera_.near);
-        return mark <= surface + slack;
+        int shown = 0;
+        for (int s = 0; s < vis_.samples; ++s) {
+            const std::size_t i = vis_.index(x, y, s);
+            if (vis_.triangle[i] == kNoTriangle) {
+                ++shown;
+                continue;
+            }
+            const float surface = view_depth(camera_, vis_.depth[i]);
+            const float slack = camera_.projection == Projection::perspective
+                                    ? style_.depth_tolerance * surface
+                                    : style_.depth_tolerance * (camera_.far - camera_.near);
+            shown += mark <= surface + slack;
+        }
+        return shown == vis_.samples ? 1.0f : float(shown) / float(vis_.samples);
     }
 
     void blend(int x, int y, const glm::vec3& color, float alpha) {
-        std::uint8_t* p = image_.at(x, y);
-        for (int c = 0; c < 3; ++c) {
-            const float v = float(p[c]) / 255.0f;
-            p[c] = to_byte(v + (color[c] - v) * alpha);
-        }
+        blend_pixel(image_.at(x, y), color, alpha, image_.encoding);
     }
 
-    // One pixel of a mark: depth-tested, then blended by its coverage.
+    // One pixel of a mark: its coverage of the pixel times the fraction of samples where it is
+    // not behind the surface, blended.
     void mark(int x, int y, float z, float coverage, const glm::vec3& color, float opacity) {
-        if (coverage <= 0.0f || !visible(x, y, z)) return;
-        blend(x, y, color, std::min(coverage, 1.0f) * opacity);
+        if (coverage <= 0.0f) return;
+        const float shown = visible(x, y, z);
+        if (shown <= 0.0f) return;
+        blend(x, y, color, std::min(coverage, 1.0f) * opacity * shown);
     }
 
   private:
@@ -87,62 +91,6 @@ Nearest nearest_on(const ScreenPoint& a, const ScreenPoint& b, const glm::vec2& 
     // Window depth is affine in screen position along a projected line: linear interpolation
     // is exact.
     return {glm::length(q - (a.p + s * d)), a.z + s * (b.z - a.z)};
-}
-
-// A round-capped stroke of the given radius from a to b, walked along its major axis: per
-// column (or row) only the few pixels within reach of the segment are visited.
-void stroke(Canvas& canvas, const ScreenPoint& a, const ScreenPoint& b, float radius,
-            const glm::vec3& color, float opacity) {
-    const bool steep = std::abs(b.p.y - a.p.y) > std::abs(b.p.x - a.p.x);
-    const int major_size = steep ? canvas.height() : canvas.width();
-    const int minor_size = steep ? canvas.width() : canvas.height();
-    const float ua = steep ? a.p.y : a.p.x, ub = steep ? b.p.y : b.p.x;
-    const float va = steep ? a.p.x : a.p.y, vb = steep ? b.p.x : b.p.y;
-    const float du = ub - ua, dv = vb - va;
-    const float slope = du != 0.0f ? dv / du : 0.0f;
-    const float reach = radius + 0.5f;  // coverage is clamp(reach - distance, 0, 1)
-    // A pixel centre within `reach` of the segment lies within this of its line along the minor
-    // axis (exactly so beside the segment, and beyond its ends within reach of the end).
-    const float extent = reach * std::sqrt(1.0f + slope * slope);
-    const glm::vec2 d = b.p - a.p;
-    const float len2 = glm::dot(d, d);
-    const float inv_len2 = len2 > 0.0f ? 1.0f / len2 : 0.0f;
-    const int u0 = std::max(0, int(std::floor(std::min(ua, ub) - reach)));
-    const int u1 = std::min(major_size, int(std::ceil(std::max(ua, ub) + reach)) + 1);
-    for (int iu = u0; iu < u1; ++iu) {
-        const float uc = float(iu) + 0.5f;
-        const float t = du != 0.0f ? std::clamp((uc - ua) / du, 0.0f, 1.0f) : 0.0f;
-        const float vc = va + t * dv;
-        const int v0 = std::max(0, int(std::ceil(vc - extent - 0.5f)));
-        const int v1 = std::min(minor_size, int(std::floor(vc + extent - 0.5f)) + 1);
-        for (int iv = v0; iv < v1; ++iv) {
-            const int x = steep ? iv : iu, y = steep ? iu : iv;
-            // nearest_on(), with the segment's constants hoisted out of the loop.
-            const glm::vec2 q(float(x) + 0.5f, float(y) + 0.5f);
-            const float s = std::clamp(glm::dot(q - a.p, d) * inv_len2, 0.0f, 1.0f);
-            const glm::vec2 off = q - (a.p + s * d);
-            const float dist2 = glm::dot(off, off);
-            if (dist2 >= reach * reach) continue;
-            canvas.mark(x, y, a.z + s * (b.z - a.z), reach - std::sqrt(dist2), color, opacity);
-        }
-    }
-}
-
-// A dot of the given radius, drawn whole: whether it shows was decided at its centre, so a point
-// on a silhouette is not half eaten by the surface curving towards the eye beside it.
-void dot(Canvas& canvas, const ScreenPoint& c, float radius, const glm::vec3& color,
-         float opacity) {
-    const float reach = radius + 0.5f;
-    const int x0 = std::max(0, int(std::floor(c.p.x - reach)));
-    const int x1 = std::min(canvas.width(), int(std::ceil(c.p.x + reach)) + 1);
-    const int y0 = std::max(0, int(std::floor(c.p.y - reach)));
-    const int y1 = std::min(canvas.height(), int(std::ceil(c.p.y + reach)) + 1);
-    for (int y = y0; y < y1; ++y)
-        for (int x = x0; x < x1; ++x) {
-            const float d = glm::length(glm::vec2(float(x) + 0.5f, float(y) + 0.5f) - c.p);
-            const float coverage = std::min(reach - d, 1.0f);
-            if (coverage > 0.0f) canvas.blend(x, y, color, coverage * opacity);
-        }
 }
 
 // An arrow head: the triangle tip, left, right, grown by `grow` pixels (the halo), with the
@@ -228,33 +176,6 @@ bool clip_depth(const glm::vec4& a, const glm::vec4& b, float& t0, float& t1) {
     return t0 <= t1;
 }
 
-// Liang-Barsky: cuts the screen segment to [lo, hi] (depth interpolated with it, which is exact
-// in screen space). False when nothing is left; `end_cut` when b was moved.
-bool clip_rect(ScreenPoint& a, ScreenPoint& b, const glm::vec2& lo, const glm::vec2& hi,
-               bool& end_cut) {
-    const glm::vec2 d = b.p - a.p;
-    float t0 = 0.0f, t1 = 1.0f;
-    const float p[4] = {-d.x, d.x, -d.y, d.y};
-    const float q[4] = {a.p.x - lo.x, hi.x - a.p.x, a.p.y - lo.y, hi.y - a.p.y};
-    for (int i = 0; i < 4; ++i) {
-        if (p[i] == 0.0f) {
-            if (q[i] < 0.0f) return false;
-            continue;
-        }
-        const float t = q[i] / p[i];
-        if (p[i] < 0.0f)
-            t0 = std::max(t0, t);
-        else
-            t1 = std::min(t1, t);
-    }
-    if (t0 > t1) return false;
-    const ScreenPoint from = a;
-    end_cut = t1 < 1.0f;
-    a = {from.p + t0 * d, from.z + t0 * (b.z - from.z)};
-    b = {from.p + t1 * d, from.z + t1 * (b.z - from.z)};
-    return true;
-}
-
 // Lines [first, last) clipped and projected into `out` (cleared first).
 void project_lines(const std::vector<OverlayLine>& lines, std::size_t first, std::size_t last,
                    const Projector& proj, const OverlayStyle& style, int width, int height,
@@ -300,6 +221,7 @@ struct Dot {
     ScreenPoint c;
     glm::vec3 color;
     float radius;
+    float shown;  // the fraction of its pixel's samples where its point is not hidden
 };
 
 // A point inside the near and far planes and the image, on screen.
@@ -338,11 +260,15 @@ void draw_overlay(Image& image, const VisibilityBuffer& visibility, const Camera
                   const Overlay& overlay, const OverlayStyle& given_style, const Font* font) {
     if (overlay.empty()) return;
     const OverlayStyle style = sane(given_style);
-    if (!style.on_top && (visibility.width != image.width || visibility.height != image.height ||
-                          visibility.depth.size() != std::size_t(image.width) * image.height ||
-                          visibility.triangle.size() != visibility.depth.size()))
+    if (!style.on_top &&
+        (visibility.width != image.width || visibility.height != image.height ||
+         !is_sample_count(visibility.samples) ||
+         visibility.depth.size() != std::size_t(image.width) * std::size_t(image.height) *
+                                        std::size_t(visibility.samples) ||
+         visibility.triangle.size() != visibility.depth.size()))
         throw Error("draw_overlay: the visibility buffer (" + std::to_string(visibility.width) +
-                    "x" + std::to_string(visibility.height) + ") does not match the image (" +
+                    "x" + std::to_string(visibility.height) + ", " +
+                    std::to_string(visibility.samples) + " samples) does not match the image (" +
                     std::to_string(image.width) + "x" + std::to_string(image.height) +
                     "); keep it (Renderer::set_keep_visibility) or draw on top");
     if (!overlay.labels.empty() && !font) throw Error("draw_overlay: labels need a font");
@@ -353,11 +279,13 @@ void draw_overlay(Image& image, const VisibilityBuffer& visibility, const Camera
     std::vector<Dot> dots;
     for (const OverlayPoint& p : overlay.points) {
         ScreenPoint s;
-        if (project_point(p.position, proj, image.width, image.height, s) &&
-            canvas.visible(int(s.p.x), int(s.p.y), s.z))
-            dots.push_back({s, p.color, style.point_radius});
+        if (!project_point(p.position, proj, image.width, image.height, s)) continue;
+        const float shown = canvas.visible(int(s.p.x), int(s.p.y), s.z);
+        if (shown > 0.0f) dots.push_back({s, p.color, style.point_radius, shown});
     }
-    // A dot or a label shows whole or not at all: hidden when the surface covers its point.
+    // A dot shows whole, weighted by the fraction of its pixel's samples where the surface does
+    // not cover its point (at one sample: whole or not at all). A label, which cannot be drawn in
+    // part, shows when at least half of them leave its point free.
     struct PlacedLabel {
         const OverlayLabel* label;
         ScreenPoint at;
@@ -366,9 +294,10 @@ void draw_overlay(Image& image, const VisibilityBuffer& visibility, const Camera
     for (const OverlayLabel& l : overlay.labels) {
         ScreenPoint s;
         if (!project_point(l.position, proj, image.width, image.height, s)) continue;
-        if (!canvas.visible(int(s.p.x), int(s.p.y), s.z)) continue;
+        const float shown = canvas.visible(int(s.p.x), int(s.p.y), s.z);
+        if (shown < 0.5f) continue;
         placed.push_back({&l, s});
-        dots.push_back({s, l.color, 0.8f * style.point_radius});
+        dots.push_back({s, l.color, 0.8f * style.point_radius, shown});
     }
 
     // Halos of every mark first, then the colours, so that crossing marks do not cut each other.
@@ -392,7 +321,8 @@ void draw_overlay(Image& image, const VisibilityBuffer& visibility, const Camera
             }
         }
         for (const Dot& d : dots)
-            dot(canvas, d.c, d.radius + grow, halo ? style.halo_color : d.color, opacity);
+            fill_dot(canvas, d.c, d.radius + grow, halo ? style.halo_color : d.color,
+                     opacity * d.shown);
     }
 
     for (const PlacedLabel& p : placed) {

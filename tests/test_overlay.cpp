@@ -525,3 +525,92 @@ TEST_CASE("render --compare normal-transform with --overlay normals draws each p
     CHECK(marked > 100);
     CHECK(differ > marked / 10);
 }
+
+namespace {
+
+// A visibility buffer of `samples` samples per pixel where only background shows.
+raster::VisibilityBuffer clear_visibility(int width, int height, int samples) {
+    raster::VisibilityBuffer vis;
+    vis.width = width;
+    vis.height = height;
+    vis.samples = samples;
+    vis.depth.assign(std::size_t(width) * height * samples, 1.0f);
+    vis.triangle.assign(vis.depth.size(), raster::kNoTriangle);
+    return vis;
+}
+
+}  // namespace
+
+TEST_CASE("a mark is weighted by the fraction of samples where it is not behind the surface") {
+    const Wall w = wall();
+    raster::Image blank(64, 64);
+    std::fill(blank.pixels.begin(), blank.pixels.end(), std::uint8_t(0));
+    raster::OverlayStyle style;
+    style.halo_opacity = 0.0f;  // the colour's own coverage only
+    raster::Overlay o;
+    o.lines.push_back({{-0.8f, 0.02f, 0.5f}, {0.8f, 0.02f, 0.5f}, glm::vec3(1), false});
+    const raster::VisibilityBuffer clear = clear_visibility(64, 64, 4);
+    // Depth 0 is the near plane: a surface there hides the mark at that sample.
+    raster::VisibilityBuffer half = clear, all = clear;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int s = 0; s < 4; ++s) {
+                all.triangle[all.index(x, y, s)] = 0;
+                all.depth[all.index(x, y, s)] = 0.0f;
+                if (s < 2) {
+                    half.triangle[half.index(x, y, s)] = 0;
+                    half.depth[half.index(x, y, s)] = 0.0f;
+                }
+            }
+    raster::Image free = blank, halved = blank, hidden = blank;
+    raster::draw_overlay(free, clear, w.camera, o, style, nullptr);
+    raster::draw_overlay(halved, half, w.camera, o, style, nullptr);
+    raster::draw_overlay(hidden, all, w.camera, o, style, nullptr);
+    CHECK(changed_pixels(blank, hidden) == 0);
+    int compared = 0;
+    for (std::size_t i = 0; i < free.pixels.size(); i += 3) {
+        if (free.pixels[i] == 0) continue;
+        ++compared;
+        CHECK(std::abs(int(halved.pixels[i]) - int(free.pixels[i]) / 2) <= 1);
+    }
+    CHECK(compared > 40);
+}
+
+TEST_CASE("overlays blend in linear light on an sRGB image and in bytes on a linear one") {
+    const Wall w = wall();
+    raster::OverlayStyle style;
+    style.on_top = true;
+    style.halo_opacity = 0.0f;
+    raster::Overlay o;
+    o.lines.push_back({{-0.8f, -0.5f, 0}, {0.8f, 0.3f, 0}, glm::vec3(1), false});
+    // The same dark linear grey, 0.05, encoded both ways.
+    raster::Image linear(64, 64), srgb(64, 64);
+    srgb.encoding = raster::ColorSpace::srgb;
+    std::fill(linear.pixels.begin(), linear.pixels.end(), raster::to_byte(0.05f));
+    std::fill(srgb.pixels.begin(), srgb.pixels.end(), raster::srgb_byte(0.05f));
+    const raster::Image linear_base = linear, srgb_base = srgb;
+    raster::draw_overlay(linear, {}, w.camera, o, style, nullptr);
+    raster::draw_overlay(srgb, {}, w.camera, o, style, nullptr);
+    const float a0 = raster::decode_byte(linear_base.pixels[0], raster::ColorSpace::linear);
+    const float v0 = raster::decode_byte(srgb_base.pixels[0], raster::ColorSpace::srgb);
+    int partial = 0, unlike_byte_blend = 0;
+    for (std::size_t i = 0; i < linear.pixels.size(); ++i) {
+        // Both images hold the same light, within a byte step of each encoding.
+        const float a = raster::decode_byte(linear.pixels[i], raster::ColorSpace::linear);
+        const float b = raster::decode_byte(srgb.pixels[i], raster::ColorSpace::srgb);
+        CHECK(std::abs(a - b) < 0.008f);
+        if (linear.pixels[i] == linear_base.pixels[i] || linear.pixels[i] >= 250) continue;
+        ++partial;
+        // The linear image is blended in its bytes, alpha of the way to white; the sRGB one
+        // decoded, blended by the same alpha and encoded.
+        const float alpha = (a - a0) / (1.0f - a0);
+        CHECK(std::abs(int(srgb.pixels[i]) - int(raster::srgb_byte(v0 + (1.0f - v0) * alpha))) <=
+              3);
+        // What blending the encoded bytes directly would have given.
+        const float e0 = float(srgb_base.pixels[i]) / 255.0f;
+        unlike_byte_blend +=
+            std::abs(int(srgb.pixels[i]) - int(raster::to_byte(e0 + (1.0f - e0) * alpha))) > 4;
+    }
+    CHECK(partial > 10);
+    CHECK(unlike_byte_blend > 5);
+}
