@@ -90,14 +90,15 @@ class ViewCanvas {
     Image& image_;
 };
 
-// A line a pixel and a half wide with a dark halo, cut to the rectangle [lo, hi].
+// A line `width` pixels wide with a dark halo a pixel wide on each side, cut to the rectangle
+// [lo, hi].
 void halo_line(ViewCanvas& canvas, glm::vec2 a, glm::vec2 b, const glm::vec2& lo,
-               const glm::vec2& hi, const glm::vec3& color) {
+               const glm::vec2& hi, const glm::vec3& color, float width = 1.5f) {
     ScreenPoint pa{a, 0.0f}, pb{b, 0.0f};
     bool end_cut = false;
     if (!clip_rect(pa, pb, lo, hi, end_cut)) return;
-    stroke(canvas, pa, pb, 1.75f, kHalo, 0.6f);
-    stroke(canvas, pa, pb, 0.75f, color, 1.0f);
+    stroke(canvas, pa, pb, 0.5f * width + 1.0f, kHalo, 0.6f);
+    stroke(canvas, pa, pb, 0.5f * width, color, 1.0f);
 }
 
 // The ring of a disc between radii `inner` and `outer` (inner < 0: the whole disc),
@@ -185,7 +186,7 @@ void draw_samples(Image& view, const VisibilityBuffer& vis, const ZoomRect& r, c
     const float s = float(l.scale);
     // At least 3 pixels, so that a hollow dot's inside stays untouched.
     const float radius = n == 1 ? std::max(3.0f, 0.12f * s)
-                                : std::max(3.0f, std::min(0.12f * s, 0.3f * sample_spacing(n) * s));
+                                : std::max(3.0f, std::min(0.07f * s, 0.3f * sample_spacing(n) * s));
     const float arm = std::max(3.0f, 0.07f * s);
     for (int y = r.y; y < r.y + r.height; ++y)
         for (int x = r.x; x < r.x + r.width; ++x) {
@@ -384,7 +385,7 @@ Image zoom_panel(const Image& image, const ZoomRect& rect, const Image& view) {
     const glm::vec2 lo(0.0f), hi(float(full.width), float(full.height));
     const glm::vec2 corners[4] = {a, {b.x, a.y}, b, {a.x, b.y}};
     for (int k = 0; k < 4; ++k)
-        halo_line(canvas, corners[k], corners[(k + 1) % 4], lo, hi, kOutline);
+        halo_line(canvas, corners[k], corners[(k + 1) % 4], lo, hi, kOutline, 4.0f);
     return panel;
 }
 

@@ -229,7 +229,7 @@ TEST_CASE("the zoom panel is the outlined image, magnified to the view's height,
     const glm::ivec2 size = raster::zoom_panel_size(kSize, kSize, {view.width, view.height});
     CHECK(panel.width == size.x);
     CHECK(panel.height == size.y);
-    const int f = view.height / kSize;
+    const int f = std::min(64, view.height / kSize);
     REQUIRE(f > 1);
     // The image's pixels away from the outline, and the view at the right edge.
     CHECK(std::equal(panel.at(f / 2, f / 2), panel.at(f / 2, f / 2) + 3, image.at(0, 0)));
