@@ -16,6 +16,7 @@
 #include "scenegraph/pose.h"
 #include "scenegraph/raycast.h"
 #include "scenegraph/raycast_renderer.h"
+#include "visibility_support.h"
 
 using namespace baryon;
 using namespace baryon::test;
@@ -526,21 +527,6 @@ TEST_CASE("render --compare normal-transform with --overlay normals draws each p
     CHECK(differ > marked / 10);
 }
 
-namespace {
-
-// A visibility buffer of `samples` samples per pixel where only background shows.
-raster::VisibilityBuffer clear_visibility(int width, int height, int samples) {
-    raster::VisibilityBuffer vis;
-    vis.width = width;
-    vis.height = height;
-    vis.samples = samples;
-    vis.depth.assign(std::size_t(width) * height * samples, 1.0f);
-    vis.triangle.assign(vis.depth.size(), raster::kNoTriangle);
-    return vis;
-}
-
-}  // namespace
-
 TEST_CASE("a mark is weighted by the fraction of samples where it is not behind the surface") {
     const Wall w = wall();
     raster::Image blank(64, 64);
@@ -549,7 +535,7 @@ TEST_CASE("a mark is weighted by the fraction of samples where it is not behind 
     style.halo_opacity = 0.0f;  // the colour's own coverage only
     raster::Overlay o;
     o.lines.push_back({{-0.8f, 0.02f, 0.5f}, {0.8f, 0.02f, 0.5f}, glm::vec3(1), false});
-    const raster::VisibilityBuffer clear = clear_visibility(64, 64, 4);
+    const raster::VisibilityBuffer clear = background_visibility(64, 64, 4);
     // Depth 0 is the near plane: a surface there hides the mark at that sample.
     raster::VisibilityBuffer half = clear, all = clear;
     for (int y = 0; y < 64; ++y)

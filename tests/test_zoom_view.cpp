@@ -17,6 +17,7 @@
 #include "raster/text.h"
 #include "raster/viewport.h"
 #include "raster/zoom_view.h"
+#include "visibility_support.h"
 
 using namespace baryon;
 using namespace baryon::test;
@@ -63,12 +64,7 @@ raster::TriangleSoup covering_soup() {
 // `samples` per pixel, sample s of pixel (x, y) covered by triangle 0 where `covered` says.
 template <class F>
 raster::VisibilityBuffer visibility(int samples, F covered) {
-    raster::VisibilityBuffer vis;
-    vis.width = kSize;
-    vis.height = kSize;
-    vis.samples = samples;
-    vis.depth.assign(std::size_t(kSize) * kSize * samples, 0.5f);
-    vis.triangle.assign(vis.depth.size(), raster::kNoTriangle);
+    raster::VisibilityBuffer vis = background_visibility(kSize, kSize, samples, 0.5f);
     for (int s = 0; s < samples; ++s)
         for (int y = 0; y < kSize; ++y)
             for (int x = 0; x < kSize; ++x)
