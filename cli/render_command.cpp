@@ -10,6 +10,7 @@
 #include "cli/overlay_flags.h"
 #include "cli/scene_flags.h"
 #include "core/error.h"
+#include "core/memory.h"
 #include "raster/compare.h"
 #include "raster/crosscheck.h"
 #include "raster/panels.h"
@@ -343,17 +344,21 @@ void check_zoom_view(const RenderRequest& r, const raster::RenderOptions& o,
     }
     const glm::ivec2 view = raster::zoom_layout(zoom, font).size;
     const glm::ivec2 out = r.zoom_panel ? raster::zoom_panel_size(o.width, o.height, view) : view;
-    std::uint64_t memory =
-        raster::image_memory(o.width, o.height, o.samples) + raster::image_memory(view.x, view.y);
-    if (r.zoom_panel) memory += raster::image_memory(out.x, out.y);
-    if (out.x > raster::kMaxImageDimension || out.y > raster::kMaxImageDimension ||
-        memory > baryon::resolve_memory_limit(o.memory_limit))
-        throw UsageError("--zoom: the " + std::string(r.zoom_panel ? "panel" : "zoom view") + " (" +
-                         std::to_string(out.x) + "x" + std::to_string(out.y) +
-                         ") is larger than the image limit of " +
+    const std::string what = std::string(r.zoom_panel ? "panel" : "zoom view") + " (" +
+                             std::to_string(out.x) + "x" + std::to_string(out.y) + ")";
+    if (out.x > raster::kMaxImageDimension || out.y > raster::kMaxImageDimension)
+        throw UsageError("--zoom: the " + what + " is larger than the image limit of " +
                          std::to_string(raster::kMaxImageDimension) +
-                         " pixels a side or than the memory limit (--memory-limit); zoom into "
-                         "a smaller rectangle or give a smaller @SCALE");
+                         " pixels a side; zoom into a smaller rectangle or give a smaller @SCALE");
+    // The views are plain RGB images, beside the render's own buffers.
+    const auto rgb = [](const glm::ivec2& size) { return std::uint64_t(size.x) * size.y * 3; };
+    const std::uint64_t memory = raster::image_memory(o.width, o.height, o.samples) + rgb(view) +
+                                 (r.zoom_panel ? rgb(out) : 0);
+    const std::uint64_t limit = baryon::resolve_memory_limit(o.memory_limit);
+    if (memory > limit)
+        throw UsageError("--zoom: the " + what + " and the render need about " +
+                         baryon::format_bytes(memory) + ", more than the memory limit of " +
+                         baryon::format_bytes(limit) + " (--memory-limit)");
 }
 
 // --crosscheck: both renderers, then the per-pixel comparison; the disagreement image is the

@@ -42,13 +42,20 @@ class Canvas {
     // background shows never hides a mark. With one sample this is 0 or 1.
     float visible(int x, int y, float z) const {
         if (style_.on_top) return 1.0f;
-        const float mark = view_depth(camera_, z);
+        const std::size_t first = vis_.index(x, y, 0);
+        const std::size_t plane = std::size_t(vis_.width) * std::size_t(vis_.height);
+        float mark = 0.0f;
+        bool mark_known = false;  // its view depth is needed only over a surface
         int shown = 0;
         for (int s = 0; s < vis_.samples; ++s) {
-            const std::size_t i = vis_.index(x, y, s);
+            const std::size_t i = first + std::size_t(s) * plane;
             if (vis_.triangle[i] == kNoTriangle) {
                 ++shown;
                 continue;
+            }
+            if (!mark_known) {
+                mark = view_depth(camera_, z);
+                mark_known = true;
             }
             const float surface = view_depth(camera_, vis_.depth[i]);
             const float slack = camera_.projection == Projection::perspective

@@ -300,6 +300,7 @@ TEST_CASE("render --zoom: a bad rectangle or scale is exit 2 naming the flag, wi
          {"--zoom 10,10,8,8", "--zoom 0,0,0,4", "--zoom 0,0,4,4@2", "--zoom 0,0,4,4@300",
           "--zoom 1,2,3", "--zoom 0,0,4,4@x", "--zoom -1,0,4,4", "--zoom 0,0,4,4,4", "--zoom-panel",
           "--zoom 3 --zoom-panel", "--size 64x64 --zoom 0,0,64,64@256",
+          "--size 64x64 --memory-limit 1M --zoom 0,0,64,64@16",
           "--zoom 0,0,4,4 --compare shading=flat,unlit", "--zoom 0,0,4,4 --crosscheck"}) {
         CAPTURE(std::string(args));
         const Run r = run_baryon("render " + kSharedEdge.string() +
