@@ -38,9 +38,6 @@ struct Layout {
     float text_height, ascent;
     int pad, left, top, width, height;
     int column_step, row_step;  // label every this many pixels
-
-    int grid_width(const ZoomRect& r) const { return r.width * scale; }
-    int grid_height(const ZoomRect& r) const { return r.height * scale; }
 };
 
 // The smallest of 1, 2, 5, 10, 20, 50, ... whose multiple of `scale` is at least `room`.
