@@ -282,8 +282,7 @@ std::vector<ZoomEdge> zoom_edges(const VisibilityBuffer& vis, const TriangleSoup
     check_zoom_request(request, vis.width, vis.height);
     check_visibility(vis, vis.width, vis.height);
     const Viewport viewport(vis.width, vis.height);
-    const ClipVolume volume{1.0f + 2.0f * kGuardBandPixels / viewport.width,
-                            1.0f + 2.0f * kGuardBandPixels / viewport.height};
+    const ClipVolume volume = guard_band_volume(viewport.width, viewport.height);
     const glm::mat4 clip_from_world = camera.clip_from_world(viewport.aspect());
     std::vector<ZoomEdge> edges;
     for (const std::uint32_t t : visible_triangles(vis, request.rect, soup.triangles.size())) {

@@ -6,6 +6,8 @@
 
 #include <glm/vec4.hpp>
 
+#include "raster/limits.h"
+
 namespace baryon::raster {
 
 // A triangle clipped by 6 planes has at most 3 + 6 vertices.
@@ -15,6 +17,11 @@ struct ClipVolume {
     float guard_x = 1.0f;  // inside when |x| <= guard_x * w
     float guard_y = 1.0f;  // inside when |y| <= guard_y * w
 };
+
+// The guard band of a width x height viewport: kGuardBandPixels beyond each side, in units of w.
+inline ClipVolume guard_band_volume(float width, float height) {
+    return {1.0f + 2.0f * kGuardBandPixels / width, 1.0f + 2.0f * kGuardBandPixels / height};
+}
 
 constexpr unsigned kAllPlanes = 0x3f;
 
