@@ -31,7 +31,7 @@ class Canvas {
   public:
     Canvas(Image& image, const VisibilityBuffer& vis, const Camera& camera,
            const OverlayStyle& style)
-        : image_(image), vis_(vis), camera_(camera), style_(style) {}
+        : image_(image), vis_(vis), camera_(camera), style_(style), blend_(image.encoding) {}
 
     int width() const { return image_.width; }
     int height() const { return image_.height; }
@@ -67,7 +67,7 @@ class Canvas {
     }
 
     void blend(int x, int y, const glm::vec3& color, float alpha) {
-        blend_pixel(image_.at(x, y), color, alpha, image_.encoding);
+        blend_(image_.at(x, y), color, alpha);
     }
 
     // One pixel of a mark: its coverage of the pixel times the fraction of samples where it is
@@ -84,6 +84,7 @@ class Canvas {
     const VisibilityBuffer& vis_;
     const Camera& camera_;
     const OverlayStyle& style_;
+    MarkBlend blend_;
 };
 
 // The window depth along the screen segment a -> b nearest to pixel centre q, and the distance.

@@ -18,7 +18,7 @@ namespace baryon::raster {
 
 namespace {
 
-// Linear colours of the view's marks: white marks with a dark halo read over any pixel.
+// The view's display colours: white marks with a dark halo read over any pixel.
 const glm::vec3 kMargin(0.9f);
 const glm::vec3 kInk(0.02f);
 const glm::vec3 kMark(1.0f);
@@ -70,14 +70,15 @@ Layout layout(const ZoomRequest& request, const Font& font) {
     return l;
 }
 
-// The view's pixels: blended in linear light by the image's encoding, never depth-tested.
+// The view's pixels: its colours are display colours, blended in linear light by the image's
+// encoding (raster/detail/blend.h), never depth-tested.
 class ViewCanvas {
   public:
-    explicit ViewCanvas(Image& image) : image_(image) {}
+    explicit ViewCanvas(Image& image) : image_(image), blend_(image.encoding) {}
     int width() const { return image_.width; }
     int height() const { return image_.height; }
     void blend(int x, int y, const glm::vec3& color, float alpha) {
-        blend_pixel(image_.at(x, y), color, alpha, image_.encoding);
+        blend_(image_.at(x, y), color, alpha);
     }
     void mark(int x, int y, float, float coverage, const glm::vec3& color, float opacity) {
         if (coverage > 0.0f) blend(x, y, color, std::min(coverage, 1.0f) * opacity);
@@ -85,6 +86,7 @@ class ViewCanvas {
 
   private:
     Image& image_;
+    MarkBlend blend_;
 };
 
 // A line `width` pixels wide with a dark halo a pixel wide on each side, cut to the rectangle
@@ -232,11 +234,11 @@ void draw_labels(Image& view, const ZoomRect& r, const Layout& l, int samples, c
               legend_text(samples), text);
 }
 
+// An image of one display colour (the same bytes in either encoding, as the marks' colours).
 Image filled(int width, int height, ColorSpace encoding, const glm::vec3& color) {
     Image image(width, height);
     image.encoding = encoding;
-    const std::uint8_t bytes[3] = {encode_byte(color.x, encoding), encode_byte(color.y, encoding),
-                                   encode_byte(color.z, encoding)};
+    const std::uint8_t bytes[3] = {to_byte(color.x), to_byte(color.y), to_byte(color.z)};
     for (std::size_t i = 0; i < image.pixels.size(); i += 3)
         std::copy_n(bytes, 3, &image.pixels[i]);
     return image;

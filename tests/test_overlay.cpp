@@ -600,3 +600,32 @@ TEST_CASE("overlays blend in linear light on an sRGB image and in bytes on a lin
     CHECK(partial > 10);
     CHECK(unlike_byte_blend > 5);
 }
+
+TEST_CASE(
+    "a mark's colour is a display colour: wholly covered pixels get its bytes in either "
+    "encoding") {
+    const Wall w = wall();
+    raster::OverlayStyle style;
+    style.on_top = true;
+    style.halo_opacity = 0.0f;
+    style.line_width = 4.0f;
+    raster::Overlay o;
+    const glm::vec3 magenta(1.0f, 0.35f, 0.9f);
+    o.lines.push_back({{-0.8f, 0.0f, 0}, {0.8f, 0.0f, 0}, magenta, false});
+    raster::Image linear(64, 64), srgb(64, 64);
+    srgb.encoding = raster::ColorSpace::srgb;
+    std::fill(linear.pixels.begin(), linear.pixels.end(), std::uint8_t(30));
+    std::fill(srgb.pixels.begin(), srgb.pixels.end(), std::uint8_t(30));
+    raster::draw_overlay(linear, {}, w.camera, o, style, nullptr);
+    raster::draw_overlay(srgb, {}, w.camera, o, style, nullptr);
+    const std::uint8_t bytes[3] = {raster::to_byte(magenta.x), raster::to_byte(magenta.y),
+                                   raster::to_byte(magenta.z)};
+    int whole = 0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            if (std::equal(bytes, bytes + 3, linear.at(x, y))) {
+                ++whole;
+                CHECK(std::equal(bytes, bytes + 3, srgb.at(x, y)));
+            }
+    CHECK(whole > 40);
+}
