@@ -1,51 +1,77 @@
 #include "raster/color_space.h"
 
-#include <array>
+#include <bit>
 #include <cmath>
+#include <stdexcept>
 
 namespace baryon::raster {
 
 namespace {
 
-// The sRGB encoding of one byte step: byte b is correct for linear values in
-// [threshold[b], threshold[b + 1]), where threshold[b] is the linear value whose encoding is
-// (b - 0.5) / 255 (threshold[0] is 0). Rounded up to the next float when the double lies between
-// two, so that v >= threshold[b] in float means exactly "v encodes to at least b - 0.5".
-// `start[i]` is the byte of the smallest float in [i / kIndex, (i + 1) / kIndex): bytes are at
-// least 1 / (255 * 12.92) apart in linear light, wider than 1 / kIndex, so a value is at most
-// two steps above its bucket's start.
-constexpr int kIndex = 4096;
-
-struct Tables {
-    std::array<float, 257> threshold{};  // threshold[256]: beyond 1, never reached
-    std::array<std::uint8_t, kIndex> start{};
-    std::array<float, 256> decoded{};
-
-    Tables() {
-        threshold[0] = 0.0f;
-        for (int b = 1; b < 256; ++b) {
-            const double t = linear_from_srgb((b - 0.5) / 255.0);
-            float f = float(t);
-            if (double(f) < t) f = std::nextafter(f, 2.0f);
-            threshold[std::size_t(b)] = f;
-        }
-        threshold[256] = 2.0f;
-        int b = 0;
-        for (int i = 0; i < kIndex; ++i) {
-            const float lowest = float(i) / float(kIndex);
-            while (lowest >= threshold[std::size_t(b + 1)]) ++b;
-            start[std::size_t(i)] = std::uint8_t(b);
-        }
-        for (int k = 0; k < 256; ++k) decoded[std::size_t(k)] = float(linear_from_srgb(k / 255.0));
+// The sRGB decoding curve in long double, written so that the compiler can evaluate it: x^2.4
+// is x^2 times the fifth root of x^2, found by Newton's iteration (std::pow is not constexpr).
+// Newton's step for y^5 = a from above stays above the root and falls monotonically, so the
+// loop ends when a step no longer falls, at the root to the last bits of a long double.
+constexpr long double fifth_root(long double a) {
+    long double y = 1.0L;  // a <= 1 here, so the root is at most 1: start above it
+    for (int i = 0; i < 200; ++i) {
+        const long double y4 = (y * y) * (y * y);
+        const long double next = (4.0L * y + a / y4) / 5.0L;
+        if (!(next < y)) break;
+        y = next;
     }
-};
+    return y;
+}
 
-const Tables& tables() {
-    static const Tables t;
+constexpr long double decode(long double e) {
+    if (e <= 0.04045L) return e / 12.92L;
+    const long double x = (e + 0.055L) / 1.055L;
+    return (x * x) * fifth_root(x * x);
+}
+
+// The smallest float not below t, for t in (0, 1].
+constexpr float float_at_or_above(long double t) {
+    float f = static_cast<float>(t);
+    if (static_cast<long double>(f) < t)
+        f = std::bit_cast<float>(std::bit_cast<std::uint32_t>(f) + 1u);  // the next float up
+    return f;
+}
+
+constexpr detail::SrgbTables make_srgb_tables() {
+    detail::SrgbTables t{};
+    // Byte b is the nearest to 255 * encode(v) once that reaches b - 0.5 (round half up), so
+    // it starts where v reaches decode((b - 0.5) / 255).
+    t.step_up[0] = 0.0f;
+    for (int b = 1; b < 256; ++b)
+        t.step_up[std::size_t(b)] = float_at_or_above(decode((b - 0.5L) / 255.0L));
+    t.step_up[256] = 2.0f;
+    int b = 0;
+    for (int i = 0; i < t.kBuckets; ++i) {
+        const float lowest = float(i) / float(t.kBuckets);
+        while (lowest >= t.step_up[std::size_t(b + 1)]) ++b;
+        t.bucket_byte[std::size_t(i)] = std::uint8_t(b);
+        // srgb_byte() looks one step past a bucket's byte, never two: a bucket holds at most
+        // one step. A throw here stops the compilation.
+        const float highest = float(i + 1) / float(t.kBuckets);
+        if (b + 2 < 257 && t.step_up[std::size_t(b + 2)] < highest)
+            throw std::logic_error("an sRGB bucket holds two steps");
+    }
+    for (int k = 0; k < 256; ++k) t.decoded[std::size_t(k)] = float(decode(k / 255.0L));
     return t;
 }
 
+int hex_digit(char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
 }  // namespace
+
+namespace detail {
+constinit const SrgbTables kSrgbTables = make_srgb_tables();
+}  // namespace detail
 
 const char* to_string(ColorSpace space) {
     return space == ColorSpace::srgb ? "srgb" : "linear";
@@ -65,17 +91,22 @@ double linear_from_srgb(double e) {
     return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
 }
 
-std::uint8_t srgb_byte(float v) {
-    if (!(v > 0.0f)) return 0;
-    if (v >= 1.0f) return 255;
-    const Tables& t = tables();
-    int b = t.start[std::size_t(v * float(kIndex))];
-    while (v >= t.threshold[std::size_t(b + 1)]) ++b;
-    return std::uint8_t(b);
-}
-
-float linear_from_srgb_byte(std::uint8_t byte) {
-    return tables().decoded[byte];
+std::optional<glm::vec3> linear_from_hex(std::string_view text) {
+    if (text.empty() || text[0] != '#' || (text.size() != 7 && text.size() != 4))
+        return std::nullopt;
+    const std::size_t digits = text.size() == 7 ? 2 : 1;
+    glm::vec3 out;
+    for (int c = 0; c < 3; ++c) {
+        int byte = 0;
+        for (std::size_t k = 0; k < 2; ++k) {
+            // "#rgb": each digit stands for itself twice.
+            const int d = hex_digit(text[1 + std::size_t(c) * digits + (digits == 2 ? k : 0)]);
+            if (d < 0) return std::nullopt;
+            byte = byte * 16 + d;
+        }
+        out[c] = linear_from_srgb_byte(std::uint8_t(byte));
+    }
+    return out;
 }
 
 }  // namespace baryon::raster
