@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "raster/color_space.h"
+
 namespace baryon::cli {
 
 std::vector<std::string> split(const std::string& text, char separator) {
@@ -39,6 +41,15 @@ glm::vec3 parse_vec3(const std::string& flag, const std::string& text) {
     if (parts.size() != 3) throw UsageError(flag + ": expected X,Y,Z, got '" + text + "'");
     return glm::vec3(parse_float(flag, parts[0]), parse_float(flag, parts[1]),
                      parse_float(flag, parts[2]));
+}
+
+glm::vec3 parse_color(const std::string& flag, const std::string& text) {
+    if (!text.starts_with('#')) return parse_vec3(flag, text);
+    const std::optional<glm::vec3> color = raster::linear_from_hex(text);
+    if (!color)
+        throw UsageError(flag + ": '" + text + "' is not a colour (expected R,G,B, linear, or " +
+                         raster::kHexColorForms + ")");
+    return *color;
 }
 
 std::uint64_t parse_bytes(const std::string& flag, const std::string& text) {

@@ -22,6 +22,9 @@ std::vector<std::string> split(const std::string& text, char separator);
 float parse_float(const std::string& flag, const std::string& text);
 int parse_int(const std::string& flag, const std::string& text);
 glm::vec3 parse_vec3(const std::string& flag, const std::string& text);
+// A colour: "R,G,B", linear components as the library takes them, or "#rrggbb" / "#rgb", sRGB
+// bytes as a colour picker gives them, converted to linear.
+glm::vec3 parse_color(const std::string& flag, const std::string& text);
 // A number of bytes: "4G", "512M", "1.5GiB", "65536" (K, M, G, T: powers of 1024), above 0.
 std::uint64_t parse_bytes(const std::string& flag, const std::string& text);
 // "WxH", both in 1..max.

@@ -24,7 +24,8 @@ namespace baryon::cli {
 const char* const kRenderHelp = R"(usage: baryon render [SCENE] [options]
 
 Renders SCENE (.obj, .gltf, .glb, or a Baryon .json scene) to a PNG. Without SCENE, renders the
-built-in robot arm scene. Colours are linear components in 0..1.
+built-in robot arm scene. A colour is R,G,B, linear components in 0..1, or #rrggbb (or #rgb),
+sRGB as a colour picker gives it (quote it in a shell, '#ff8000', or write --color=#ff8000).
 
   -o, --output FILE       PNG to write (default: render.png); written whole or not at all
   --shading MODE          flat | gouraud | phong | unlit (default: phong, or the scene file's),
@@ -35,14 +36,15 @@ built-in robot arm scene. Colours are linear components in 0..1.
                           eye along the viewing axis): white at NEAR, black at FAR, clamped
                           outside; 0 <= NEAR < FAR (default: the nearest and farthest visible
                           depth)
-  --background R,G,B      background colour (default: 0.08,0.09,0.11, or the scene file's)
+  --background R,G,B      background colour, or #rrggbb (default: 0.08,0.09,0.11, or the scene
+                          file's)
   --samples N             samples per pixel: 1, 2, 4, 8 or 16 (default: 1), at the standard
                           positions; each visible triangle is shaded once per pixel and the
                           samples averaged in linear light (multisample anti-aliasing)
   --color-space S         how colour is written: srgb or linear (default: srgb for the lit
                           modes and unlit, linear for barycentric, normal and depth)
   --wireframe             draw triangle edges over any mode, about one pixel wide
-  --wireframe-color R,G,B colour of the wireframe (default: 0,0,0)
+  --wireframe-color R,G,B colour of the wireframe, or #rrggbb (default: 0,0,0)
   --compare FLAG=V1,V2,.. render the same view once per value of one render flag and put the
                           panels side by side in one image, each labelled FLAG=VALUE (each
                           panel --size), e.g. normal-transform=direction,inverse-transpose,
@@ -177,7 +179,7 @@ bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r) {
         args.no_value(flag);
         r.options.wireframe = true;
     } else if (flag == "--wireframe-color") {
-        r.options.wireframe_color = parse_vec3(flag, args.value(flag));
+        r.options.wireframe_color = parse_color(flag, args.value(flag));
     } else if (flag == "--zoom") {
         r.zoom = parse_int(flag, args.value(flag));
         if (r.zoom < 1 || r.zoom > 64) throw UsageError("--zoom must be between 1 and 64");

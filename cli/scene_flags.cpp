@@ -28,7 +28,7 @@ const char* const kSceneFlagsHelp =
                           world space; repeat for more lights (default: the scene's lights, or
                           one light towards 0.4,0.8,0.45)
   --ambient A             ambient light intensity (default: 0.15, or the scene's)
-  --color R,G,B           base colour for every material
+  --color R,G,B           base colour for every material, or #rrggbb
   --specular S            specular strength for every material
   --shininess N           Blinn-Phong exponent for every material
   --arm YAW,SHOULDER,ELBOW  joint angles in degrees for the built-in robot arm (default
@@ -87,7 +87,7 @@ bool parse_scene_flag(const std::string& flag, Args& args, SceneFlags& f) {
     } else if (flag == "--shading") {
         f.shading = parse_mode(flag, args.value(flag));
     } else if (flag == "--background") {
-        f.background = parse_vec3(flag, args.value(flag));
+        f.background = parse_color(flag, args.value(flag));
     } else if (flag == "--eye") {
         f.camera.eye = parse_vec3(flag, args.value(flag));
     } else if (flag == "--target") {
@@ -118,7 +118,7 @@ bool parse_scene_flag(const std::string& flag, Args& args, SceneFlags& f) {
     } else if (flag == "--ambient") {
         f.ambient = non_negative(flag, parse_float(flag, args.value(flag)));
     } else if (flag == "--color") {
-        f.materials.base_color = parse_vec3(flag, args.value(flag));
+        f.materials.base_color = parse_color(flag, args.value(flag));
     } else if (flag == "--specular") {
         f.materials.specular = non_negative(flag, parse_float(flag, args.value(flag)));
     } else if (flag == "--shininess") {

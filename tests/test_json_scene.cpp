@@ -14,12 +14,14 @@
 #include <functional>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
+#include "raster/color_space.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/json_scene.h"
@@ -657,4 +659,60 @@ TEST_CASE("files that include one another by many ways are refused after bounded
     CHECK(contains(message, "inclusions of JSON scene files in one load"));
     // Two ways to the same file are fine in themselves.
     CHECK_NOTHROW(load_json_scene(dir.path() / ("level" + std::to_string(kLevels - 2) + ".json")));
+}
+
+// ---- colours: [r, g, b] is linear, "#rrggbb" is sRGB -------------------------------------------
+
+TEST_CASE("a \"#rrggbb\" colour is read as sRGB and converted to linear wherever a colour is") {
+    using baryon::raster::linear_from_srgb_byte;
+    const Scene s = load_text(R"(
+        "image": {"background": "#102030"},
+        "lights": {"ambient": "#808080", "directional": [{"direction": [0, 1, 0], "color": "#fff"}]},
+        "materials": {"paint": {"color": "#FF8000"}, "plain": {"color": [0.5, 0.5, 0.5]}},
+        "meshes": {"tri": {"vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]],
+                           "colors": ["#ff0000", [0, 0.5, 0], "#00f"], "material": "paint"}},
+        "nodes": [{"mesh": "tri"}])");
+    const float grey = linear_from_srgb_byte(0x80);
+    CHECK(grey == doctest::Approx(0.2158605).epsilon(1e-6));
+    CHECK(*s.defaults.background == glm::vec3(linear_from_srgb_byte(0x10),
+                                              linear_from_srgb_byte(0x20),
+                                              linear_from_srgb_byte(0x30)));
+    REQUIRE(s.lighting);
+    CHECK(s.lighting->ambient == glm::vec3(grey));
+    CHECK(s.lighting->lights.at(0).color == glm::vec3(1.0f));
+    std::map<std::string, glm::vec3> base;
+    for (const auto& m : s.materials) base[m.name] = m.base_color;
+    CHECK(base.at("paint") == glm::vec3(1.0f, grey, 0.0f));
+    // Arrays stay linear, as they always were: 0.5 is 0.5, not the sRGB 0.5.
+    CHECK(base.at("plain") == glm::vec3(0.5f));
+    REQUIRE(s.meshes.size() == 1);
+    CHECK(s.meshes[0].colors == std::vector<glm::vec3>{{1, 0, 0}, {0, 0.5f, 0}, {0, 0, 1}});
+}
+
+TEST_CASE("a malformed colour names the file, the JSON path and the forms a colour takes") {
+    const std::string forms = "\"#rrggbb\" or \"#rgb\" (sRGB, hex digits)";
+    CHECK(error_in(R"("materials": {"m": {"color": "#12345"}})") ==
+          "scene.json: materials.m.color: expected a colour " + forms + ", got \"#12345\"");
+    CHECK(error_in(R"("image": {"background": "white"})") ==
+          "scene.json: image.background: expected a colour " + forms + ", got \"white\"");
+    CHECK(error_in(R"("lights": {"ambient": "#80808g"})") ==
+          "scene.json: lights.ambient: expected a colour " + forms + ", got \"#80808g\"");
+    CHECK(error_in(
+              R"("lights": {"directional": [{"direction": [0, 1, 0], "color": "#ff00ff80"}]})") ==
+          "scene.json: lights.directional[0].color: expected a colour " + forms +
+              ", got \"#ff00ff80\"");
+    CHECK(error_in(R"("meshes": {"t": {"vertices": [[0, 0, 0]], "triangles": [],
+                                       "colors": ["ff0000"]}})") ==
+          "scene.json: meshes.t.colors[0]: expected a colour " + forms + ", got \"ff0000\"");
+    CHECK(error_in(R"("materials": {"m": {"color": 0.5}})") ==
+          "scene.json: materials.m.color: expected a colour: [r, g, b] (linear) or " + forms +
+              ", got a number (0.5)");
+    CHECK(error_in(R"("lights": {"ambient": true})") ==
+          "scene.json: lights.ambient: expected a number, [r, g, b] (linear) or " + forms +
+              ", got a boolean (true)");
+    // The array form keeps its own messages.
+    CHECK(error_in(R"("materials": {"m": {"color": [1, -1, 0]}})") ==
+          "scene.json: materials.m.color[1]: a colour component must be >= 0, got -1");
+    CHECK(error_in(R"("materials": {"m": {"color": [1, 0]}})") ==
+          "scene.json: materials.m.color: expected an array of 3 numbers, got an array of 2");
 }

@@ -18,6 +18,7 @@
 #include <unordered_set>
 
 #include "core/error.h"
+#include "raster/color_space.h"
 #include "scenegraph/io/checked_json.h"
 #include "scenegraph/io/input_file.h"
 #include "scenegraph/io/load.h"
@@ -217,7 +218,7 @@ class Loader {
     Mesh read_inline_mesh(const Json& j, const Where& w) const;
     using Reader = glm::vec3 (Loader::*)(const Json&, const Where&) const;
     std::vector<glm::vec3> per_vertex(const Json& j, const Where& w, std::size_t vertices,
-                                      const char* what, Reader read) const;
+                                      const char* what, const char* list_form, Reader read) const;
     std::uint32_t material_named(const Json& j, const Where& w) const;
     Scene read_file_mesh(const Json& j, const Where& w);
     void read_nodes(const Json& j, const Where& w);
@@ -289,7 +290,20 @@ glm::vec3 Loader::vec3(const Json& j, const Where& w) const {
     return {number(j[0], w.at(0)), number(j[1], w.at(1)), number(j[2], w.at(2))};
 }
 
+// A colour: [r, g, b], linear components as glTF has them, or "#rrggbb" / "#rgb", sRGB bytes as
+// a colour picker gives them, converted to linear.
 glm::vec3 Loader::color(const Json& j, const Where& w) const {
+    if (j.is_string()) {
+        const std::string& text = j.get_ref<const std::string&>();
+        const std::optional<glm::vec3> c = raster::linear_from_hex(text);
+        if (!c)
+            fail(w, std::string("expected a colour ") + raster::kHexColorForms + ", got " +
+                        quote(text));
+        return *c;
+    }
+    if (!j.is_array())
+        fail(w, std::string("expected a colour: [r, g, b] (linear) or ") + raster::kHexColorForms +
+                    ", got " + describe(j));
     const glm::vec3 c = vec3(j, w);
     for (int i = 0; i < 3; ++i)
         if (c[i] < 0.0f) fail(w.at(i), "a colour component must be >= 0, got " + number_text(c[i]));
@@ -545,8 +559,10 @@ void Loader::read_lights(const Json& j, const Where& w) {
     check_object(j, w, {"ambient", "directional"});
     raster::Lighting lighting;
     if (const Json* v = member(j, "ambient")) {
-        if (!v->is_number() && !v->is_array())
-            fail(w.key("ambient"), expected("a number or an array of 3 numbers", *v));
+        if (!v->is_number() && !v->is_array() && !v->is_string())
+            fail(w.key("ambient"),
+                 expected(std::string("a number, [r, g, b] (linear) or ") + raster::kHexColorForms,
+                          *v));
         lighting.ambient = v->is_number() ? glm::vec3(non_negative(*v, w.key("ambient")))
                                           : color(*v, w.key("ambient"));
     }
@@ -723,10 +739,11 @@ Mesh Loader::read_primitive(const std::string& shape, const Json& j, const Where
     return make([&] { return make_torus(major, minor, segments, rings); });
 }
 
-// One triple per vertex ("normals", "colors"): as many as there are vertices, each checked.
+// One value per vertex ("normals", "colors"): as many as there are vertices, each checked.
 std::vector<glm::vec3> Loader::per_vertex(const Json& j, const Where& w, std::size_t vertices,
-                                          const char* what, Reader read) const {
-    const Json& list = array(j, w, "an array of [x, y, z] triples, one per vertex");
+                                          const char* what, const char* list_form,
+                                          Reader read) const {
+    const Json& list = array(j, w, list_form);
     if (list.size() != vertices)
         fail(w, "expected " + std::to_string(vertices) + " " + what + " (one per vertex), got " +
                     std::to_string(list.size()));
@@ -772,7 +789,8 @@ Mesh Loader::read_inline_mesh(const Json& j, const Where& w) const {
         mesh.triangles.push_back(corners);
     }
     if (const Json* v = member(j, "normals")) {
-        mesh.normals = per_vertex(*v, w.key("normals"), n, "normals", &Loader::vec3);
+        mesh.normals = per_vertex(*v, w.key("normals"), n, "normals",
+                                  "an array of [x, y, z] triples, one per vertex", &Loader::vec3);
         for (std::size_t i = 0; i < n; ++i) {
             // In double, as an axis is: a tiny normal normalises instead of underflowing.
             const glm::dvec3 d(mesh.normals[i]);
@@ -782,7 +800,9 @@ Mesh Loader::read_inline_mesh(const Json& j, const Where& w) const {
         }
     }
     if (const Json* v = member(j, "colors"))
-        mesh.colors = per_vertex(*v, w.key("colors"), n, "colours", &Loader::color);
+        mesh.colors = per_vertex(*v, w.key("colors"), n, "colours",
+                                 "an array of colours ([r, g, b] or \"#rrggbb\"), one per vertex",
+                                 &Loader::color);
     return mesh;
 }
 
