@@ -7,7 +7,7 @@ if(PkgConfig_FOUND)
 endif()
 
 if(OSMESA_FOUND)
-  add_executable(baryon_osmesa_bench osmesa_bench.cpp)
+  add_executable(baryon_osmesa_bench osmesa_bench.cpp gl_framebuffer.cpp)
   target_link_libraries(baryon_osmesa_bench PRIVATE baryon_scenegraph PkgConfig::OSMESA
                         nlohmann_json::nlohmann_json)
   baryon_target_flags(baryon_osmesa_bench)

@@ -4,24 +4,24 @@
 // shading: per-vertex lighting is Gouraud (lit at the vertices, colours interpolated).
 //
 //   baryon_osmesa_bench SCENE [--size WxH] [--shading gouraud|unlit|flat] [--frames N]
-//                             [--output OUT.png] [--json]
+//                             [--samples N] [--color-space linear|srgb] [--output OUT.png] [--json]
 //
 // The geometry goes into buffer objects once; a frame is glClear + glDrawElements + glFinish,
-// Mesa's fast path. llvmpipe takes its thread count from LP_NUM_THREADS.
-#include <GL/osmesa.h>
-// After osmesa.h (which includes GL/gl.h): the PFNGL... types of the buffer-object functions.
-#include <GL/glext.h>
+// Mesa's fast path, plus the resolve when multisampling. llvmpipe takes its thread count from
+// LP_NUM_THREADS.
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <glm/gtc/type_ptr.hpp>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
@@ -31,11 +31,13 @@
 #include <utility>
 #include <vector>
 
+#include "bench/gl_framebuffer.h"
 #include "core/error.h"
 #include "raster/camera.h"
 #include "raster/image.h"
 #include "raster/lighting.h"
 #include "raster/render_options.h"
+#include "raster/samples.h"
 #include "raster/triangle_soup.h"
 #include "scenegraph/builtin_scenes.h"
 #include "scenegraph/flatten.h"
@@ -48,7 +50,7 @@ using Clock = std::chrono::steady_clock;
 
 const char* const kUsage =
     R"(usage: baryon_osmesa_bench SCENE [--size WxH] [--shading gouraud|unlit|flat] [--frames N]
-                           [--output OUT.png] [--json]
+                           [--samples N] [--color-space linear|srgb] [--output OUT.png] [--json]
 
 Loads and flattens SCENE as `baryon bench` does (a scene file, or builtin:default,
 builtin:sphere:N, builtin:grid:N), chooses the same camera and lights, uploads the triangles
@@ -59,6 +61,11 @@ llvmpipe's thread count comes from the environment: LP_NUM_THREADS=N (default: e
   --shading MODE      gouraud (default; fixed-function per-vertex lighting), unlit (vertex
                       colours), flat (GL_FLAT: the provoking vertex's colour, not the face's)
   --frames N          frames to render (1..10000)
+  --samples N         samples per pixel, 1, 2, 4, 8 or 16 (default 1), as far as llvmpipe has
+                      them (GL_MAX_SAMPLES): drawn into a multisampled framebuffer object and
+                      resolved into a single-sample one by glBlitFramebuffer within the frame
+  --color-space S     linear (default: the bytes GL computes) or srgb (an sRGB colour buffer
+                      with GL_FRAMEBUFFER_SRGB, as Baryon's default for these modes)
   --output OUT.png    write the last frame
   --json              print one JSON object
 )";
@@ -75,6 +82,8 @@ struct Options {
     int height = 1080;
     raster::ShadingMode shading = raster::ShadingMode::gouraud;
     int frames = 20;
+    int samples = 1;
+    raster::ColorSpace color_space = raster::ColorSpace::linear;
     std::optional<std::filesystem::path> output;
     bool json = false;
 };
@@ -116,6 +125,17 @@ Options parse_args(const std::vector<std::string>& args) {
             o.shading = *mode;
         } else if (flag == "--frames") {
             o.frames = parse_int(flag, value(), 1, 10000);
+        } else if (flag == "--samples") {
+            o.samples = parse_int(flag, value(), 1, raster::kMaxSamples);
+            if (!raster::is_sample_count(o.samples))
+                throw UsageError("--samples must be 1, 2, 4, 8 or 16");
+        } else if (flag == "--color-space") {
+            const std::string& name = value();
+            const auto space = raster::parse_color_space(name);
+            if (!space)
+                throw UsageError("--color-space: unknown colour space '" + name +
+                                 "' (linear, srgb)");
+            o.color_space = *space;
         } else if (flag == "--output" || flag == "-o") {
             o.output = value();
         } else if (flag == "--json") {
@@ -357,6 +377,66 @@ std::vector<std::string> set_up_lighting(const raster::Lighting& world_lighting,
     return warnings;
 }
 
+// The framebuffer object to draw into, or none for the default OSMesa buffer (one sample,
+// linear bytes, as before multisampling was measured). Refuses a sample count above
+// GL_MAX_SAMPLES; GlFramebuffer refuses one that Mesa would round up.
+std::unique_ptr<bench::GlFramebuffer> make_framebuffer(const Options& o) {
+    if (o.samples == 1 && o.color_space == raster::ColorSpace::linear) return nullptr;
+    const int most = bench::max_samples();
+    if (o.samples > most)
+        throw UsageError("--samples " + std::to_string(o.samples) + ": this llvmpipe has at most " +
+                         std::to_string(most) + " samples per pixel (GL_MAX_SAMPLES)");
+    if (o.samples > 1) {
+        const std::vector<int> counts = bench::sample_counts(o.color_space);
+        if (std::find(counts.begin(), counts.end(), o.samples) == counts.end()) {
+            std::string list;
+            for (const int n : counts) list += (list.empty() ? "" : ", ") + std::to_string(n);
+            throw UsageError("--samples " + std::to_string(o.samples) +
+                             ": this llvmpipe multisamples with " + list +
+                             " samples per pixel only (it would round " +
+                             std::to_string(o.samples) + " up)");
+        }
+    }
+    return std::make_unique<bench::GlFramebuffer>(o.width, o.height, o.samples, o.color_space);
+}
+
+// GL_SAMPLE_POSITION of every sample (the pixel centre for one sample, where GL has no sample
+// positions), and whether they are raster::standard_sample_positions(): what Baryon's samples
+// are placed at. A mismatch is printed sample by sample as a warning.
+nlohmann::json check_sample_positions(const bench::GlFramebuffer* framebuffer, int samples,
+                                      std::vector<std::string>& warnings) {
+    const std::vector<glm::vec2> gl = framebuffer && samples > 1
+                                          ? framebuffer->sample_positions()
+                                          : std::vector<glm::vec2>{glm::vec2(0.5f)};
+    const std::span<const glm::vec2> ours = raster::standard_sample_positions(samples);
+    nlohmann::json positions = nlohmann::json::array();
+    bool match = gl.size() == ours.size();
+    for (std::size_t s = 0; s < gl.size(); ++s) {
+        positions.push_back({gl[s].x, gl[s].y});
+        if (s < ours.size() && gl[s] == ours[s]) continue;
+        match = false;
+        const glm::vec2 o = s < ours.size() ? ours[s] : glm::vec2(NAN);
+        warnings.push_back("sample " + std::to_string(s) + " of " + std::to_string(samples) +
+                           ": GL_SAMPLE_POSITION is (" + std::to_string(gl[s].x) + ", " +
+                           std::to_string(gl[s].y) + "), raster::standard_sample_positions has (" +
+                           std::to_string(o.x) + ", " + std::to_string(o.y) + ")");
+    }
+    return {{"positions", positions}, {"match", match}};
+}
+
+// RGBA rows from GL (row 0 at the bottom) as an image (row 0 at the top).
+raster::Image image_from_gl_rows(const std::vector<std::uint8_t>& rgba, int width, int height,
+                                 raster::ColorSpace encoding) {
+    raster::Image image(width, height);
+    image.encoding = encoding;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const std::uint8_t* in = &rgba[(std::size_t(height - 1 - y) * width + x) * 4];
+            std::copy_n(in, 3, image.at(x, y));
+        }
+    return image;
+}
+
 void set_material(const GlMesh::Draw& d) {
     const GLfloat specular[4] = {d.specular, d.specular, d.specular, 1.0f};
     glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, specular);
@@ -400,6 +480,10 @@ int run(const Options& o) {
     glDisable(GL_CULL_FACE);
     glDisable(GL_MULTISAMPLE);
     glDisable(GL_DITHER);
+    const std::unique_ptr<bench::GlFramebuffer> framebuffer = make_framebuffer(o);
+    if (framebuffer) framebuffer->bind_for_drawing();
+    const nlohmann::json sample_positions =
+        check_sample_positions(framebuffer.get(), o.samples, warnings);
     glClearColor(background.x, background.y, background.z, 1.0f);
     // view_from_world as MODELVIEW so that lighting happens in eye space, where GL's viewer sits
     // at the origin; PROJECTION * MODELVIEW is camera.clip_from_world(aspect).
@@ -454,6 +538,8 @@ int run(const Options& o) {
     std::vector<double> total;
     for (int i = 0; i < o.frames; ++i) {
         const auto start = Clock::now();
+        // The resolve below leaves the single-sample buffer bound for drawing.
+        if (framebuffer) framebuffer->bind_for_drawing();
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         for (const GlMesh::Draw& d : mesh.draws) {
             // One draw per specular term; Baryon's built-in scenes have one.
@@ -461,6 +547,8 @@ int run(const Options& o) {
             glDrawElements(GL_TRIANGLES, GLsizei(d.count), GL_UNSIGNED_INT,
                            reinterpret_cast<const void*>(d.first * sizeof(std::uint32_t)));
         }
+        // The resolve is part of the frame, as Baryon's resolve is part of its render.
+        if (framebuffer) framebuffer->resolve();
         glFinish();
         total.push_back(ms_since(start));
         if (i == 0) check_gl("first frame");
@@ -468,14 +556,9 @@ int run(const Options& o) {
     check_gl("frames");
 
     if (o.output) {
-        // GL's row 0 is the bottom of the picture, the PNG's the top.
-        raster::Image image(o.width, o.height);
-        const std::vector<std::uint8_t>& rgba = context.pixels();
-        for (int y = 0; y < o.height; ++y)
-            for (int x = 0; x < o.width; ++x) {
-                const std::uint8_t* in = &rgba[(std::size_t(o.height - 1 - y) * o.width + x) * 4];
-                std::copy_n(in, 3, image.at(x, y));
-            }
+        // Read back after the timing, from the resolved buffer.
+        const raster::Image image = image_from_gl_rows(
+            framebuffer ? framebuffer->read() : context.pixels(), o.width, o.height, o.color_space);
         raster::write_png(image, *o.output);
     }
     gl.remove(4, buffers);
@@ -490,6 +573,11 @@ int run(const Options& o) {
     out["width"] = o.width;
     out["height"] = o.height;
     out["shading"] = raster::to_string(o.shading);
+    out["samples"] = o.samples;
+    out["color_space"] = raster::to_string(o.color_space);
+    out["sample_positions"] = sample_positions["positions"];
+    out["sample_positions_match"] = sample_positions["match"];
+    out["resolve_in_frame"] = o.samples > 1;
     out["renderer"] = gl_renderer.find("llvmpipe") != std::string::npos   ? "llvmpipe"
                       : gl_renderer.find("softpipe") != std::string::npos ? "softpipe"
                                                                           : gl_renderer;
