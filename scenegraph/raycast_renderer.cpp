@@ -8,6 +8,7 @@
 #include "raster/detail/resolve.h"
 #include "raster/detail/shaders.h"
 #include "raster/detail/shading.h"
+#include "raster/samples.h"
 
 namespace baryon::scene {
 
@@ -59,7 +60,7 @@ struct PixelHit {
 // The hit's colour by the rasterizer's shader objects: the same shader, with the corners lit as
 // setup lights them, and an unlit material's triangle in a lit mode drawn unlit.
 template <class Shader>
-glm::vec3 shade_hit(const raster::ShadingInputs& in, const PixelHit& h) {
+BARYON_INLINE glm::vec3 shade_hit(const raster::ShadingInputs& in, const PixelHit& h) {
     if (Shader::kLit && in.is_unlit(h.triangle))
         return raster::shade_point<raster::UnlitShader>(in, h.triangle, h.barycentric,
                                                         h.back_facing, nullptr);
@@ -70,7 +71,7 @@ glm::vec3 shade_hit(const raster::ShadingInputs& in, const PixelHit& h) {
 
 // The soup triangle's geometric normal (p2 - p1) x (p3 - p1), not normalised: only its sign
 // against a ray's direction matters (facing).
-glm::vec3 facing_normal(const raster::TriangleSoup& soup, std::uint32_t t) {
+BARYON_INLINE glm::vec3 facing_normal(const raster::TriangleSoup& soup, std::uint32_t t) {
     const glm::uvec3 idx = soup.triangles[t];
     const glm::vec3 p0 = soup.positions[idx.x];
     return glm::cross(soup.positions[idx.y] - p0, soup.positions[idx.z] - p0);
@@ -78,8 +79,9 @@ glm::vec3 facing_normal(const raster::TriangleSoup& soup, std::uint32_t t) {
 
 // What the ray through the point (px, py) of the image hits, and the window depth there (left as
 // it is where nothing is hit).
-PixelHit cast_point(const RaycastScene& rays, const Flattened& flat, const PixelRays& pixel_rays,
-                    const glm::mat4& clip_from_world, float px, float py, float& depth) {
+BARYON_INLINE PixelHit cast_point(const RaycastScene& rays, const Flattened& flat,
+                                  const PixelRays& pixel_rays, const glm::mat4& clip_from_world,
+                                  float px, float py, float& depth) {
     PixelHit h;
     const Ray ray = pixel_rays.ray(px, py);
     const auto hit = rays.intersect(ray);
@@ -121,32 +123,42 @@ struct CastPass {
     const Flattened& flat;
     const PixelRays& pixel_rays;
     const glm::mat4& clip_from_world;
+    const glm::vec2* points;  // sample_point() of each sample
+    // The visibility buffer's planes, as values the stores into them cannot change.
+    std::size_t samples, plane;  // plane: the pixel count, the step from one sample to the next
+    float* depth;
+    std::uint32_t* triangle;
 
-    void pixel(int x, int y, raster::VisibilityBuffer& vis, PixelHit& centre) const {
-        const int n = vis.samples;
+    BARYON_INLINE void pixel(int x, int y, std::size_t i, PixelHit& centre) const {
+        if (samples == 1) {
+            centre = cast_point(rays, flat, pixel_rays, clip_from_world,
+                                raster::Viewport::centre(x), raster::Viewport::centre(y), depth[i]);
+            triangle[i] = centre.triangle;
+            return;
+        }
         bool one_triangle = true;
-        for (int s = 0; s < n; ++s) {
-            const glm::vec2 p = raster::sample_point(n, s);
-            const std::size_t k = vis.index(x, y, s);
-            const PixelHit h = cast_point(rays, flat, pixel_rays, clip_from_world, float(x) + p.x,
-                                          float(y) + p.y, vis.depth[k]);
-            vis.triangle[k] = h.triangle;
+        for (std::size_t s = 0; s < samples; ++s) {
+            const std::size_t k = s * plane + i;
+            const PixelHit h = cast_point(rays, flat, pixel_rays, clip_from_world,
+                                          float(x) + points[s].x, float(y) + points[s].y, depth[k]);
+            triangle[k] = h.triangle;
             if (s == 0) centre = h;
             one_triangle = one_triangle && h.triangle == centre.triangle;
         }
-        if (n == 1 || centre.triangle == raster::kNoTriangle) return;
+        if (centre.triangle == raster::kNoTriangle) return;
         const std::uint32_t t = centre.triangle;
         centre = PixelHit{};
         if (!one_triangle) return;
-        float depth = 0.0f;
+        float centre_depth = 0.0f;
         const PixelHit h =
             cast_point(rays, flat, pixel_rays, clip_from_world, raster::Viewport::centre(x),
-                       raster::Viewport::centre(y), depth);
+                       raster::Viewport::centre(y), centre_depth);
         if (h.triangle == t) centre = h;
     }
 };
 
-// Shades pixel (x, y) from its samples' triangles with Shader: the resolve of the rasterizer.
+// Shades pixel (x, y) from its samples' triangles with Shader, as the rasterizer does: a pixel
+// of one triangle at its centre, any other by resolve_samples().
 template <class Shader>
 struct ShadePass {
     const raster::ShadingInputs& in;
@@ -154,30 +166,42 @@ struct ShadePass {
     const PixelRays& pixel_rays;
     const raster::Viewport& viewport;
     const glm::mat4& clip_from_world;
+    const glm::vec2* points;  // sample_point() of each sample
+    int n;                    // samples per pixel
+    std::size_t plane;        // the pixel count, the step from one sample to the next
+    const std::uint32_t* triangle;
 
-    glm::vec3 pixel(int x, int y, const raster::VisibilityBuffer& vis,
-                    const PixelHit& centre) const {
-        const int n = vis.samples;
-        const std::uint32_t all = (std::uint32_t(1) << n) - 1u;
-        const auto shade = [&](std::uint32_t t, const glm::vec2& point, std::uint32_t mask) {
-            const float px = float(x) + point.x, py = float(y) + point.y;
-            PixelHit h;
-            if (mask == all && centre.triangle == t) {
-                h = centre;
-            } else {
-                // The point of the triangle's plane seen through (px, py), as the rasterizer
-                // interpolates there.
-                h.triangle = t;
-                h.barycentric = raster::perspective_barycentric(
-                    triangle_edges(*in.soup, t, clip_from_world), ndc_point(viewport, px, py));
-                h.back_facing =
-                    glm::dot(facing_normal(*in.soup, t), pixel_rays.ray(px, py).direction) > 0.0f;
-            }
-            const glm::vec3 color = shade_hit<Shader>(in, h);
-            return options.wireframe ? with_wireframe(color, t, x, y, n, mask) : color;
+    BARYON_INLINE glm::vec3 pixel(int x, int y, std::size_t i, const PixelHit& centre) const {
+        const std::uint32_t* ids = triangle + i;
+        const std::size_t stride = plane;
+        const std::uint32_t t = ids[0];
+        bool one_triangle = true;
+        for (int s = 1; s < n && one_triangle; ++s) one_triangle = ids[s * stride] == t;
+        const auto shade = [&](std::uint32_t u, const glm::vec2& point, std::uint32_t mask) {
+            return shade_on_plane(u, x, y, point, n, mask);
         };
-        return raster::resolve_samples(&vis.triangle[vis.index(x, y)], vis.index(0, 0, 1), n,
-                                       options.background, shade);
+        if (!one_triangle)
+            return raster::resolve_samples(ids, stride, n, options.background, shade);
+        if (t == raster::kNoTriangle) return options.background;
+        const std::uint32_t all = (std::uint32_t(1) << n) - 1u;
+        if (centre.triangle != t) return shade(t, glm::vec2(0.5f), all);
+        const glm::vec3 color = shade_hit<Shader>(in, centre);
+        return options.wireframe ? with_wireframe(color, t, x, y, n, all) : color;
+    }
+
+    // Triangle t in pixel (x, y) at `point` of the pixel, for its samples in `mask`: the point of
+    // its plane seen through there, with the barycentrics the rasterizer interpolates.
+    glm::vec3 shade_on_plane(std::uint32_t t, int x, int y, const glm::vec2& point, int n,
+                             std::uint32_t mask) const {
+        const float px = float(x) + point.x, py = float(y) + point.y;
+        PixelHit h;
+        h.triangle = t;
+        h.barycentric = raster::perspective_barycentric(
+            triangle_edges(*in.soup, t, clip_from_world), ndc_point(viewport, px, py));
+        h.back_facing =
+            glm::dot(facing_normal(*in.soup, t), pixel_rays.ray(px, py).direction) > 0.0f;
+        const glm::vec3 color = shade_hit<Shader>(in, h);
+        return options.wireframe ? with_wireframe(color, t, x, y, n, mask) : color;
     }
 
     // The wireframe over `color` at the samples in `mask` of pixel (x, y), as the rasterizer
@@ -189,8 +213,7 @@ struct ShadePass {
         const raster::HomogeneousEdges edges = triangle_edges(*in.soup, t, clip_from_world);
         const float half_w = viewport.half_width(), half_h = viewport.half_height();
         const auto sample_ndc = [&](int s) {
-            const glm::vec2 p = raster::sample_point(n, s);
-            return ndc_point(viewport, float(x) + p.x, float(y) + p.y);
+            return ndc_point(viewport, float(x) + points[s].x, float(y) + points[s].y);
         };
         if (n == 1)
             return raster::overlay_wireframe(color, edges, sample_ndc(0), half_w, half_h,
@@ -209,10 +232,12 @@ struct ShadePass {
     }
 };
 
-void write_encoded(std::uint8_t* px, const glm::vec3& c, raster::ColorSpace space) {
-    px[0] = raster::encode_byte(c.x, space);
-    px[1] = raster::encode_byte(c.y, space);
-    px[2] = raster::encode_byte(c.z, space);
+// The colour encoded in `space`: one test per pixel, not per channel.
+BARYON_INLINE void write_encoded(std::uint8_t* px, const glm::vec3& c, raster::ColorSpace space) {
+    if (space == raster::ColorSpace::linear) return raster::write_color(px, c);
+    px[0] = raster::srgb_byte(c.x);
+    px[1] = raster::srgb_byte(c.y);
+    px[2] = raster::srgb_byte(c.z);
 }
 
 }  // namespace
@@ -236,6 +261,8 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
     const raster::Viewport viewport(width, height);
     const glm::mat4 clip_from_world = camera.clip_from_world(viewport.aspect());
     const PixelRays pixel_rays(camera, width, height);
+    glm::vec2 points[raster::kMaxSamples];
+    for (int s = 0; s < n; ++s) points[s] = raster::sample_point(n, s);
     baryon::ThreadPool pool(options.threads);
     const std::size_t tasks = (std::size_t(height) + kRowsPerTask - 1) / kRowsPerTask;
     const auto for_each_pixel = [&](auto&& f) {
@@ -247,8 +274,9 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
     };
 
     // Pass 1: what each sample's ray hits, as a visibility buffer.
-    const CastPass cast{rays, flat, pixel_rays, clip_from_world};
-    for_each_pixel([&](int x, int y, std::size_t i) { cast.pixel(x, y, vis, centres[i]); });
+    const CastPass cast{rays,           flat,   pixel_rays,       clip_from_world,    points,
+                        std::size_t(n), pixels, vis.depth.data(), vis.triangle.data()};
+    for_each_pixel([&](int x, int y, std::size_t i) { cast.pixel(x, y, i, centres[i]); });
 
     // Pass 2: shade each pixel with the rasterizer's shading code and resolve.
     raster::ShadingInputs in(flat.soup, camera, lighting);
@@ -258,9 +286,11 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
         raster::visible_depth_range(vis, camera, in.depth_near, in.depth_far);
     raster::dispatch(options.shading, [&](auto shader) {
         using Shader = typename decltype(shader)::type;
-        const ShadePass<Shader> shade{in, options, pixel_rays, viewport, clip_from_world};
+        const ShadePass<Shader> shade{in,       options,         pixel_rays,
+                                      viewport, clip_from_world, points,
+                                      n,        pixels,          vis.triangle.data()};
         for_each_pixel([&](int x, int y, std::size_t i) {
-            write_encoded(out.at(x, y), shade.pixel(x, y, vis, centres[i]), out.encoding);
+            write_encoded(out.at(x, y), shade.pixel(x, y, i, centres[i]), out.encoding);
         });
     });
 }
