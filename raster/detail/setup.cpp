@@ -17,12 +17,24 @@ bool is_top_left(std::int64_t dx, std::int64_t dy) {
 }  // namespace
 
 bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
-                   SnappedTriangle& out) {
+                   SnappedTriangle& out, const SampleSpread& spread) {
     std::int32_t x[3], y[3];
     for (int i = 0; i < 3; ++i)
         if (!snap_vertex(screen[i], x[i], y[i])) return false;
     const float z[3] = {screen[0].z, screen[1].z, screen[2].z};
-    return accept_snapped(x, y, z, width, height, cull_backfaces, out);
+    return accept_snapped(x, y, z, width, height, cull_backfaces, out, spread);
+}
+
+SampleSpread sample_spread(int samples) {
+    SampleSpread spread;
+    for (int s = 0; s < samples; ++s) {
+        const SampleOffset o = sample_offset(samples, s);
+        spread.min_dx = std::min(spread.min_dx, o.dx);
+        spread.max_dx = std::max(spread.max_dx, o.dx);
+        spread.min_dy = std::min(spread.min_dy, o.dy);
+        spread.max_dy = std::max(spread.max_dy, o.dy);
+    }
+    return spread;
 }
 
 void expand_edges(const SnappedTriangle& t, ScreenTriangle& out) {
@@ -70,6 +82,15 @@ void expand_depth(const SnappedTriangle& t, ScreenTriangle& out) {
     out.z_origin = float(z0);
     out.z_dx = float(dzdx);
     out.z_dy = float(dzdy);
+    out.z_origin_exact = z0;
+    out.z_dx_exact = dzdx;
+    out.z_dy_exact = dzdy;
+}
+
+void shift_to_sample(const ScreenTriangle& t, SampleOffset offset, ScreenTriangle& out) {
+    out = t;
+    out.z_origin = sample_depth_origin(t, offset);
+    for (EdgeFunction& e : out.edge) e.c += e.a * offset.dx + e.b * offset.dy;
 }
 
 void expand_triangle(const SnappedTriangle& t, ScreenTriangle& out) {
