@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "raster/barycentric.h"
 #include "raster/detail/blend.h"
 #include "raster/detail/clip.h"
 #include "raster/detail/setup.h"
@@ -27,8 +28,11 @@ const glm::vec3 kGrid(0.2f);
 const glm::vec3 kOutline(1.0f, 0.75f, 0.05f);
 
 std::string legend_text(int samples) {
-    if (samples == 1) return "1 sample per pixel, at its centre; filled: covered";
-    return std::to_string(samples) + " samples per pixel; filled: covered; +: pixel centre";
+    if (samples == 1)
+        return "1 sample per pixel, at its centre; a dot takes its triangle's colour, hollow: not "
+               "covered";
+    return std::to_string(samples) +
+           " samples per pixel; a dot takes its triangle's colour, hollow: not covered";
 }
 
 // Where the parts of the view go: margins for the coordinates above and left of the grid, the
@@ -177,9 +181,54 @@ void draw_pixels(Image& view, const Image& image, const ZoomRect& r, const Layou
             if ((x % l.scale) != 0) canvas.blend(l.left + x, l.top + j * l.scale, kGrid, 0.6f);
 }
 
-// Every pixel centre (a cross, unless the one sample is the centre) and every sample: filled
-// where the visibility buffer has a triangle, hollow where only background shows.
-void draw_samples(Image& view, const VisibilityBuffer& vis, const ZoomRect& r, const Layout& l) {
+// The colour of a covered sample's dot: the unlit colour of the triangle that owns it (material
+// base colour x vertex colour, interpolated perspective-correct at the sample itself), as the
+// bytes of the image's encoding. So two samples of a pixel show which triangle each belongs to,
+// and in the unlit mode a dot matches the pixels its triangle covers wholly.
+class SampleOwners {
+  public:
+    SampleOwners(const TriangleSoup& soup, const Camera& camera, int width, int height,
+                 ColorSpace encoding)
+        : soup_(soup),
+          viewport_(width, height),
+          clip_from_world_(camera.clip_from_world(viewport_.aspect())),
+          encoding_(encoding) {}
+
+    // The display colour of triangle t at the point (px, py) of the image, in pixels.
+    glm::vec3 color(std::uint32_t t, float px, float py) const {
+        const glm::uvec3 idx = soup_.triangles[t];
+        glm::vec4 corner[3];
+        for (int k = 0; k < 3; ++k)
+            corner[k] = clip_from_world_ * glm::vec4(soup_.positions[idx[k]], 1.0f);
+        glm::vec3 c = soup_.materials.empty() ? Material{}.base_color
+                                              : soup_.materials[soup_.material_ids[t]].base_color;
+        if (!soup_.colors.empty()) {
+            // Homogeneous, so a triangle cut by the near plane interpolates from its corners.
+            const glm::dvec2 ndc = viewport_.ndc(px, py);
+            const glm::vec3 b = perspective_barycentric(corner[0], corner[1], corner[2],
+                                                        float(ndc.x), float(ndc.y));
+            c *= b.x * soup_.colors[idx[0]] + b.y * soup_.colors[idx[1]] +
+                 b.z * soup_.colors[idx[2]];
+        }
+        // A mark's colour is a display colour: the encoded byte over 255 gives that byte back.
+        glm::vec3 display;
+        for (int k = 0; k < 3; ++k) display[k] = float(encode_byte(c[k], encoding_)) / 255.0f;
+        return display;
+    }
+
+  private:
+    const TriangleSoup& soup_;
+    Viewport viewport_;
+    glm::mat4 clip_from_world_;
+    ColorSpace encoding_;
+};
+
+// Every pixel centre (a cross, unless the one sample is the centre) and every sample: a dot of
+// its owner's colour inside a dark outline where the visibility buffer has a triangle (the
+// outline lets it read on a pixel of the same colour), hollow where only background shows. The
+// white rim outside reads on dark pixels.
+void draw_samples(Image& view, const VisibilityBuffer& vis, const SampleOwners& owners,
+                  const ZoomRect& r, const Layout& l) {
     ViewCanvas canvas(view);
     const int n = vis.samples;
     const float s = float(l.scale);
@@ -200,10 +249,18 @@ void draw_samples(Image& view, const VisibilityBuffer& vis, const ZoomRect& r, c
                           kMark);
             }
             for (int k = 0; k < n; ++k) {
-                const glm::vec2 c = corner + sample_point(n, k) * s;
+                const glm::vec2 at = sample_point(n, k);
+                const glm::vec2 c = corner + at * s;
                 band(canvas, c, radius, radius + 1.25f, kMark);
-                const bool covered = vis.triangle_at(x, y, k) != kNoTriangle;
-                band(canvas, c, covered ? -1.0f : radius - 1.75f, radius, kHalo);
+                const std::uint32_t t = vis.triangle_at(x, y, k);
+                if (t == kNoTriangle) {
+                    band(canvas, c, radius - 1.75f, radius, kHalo);
+                    continue;
+                }
+                // The colour over a dark disc, so that no light leaks between the two.
+                band(canvas, c, -1.0f, radius, kHalo);
+                band(canvas, c, -1.0f, radius - 1.25f,
+                     owners.color(t, float(x) + at.x, float(y) + at.y));
             }
         }
 }
@@ -357,7 +414,8 @@ Image zoom_view(const Image& image, const VisibilityBuffer& visibility, const Tr
     for (const ZoomEdge& e : zoom_edges(visibility, soup, camera, request))
         halo_line(canvas, at + (e.a - origin) * float(l.scale),
                   at + (e.b - origin) * float(l.scale), lo, hi, kMark);
-    draw_samples(view, visibility, r, l);
+    draw_samples(view, visibility,
+                 SampleOwners(soup, camera, image.width, image.height, image.encoding), r, l);
     draw_labels(view, r, l, visibility.samples, font);
     return view;
 }
