@@ -1,6 +1,6 @@
 // The coverage test magnified (raster/zoom_view.h, render --zoom X,Y,W,H): the crop's pixels as
-// blocks, every sample a dot filled exactly where the visibility buffer has a triangle, the
-// triangle edges where the rasterizer snapped them, the panel beside the full image, the
+// blocks, every sample a dot of its triangle's colour exactly where the visibility buffer has one,
+// the triangle edges where the rasterizer snapped them, the panel beside the full image, the
 // command's checks, and the shared-edge goldens at one and four samples.
 #include <doctest/doctest.h>
 
@@ -12,6 +12,7 @@
 #include "baryon/testing/doctest.h"
 #include "cli_support.h"
 #include "core/error.h"
+#include "raster/color_space.h"
 #include "raster/rasterizer.h"
 #include "raster/samples.h"
 #include "raster/text.h"
@@ -93,10 +94,6 @@ const std::uint8_t* view_at(const raster::Image& view, const raster::ZoomLayout&
     return view.at(int(std::floor(v.x)), int(std::floor(v.y)));
 }
 
-bool dark(const std::uint8_t* p) {
-    return p[0] < 30 && p[1] < 30 && p[2] < 30;
-}
-
 }  // namespace
 
 TEST_CASE("the zoom view shows each pixel of the crop as a block of its colour") {
@@ -123,37 +120,121 @@ TEST_CASE("the zoom view shows each pixel of the crop as a block of its colour")
         }
 }
 
-TEST_CASE("each sample is a filled dot where it is covered and a hollow one where it is not") {
-    raster::Image image(kSize, kSize);
-    std::fill(image.pixels.begin(), image.pixels.end(), std::uint8_t(150));
-    for (const int n : {1, 4, 8}) {
-        CAPTURE(n);
-        const auto covered = [](int x, int y, int s) { return (x + y + s) % 3 == 0; };
-        const raster::VisibilityBuffer vis = visibility(n, covered);
-        raster::ZoomRequest request;
-        request.rect = {1, 2, 4, 3};
-        request.scale = 64;
-        const raster::Image view =
-            raster::zoom_view(image, vis, covering_soup(), unit_camera(), request, font());
-        const raster::ZoomLayout l = raster::zoom_layout(request, font());
-        int filled = 0, hollow = 0;
-        for (int y = 2; y < 5; ++y)
-            for (int x = 1; x < 5; ++x)
-                for (int s = 0; s < n; ++s) {
-                    // The sample's own position: dark inside a filled dot, the pixel's colour
-                    // untouched inside a hollow one.
-                    const glm::vec2 at = glm::vec2(float(x), float(y)) + raster::sample_point(n, s);
-                    const std::uint8_t* p = view_at(view, l, request.rect, at);
-                    if (covered(x, y, s)) {
-                        ++filled;
-                        CHECK(dark(p));
-                    } else {
-                        ++hollow;
-                        CHECK(std::equal(p, p + 3, image.at(x, y)));
+namespace {
+
+// Two triangles over the whole image, of materials 0 and 1, with vertex colours that vary in x
+// and y: the colour at a point tells where it was evaluated.
+raster::TriangleSoup two_owners_soup() {
+    raster::TriangleSoup soup = soup_of(
+        {{-20, -20, 0}, {40, -20, 0}, {-20, 40, 0}, {-20, -20, 0}, {40, -20, 0}, {-20, 40, 0}});
+    soup.material_ids[1] = 1;
+    soup.materials.resize(2);
+    soup.materials[0].base_color = {1.0f, 0.5f, 0.25f};
+    soup.materials[1].base_color = {0.2f, 0.9f, 1.0f};
+    for (const glm::vec3& p : soup.positions)
+        soup.colors.push_back({(p.x + 20.0f) / 60.0f, (p.y + 20.0f) / 60.0f, 0.75f});
+    return soup;
+}
+
+// Triangle t's unlit colour at the image point (px, py) of two_owners_soup(), linear.
+glm::vec3 owner_color(const raster::TriangleSoup& soup, std::uint32_t t, float px, float py) {
+    const glm::vec3 world = world_of_screen(px, py);
+    return soup.materials[t].base_color *
+           glm::vec3((world.x + 20.0f) / 60.0f, (world.y + 20.0f) / 60.0f, 0.75f);
+}
+
+bool near_bytes(const std::uint8_t* p, const glm::vec3& linear, raster::ColorSpace encoding) {
+    for (int c = 0; c < 3; ++c)
+        if (std::abs(int(p[c]) - int(raster::encode_byte(linear[c], encoding))) > 1) return false;
+    return true;
+}
+
+}  // namespace
+
+TEST_CASE("a covered sample's dot takes its triangle's colour there, an uncovered one is hollow") {
+    const raster::TriangleSoup soup = two_owners_soup();
+    for (const raster::ColorSpace encoding : {raster::ColorSpace::linear, raster::ColorSpace::srgb})
+        for (const int n : {1, 4, 8}) {
+            CAPTURE(n);
+            CAPTURE(raster::to_string(encoding));
+            raster::Image image(kSize, kSize);
+            image.encoding = encoding;
+            std::fill(image.pixels.begin(), image.pixels.end(), std::uint8_t(150));
+            // Background, triangle 0 or triangle 1, sample by sample.
+            const auto owner = [](int x, int y, int s) { return (x + 2 * y + s) % 3; };
+            raster::VisibilityBuffer vis = visibility(n, [](int, int, int) { return false; });
+            for (int s = 0; s < n; ++s)
+                for (int y = 0; y < kSize; ++y)
+                    for (int x = 0; x < kSize; ++x)
+                        if (owner(x, y, s) != 2) vis.triangle[vis.index(x, y, s)] = owner(x, y, s);
+            raster::ZoomRequest request;
+            request.rect = {1, 2, 4, 3};
+            request.scale = 64;
+            const raster::Image view =
+                raster::zoom_view(image, vis, soup, unit_camera(), request, font());
+            REQUIRE(view.encoding == encoding);
+            const raster::ZoomLayout l = raster::zoom_layout(request, font());
+            int owned[3] = {0, 0, 0};
+            for (int y = 2; y < 5; ++y)
+                for (int x = 1; x < 5; ++x)
+                    for (int s = 0; s < n; ++s) {
+                        CAPTURE(x);
+                        CAPTURE(y);
+                        CAPTURE(s);
+                        // The sample's own position: its owner's colour at that very point inside
+                        // a filled dot, the pixel's colour untouched inside a hollow one.
+                        const glm::vec2 at =
+                            glm::vec2(float(x), float(y)) + raster::sample_point(n, s);
+                        const std::uint8_t* p = view_at(view, l, request.rect, at);
+                        const int t = owner(x, y, s);
+                        ++owned[t];
+                        if (t == 2)
+                            CHECK(std::equal(p, p + 3, image.at(x, y)));
+                        else
+                            CHECK(near_bytes(p, owner_color(soup, t, at.x, at.y), encoding));
                     }
-                }
-        CHECK(filled > 0);
-        CHECK(hollow > 0);
+            CHECK(owned[0] > 0);
+            CHECK(owned[1] > 0);
+            CHECK(owned[2] > 0);
+        }
+}
+
+TEST_CASE("a dot on a pixel of its own colour reads by its dark outline and light rim") {
+    const raster::TriangleSoup soup = two_owners_soup();
+    for (const int n : {1, 4}) {
+        CAPTURE(n);
+        const raster::VisibilityBuffer vis = visibility(n, [](int, int, int) { return true; });
+        raster::ZoomRequest request;
+        request.rect = {3, 3, 2, 2};
+        request.scale = 64;
+        const raster::ZoomLayout l = raster::zoom_layout(request, font());
+        for (int s = 0; s < n; ++s) {
+            CAPTURE(s);
+            // Every pixel the colour of the dot of sample s of pixel (3, 3).
+            const glm::vec2 at = glm::vec2(3.0f) + raster::sample_point(n, s);
+            const glm::vec3 linear = owner_color(soup, 0, at.x, at.y);
+            raster::Image image(kSize, kSize);
+            for (std::size_t i = 0; i < image.pixels.size(); ++i)
+                image.pixels[i] = raster::to_byte(linear[int(i % 3)]);
+            const raster::Image view =
+                raster::zoom_view(image, vis, soup, unit_camera(), request, font());
+            // Upwards from the sample, within a fifth of a pixel: the dot, then an outline far
+            // darker than it, then a rim far lighter.
+            const std::uint8_t* centre = view_at(view, l, request.rect, at);
+            CHECK(std::equal(centre, centre + 3, image.at(3, 3)));
+            const auto sum = [](const std::uint8_t* p) {
+                return int(p[0]) + int(p[1]) + int(p[2]);
+            };
+            const int dot = sum(centre);
+            int darkest = dot, lightest_after = 0;
+            for (float d = 0.0f; d < 0.2f; d += 1.0f / 64.0f) {
+                const int v = sum(view_at(view, l, request.rect, at - glm::vec2(0.0f, d)));
+                if (v < darkest) darkest = v, lightest_after = 0;
+                lightest_after = std::max(lightest_after, v);
+            }
+            CHECK(darkest < dot / 2);
+            CHECK(lightest_after > dot + 200);
+        }
     }
 }
 
@@ -323,19 +404,6 @@ void check_zoom_golden(const std::string& name, const std::string& args) {
                         fs::path(BARYON_SOURCE_DIR) / "golden" / (name + ".png"), options);
 }
 
-// Whether the rasterizer keeps a sample per position when asked for 4.
-bool rasterizer_has_samples() {
-    raster::RenderOptions o;
-    o.width = 4;
-    o.height = 4;
-    o.samples = 4;
-    o.threads = 1;
-    raster::Renderer renderer(1);
-    raster::Image image;
-    renderer.render(covering_soup(), unit_camera(), raster::Lighting::default_lighting(), o, image);
-    return renderer.visibility().samples == 4;
-}
-
 }  // namespace
 
 TEST_CASE("golden: the shared edge magnified, one sample at each pixel centre") {
@@ -343,11 +411,5 @@ TEST_CASE("golden: the shared edge magnified, one sample at each pixel centre") 
 }
 
 TEST_CASE("golden: the shared edge magnified at 4 samples per pixel") {
-    // The picture needs per-sample coverage; a rasterizer without it keeps one sample at any
-    // --samples, and the golden is made (BARYON_UPDATE_GOLDEN=1) once it has.
-    if (!rasterizer_has_samples()) {
-        MESSAGE("the rasterizer keeps one sample per pixel: zoom_shared_edge_4x not checked");
-        return;
-    }
     check_zoom_golden("zoom_shared_edge_4x", "--samples 4 --color-space linear --zoom 4,4,8,8");
 }
