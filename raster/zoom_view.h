@@ -1,9 +1,10 @@
 // The coverage test, magnified: a crop of a rendered image, each pixel a SCALE x SCALE block, with
-// the pixel grid, every pixel centre, every sample position as a dot (filled where the
-// visibility buffer has a triangle at that sample, hollow where not), the edges of the triangles
-// seen in the crop drawn where the rasterizer snapped them, pixel coordinates along the sides and
-// a one-line legend. What decides coverage is all in one picture: why a centre on a shared edge
-// belongs to one triangle, and how a pixel with 2 of 4 samples covered gets half a colour.
+// the pixel grid, every pixel centre, every sample position as a dot (filled with the unlit
+// colour of the triangle the visibility buffer has at that sample, hollow where it has none), the
+// edges of the triangles seen in the crop drawn where the rasterizer snapped them, pixel
+// coordinates along the sides and a one-line legend. What decides coverage is all in one picture:
+// why a centre on a shared edge belongs to one triangle, and how a pixel with 2 of 4 samples
+// covered gets half a colour.
 #pragma once
 
 #include <glm/vec2.hpp>
@@ -66,8 +67,9 @@ std::vector<ZoomEdge> zoom_edges(const VisibilityBuffer& visibility, const Trian
 
 // The zoom view of request.rect of `image`, rendered from `soup` through `camera` with the
 // visibility buffer `visibility` (either renderer's, of the image's size; its sample count is
-// what the dots show). The marks are blended in linear light by the image's encoding, which the
-// view keeps. Throws baryon::Error for a bad request or a visibility buffer that does not match.
+// what the dots show, and a covered dot's colour is its triangle's base colour x vertex colour at
+// the sample). The marks are blended in linear light by the image's encoding, which the view
+// keeps. Throws baryon::Error for a bad request or a visibility buffer that does not match.
 Image zoom_view(const Image& image, const VisibilityBuffer& visibility, const TriangleSoup& soup,
                 const Camera& camera, const ZoomRequest& request, const Font& font);
 
