@@ -41,9 +41,12 @@ Image add_caption(const Image& image, const std::string& text, const Font& font,
                     std::to_string(std::int64_t(image.height) + strip) +
                     " pixels tall, more than the limit of " + std::to_string(kMaxImageDimension));
     Image out(image.width, image.height + strip);
+    out.encoding = image.encoding;
     std::copy(image.pixels.begin(), image.pixels.end(), out.pixels.begin());
+    // The strip and its text are set for people to read: display values, the same bytes on an
+    // sRGB and on a linear image (see display_byte()).
     std::uint8_t background[3];
-    for (int c = 0; c < 3; ++c) background[c] = to_byte(style.background[c]);
+    for (int c = 0; c < 3; ++c) background[c] = display_byte(style.background[c]);
     for (int y = image.height; y < out.height; ++y)
         for (int x = 0; x < out.width; ++x) std::copy_n(background, 3, out.at(x, y));
     float baseline = float(image.height) + kPadding * px + font.ascent(px);

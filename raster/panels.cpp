@@ -12,6 +12,8 @@ namespace baryon::raster {
 
 namespace {
 
+// Labels, their backing and the border are display values blended with the bytes as they stand,
+// in either encoding, so that a label looks the same on every panel (see display_byte()).
 void fill_rect(Image& image, int x0, int y0, int x1, int y1, const glm::vec3& color,
                float opacity) {
     x0 = std::max(x0, 0);
@@ -22,7 +24,7 @@ void fill_rect(Image& image, int x0, int y0, int x1, int y1, const glm::vec3& co
         for (int x = x0; x < x1; ++x) {
             std::uint8_t* p = image.at(x, y);
             for (int c = 0; c < 3; ++c)
-                p[c] = to_byte(float(p[c]) / 255.0f * (1.0f - opacity) + color[c] * opacity);
+                p[c] = display_byte(float(p[c]) / 255.0f * (1.0f - opacity) + color[c] * opacity);
         }
 }
 
@@ -80,6 +82,9 @@ Image compose_panels(const std::vector<Image>& panels, const std::vector<std::st
     columns = std::clamp(columns, 1, int(panels.size()));
     const int rows = (int(panels.size()) + columns - 1) / columns;
     Image out(columns * w + (columns + 1) * gap, rows * h + (rows + 1) * gap);
+    // Panels of one encoding make an image of that encoding. Panels that differ (a comparison of
+    // colour spaces) keep their own bytes; the whole then says what the first panel is.
+    out.encoding = panels[0].encoding;
     fill_rect(out, 0, 0, out.width, out.height, border, 1.0f);
     const int scale = label_scale(labels, w);
     for (std::size_t i = 0; i < panels.size(); ++i) {

@@ -213,12 +213,15 @@ void Font::draw(Image& image, float x, float baseline_y, std::string_view text,
             const float c = coverage[std::size_t(py) * bw + pxl];
             const float h = rim[std::size_t(py) * bw + pxl] * style.halo_opacity;
             if (c <= 0.0f && h <= 0.0f) continue;
+            // Text is for people to read, not light in the scene: its colours are display
+            // values, blended with the bytes as they stand whatever the image's encoding, so a
+            // label or caption looks the same on an sRGB and on a linear image (display_byte()).
             std::uint8_t* p = image.at(bx0 + pxl, by0 + py);
             for (int k = 0; k < 3; ++k) {
                 float v = float(p[k]) / 255.0f;
                 v += (style.halo_color[k] - v) * h;
                 v += (style.color[k] - v) * c;
-                p[k] = to_byte(v);
+                p[k] = display_byte(v);
             }
         }
 }
