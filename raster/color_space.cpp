@@ -9,19 +9,14 @@ namespace {
 
 // The sRGB encoding of one byte step: byte b is correct for linear values in
 // [threshold[b], threshold[b + 1]), where threshold[b] is the linear value whose encoding is
-// (b - 0.5) / 255 (threshold[0] is 0). Rounded up to the next float when the double lies between
-// two, so that v >= threshold[b] in float means exactly "v encodes to at least b - 0.5".
-// `start[i]` is the byte of the smallest float in [i / kIndex, (i + 1) / kIndex): bytes are at
-// least 1 / (255 * 12.92) apart in linear light, wider than 1 / kIndex, so a value is at most
-// two steps above its bucket's start.
-constexpr int kIndex = 4096;
-
+// (b - 0.5) / 255. Rounded up to the next float when the double lies between two, so that
+// v >= threshold[b] in float means exactly "v encodes to at least b - 0.5".
 struct Tables {
-    std::array<float, 257> threshold{};  // threshold[256]: beyond 1, never reached
-    std::array<std::uint8_t, kIndex> start{};
+    SrgbTable encode;
     std::array<float, 256> decoded{};
 
     Tables() {
+        std::array<float, 257>& threshold = encode.threshold;
         threshold[0] = 0.0f;
         for (int b = 1; b < 256; ++b) {
             const double t = linear_from_srgb((b - 0.5) / 255.0);
@@ -31,10 +26,10 @@ struct Tables {
         }
         threshold[256] = 2.0f;
         int b = 0;
-        for (int i = 0; i < kIndex; ++i) {
-            const float lowest = float(i) / float(kIndex);
+        for (int i = 0; i < SrgbTable::kIndex; ++i) {
+            const float lowest = float(i) / float(SrgbTable::kIndex);
             while (lowest >= threshold[std::size_t(b + 1)]) ++b;
-            start[std::size_t(i)] = std::uint8_t(b);
+            encode.start[std::size_t(i)] = std::uint8_t(b);
         }
         for (int k = 0; k < 256; ++k) decoded[std::size_t(k)] = float(linear_from_srgb(k / 255.0));
     }
@@ -65,13 +60,12 @@ double linear_from_srgb(double e) {
     return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
 }
 
+const SrgbTable& srgb_table() {
+    return tables().encode;
+}
+
 std::uint8_t srgb_byte(float v) {
-    if (!(v > 0.0f)) return 0;
-    if (v >= 1.0f) return 255;
-    const Tables& t = tables();
-    int b = t.start[std::size_t(v * float(kIndex))];
-    while (v >= t.threshold[std::size_t(b + 1)]) ++b;
-    return std::uint8_t(b);
+    return tables().encode.encode(v);
 }
 
 float linear_from_srgb_byte(std::uint8_t byte) {

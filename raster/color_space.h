@@ -3,6 +3,7 @@
 // only the final write encodes.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -26,9 +27,31 @@ inline std::uint8_t to_byte(float v) {
     return static_cast<std::uint8_t>(v * 255.0f + 0.5f);
 }
 
+// The tables behind srgb_byte(): threshold[b] is the smallest float that encodes to at least
+// byte b (threshold[0] is 0, threshold[256] beyond 1), and start[i] the byte of the smallest
+// float in [i / kIndex, (i + 1) / kIndex). Bytes are at least 1 / (255 * 12.92) apart in linear
+// light, wider than 1 / kIndex, so a value is at most one step above its bucket's start; two
+// branch-free steps are taken to be safe. Loops that encode many values fetch the table once
+// (srgb_table()) and inline encode().
+struct SrgbTable {
+    static constexpr int kIndex = 4096;
+    std::array<float, 257> threshold{};
+    std::array<std::uint8_t, kIndex> start{};
+
+    std::uint8_t encode(float v) const {
+        if (!(v > 0.0f)) return 0;
+        if (v >= 1.0f) return 255;
+        int b = start[std::size_t(v * float(kIndex))];
+        b += v >= threshold[std::size_t(b + 1)];
+        b += v >= threshold[std::size_t(b + 1)];
+        return std::uint8_t(b);
+    }
+};
+const SrgbTable& srgb_table();
+
 // A linear component as an sRGB byte, correctly rounded: the byte nearest to
-// 255 * srgb_from_linear(v) (0.5 gives 188), clamped (NaN gives 0). Exact for every float: a
-// table of the 255 linear values where the byte steps up, found from a coarse index.
+// 255 * srgb_from_linear(v) (0.5 gives 188), clamped (NaN gives 0). Exact for every float:
+// srgb_table().encode(v).
 std::uint8_t srgb_byte(float v);
 
 // The linear value of an sRGB byte (a table of 256).

@@ -462,9 +462,10 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     // Copied: pixel writes could alias `in` as far as the compiler knows, and the loop below
     // then reloads a member each pixel where a local stays in a register.
     const ColorSpace encoding = in.encoding;
+    const SrgbTable& srgb = *in.srgb;
     const int samples = options.samples;
     std::uint8_t background[3];
-    write_color(background, options.background, encoding);
+    write_color(background, options.background, encoding, srgb);
     // Neighbouring pixels mostly show the same triangle: what the shader reads of it is kept.
     std::uint32_t current = kNoTriangle;
     bool current_unlit = false;  // the current triangle's material is unlit (lit shaders only)
@@ -532,7 +533,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                                                     color = wire(color, x, y, q, m);
                                                 return color;
                                             });
-        write_color(px, c, encoding);
+        write_color(px, c, encoding, srgb);
     };
     const std::uint32_t* rows[kMaxSamples];
     for (int y = y0; y < y1; ++y) {
@@ -582,7 +583,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
             const glm::vec3 q(column_ndc[std::size_t(x)], ndc_y, 1.0f);
             glm::vec3 color = shade_at(q);
             if constexpr (wireframe) color = wire(color, x, y, q, all_samples);
-            write_color(px, color, encoding);
+            write_color(px, color, encoding, srgb);
             ++x;
         }
     }

@@ -430,3 +430,27 @@ TEST_CASE("the wireframe at 4x has the ink of the 1x wireframe, in more shades")
     CHECK(ink[1] == doctest::Approx(ink[0]).epsilon(0.1));
     CHECK(shades[1] > shades[0]);
 }
+
+TEST_CASE("the inlined sRGB table gives srgb_byte()'s correctly rounded bytes") {
+    // Around every byte step (the float at the threshold and the one below it) and at seeded
+    // random values, against 255 * srgb_from_linear(v) rounded in double.
+    const SrgbTable& table = srgb_table();
+    for (int b = 1; b < 256; ++b) {
+        const float at = table.threshold[std::size_t(b)];
+        const float below = std::nextafter(at, 0.0f);
+        CHECK(table.encode(at) == b);
+        CHECK(table.encode(below) == b - 1);
+        CHECK(srgb_byte(at) == b);
+    }
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int i = 0; i < 200000; ++i) {
+        const float v = i % 2 ? u(rng) : u(rng) * u(rng) * u(rng);
+        const long expected = std::lround(255.0 * srgb_from_linear(double(v)));
+        REQUIRE(int(table.encode(v)) == int(expected));
+    }
+    CHECK(table.encode(0.5f) == 188);
+    CHECK(table.encode(-1.0f) == 0);
+    CHECK(table.encode(NAN) == 0);
+    CHECK(table.encode(2.0f) == 255);
+}

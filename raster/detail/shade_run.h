@@ -48,14 +48,15 @@ BARYON_INLINE void byte_lanes(const Floats& f, VectorInts& out) {
     out = v > 0.0f ? (v >= 1.0f ? VectorInts{} + 255 : truncated) : VectorInts{};
 }
 
-// write_color() of eight pixels, encoded in `space`. sRGB is looked up lane by lane with the
-// scalar srgb_byte(), so both paths give the same bytes by construction.
-BARYON_INLINE void write_lanes(const Vec3<Floats>& color, ColorSpace space, std::uint8_t* out) {
+// write_color() of eight pixels, encoded in `space`. sRGB is looked up lane by lane in `table`
+// as the scalar path does, so both give the same bytes by construction.
+BARYON_INLINE void write_lanes(const Vec3<Floats>& color, ColorSpace space, const SrgbTable& table,
+                               std::uint8_t* out) {
     if (space == ColorSpace::srgb) {
         for (int i = 0; i < kShadeRun; ++i) {
-            out[3 * i + 0] = srgb_byte(color.x.v[i]);
-            out[3 * i + 1] = srgb_byte(color.y.v[i]);
-            out[3 * i + 2] = srgb_byte(color.z.v[i]);
+            out[3 * i + 0] = table.encode(color.x.v[i]);
+            out[3 * i + 1] = table.encode(color.y.v[i]);
+            out[3 * i + 2] = table.encode(color.z.v[i]);
         }
         return;
     }
@@ -77,7 +78,7 @@ BARYON_INLINE void shade_lanes(const ShadingInputs& in, const typename Shader::T
                                const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
                                std::uint8_t* out) {
     write_lanes(Shader::template shade<Floats>(in, tri, barycentric_lanes(edges, ndc_x, ndc_y)),
-                in.encoding, out);
+                in.encoding, *in.srgb, out);
 }
 
 #endif  // BARYON_SIMD

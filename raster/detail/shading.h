@@ -47,8 +47,9 @@ struct ShadingInputs {
     bool orthographic = false;
     // The depth view's range along `forward`: white at depth_near, black at depth_far.
     float depth_near = 0.1f, depth_far = 100.0f;
-    // How the shaded colours are written as bytes (output_color_space()).
+    // How the shaded colours are written as bytes (output_color_space()), and the sRGB table.
     ColorSpace encoding = ColorSpace::linear;
+    const SrgbTable* srgb = &srgb_table();
 
     ShadingInputs() = default;
     // The depth range starts as the camera's near..far; renderers set it to the options'
@@ -119,12 +120,13 @@ inline void write_color(std::uint8_t* out, const glm::vec3& c) {
     out[1] = to_byte(c.y);
     out[2] = to_byte(c.z);
 }
-// A linear colour encoded in `space` (color_space.h).
-inline void write_color(std::uint8_t* out, const glm::vec3& c, ColorSpace space) {
+// A linear colour encoded in `space` (color_space.h), sRGB through `table`.
+inline void write_color(std::uint8_t* out, const glm::vec3& c, ColorSpace space,
+                        const SrgbTable& table = srgb_table()) {
     if (space == ColorSpace::linear) return write_color(out, c);
-    out[0] = srgb_byte(c.x);
-    out[1] = srgb_byte(c.y);
-    out[2] = srgb_byte(c.z);
+    out[0] = table.encode(c.x);
+    out[1] = table.encode(c.y);
+    out[2] = table.encode(c.z);
 }
 
 }  // namespace baryon::raster
