@@ -232,14 +232,6 @@ struct ShadePass {
     }
 };
 
-// The colour encoded in `space`: one test per pixel, not per channel.
-BARYON_INLINE void write_encoded(std::uint8_t* px, const glm::vec3& c, raster::ColorSpace space) {
-    if (space == raster::ColorSpace::linear) return raster::write_color(px, c);
-    px[0] = raster::srgb_byte(c.x);
-    px[1] = raster::srgb_byte(c.y);
-    px[2] = raster::srgb_byte(c.z);
-}
-
 }  // namespace
 
 void render_raycast(const RaycastScene& rays, const Flattened& flat, const raster::Camera& camera,
@@ -290,7 +282,7 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
                                       viewport, clip_from_world, points,
                                       n,        pixels,          vis.triangle.data()};
         for_each_pixel([&](int x, int y, std::size_t i) {
-            write_encoded(out.at(x, y), shade.pixel(x, y, i, centres[i]), out.encoding);
+            raster::write_color(out.at(x, y), shade.pixel(x, y, i, centres[i]), out.encoding);
         });
     });
 }

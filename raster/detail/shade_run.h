@@ -48,8 +48,8 @@ BARYON_INLINE void byte_lanes(const Floats& f, VectorInts& out) {
     out = v > 0.0f ? (v >= 1.0f ? VectorInts{} + 255 : truncated) : VectorInts{};
 }
 
-// write_color() of eight pixels, encoded in `space`. sRGB is looked up lane by lane with the
-// scalar srgb_byte(), so both paths give the same bytes by construction.
+// write_color() of eight pixels, encoded in `space`. sRGB is looked up lane by lane with
+// srgb_byte() as the scalar path does, so both give the same bytes by construction.
 BARYON_INLINE void write_lanes(const Vec3<Floats>& color, ColorSpace space, std::uint8_t* out) {
     if (space == ColorSpace::srgb) {
         for (int i = 0; i < kShadeRun; ++i) {
