@@ -692,18 +692,22 @@ TEST_CASE("a \"#rrggbb\" colour is read as sRGB and converted to linear wherever
 TEST_CASE("a malformed colour names the file, the JSON path and the forms a colour takes") {
     const std::string forms = "\"#rrggbb\" or \"#rgb\" (sRGB, hex digits)";
     CHECK(error_in(R"("materials": {"m": {"color": "#12345"}})") ==
-          "scene.json: materials.m.color: expected a colour " + forms + ", got \"#12345\"");
+          "scene.json: materials.m.color: expected a colour " + forms +
+              ", got a string (\"#12345\")");
     CHECK(error_in(R"("image": {"background": "white"})") ==
-          "scene.json: image.background: expected a colour " + forms + ", got \"white\"");
+          "scene.json: image.background: expected a colour " + forms +
+              ", got a string (\"white\")");
     CHECK(error_in(R"("lights": {"ambient": "#80808g"})") ==
-          "scene.json: lights.ambient: expected a colour " + forms + ", got \"#80808g\"");
+          "scene.json: lights.ambient: expected a colour " + forms +
+              ", got a string (\"#80808g\")");
     CHECK(error_in(
               R"("lights": {"directional": [{"direction": [0, 1, 0], "color": "#ff00ff80"}]})") ==
           "scene.json: lights.directional[0].color: expected a colour " + forms +
-              ", got \"#ff00ff80\"");
+              ", got a string (\"#ff00ff80\")");
     CHECK(error_in(R"("meshes": {"t": {"vertices": [[0, 0, 0]], "triangles": [],
                                        "colors": ["ff0000"]}})") ==
-          "scene.json: meshes.t.colors[0]: expected a colour " + forms + ", got \"ff0000\"");
+          "scene.json: meshes.t.colors[0]: expected a colour " + forms +
+              ", got a string (\"ff0000\")");
     CHECK(error_in(R"("materials": {"m": {"color": 0.5}})") ==
           "scene.json: materials.m.color: expected a colour: [r, g, b] (linear) or " + forms +
               ", got a number (0.5)");

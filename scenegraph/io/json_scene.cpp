@@ -294,11 +294,10 @@ glm::vec3 Loader::vec3(const Json& j, const Where& w) const {
 // a colour picker gives them, converted to linear.
 glm::vec3 Loader::color(const Json& j, const Where& w) const {
     if (j.is_string()) {
-        const std::string& text = j.get_ref<const std::string&>();
-        const std::optional<glm::vec3> c = raster::linear_from_hex(text);
+        const std::optional<glm::vec3> c = raster::linear_from_hex(j.get_ref<const std::string&>());
         if (!c)
             fail(w, std::string("expected a colour ") + raster::kHexColorForms + ", got " +
-                        quote(text));
+                        describe(j));
         return *c;
     }
     if (!j.is_array())
