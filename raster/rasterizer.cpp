@@ -295,7 +295,8 @@ struct Renderer::Impl {
                                  glm::vec3 gathered[3]) const;
     // Shades [x0, x1) x [y0, y1) from planes[s], the visible triangle of sample s of pixel
     // (x0, y0) onwards, whose rows are `stride` apart.
-    template <class Shader, bool wireframe>
+    // Compiled apart for one sample (`multisample` false), where the sample code vanishes.
+    template <class Shader, bool wireframe, bool multisample>
     void shade_tile(const ShadingInputs& in, const RenderOptions& options,
                     const std::uint32_t* const* planes, std::size_t stride, const glm::ivec4& rect,
                     Image& out) const;
@@ -451,7 +452,7 @@ const glm::vec3* Renderer::Impl::lit_corners(std::uint32_t t, const glm::uvec3& 
 // The per-pixel lambda of shade_tile() is inlined into its loop like the code it replaced.
 #define BARYON_INLINE_LAMBDA __attribute__((always_inline))
 
-template <class Shader, bool wireframe>
+template <class Shader, bool wireframe, bool multisample>
 void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& options,
                                 const std::uint32_t* const* planes, std::size_t stride,
                                 const glm::ivec4& rect, Image& out) const {
@@ -463,7 +464,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     // then reloads a member each pixel where a local stays in a register.
     const ColorSpace encoding = in.encoding;
     const SrgbTable& srgb = *in.srgb;
-    const int samples = options.samples;
+    const int samples = multisample ? options.samples : 1;
     std::uint8_t background[3];
     write_color(background, options.background, encoding, srgb);
     // Neighbouring pixels mostly show the same triangle: what the shader reads of it is kept.
@@ -549,7 +550,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
         for (int x = x0; x < x1;) {
             std::uint8_t* px = out.at(x, y);
             const std::uint32_t t = row[x - x0];
-            if (samples > 1 && !uniform(x - x0, t)) {
+            if (multisample && !uniform(x - x0, t)) {
                 resolve(rows, x, y, px);
                 ++x;
                 continue;
@@ -569,7 +570,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                 if (x + kShadeRun <= x1 && !(any_unlit && current_unlit) &&
                     std::all_of(row + i + 1, row + i + kShadeRun,
                                 [t](std::uint32_t u) { return u == t; }) &&
-                    (samples == 1 || [&] {
+                    (!multisample || [&] {
                         for (int k = 1; k < kShadeRun; ++k)
                             if (!uniform(i + k, t)) return false;
                         return true;
@@ -715,10 +716,15 @@ void Renderer::Impl::tile_stage(ShadingInputs& in, const RenderOptions& options,
     };
     const auto shade = [&](const std::uint32_t* const* planes, std::size_t stride,
                            const glm::ivec4& rect) {
-        if (options.wireframe)
-            shade_tile<Shader, true>(in, options, planes, stride, rect, out);
+        const bool multisample = options.samples > 1;
+        if (options.wireframe && multisample)
+            shade_tile<Shader, true, true>(in, options, planes, stride, rect, out);
+        else if (options.wireframe)
+            shade_tile<Shader, true, false>(in, options, planes, stride, rect, out);
+        else if (multisample)
+            shade_tile<Shader, false, true>(in, options, planes, stride, rect, out);
         else
-            shade_tile<Shader, false>(in, options, planes, stride, rect, out);
+            shade_tile<Shader, false, false>(in, options, planes, stride, rect, out);
     };
     if (frame.depth_view) {
         pool.parallel_for_workers(frame.tiles, [&](std::size_t tile, int worker) {
