@@ -29,6 +29,7 @@ gallery: build
 	$(BUILD)/baryon render --size 640x480 --overlay ray=-0.8,1.05,3.5,1.47,-1.5,-1.01 --normal-length 0.6 --label -0.8,1.05,3.5=origin --caption "A picked ray: its hit, geometric normal (magenta), shading normal (cyan)" -o docs/overlay-ray.png
 	$(BUILD)/baryon render builtin:sphere:300 --size 320x240 --shading flat --overlay normals --overlay face-normals --normal-length 0.25 --caption "Rendering normals (cyan) at the vertices, geometric normals (magenta) at the faces" -o docs/overlay-normals.png
 	$(BUILD)/baryon render examples/scenes/ellipsoid.json --compare normal-transform=direction,inverse-transpose,none -o docs/normal-transform.png
+	$(BUILD)/baryon render --size 160x120 --compare samples=1,4 --zoom 4 -o docs/samples-1-4.png
 	$(BUILD)/baryon render examples/scenes/lecture/shared_edge.obj --size 16x16 --orthographic --eye 8,8,5 --target 8,8,0 --shading unlit --zoom 4,4,8,8 -o docs/zoom-shared-edge.png
 	$(BUILD)/baryon render examples/scenes/lecture/shared_edge.obj --size 16x16 --orthographic --eye 8,8,5 --target 8,8,0 --shading unlit --samples 4 --zoom 4,4,8,8 -o docs/zoom-shared-edge-4x.png
 	@$(MAKE) --no-print-directory lecture-gallery
