@@ -321,7 +321,8 @@ TEST_CASE(
          {std::pair{"default", default_scene()}, std::pair{"sphere_fine", sphere(64, 32)},
           std::pair{"instanced", instanced()}, std::pair{"near_plane", near_plane_crossing()}})
         for (const View& view : views) {
-            CAPTURE(std::string(name));
+            const std::string scene_name = name;  // a copy: a lambda may not capture a binding
+            CAPTURE(scene_name);
             CAPTURE(std::string(raster::to_string(view.mode)));
             CAPTURE(view.samples);
             CAPTURE(view.wireframe);
