@@ -218,17 +218,12 @@ struct ShadePass {
         if (n == 1)
             return raster::overlay_wireframe(color, edges, sample_ndc(0), half_w, half_h,
                                              options.wireframe_color);
-        float strength = 0.0f;
+        glm::vec3 q[raster::kMaxSamples];
         int count = 0;
-        for (int s = 0; s < n; ++s) {
-            if (!(mask & (std::uint32_t(1) << s))) continue;
-            // The blend of 0 towards 1 is the blend factor itself.
-            strength += raster::overlay_wireframe(glm::vec3(0.0f), edges, sample_ndc(s), half_w,
-                                                  half_h, glm::vec3(1.0f))
-                            .x;
-            ++count;
-        }
-        return color + (options.wireframe_color - color) * (strength / float(count));
+        for (int s = 0; s < n; ++s)
+            if (mask & (std::uint32_t(1) << s)) q[count++] = sample_ndc(s);
+        return raster::overlay_wireframe_samples(color, edges, q, count, half_w, half_h,
+                                                 options.wireframe_color);
     }
 };
 
