@@ -502,7 +502,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     glm::vec2 points[kMaxSamples];
     for (int s = 0; s < samples; ++s) points[s] = sample_point(samples, s);
     const auto sample_ndc = [&](int x, int y, glm::vec2 p) {
-        return glm::vec3((float(x) + p.x) / half_w - 1.0f, 1.0f - (float(y) + p.y) / half_h, 1.0f);
+        return viewport.ndc_point(float(x) + p.x, float(y) + p.y);
     };
     // The wireframe over the current triangle's colour at its samples in `mask` (at the centre
     // with one sample, as overlay_wireframe() has always drawn it).

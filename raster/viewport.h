@@ -27,6 +27,11 @@ struct Viewport {
     // NDC x of the centres of column x and NDC y of those of row y.
     float ndc_x(int x) const { return centre(x) / half_width() - 1.0f; }
     float ndc_y(int y) const { return 1.0f - centre(y) / half_height(); }
+    // The point (px, py) in pixels as (NDC x, NDC y, 1), the form the homogeneous edges of
+    // barycentric.h take: any point of a pixel, such as a sample or a shading point.
+    glm::vec3 ndc_point(float px, float py) const {
+        return {px / half_width() - 1.0f, 1.0f - py / half_height(), 1.0f};
+    }
     // NDC of the point (px, py) in pixels, in double, for unprojecting rays exactly.
     glm::dvec2 ndc(double px, double py) const {
         return {2.0 * px / double(width) - 1.0, 1.0 - 2.0 * py / double(height)};

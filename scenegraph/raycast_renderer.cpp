@@ -98,12 +98,6 @@ BARYON_INLINE PixelHit cast_point(const RaycastScene& rays, const Flattened& fla
     return h;
 }
 
-// The point (px, py) of the image in normalised device coordinates, as (x, y, 1); at a pixel
-// centre exactly Viewport::ndc_x and ndc_y, as the rasterizer shades.
-glm::vec3 ndc_point(const raster::Viewport& viewport, float px, float py) {
-    return {px / viewport.half_width() - 1.0f, 1.0f - py / viewport.half_height(), 1.0f};
-}
-
 // The triangle's edges in 2-D homogeneous form, from its corners projected as the rasterizer's
 // vertex stage projects them.
 raster::HomogeneousEdges triangle_edges(const raster::TriangleSoup& soup, std::uint32_t t,
@@ -197,7 +191,7 @@ struct ShadePass {
         PixelHit h;
         h.triangle = t;
         h.barycentric = raster::perspective_barycentric(
-            triangle_edges(*in.soup, t, clip_from_world), ndc_point(viewport, px, py));
+            triangle_edges(*in.soup, t, clip_from_world), viewport.ndc_point(px, py));
         h.back_facing =
             glm::dot(facing_normal(*in.soup, t), pixel_rays.ray(px, py).direction) > 0.0f;
         const glm::vec3 color = shade_hit<Shader>(in, h);
@@ -213,7 +207,7 @@ struct ShadePass {
         const raster::HomogeneousEdges edges = triangle_edges(*in.soup, t, clip_from_world);
         const float half_w = viewport.half_width(), half_h = viewport.half_height();
         const auto sample_ndc = [&](int s) {
-            return ndc_point(viewport, float(x) + points[s].x, float(y) + points[s].y);
+            return viewport.ndc_point(float(x) + points[s].x, float(y) + points[s].y);
         };
         if (n == 1)
             return raster::overlay_wireframe(color, edges, sample_ndc(0), half_w, half_h,
