@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "raster/texture.h"
+
 namespace baryon::raster {
 
 struct Material {
@@ -16,6 +18,8 @@ struct Material {
     float shininess = 32.0f;  // Blinn-Phong exponent
     // Drawn as base colour x vertex colour in every lit mode, never lit (helper geometry).
     bool unlit = false;
+    // Multiplies base colour x vertex colour, sampled at the triangle's texture coordinates.
+    TextureBinding base_color_texture;
 };
 
 // Values a user forces onto every material of a scene (the CLI's --color, --specular,

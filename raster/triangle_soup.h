@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <vector>
 
@@ -17,6 +18,9 @@ struct TriangleSoup {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;
     std::vector<glm::vec3> colors;
+    // Texture coordinates (glTF's convention, texture.h): empty, or one per position, the set
+    // (TEXCOORD_0 or _1) that the vertex's material samples its texture with.
+    std::vector<glm::vec2> uvs;
 
     // Per triangle: three indices into the vertex arrays, counter-clockwise when seen from the
     // side the geometric normal (p2-p1)x(p3-p1) points to.
