@@ -7,12 +7,14 @@
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
+#include <type_traits>
 
 #include "core/error.h"
 #include "core/memory.h"
 #include "core/thread_pool.h"
 #include "raster/barycentric.h"
 #include "raster/detail/clip.h"
+#include "raster/detail/fragment_queue.h"
 #include "raster/detail/resolve.h"
 #include "raster/detail/setup.h"
 #include "raster/detail/shade_run.h"
@@ -534,6 +536,30 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                                             });
         write_color(px, c, encoding);
     };
+    // Mixed pixels queued and shaded eight fragments at a time, for the shaders that can.
+    constexpr bool batched =
+        multisample && !wireframe &&
+        !std::is_same_v<typename FragmentQueueFor<Shader, true>::type, NoFragmentQueue>;
+    typename FragmentQueueFor<Shader, batched>::type queue(in, samples, options.background);
+    const auto queue_pixel = [&](const std::uint32_t* const* rows, int x, int y, std::uint8_t* px) {
+        if constexpr (batched) {
+            std::uint32_t ids[kMaxSamples];
+            for (int s = 0; s < samples; ++s) ids[s] = rows[s][x - x0];
+            queue.add(
+                ids, px, [&](glm::vec2 p) { return sample_ndc(x, y, p); },
+                [&](std::uint32_t t) { return any_unlit && in.is_unlit(t); },
+                [&](std::uint32_t t, const glm::vec3& q) {
+                    select(t);
+                    return shade_at(q);
+                });
+        }
+    };
+    const auto gather_slot = [&](std::uint32_t t, auto& slot) {
+        const glm::uvec3 idx = soup.triangles[t];
+        slot.edges = homogeneous_edges(clip[idx.x], clip[idx.y], clip[idx.z]);
+        Shader::gather(in, t, back_facing[t] != 0, lit_corners<Shader>(t, idx, slot.gathered),
+                       slot.triangle);
+    };
     const std::uint32_t* rows[kMaxSamples];
     for (int y = y0; y < y1; ++y) {
         const float ndc_y = viewport.ndc_y(y);
@@ -549,7 +575,10 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
             std::uint8_t* px = out.at(x, y);
             const std::uint32_t t = row[x - x0];
             if (multisample && !uniform(x - x0, t)) {
-                resolve(rows, x, y, px);
+                if constexpr (batched)
+                    queue_pixel(rows, x, y, px);
+                else
+                    resolve(rows, x, y, px);
                 ++x;
                 continue;
             }
@@ -585,6 +614,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
             write_color(px, color, encoding);
             ++x;
         }
+        if constexpr (batched) queue.flush(encoding, gather_slot);
     }
 }
 

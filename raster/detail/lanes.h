@@ -184,6 +184,28 @@ BARYON_INLINE Vec3<T> interpolate(const Vec3<T>& b, const glm::vec3 a[3]) {
             (b.x * a[0].y + b.y * a[1].y) + b.z * a[2].y,
             (b.x * a[0].z + b.y * a[1].z) + b.z * a[2].z};
 }
+#if BARYON_SIMD
+// Lane `lane` of each component of v set to p's.
+BARYON_INLINE void set_lane(Vec3<Floats>& v, int lane, const glm::vec3& p) {
+    v.x.v[lane] = p.x;
+    v.y.v[lane] = p.y;
+    v.z.v[lane] = p.z;
+}
+
+// Eight points of up to eight triangles, one per lane: each lane's homogeneous edges (the
+// triangle's HomogeneousEdges, barycentric.h) and its point in NDC.
+struct FragmentLanes {
+    Vec3<Floats> edge[3]{};
+    Floats x{0.0f}, y{0.0f};
+};
+
+// interpolate() with corners that differ per lane: the same operations lane by lane.
+BARYON_INLINE Vec3<Floats> interpolate(const Vec3<Floats>& b, const Vec3<Floats> a[3]) {
+    return {(b.x * a[0].x + b.y * a[1].x) + b.z * a[2].x,
+            (b.x * a[0].y + b.y * a[1].y) + b.z * a[2].y,
+            (b.x * a[0].z + b.y * a[1].z) + b.z * a[2].z};
+}
+#endif
 // from - to, normalised: the unit direction from `to` towards `from`.
 template <class T>
 BARYON_INLINE Vec3<T> unit_towards(const glm::vec3& from, const Vec3<T>& to) {

@@ -22,6 +22,20 @@ BARYON_TARGET_CLONES void PhongShader::shade_run(const ShadingInputs& in, const 
     shade_lanes<PhongShader>(in, tri, edges, ndc_x, ndc_y, out);
 }
 
+BARYON_TARGET_CLONES void GouraudShader::shade_fragments(const ShadingInputs& in,
+                                                         const TriangleLanes& tri,
+                                                         const FragmentLanes& fragments,
+                                                         Vec3<Floats>& out) {
+    out = shade<Floats>(in, tri, barycentric_lanes(fragments));
+}
+
+BARYON_TARGET_CLONES void PhongShader::shade_fragments(const ShadingInputs& in,
+                                                       const TriangleLanes& tri,
+                                                       const FragmentLanes& fragments,
+                                                       Vec3<Floats>& out) {
+    out = shade<Floats>(in, tri, barycentric_lanes(fragments));
+}
+
 namespace {
 
 // Component c of the eight vectors v[0..8) in one lane each.

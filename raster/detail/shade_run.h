@@ -17,6 +17,20 @@ namespace baryon::raster {
 
 #if BARYON_SIMD
 
+// perspective_barycentric() from the dot products b[i] = dot(e_i, q) of the three edges with the
+// point, lane by lane.
+BARYON_INLINE Vec3<Floats> normalized_barycentric(Floats b[3]) {
+    const Floats sum = (b[0] + b[1]) + b[2];
+    const FloatMask degenerate = sum == 0.0f;
+    for (int i = 0; i < 3; ++i) {
+        b[i] = b[i] / sum;
+        b[i] = select(b[i] < 0.0f, Floats(0.0f), b[i]);  // glm::max(v, 0): (v < 0) ? 0 : v
+    }
+    const Floats clamped_sum = (b[0] + b[1]) + b[2];
+    for (int i = 0; i < 3; ++i) b[i] = select(degenerate, Floats(1.0f / 3.0f), b[i] / clamped_sum);
+    return {b[0], b[1], b[2]};
+}
+
 // perspective_barycentric() of the eight pixel centres (ndc_x[i], ndc_y) in lanes.
 BARYON_INLINE Vec3<Floats> barycentric_lanes(const HomogeneousEdges& edges, const float* ndc_x,
                                              float ndc_y) {
@@ -27,15 +41,17 @@ BARYON_INLINE Vec3<Floats> barycentric_lanes(const HomogeneousEdges& edges, cons
         const glm::vec3& e = edges.e[i];
         b[i] = (e.x * qx + e.y * ndc_y) + e.z * 1.0f;
     }
-    const Floats sum = (b[0] + b[1]) + b[2];
-    const FloatMask degenerate = sum == 0.0f;
+    return normalized_barycentric(b);
+}
+
+// perspective_barycentric() of each lane's point in its own triangle.
+BARYON_INLINE Vec3<Floats> barycentric_lanes(const FragmentLanes& f) {
+    Floats b[3];
     for (int i = 0; i < 3; ++i) {
-        b[i] = b[i] / sum;
-        b[i] = select(b[i] < 0.0f, Floats(0.0f), b[i]);  // glm::max(v, 0): (v < 0) ? 0 : v
+        const Vec3<Floats>& e = f.edge[i];
+        b[i] = (e.x * f.x + e.y * f.y) + e.z * 1.0f;
     }
-    const Floats clamped_sum = (b[0] + b[1]) + b[2];
-    for (int i = 0; i < 3; ++i) b[i] = select(degenerate, Floats(1.0f / 3.0f), b[i] / clamped_sum);
-    return {b[0], b[1], b[2]};
+    return normalized_barycentric(b);
 }
 
 // to_byte() per lane: NaN and v <= 0 give 0, v >= 1 gives 255, else v * 255 + 0.5 truncated.

@@ -59,9 +59,54 @@ struct Corners {
     }
 };
 
-// Base colour times the interpolated vertex colour.
+// The geometric normal of the triangle: computed where it is needed from scalar corners.
 template <class T>
-BARYON_INLINE Vec3<T> albedo(const glm::vec3& base_color, const Corners& c, const Vec3<T>& b) {
+BARYON_INLINE Vec3<T> geometric_normal(const Corners& c) {
+    return splat<T>(unit_geometric_normal(c.position[0], c.position[1], c.position[2]));
+}
+
+// n, or -n where the triangle is seen from behind: one flag per triangle, or one per lane.
+template <class T>
+BARYON_INLINE Vec3<T> turned(bool back_facing, const Vec3<T>& n) {
+    return back_facing ? negate(n) : n;
+}
+
+#if BARYON_SIMD
+// Corners, one triangle per lane: eight fragments of different triangles shaded together
+// (FragmentQueue). Lane i of each value is what Corners holds for lane i's triangle, and the
+// geometric normal is computed per triangle by unit_geometric_normal() when it is loaded.
+struct CornerLanes {
+    Vec3<Floats> position[3]{};
+    Vec3<Floats> normal[3]{};  // when has_normals
+    Vec3<Floats> color[3]{};   // when has_colors
+    Vec3<Floats> geometric{};  // when !has_normals
+    bool has_normals = false, has_colors = false;
+
+    explicit CornerLanes(const ShadingInputs& in)
+        : has_normals(!in.soup->normals.empty()), has_colors(!in.soup->colors.empty()) {}
+    void load(int lane, const Corners& c) {
+        for (int k = 0; k < 3; ++k) {
+            set_lane(position[k], lane, c.position[k]);
+            if (has_normals) set_lane(normal[k], lane, c.normal[k]);
+            if (has_colors) set_lane(color[k], lane, c.color[k]);
+        }
+        if (!has_normals)
+            set_lane(geometric, lane,
+                     unit_geometric_normal(c.position[0], c.position[1], c.position[2]));
+    }
+};
+template <class T>
+BARYON_INLINE Vec3<T> geometric_normal(const CornerLanes& c) {
+    return c.geometric;
+}
+BARYON_INLINE Vec3<Floats> turned(const FloatMask& back_facing, const Vec3<Floats>& n) {
+    return select(back_facing, negate(n), n);
+}
+#endif
+
+// Base colour times the interpolated vertex colour.
+template <class T, class C>
+BARYON_INLINE Vec3<T> albedo(const glm::vec3& base_color, const C& c, const Vec3<T>& b) {
     Vec3<T> a = splat<T>(base_color);
     if (c.has_colors) {
         const Vec3<T> tint = interpolate(b, c.color);
@@ -72,17 +117,15 @@ BARYON_INLINE Vec3<T> albedo(const glm::vec3& base_color, const Corners& c, cons
 
 // The interpolated rendering normal renormalised, the geometric one where it vanishes or where
 // there is none.
-template <class T>
-BARYON_INLINE Vec3<T> shading_normal(const Corners& c, const Vec3<T>& b) {
-    if (!c.has_normals)
-        return splat<T>(unit_geometric_normal(c.position[0], c.position[1], c.position[2]));
+template <class T, class C>
+BARYON_INLINE Vec3<T> shading_normal(const C& c, const Vec3<T>& b) {
+    if (!c.has_normals) return geometric_normal<T>(c);
     const Vec3<T> n = interpolate(b, c.normal);
     const T length = sqrt_of(dot(n, n));
     const MaskOf<T> usable = length > 1e-12f;
     const Vec3<T> unit{n.x / length, n.y / length, n.z / length};
     if (all(usable)) return unit;
-    return select(usable, unit,
-                  splat<T>(unit_geometric_normal(c.position[0], c.position[1], c.position[2])));
+    return select(usable, unit, geometric_normal<T>(c));
 }
 
 // std::clamp(v, 0, 1), as min(max(v, 0), 1).
@@ -152,15 +195,26 @@ struct GouraudShader {
                        Triangle& tri) {
         tri.corner = corners;
     }
-    template <class T>
-    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
-                                       const Vec3<T>& b) {
+    template <class T, class Tri>
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Tri& tri, const Vec3<T>& b) {
         return interpolate(b, tri.corner);
     }
 #if BARYON_SIMD
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
                           const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
                           std::uint8_t* out);
+    // A triangle per lane (FragmentQueue).
+    struct TriangleLanes {
+        Vec3<Floats> corner[3]{};
+        explicit TriangleLanes(const ShadingInputs&) {}
+        void restart() {}
+        bool accepts(const Triangle&) const { return true; }
+        void load(int lane, const Triangle& tri) {
+            for (int k = 0; k < 3; ++k) set_lane(corner[k], lane, tri.corner[k]);
+        }
+    };
+    static void shade_fragments(const ShadingInputs& in, const TriangleLanes& tri,
+                                const FragmentLanes& fragments, Vec3<Floats>& out);
 #endif
 };
 
@@ -181,13 +235,12 @@ struct PhongShader {
         tri.material = &in.material(t);
         tri.back_facing = back_facing;
     }
-    template <class T>
-    BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Triangle& tri,
-                                       const Vec3<T>& b) {
+    template <class T, class Tri>
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Tri& tri, const Vec3<T>& b) {
         const Material& m = *tri.material;
         const Vec3<T> albedo = shader_parts::albedo(m.base_color, tri.corners, b);
-        Vec3<T> n = shader_parts::shading_normal(tri.corners, b);
-        if (tri.back_facing) n = negate(n);
+        const Vec3<T> n =
+            shader_parts::turned(tri.back_facing, shader_parts::shading_normal(tri.corners, b));
         const Vec3<T> view = in.orthographic
                                  ? splat<T>(-in.forward)
                                  : unit_towards(in.eye, interpolate(b, tri.corners.position));
@@ -197,6 +250,26 @@ struct PhongShader {
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
                           const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
                           std::uint8_t* out);
+    // A triangle per lane (FragmentQueue); the lanes share one material, which Blinn-Phong
+    // reads as a whole.
+    struct TriangleLanes {
+        shader_parts::CornerLanes corners;
+        const Material* material = nullptr;
+        FloatMask back_facing{};
+        explicit TriangleLanes(const ShadingInputs& in) : corners(in) {}
+        // A new batch: any material again.
+        void restart() { material = nullptr; }
+        bool accepts(const Triangle& tri) const {
+            return material == nullptr || material == tri.material;
+        }
+        void load(int lane, const Triangle& tri) {
+            corners.load(lane, tri.corners);
+            material = tri.material;
+            back_facing.v[lane] = tri.back_facing ? -1 : 0;
+        }
+    };
+    static void shade_fragments(const ShadingInputs& in, const TriangleLanes& tri,
+                                const FragmentLanes& fragments, Vec3<Floats>& out);
 #endif
 };
 
