@@ -176,6 +176,7 @@ void bin_triangle(Chunk& chunk, SnappedTriangle s, const Frame& frame) {
     const int ty0 = s.min_y / kTileSize, ty1 = s.max_y / kTileSize;
     if (frame.samples == 1 && s.min_x == s.max_x && s.min_y == s.max_y && !resolve_single_pixel(s))
         return;
+    if (has_sample_mask(s, frame.samples) && !resolve_sample_mask(s, frame.pattern)) return;
     ++chunk.triangles;
     if (tx0 == tx1 && ty0 == ty1) {
         chunk.push(std::size_t(ty0) * tiles_x + tx0, s);
@@ -211,7 +212,10 @@ void draw_samples(const SnappedTriangle& t, const glm::ivec4& rect, TileBuffer* 
     expand_edges(t, s);
     if (test_overlap && !tile_may_overlap(s, rect.x, rect.y, rect.z, rect.w, frame.spread)) return;
     expand_depth(t, s);
-    if (frame.pattern.count == 1)
+    if (t.sample_mask != 0)
+        rasterize_sample_mask(s, frame.pattern, t.sample_mask, t.source, rect.x, rect.y, rect.z,
+                              rect.w, planes);
+    else if (frame.pattern.count == 1)
         rasterize_in_tile(s, t.source, rect.x, rect.y, rect.z, rect.w, planes[0]);
     else
         rasterize_samples_in_tile(s, frame.pattern, t.source, rect.x, rect.y, rect.z, rect.w,

@@ -1,5 +1,6 @@
 #include "raster/samples.h"
 
+#include <array>
 #include <bit>
 
 namespace baryon::raster {
@@ -52,9 +53,45 @@ SampleOffset sample_offset(int n, int s) {
             std::int32_t((p.y - 0.5f) * float(kSubpixelScale))};
 }
 
+namespace {
+
+// shading_point() of every mask of 2, 4 and 8 samples, computed by the compiler with the same
+// float operations in the same order as the loop below, so looking one up changes no bit.
+struct Point {
+    float x, y;
+};
+template <int n>
+constexpr std::array<Point, (1u << n)> shading_points(const glm::vec2 (&gl)[n]) {
+    std::array<Point, (1u << n)> table{};
+    for (std::uint32_t mask = 0; mask < (1u << n); ++mask) {
+        if (mask == 0 || mask == (1u << n) - 1u) {
+            table[mask] = {0.5f, 0.5f};
+            continue;
+        }
+        float x = 0.0f, y = 0.0f;
+        for (int s = 0; s < n; ++s)
+            if (mask & (1u << s)) {
+                x += gl[s].x;
+                y += 1.0f - gl[s].y;
+            }
+        const float count = float(std::popcount(mask));
+        table[mask] = {x / count, y / count};
+    }
+    return table;
+}
+constinit const auto kTwoPoints = shading_points<2>(kTwo);
+constinit const auto kFourPoints = shading_points<4>(kFour);
+constinit const auto kEightPoints = shading_points<8>(kEight);
+
+}  // namespace
+
 glm::vec2 shading_point(int n, std::uint32_t mask) {
     const std::uint32_t all = n >= 32 ? ~0u : (1u << n) - 1u;
     mask &= all;
+    const auto from = [](const Point& p) { return glm::vec2(p.x, p.y); };
+    if (n == 4) return from(kFourPoints[mask]);
+    if (n == 2) return from(kTwoPoints[mask]);
+    if (n == 8) return from(kEightPoints[mask]);
     if (mask == all || mask == 0) return {0.5f, 0.5f};
     glm::vec2 sum(0.0f);
     for (int s = 0; s < n; ++s)

@@ -430,3 +430,68 @@ TEST_CASE("the wireframe at 4x has the ink of the 1x wireframe, in more shades")
     CHECK(ink[1] == doctest::Approx(ink[0]).epsilon(0.1));
     CHECK(shades[1] > shades[0]);
 }
+
+TEST_CASE("the shading point is the centroid of the covered samples, the centre when all are") {
+    for (const int n : kCounts) {
+        const std::uint32_t all = (1u << n) - 1u;
+        for (std::uint32_t mask = 1; mask <= all; mask += n == 16 ? 97u : 1u) {
+            glm::vec2 sum(0.0f);
+            for (int s = 0; s < n; ++s)
+                if (mask & (1u << s)) sum += sample_point(n, s);
+            const glm::vec2 expected =
+                mask == all ? glm::vec2(0.5f) : sum / float(std::popcount(mask));
+            CAPTURE(n);
+            CAPTURE(mask);
+            const glm::vec2 p = shading_point(n, mask);
+            REQUIRE(p.x == expected.x);
+            REQUIRE(p.y == expected.y);
+        }
+        CHECK(shading_point(n, 0) == glm::vec2(0.5f));
+    }
+}
+
+TEST_CASE("a small triangle's samples decided in setup draw what the per-sample walk draws") {
+    // resolve_sample_mask() and rasterize_sample_mask() against the reference, one plane per
+    // sample; a triangle that setup drops covers no sample at all.
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<float> corner(-2.0f, 66.0f), near(-1.6f, 1.6f);
+    std::vector<TileBuffer> masked(kMaxSamples), reference(kMaxSamples);
+    int drawn = 0, dropped = 0;
+    for (int round = 0; round < 4000; ++round) {
+        const int n = kCounts[1 + round % 4];
+        const SamplePattern pattern(n);
+        glm::vec3 screen[3];
+        screen[0] = glm::vec3(corner(rng), corner(rng), 0.3f);
+        for (int k = 1; k < 3; ++k)
+            screen[k] = screen[0] + glm::vec3(near(rng), near(rng), 0.1f * near(rng));
+        SnappedTriangle snapped;
+        if (!snap_triangle(screen, kTileSize, kTileSize, false, snapped, sample_spread(n)) ||
+            !has_sample_mask(snapped, n))
+            continue;
+        ScreenTriangle t;
+        expand_triangle(snapped, t);
+        for (int s = 0; s < n; ++s) {
+            masked[std::size_t(s)].clear(kNoTriangle);
+            reference[std::size_t(s)].clear(kNoTriangle);
+        }
+        rasterize_samples_in_tile_reference(t, pattern, 5, 0, 0, kTileSize, kTileSize,
+                                            reference.data());
+        CAPTURE(round);
+        if (resolve_sample_mask(snapped, pattern)) {
+            rasterize_sample_mask(t, pattern, snapped.sample_mask, 5, 0, 0, kTileSize, kTileSize,
+                                  masked.data());
+            ++drawn;
+        } else {
+            ++dropped;
+        }
+        for (int s = 0; s < n; ++s) {
+            CAPTURE(s);
+            const TileBuffer& m = masked[std::size_t(s)];
+            const TileBuffer& r = reference[std::size_t(s)];
+            REQUIRE(std::memcmp(m.depth, r.depth, sizeof m.depth) == 0);
+            REQUIRE(std::memcmp(m.triangle, r.triangle, sizeof m.triangle) == 0);
+        }
+    }
+    CHECK(drawn > 500);
+    CHECK(dropped > 100);
+}

@@ -34,7 +34,7 @@ struct ScreenTriangle {
 };
 
 // What setup keeps of a triangle until its tiles are rasterized: the snapped corners, their
-// depths and the covered pixel box, 48 bytes. The edge functions are derived from it per tile
+// depths and the covered pixel box, 56 bytes. The edge functions are derived from it per tile
 // (expand_triangle), which costs less than writing and reading them back through memory.
 struct SnappedTriangle {
     std::int32_t x[3], y[3];  // fixed point, the caller's vertex order
@@ -45,6 +45,9 @@ struct SnappedTriangle {
     // Set by resolve_single_pixel(): the box is one pixel, which the triangle covers, at the
     // depth z[0]; the tile then needs one depth test and no edges.
     bool single_pixel;
+    // Set by resolve_sample_mask() (tile_raster.h) for a small triangle at several samples: which
+    // samples of its box it covers, so that the tiles need no edges for coverage; 0 otherwise.
+    std::uint32_t sample_mask;
 };
 
 // The fixed-point coordinate of the centre of pixel `i`.
@@ -138,6 +141,7 @@ SampleSpread sample_spread(int samples);
     out.max_y = box[3];
     out.back_facing = back_facing;
     out.single_pixel = false;
+    out.sample_mask = 0;
     return true;
 }
 

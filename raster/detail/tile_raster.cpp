@@ -132,56 +132,79 @@ namespace {
 // The pixels of a box this small are walked once for all samples.
 constexpr int kSmallSampleBox = 9;
 
+// step[s][k]: how much edge k's value at sample s of a pixel exceeds its value at the centre.
+template <int n>
+void sample_steps(const ScreenTriangle& t, const SamplePattern& pattern, std::int64_t step[][3]) {
+    for (int s = 0; s < n; ++s)
+        for (int k = 0; k < 3; ++k)
+            step[s][k] = t.edge[k].a * pattern.offset[s].dx + t.edge[k].b * pattern.offset[s].dy;
+}
+
+// Bit s set where t covers sample s of pixel (x, y): the centre's edge values plus the steps.
+template <int n>
+inline std::uint32_t pixel_coverage(const ScreenTriangle& t, const std::int64_t step[][3], int x,
+                                    int y) {
+    const std::int64_t px = pixel_centre(x), py = pixel_centre(y);
+    const std::int64_t e0 = t.edge[0].at(px, py), e1 = t.edge[1].at(px, py),
+                       e2 = t.edge[2].at(px, py);
+    std::uint32_t mask = 0;
+    for (int s = 0; s < n; ++s)
+        mask |= std::uint32_t(((e0 + step[s][0]) | (e1 + step[s][1]) | (e2 + step[s][2])) >= 0)
+                << s;
+    return mask;
+}
+
+// The depth test of t at the samples in `covered` of pixel (x, y), into the planes of the tile
+// whose pixel (0, 0) is (x0, y0), each sample's depth as for_each_covered_pixel() gives it for
+// the triangle moved to the sample (z_origin[s], sample_depth_origin()).
+inline void test_samples(const ScreenTriangle& t, const float* z_origin, std::uint32_t covered,
+                         std::uint32_t id, int x, int y, int x0, int y0, TileBuffer* planes) {
+    const float fy = float(y - t.min_y), fx = float(x - t.min_x);
+    const int p = (y - y0) * kTileSize + (x - x0);
+    for (std::uint32_t mask = covered; mask != 0; mask &= mask - 1) {
+        const int s = std::countr_zero(mask);
+        const float z_row = z_origin[s] + t.z_dy * fy;
+        const float z = z_row + t.z_dx * fx;
+        if (z < planes[s].depth[p]) {
+            planes[s].depth[p] = z;
+            planes[s].triangle[p] = id;
+        }
+    }
+}
+
+// sample_depth_origin() of each sample in `samples`.
+inline void depth_origins(const ScreenTriangle& t, const SamplePattern& pattern,
+                          std::uint32_t samples, float* z_origin) {
+    for (std::uint32_t mask = samples; mask != 0; mask &= mask - 1) {
+        const int s = std::countr_zero(mask);
+        z_origin[s] = sample_depth_origin(t, pattern.offset[s]);
+    }
+}
+
 // Every sample of each pixel of the box [bx0, bx1] x [by0, by1] (image coordinates, at most
-// kSmallSampleBox pixels) for n samples (a constant, so that the loops over samples unroll),
-// each sample's edge values the pixel centre's plus that sample's step,
-// and its depth as for_each_covered_pixel() gives it for the triangle moved to the sample. The
-// depth origins are computed only for the samples that some pixel has covered.
+// kSmallSampleBox pixels) for n samples (a constant, so that the loops over samples unroll).
+// The depth origins are computed only for the samples that some pixel has covered.
 template <int n>
 void rasterize_small_samples(const ScreenTriangle& t, const SamplePattern& pattern,
                              std::uint32_t id, int x0, int y0, int bx0, int by0, int bx1, int by1,
                              TileBuffer* planes) {
     std::int64_t step[kMaxSamples][3];
-    for (int s = 0; s < n; ++s)
-        for (int k = 0; k < 3; ++k)
-            step[s][k] = t.edge[k].a * pattern.offset[s].dx + t.edge[k].b * pattern.offset[s].dy;
+    sample_steps<n>(t, pattern, step);
     std::uint32_t covered[kSmallSampleBox];
     std::uint32_t any = 0;
     int i = 0;
     for (int y = by0; y <= by1; ++y)
         for (int x = bx0; x <= bx1; ++x, ++i) {
-            const std::int64_t px = pixel_centre(x), py = pixel_centre(y);
-            const std::int64_t e0 = t.edge[0].at(px, py), e1 = t.edge[1].at(px, py),
-                               e2 = t.edge[2].at(px, py);
-            std::uint32_t mask = 0;
-            for (int s = 0; s < n; ++s)
-                mask |=
-                    std::uint32_t(((e0 + step[s][0]) | (e1 + step[s][1]) | (e2 + step[s][2])) >= 0)
-                    << s;
-            covered[i] = mask;
-            any |= mask;
+            covered[i] = pixel_coverage<n>(t, step, x, y);
+            any |= covered[i];
         }
     if (any == 0) return;
     float z_origin[kMaxSamples];
-    for (std::uint32_t mask = any; mask != 0; mask &= mask - 1) {
-        const int s = std::countr_zero(mask);
-        z_origin[s] = sample_depth_origin(t, pattern.offset[s]);
-    }
+    depth_origins(t, pattern, any, z_origin);
     i = 0;
     for (int y = by0; y <= by1; ++y)
-        for (int x = bx0; x <= bx1; ++x, ++i) {
-            const float fy = float(y - t.min_y), fx = float(x - t.min_x);
-            const int p = (y - y0) * kTileSize + (x - x0);
-            for (std::uint32_t mask = covered[i]; mask != 0; mask &= mask - 1) {
-                const int s = std::countr_zero(mask);
-                const float z_row = z_origin[s] + t.z_dy * fy;
-                const float z = z_row + t.z_dx * fx;
-                if (z < planes[s].depth[p]) {
-                    planes[s].depth[p] = z;
-                    planes[s].triangle[p] = id;
-                }
-            }
-        }
+        for (int x = bx0; x <= bx1; ++x, ++i)
+            test_samples(t, z_origin, covered[i], id, x, y, x0, y0, planes);
 }
 
 // rasterize_small_samples() for 1, 2, 4, 8 and 16 samples, by log2 of the count.
@@ -191,7 +214,104 @@ constexpr SmallSampleWalk kSmallSampleWalks[] = {
     rasterize_small_samples<1>, rasterize_small_samples<2>, rasterize_small_samples<4>,
     rasterize_small_samples<8>, rasterize_small_samples<16>};
 
+// The coverage of t's whole box for n samples, as SnappedTriangle::sample_mask holds it.
+template <int n>
+std::uint32_t box_coverage(const ScreenTriangle& t, const SamplePattern& pattern) {
+    std::int64_t step[kMaxSamples][3];
+    sample_steps<n>(t, pattern, step);
+    std::uint32_t mask = 0;
+    int shift = 0;
+    for (int y = t.min_y; y <= t.max_y; ++y)
+        for (int x = t.min_x; x <= t.max_x; ++x, shift += n)
+            mask |= pixel_coverage<n>(t, step, x, y) << shift;
+    return mask;
+}
+#if BARYON_SIMD
+// box_coverage<4>() with the four samples of a pixel in the lanes of one vector of 32-bit edge
+// values, stepped from pixel to pixel by adding a * 256: the same integer values, so the same
+// bits. It falls back to box_coverage<4>() where a value could leave 32 bits: edges whose
+// coefficients or corner values are large (a triangle much larger than its box, cut by the
+// viewport's side).
+BARYON_TARGET_CLONES std::uint32_t box_coverage_four(const ScreenTriangle& t,
+                                                     const SamplePattern& pattern) {
+    using Ints = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
+    // |a|, |b| < 2^15 and a box of at most 8 pixels keep every step below 2^28 in size, and a
+    // corner value below 2^28 then keeps every sample's value inside 32 bits.
+    constexpr std::int64_t kCoefficientLimit = std::int64_t{1} << 15;
+    constexpr std::int64_t kCornerLimit = std::int64_t{1} << 28;
+    const std::int64_t cx = pixel_centre(t.min_x), cy = pixel_centre(t.min_y);
+    Ints offset_x, offset_y;
+    for (int s = 0; s < 4; ++s) {
+        offset_x[s] = pattern.offset[s].dx;
+        offset_y[s] = pattern.offset[s].dy;
+    }
+    Ints at_corner[3], step_x[3], step_y[3];
+    for (int k = 0; k < 3; ++k) {
+        const EdgeFunction& e = t.edge[k];
+        const std::int64_t corner = e.at(cx, cy);
+        if (std::abs(e.a) >= kCoefficientLimit || std::abs(e.b) >= kCoefficientLimit ||
+            std::abs(corner) >= kCornerLimit)
+            return box_coverage<4>(t, pattern);
+        // Each sample's offset is below 2^7 in size: the products fit in 32 bits.
+        at_corner[k] =
+            std::int32_t(corner) + std::int32_t(e.a) * offset_x + std::int32_t(e.b) * offset_y;
+        step_x[k] = Ints{} + std::int32_t(e.a * kSubpixelScale);
+        step_y[k] = Ints{} + std::int32_t(e.b * kSubpixelScale);
+    }
+    const Ints bit = {1, 2, 4, 8};
+    std::uint32_t mask = 0;
+    int shift = 0;
+    Ints row[3] = {at_corner[0], at_corner[1], at_corner[2]};
+    for (int y = t.min_y; y <= t.max_y; ++y) {
+        Ints e[3] = {row[0], row[1], row[2]};
+        for (int x = t.min_x; x <= t.max_x; ++x, shift += 4) {
+            // A lane is covered where no edge value is negative: the sign bit of their OR.
+            const Ints inside = ((e[0] | e[1] | e[2]) >= 0) & bit;
+            mask |= std::uint32_t(inside[0] | inside[1] | inside[2] | inside[3]) << shift;
+            for (int k = 0; k < 3; ++k) e[k] += step_x[k];
+        }
+        for (int k = 0; k < 3; ++k) row[k] += step_y[k];
+    }
+    return mask;
+}
+#endif
+
+using BoxCoverage = std::uint32_t (*)(const ScreenTriangle&, const SamplePattern&);
+constexpr BoxCoverage kBoxCoverages[] = {box_coverage<1>, box_coverage<2>,
+#if BARYON_SIMD
+                                         box_coverage_four,
+#else
+                                         box_coverage<4>,
+#endif
+                                         box_coverage<8>, box_coverage<16>};
+
 }  // namespace
+
+bool resolve_sample_mask(SnappedTriangle& snapped, const SamplePattern& pattern) {
+    ScreenTriangle t;
+    expand_edges(snapped, t);
+    snapped.sample_mask = kBoxCoverages[std::countr_zero(unsigned(pattern.count))](t, pattern);
+    return snapped.sample_mask != 0;
+}
+
+void rasterize_sample_mask(const ScreenTriangle& t, const SamplePattern& pattern,
+                           std::uint32_t sample_mask, std::uint32_t id, int x0, int y0, int x1,
+                           int y1, TileBuffer* planes) {
+    const int n = pattern.count;
+    const std::uint32_t all = (1u << n) - 1u;
+    const int box_width = t.max_x - t.min_x + 1;
+    const int bx0 = std::max(x0, t.min_x), by0 = std::max(y0, t.min_y);
+    const int bx1 = std::min(x1 - 1, t.max_x), by1 = std::min(y1 - 1, t.max_y);
+    std::uint32_t any = 0;
+    for (std::uint32_t m = sample_mask; m != 0; m >>= n) any |= m & all;
+    float z_origin[kMaxSamples];
+    depth_origins(t, pattern, any, z_origin);
+    for (int y = by0; y <= by1; ++y)
+        for (int x = bx0; x <= bx1; ++x) {
+            const int shift = ((y - t.min_y) * box_width + (x - t.min_x)) * n;
+            test_samples(t, z_origin, (sample_mask >> shift) & all, id, x, y, x0, y0, planes);
+        }
+}
 
 void rasterize_samples_in_tile(const ScreenTriangle& t, const SamplePattern& pattern,
                                std::uint32_t id, int x0, int y0, int x1, int y1,
