@@ -136,7 +136,9 @@ class FragmentQueue {
     }
 
   private:
-    static constexpr int kSlots = 8;  // a power of two: triangle t is kept in slot t % kSlots
+    // A power of two. Triangle t is kept in slot t % kSlots: neighbouring triangles of a mesh
+    // mostly have neighbouring indices, so a row's triangles rarely share a slot.
+    static constexpr int kSlots = 64;
     static constexpr std::size_t kMaxFragments = std::size_t(kTileSize) * kMaxSamples;
 
     // Left uninitialised (a tile's queue is made for every tile): add() writes what flush()
