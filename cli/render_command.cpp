@@ -33,7 +33,8 @@ sRGB as a colour picker gives it (quote it in a shell, '#ff8000', or write --col
   --shading MODE          flat | gouraud | phong | unlit (default: phong, or the scene file's),
                           or a teaching view: barycentric (alpha, beta, gamma as R, G, B),
                           normal (world-space rendering normal as RGB), depth (linear depth as
-                          grey, near = white)
+                          grey, near = white), uv (texture coordinates' fractional parts as
+                          R, G)
   --depth-range NEAR,FAR  the depth view's grey ramp, linear in view depth (distance from the
                           eye along the viewing axis): white at NEAR, black at FAR, clamped
                           outside; 0 <= NEAR < FAR (default: the nearest and farthest visible
@@ -44,7 +45,7 @@ sRGB as a colour picker gives it (quote it in a shell, '#ff8000', or write --col
                           positions; each visible triangle is shaded once per pixel and the
                           samples averaged in linear light (multisample anti-aliasing)
   --color-space S         how colour is written: srgb or linear (default: srgb for the lit
-                          modes and unlit, linear for barycentric, normal and depth)
+                          modes and unlit, linear for barycentric, normal, depth and uv)
   --wireframe             draw triangle edges over any mode, about one pixel wide
   --wireframe-color R,G,B colour of the wireframe, or #rrggbb (default: 0,0,0)
   --compare FLAG=V1,V2,.. render the same view once per value of one render flag and put the
@@ -166,10 +167,12 @@ bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r);
 
 // The scene flags that only choose how the loaded, flattened scene is seen: panels that differ
 // in nothing else share one load and flatten.
-const char* const kViewFlags[] = {
-    "--camera",   "--size",      "--eye",          "--target",     "--up",         "--fov",
-    "--near",     "--far",       "--orthographic", "--light",      "--ambient",    "--color",
-    "--specular", "--shininess", "--shading",      "--background", "--perspective"};
+const char* const kViewFlags[] = {"--camera",     "--size",        "--eye",
+                                  "--target",     "--up",          "--fov",
+                                  "--near",       "--far",         "--orthographic",
+                                  "--light",      "--ambient",     "--color",
+                                  "--specular",   "--shininess",   "--shading",
+                                  "--background", "--perspective", "--texture-interpolation"};
 
 bool is_view_flag(const std::string& flag) {
     for (const char* view : kViewFlags)

@@ -20,6 +20,10 @@ const char* const kSceneFlagsHelp =
   --up X,Y,Z              camera up direction (default: 0,1,0)
   --fov DEG               vertical field of view in degrees (default: 45)
   --near N, --far F       clipping distances (default: fitted around the scene)
+  --texture-interpolation perspective|affine
+                          how texture coordinates are interpolated: perspective-correct
+                          (default), or affine, linearly in screen space, as the early consoles
+                          did (a teaching view: textures on receding surfaces bend)
   --orthographic          orthographic instead of perspective projection
   --perspective           perspective projection even when the scene's camera is orthographic:
                           its eye and target stay, the field of view is --fov (default: 45),
@@ -66,9 +70,12 @@ float non_negative(const std::string& flag, float v) {
 
 raster::ShadingMode parse_mode(const std::string& flag, const std::string& name) {
     const auto parsed = raster::parse_shading_mode(name);
-    if (!parsed)
-        throw UsageError(flag + ": unknown mode '" + name +
-                         "' (flat, gouraud, phong, unlit, barycentric, normal, depth)");
+    if (!parsed) {
+        std::string modes;
+        for (raster::ShadingMode m : raster::kShadingModes)
+            modes += (modes.empty() ? "" : ", ") + std::string(raster::to_string(m));
+        throw UsageError(flag + ": unknown mode '" + name + "' (" + modes + ")");
+    }
     return *parsed;
 }
 
@@ -86,6 +93,11 @@ bool parse_scene_flag(const std::string& flag, Args& args, SceneFlags& f) {
         f.height = h;
     } else if (flag == "--shading") {
         f.shading = parse_mode(flag, args.value(flag));
+    } else if (flag == "--texture-interpolation") {
+        const std::string name = args.value(flag);
+        f.texture_interpolation = raster::parse_texture_interpolation(name);
+        if (!f.texture_interpolation)
+            throw UsageError(flag + ": unknown interpolation '" + name + "' (perspective, affine)");
     } else if (flag == "--background") {
         f.background = parse_color(flag, args.value(flag));
     } else if (flag == "--eye") {
@@ -261,6 +273,7 @@ raster::RenderOptions image_options(const SceneFlags& f, const raster::RenderOpt
     o.height = f.height.value_or(d.height.value_or(base.height));
     o.shading = f.shading.value_or(d.shading.value_or(base.shading));
     o.background = f.background.value_or(d.background.value_or(base.background));
+    o.texture_interpolation = f.texture_interpolation.value_or(base.texture_interpolation);
     if (camera_node && camera_node->aspect && !f.height && !d.height && *camera_node->aspect > 0.0f)
         o.height = std::clamp(int(std::lround(float(o.width) / *camera_node->aspect)), 1,
                               raster::kMaxImageDimension);

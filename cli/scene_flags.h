@@ -36,6 +36,7 @@ struct SceneFlags {
     // Image flags given on the command line; where not given, the scene file's defaults apply.
     std::optional<int> width, height;
     std::optional<raster::ShadingMode> shading;
+    std::optional<raster::TextureInterpolation> texture_interpolation;
     std::optional<glm::vec3> background;
     std::optional<std::uint64_t> memory_limit;  // --memory-limit, bytes
     // --normal-transform: how flatten() and the ray caster move rendering normals.

@@ -811,8 +811,7 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     const Frame frame(options, soup.triangles.size(), r.pool.size(), r.keep_visibility);
     r.begin_frame(frame, out);
     ShadingInputs in(soup, camera, lighting);
-    in.encoding = frame.encoding;
-    if (options.depth_range) in.set_depth_range(*options.depth_range);
+    in.set_options(options);
     r.vertex_stage(soup, camera.clip_from_world(frame.viewport.aspect()), frame);
     r.stats.vertex_ms = ms_since(start);
     // The shading mode is chosen here, once per frame: setup and the tile loop are compiled

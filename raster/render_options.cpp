@@ -25,8 +25,20 @@ const char* to_string(ShadingMode mode) {
             return "normal";
         case ShadingMode::depth:
             return "depth";
+        case ShadingMode::uv:
+            return "uv";
     }
     return "?";
+}
+
+const char* to_string(TextureInterpolation mode) {
+    return mode == TextureInterpolation::affine ? "affine" : "perspective";
+}
+
+std::optional<TextureInterpolation> parse_texture_interpolation(const std::string& name) {
+    for (TextureInterpolation m : {TextureInterpolation::perspective, TextureInterpolation::affine})
+        if (name == to_string(m)) return m;
+    return std::nullopt;
 }
 
 std::optional<ShadingMode> parse_shading_mode(const std::string& name) {
@@ -45,6 +57,7 @@ ColorSpace default_color_space(ShadingMode mode) {
         case ShadingMode::barycentric:
         case ShadingMode::normal:
         case ShadingMode::depth:
+        case ShadingMode::uv:
             return ColorSpace::linear;
         default:
             return ColorSpace::srgb;

@@ -17,17 +17,27 @@ namespace baryon::raster {
 // unlit: base colour times interpolated vertex colours.
 // Teaching views: barycentric shows (alpha, beta, gamma) as (R, G, B); normal shows the
 // world-space rendering normal as n * 0.5 + 0.5; depth shows linear view depth as grey,
-// white at the nearest and black at the farthest visible depth (or RenderOptions::depth_range).
+// white at the nearest and black at the farthest visible depth (or RenderOptions::depth_range);
+// uv shows the texture coordinates (u, v) as (R, G), their fractional parts, so that seams and
+// stretching show (black where the mesh has none).
 // Each mode is drawn by one shader object (raster/detail/shaders.h, which says how to add one).
-enum class ShadingMode { flat, gouraud, phong, unlit, barycentric, normal, depth };
+enum class ShadingMode { flat, gouraud, phong, unlit, barycentric, normal, depth, uv };
 
 // Every mode, in the order above.
 inline constexpr ShadingMode kShadingModes[] = {
     ShadingMode::flat,        ShadingMode::gouraud, ShadingMode::phong, ShadingMode::unlit,
-    ShadingMode::barycentric, ShadingMode::normal,  ShadingMode::depth};
+    ShadingMode::barycentric, ShadingMode::normal,  ShadingMode::depth, ShadingMode::uv};
 
 const char* to_string(ShadingMode mode);
 std::optional<ShadingMode> parse_shading_mode(const std::string& name);
+
+// How texture coordinates are interpolated across a triangle. perspective: with the
+// perspective-correct barycentric coordinates, as every GPU does. affine: linearly in screen
+// space, as the early consoles did, so a texture on a receding plane bends and swims (a teaching
+// view of why the correction matters); everything else stays perspective-correct.
+enum class TextureInterpolation { perspective, affine };
+const char* to_string(TextureInterpolation mode);
+std::optional<TextureInterpolation> parse_texture_interpolation(const std::string& name);
 
 // What a render keeps in memory, for the checks made before anything is allocated. Per pixel:
 // 3 bytes of image, 8 of visibility buffer (depth and triangle id) per sample and up to 9 for
@@ -70,9 +80,10 @@ struct RenderOptions {
     // the samples are averaged in linear light.
     int samples = 1;
     // How the image's bytes encode linear colour. Unset: sRGB for the lit modes and unlit, linear
-    // for the teaching views that show data (barycentric, normal, depth), whose numbers are the
+    // for the teaching views that show data (barycentric, normal, depth, uv), whose numbers are the
     // point (see output_color_space()).
     std::optional<ColorSpace> color_space;
+    TextureInterpolation texture_interpolation = TextureInterpolation::perspective;
     int threads = 0;  // <= 0: one per hardware thread; the image is the same for any count
     // Bytes the render may use; 0: default_memory_limit(). An image whose image_memory() is
     // larger is refused before anything is allocated.

@@ -261,9 +261,8 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
 
     // Pass 2: shade each pixel with the rasterizer's shading code and resolve.
     raster::ShadingInputs in(flat.soup, camera, lighting);
-    if (options.depth_range)
-        in.set_depth_range(*options.depth_range);
-    else if (options.shading == raster::ShadingMode::depth)
+    in.set_options(options);
+    if (!options.depth_range && options.shading == raster::ShadingMode::depth)
         raster::visible_depth_range(vis, camera, in.depth_near, in.depth_far);
     raster::dispatch(options.shading, [&](auto shader) {
         using Shader = typename decltype(shader)::type;

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <iterator>
 #include <tuple>
@@ -329,9 +330,69 @@ struct DepthShader {
     }
 };
 
+namespace shader_parts {
+
+// A triangle's texture coordinates, interpolated as RenderOptions::texture_interpolation says:
+// with the perspective-correct barycentric coordinates b, or (affine) with the screen-space ones,
+// which are b_i w_i / sum_j b_j w_j for the corners' clip-space w (b_i is proportional to
+// lambda_i / w_i for screen-space lambda).
+struct Uvs {
+    glm::vec2 uv[3]{};
+    float w[3] = {1.0f, 1.0f, 1.0f};  // for affine: each corner's clip w
+    bool has_uvs = false, affine = false;
+
+    explicit Uvs(const ShadingInputs& in)
+        : has_uvs(!in.soup->uvs.empty()), affine(in.affine_textures) {}
+    void gather(const ShadingInputs& in, std::uint32_t t) {
+        if (!has_uvs) return;
+        const glm::uvec3 idx = in.soup->triangles[t];
+        for (int k = 0; k < 3; ++k) {
+            uv[k] = in.soup->uvs[idx[k]];
+            if (affine) w[k] = in.clip_w(in.soup->positions[idx[k]]);
+        }
+    }
+    template <class T>
+    BARYON_INLINE void at(const Vec3<T>& b, T& u, T& v) const {
+        Vec3<T> weight = b;
+        if (affine) {
+            // A triangle cut by the near plane has corners behind the eye (w <= 0), where the
+            // screen-space weights mean nothing: there they stay perspective-correct.
+            const T x = b.x * w[0], y = b.y * w[1], z = b.z * w[2];
+            const T sum = (x + y) + z;
+            const MaskOf<T> usable = sum > 0.0f;
+            weight = {select(usable, x / sum, b.x), select(usable, y / sum, b.y),
+                      select(usable, z / sum, b.z)};
+        }
+        u = (weight.x * uv[0].x + weight.y * uv[1].x) + weight.z * uv[2].x;
+        v = (weight.x * uv[0].y + weight.y * uv[1].y) + weight.z * uv[2].y;
+    }
+};
+
+}  // namespace shader_parts
+
+// Teaching view: the texture coordinates' fractional parts as (red, green), blue 0; black where
+// the mesh has none.
+struct UvShader {
+    static constexpr ShadingMode kMode = ShadingMode::uv;
+    static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
+    using Triangle = shader_parts::Uvs;
+    static void gather(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*,
+                       Triangle& tri) {
+        tri.gather(in, t);
+    }
+    template <class T>
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
+                                       const Vec3<T>& b) {
+        if (!tri.has_uvs) return splat<T>(glm::vec3(0.0f));
+        T u, v;
+        tri.at(b, u, v);
+        return {u - floor_of(u), v - floor_of(v), T(0.0f)};
+    }
+};
+
 // Every shader, in the order of kShadingModes.
 using Shaders = std::tuple<FlatShader, GouraudShader, PhongShader, UnlitShader, BarycentricShader,
-                           NormalShader, DepthShader>;
+                           NormalShader, DepthShader, UvShader>;
 
 namespace shader_parts {
 template <std::size_t... i>

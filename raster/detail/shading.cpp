@@ -1,6 +1,7 @@
 #include "raster/detail/shading.h"
 
 #include <algorithm>
+#include <glm/gtc/matrix_access.hpp>
 
 namespace baryon::raster {
 
@@ -19,6 +20,7 @@ ShadingInputs::ShadingInputs(const TriangleSoup& s, const Camera& camera, const 
       forward(glm::normalize(camera.target - camera.eye)),
       orthographic(camera.projection == Projection::orthographic),
       depth_near(camera.near),
-      depth_far(camera.far) {}
+      depth_far(camera.far),
+      clip_w_row(glm::row(camera.clip_from_world(1.0f), 3)) {}
 
 }  // namespace baryon::raster

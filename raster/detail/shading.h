@@ -49,6 +49,10 @@ struct ShadingInputs {
     float depth_near = 0.1f, depth_far = 100.0f;
     // How the shaded colours are written as bytes (output_color_space()).
     ColorSpace encoding = ColorSpace::linear;
+    // Texture coordinates interpolated in screen space (TextureInterpolation::affine).
+    bool affine_textures = false;
+    // The camera's clip_from_world row that gives clip w, for affine interpolation.
+    glm::vec4 clip_w_row{0.0f, 0.0f, 0.0f, 1.0f};
 
     ShadingInputs() = default;
     // The depth range starts as the camera's near..far; renderers set it to the options'
@@ -58,6 +62,13 @@ struct ShadingInputs {
     void set_depth_range(const DepthRange& range) {
         depth_near = range.near;
         depth_far = range.far;
+    }
+    // What the options say of shading: the encoding, the texture interpolation and any depth
+    // range.
+    void set_options(const RenderOptions& options) {
+        encoding = output_color_space(options);
+        affine_textures = options.texture_interpolation == TextureInterpolation::affine;
+        if (options.depth_range) set_depth_range(*options.depth_range);
     }
 
     const Material& material(std::uint32_t t) const {
@@ -70,6 +81,11 @@ struct ShadingInputs {
     bool is_unlit(std::uint32_t t) const { return any_unlit && material(t).unlit; }
     glm::vec3 to_eye(const glm::vec3& p) const {
         return orthographic ? -forward : glm::normalize(eye - p);
+    }
+    // Clip-space w of world point p: the view depth for a perspective camera, 1 for an
+    // orthographic one.
+    float clip_w(const glm::vec3& p) const {
+        return (clip_w_row.x * p.x + clip_w_row.y * p.y) + (clip_w_row.z * p.z + clip_w_row.w);
     }
     glm::vec3 vertex_color(std::uint32_t v) const {
         return soup->colors.empty() ? glm::vec3(1.0f) : soup->colors[v];
