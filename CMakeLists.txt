@@ -82,6 +82,8 @@ add_library(baryon_raster STATIC
   raster/detail/shaders.cpp
   raster/detail/shading.cpp
   raster/text.cpp
+  raster/texture.cpp
+  raster/texture_sampling.cpp
   raster/triangle_soup.cpp
 )
 add_library(baryon::raster ALIAS baryon_raster)

@@ -78,14 +78,17 @@ std::uint32_t big_endian_u32(const std::uint8_t* p) {
     return std::uint32_t(p[0]) << 24 | std::uint32_t(p[1]) << 16 | std::uint32_t(p[2]) << 8 | p[3];
 }
 
+}  // namespace
+
 // Walks the chunks up to IEND. A chunk that runs past the end of the file makes it unreadable
 // (IEND cannot follow), and is refused here: stb_image would first allocate the length the chunk
 // claims, up to 4 GiB, for a file of a few bytes. Returns the file without its empty IDAT
 // chunks, or an empty vector when it has none: stb_image copies the data of the first IDAT
 // chunk into a buffer it has not allocated yet when that chunk is empty (memcpy to a null
 // pointer: undefined behaviour), and an empty chunk holds no image data.
-std::vector<std::uint8_t> checked_chunks(std::span<const std::uint8_t> png,
-                                         const std::string& where) {
+std::vector<std::uint8_t> detail::checked_png_chunks(std::span<const std::uint8_t> png,
+                                                     const std::string& where, bool* saw_end) {
+    if (saw_end) *saw_end = false;
     std::vector<std::size_t> empty;  // offsets of the empty IDAT chunks
     std::size_t at = 8;
     while (at < png.size()) {
@@ -100,7 +103,10 @@ std::vector<std::uint8_t> checked_chunks(std::span<const std::uint8_t> png,
                         std::to_string(png.size() - at - 12) + " follow)");
         if (length == 0 && type == "IDAT") empty.push_back(at);
         at += 12 + std::size_t(length);
-        if (type == "IEND") break;
+        if (type == "IEND") {
+            if (saw_end) *saw_end = true;
+            break;
+        }
     }
     if (empty.empty()) return {};
     std::vector<std::uint8_t> out;
@@ -114,8 +120,6 @@ std::vector<std::uint8_t> checked_chunks(std::span<const std::uint8_t> png,
     return out;
 }
 
-}  // namespace
-
 Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where) {
     // stb_image takes the length as an int.
     if (bytes.size() > std::size_t(std::numeric_limits<int>::max()))
@@ -127,7 +131,7 @@ Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where) 
     if (bytes.size() < sizeof kSignature ||
         std::memcmp(bytes.data(), kSignature, sizeof kSignature) != 0)
         throw Error(where + ": cannot read image: not a PNG file");
-    const std::vector<std::uint8_t> cleaned = checked_chunks(bytes, where);
+    const std::vector<std::uint8_t> cleaned = detail::checked_png_chunks(bytes, where);
     if (!cleaned.empty()) bytes = cleaned;
     const int length = static_cast<int>(bytes.size());
     // The size from the header first, so that a file claiming a huge image is refused before

@@ -50,6 +50,16 @@ Image read_png(const std::filesystem::path& path);
 // The same for a file already in memory; `where` names it in messages.
 Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where);
 
+namespace detail {
+// The checks decode_png() makes of a PNG's chunks before stb_image sees them, for other readers
+// of PNGs (textures): a chunk running past the end of the file is refused (Error naming
+// `where`), since stb_image would first allocate the length it claims. Returns the file without
+// its empty IDAT chunks (stb_image mishandles them), or an empty vector when it has none.
+// `saw_end`, when given, says whether an IEND chunk ends the walk.
+std::vector<std::uint8_t> checked_png_chunks(std::span<const std::uint8_t> png,
+                                             const std::string& where, bool* saw_end = nullptr);
+}  // namespace detail
+
 // A PNG file that appears at its path whole or not at all: an OutputFile (see there) that
 // commit() encodes the image into.
 class PngOutput {

@@ -12,6 +12,7 @@
 #include <glm/vec4.hpp>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -62,26 +63,41 @@ struct TextureLevel {
     }
 };
 
+// How many levels a full mip chain of a width x height image has: 1 + floor(log2(max side)),
+// down to 1 x 1, each level's sides floor(side / 2) of the last (at least 1), as in GL.
+int mip_level_count(int width, int height);
+// The bytes of all the levels of that chain (16 per texel: four floats), about 4/3 of level 0.
+std::uint64_t mip_chain_bytes(int width, int height);
+
 // A decoded image. Immutable once made, except that its mip chain is built (box filter in linear
 // light) the first time levels() is asked for, once, safely from any number of threads.
+//
+// Level k + 1 is made from level k by GL's floor(size / 2) rule. An even side takes the plain
+// 2-texel box; an odd side 2m + 1 becomes m texels each of which averages exactly the 2 + 1/m
+// source texels under it (the 3-tap polyphase box: weights (m - i, m, i + 1) / (2m + 1) for
+// texel i), so every level is the area average of level 0 and no row or column is dropped.
 class Texture {
   public:
     // `name` says where it came from in messages: a file path, or "scene.gltf: image 2".
+    // Throws baryon::Error when the level is empty, over kMaxTextureSize on a side, or its texels
+    // do not number width x height.
     Texture(std::string name, TextureLevel base);
 
     const std::string& name() const { return name_; }
-    int width() const { return base_.width; }
-    int height() const { return base_.height; }
-    const TextureLevel& base() const { return base_; }
-    // Level 0 (the base) and every smaller one down to 1 x 1.
+    int width() const { return levels_.front().width; }
+    int height() const { return levels_.front().height; }
+    const TextureLevel& base() const { return levels_.front(); }
+    // Level 0 (the base) and every smaller one down to 1 x 1 (mip_level_count() of them).
     const std::vector<TextureLevel>& levels() const;
-    // Bytes the levels take or will take once built.
+    // Bytes the levels take or will take once built: mip_chain_bytes(width(), height()).
     std::uint64_t memory_bytes() const;
 
   private:
     std::string name_;
-    TextureLevel base_;
     mutable std::once_flag mips_once_;
+    // Level 0 from the start; the smaller ones appended by levels(). The capacity of the whole
+    // chain is reserved at construction, so appending never moves level 0 and base() may be
+    // read by other threads while the chain is built.
     mutable std::vector<TextureLevel> levels_;
 };
 
@@ -106,26 +122,44 @@ struct TextureSource {
 inline constexpr int kMaxTextureSize = 16384;
 
 // Decodes each distinct image once. Every load counts the decoded size (taken from the image's
-// header before decoding) against `memory_limit`; an image that is missing, truncated,
-// undecodable, over kMaxTextureSize on a side or over the limit throws baryon::Error naming the
-// image and the material that uses it. Base colour is sRGB-encoded and decoded to linear.
+// header before decoding, the whole mip chain: mip_chain_bytes()) against `memory_limit`; an
+// image that is missing, truncated, undecodable, over kMaxTextureSize on a side or over the
+// limit throws baryon::Error naming the image and the material that uses it, as
+// "textures/logo.png (material 'Logo'): <problem>".
+//
+// PNG and JPEG only (other formats stb_image reads are refused: several accept files far shorter
+// than the image they claim). Grey, grey + alpha, RGB and RGBA all become RGBA. Base colour is
+// sRGB-encoded: each colour channel is decoded to linear light (linear_from_srgb_byte() for
+// 8-bit images; linear_from_srgb() of v / 65535 for 16-bit PNGs, which are read at their full
+// depth), alpha is linear (v / 255 or v / 65535).
+//
+// Not thread-safe: scenes are loaded on one thread. The textures it hands out are immutable and
+// may be sampled from any number of threads.
 class TextureCache {
   public:
     explicit TextureCache(std::uint64_t memory_limit = 0);  // 0: default_memory_limit()
 
-    // A file, read and decoded once per absolute path.
+    // A file, read and decoded once per canonical path (a missing file is an Error).
     std::shared_ptr<const Texture> load_file(const std::filesystem::path& path,
                                              std::string_view origin);
     // Bytes from inside a model (a data URI or a buffer view), decoded once per `key` (the
     // caller's unique name for them, e.g. the file and image index).
     std::shared_ptr<const Texture> load_bytes(const TextureSource& source, const std::string& key);
     // A built-in texture: "builtin:checker:N" (1 <= N <= 256), an N x N board of alternating
-    // light and dark squares of 64 x 64 texels each, the top-left square light.
+    // light and dark squares of 64 x 64 texels each, the top-left square light: linear 0.75 and
+    // 0.0625 (exact in float, so the averages of the mip chain are too), alpha 1. N is written
+    // in decimal without sign or leading zeros; anything else throws an Error naming `origin`.
     std::shared_ptr<const Texture> builtin(std::string_view spec, std::string_view origin);
 
     std::uint64_t bytes_used() const { return bytes_used_; }
+    std::uint64_t memory_limit() const { return memory_limit_; }
 
   private:
+    std::shared_ptr<const Texture> decode(std::span<const std::uint8_t> bytes,
+                                          const std::string& name, std::string_view origin);
+    // Counts `bytes` against the limit, or throws an Error naming `where`.
+    void reserve(std::uint64_t bytes, const std::string& where);
+
     std::uint64_t memory_limit_;
     std::uint64_t bytes_used_ = 0;
     std::unordered_map<std::string, std::shared_ptr<const Texture>> loaded_;

@@ -4,6 +4,8 @@ include(doctest)
 file(GLOB BARYON_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(baryon_tests test_main.cpp ${BARYON_TEST_SOURCES})
 target_link_libraries(baryon_tests PRIVATE baryon_scenegraph baryon_testing doctest::doctest)
+# The texture tests write their PNG and JPEG inputs with stb_image_write (tests/texture_images.h).
+target_link_libraries(baryon_tests PRIVATE PkgConfig::STB)
 baryon_target_flags(baryon_tests)
 include(${PROJECT_SOURCE_DIR}/cmake/emulated_programs.cmake)
 if(BARYON_BUILD_EXAMPLES)

@@ -19,6 +19,7 @@
 #include "tests/fuzz/fuzz_rasterizer.cpp"
 #include "tests/fuzz/fuzz_raycast.cpp"
 #include "tests/fuzz/fuzz_scene_file.cpp"
+#include "tests/fuzz/fuzz_texture.cpp"
 
 #include "core/error.h"
 #include "raster/image.h"
@@ -97,6 +98,10 @@ TEST_CASE("every JSON scene fuzz finding and seed loads or is refused with a bar
 
 TEST_CASE("every image fuzz finding and seed is read and compared or refused") {
     run_all("png", baryon::fuzz::png_input);
+}
+
+TEST_CASE("every texture fuzz finding and seed decodes and samples alike or is refused") {
+    run_all("texture", baryon::fuzz::texture_input);
 }
 
 TEST_CASE("every rasterizer fuzz finding and seed renders or is refused") {

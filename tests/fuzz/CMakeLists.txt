@@ -33,5 +33,6 @@ target_compile_definitions(fuzz_json_scene PRIVATE BARYON_FUZZ_EXTENSION=".json"
 baryon_fuzz_target(fuzz_png fuzz_png.cpp)
 baryon_fuzz_target(fuzz_rasterizer fuzz_rasterizer.cpp)
 baryon_fuzz_target(fuzz_raycast fuzz_raycast.cpp)
+baryon_fuzz_target(fuzz_texture fuzz_texture.cpp)
 
 add_custom_target(fuzz_targets DEPENDS ${BARYON_FUZZ_TARGETS})

@@ -18,5 +18,8 @@ int png_input(const std::uint8_t* data, std::size_t size);
 int rasterizer_input(const std::uint8_t* data, std::size_t size);
 // A small scene graph, flattened, ray cast, rendered by both renderers and cross-checked.
 int raycast_input(const std::uint8_t* data, std::size_t size);
+// Two bytes choosing a sampler, then an image file, loaded by TextureCache::load_bytes() and
+// sampled by sample() and sample8().
+int texture_input(const std::uint8_t* data, std::size_t size);
 
 }  // namespace baryon::fuzz
