@@ -20,19 +20,9 @@ float level_of_detail(glm::vec2 duv_dx, glm::vec2 duv_dy, int width, int height)
 
 namespace {
 
-// How one sample reads the texture, once its level(s) and texels are chosen: for each of up to
-// two levels the texel columns x0, x1 and rows y0, y1 and the weights of x1 and y1; `f` the
-// weight of the second level. Planned by the same template for one lane (float) and for eight
-// (Floats), then read by the same scalar code, so that the two paths agree bit for bit.
-struct LevelTaps {
-    int level, x0, x1, y0, y1;
-    float ax, ay;
-};
-struct Plan {
-    LevelTaps taps[2];
-    float f;
-    bool linear, two;
-};
+// A sample is planned (its level or levels, its texels and their weights) by one template for
+// one lane (float) and for eight (Floats), then read by the same scalar code, so that the two
+// paths agree bit for bit.
 
 // ---- the vocabulary the planning template is written in -----------------------------------------
 
@@ -68,20 +58,26 @@ BARYON_INLINE float modulo(float t, float p) {
 
 #if BARYON_SIMD
 
-BARYON_INLINE Floats floor_of(const Floats& a) {
-    Floats r = a;
-    for (int i = 0; i < kShadeRun; ++i) r.v[i] = std::floor(r.v[i]);
-    return r;
-}
-BARYON_INLINE Floats ceil_of(const Floats& a) {
-    Floats r = a;
-    for (int i = 0; i < kShadeRun; ++i) r.v[i] = std::ceil(r.v[i]);
-    return r;
-}
+// |a| for comparisons (-0 and NaN compare as std::fabs's results do).
 BARYON_INLINE Floats abs_of(const Floats& a) {
-    Floats r = a;
-    for (int i = 0; i < kShadeRun; ++i) r.v[i] = std::fabs(r.v[i]);
-    return r;
+    return select(a < 0.0f, -a, a);
+}
+// floor in vector instructions (a lane loop of std::floor stays scalar): below 2^23 the
+// truncation, one less where it rounded up; from 2^23 on (and for NaN and the infinities) a
+// float is its own floor. A zero takes the sign of `a`, as std::floor's does. Exact, so equal to
+// std::floor in every lane.
+BARYON_INLINE Floats floor_of(const Floats& a) {
+    const FloatMask small = abs_of(a) < kExactRange;
+    const Floats inside = select(small, a, Floats(0.0f));
+    Floats t = {
+        __builtin_convertvector(__builtin_convertvector(inside.v, VectorInts), VectorFloats)};
+    t = select(t > inside, t - 1.0f, t);
+    t = select(t == 0.0f, a * 0.0f, t);
+    return select(small, t, a);
+}
+// ceil(a) = -floor(-a), exactly, signed zeros included.
+BARYON_INLINE Floats ceil_of(const Floats& a) {
+    return -floor_of(-a);
 }
 BARYON_INLINE Floats side_of(const float* sides, const Floats& d) {
     Floats r;
@@ -108,6 +104,7 @@ BARYON_INLINE Floats modulo(const Floats& t, const Floats& p) {
 // i1 = wrap of the next one, a = frac(s n - 1/2), as GL 4.6 section 8.14.2.
 template <class T>
 BARYON_INLINE void axis_taps(T s, T n, Wrap wrap, MaskOf<T> linear, T& i0, T& i1, T& a) {
+    i0 = i1 = T(0.0f);
     T x = s * n;
     // NaN samples as 0; so does an infinite position (or one s * n overflows) where the texture
     // repeats, while clamping takes it to the edge.
@@ -185,72 +182,138 @@ BARYON_INLINE void choose_levels(T lambda, const Sampler& sampler, float q, T& d
     }
 }
 
-// The plan of one sample, every field as T; sides[k] are the width and height of level k.
+// Integer lanes: the conversion of an integer-valued float (exact: every value converted here is
+// a texel index or a level below 2^15).
+BARYON_INLINE int to_int(float a) {
+    return int(a);
+}
+#if BARYON_SIMD
+// In a struct, as Floats: one ABI for the AVX2 and the baseline clone.
+struct Ints {
+    VectorInts v;
+};
+BARYON_INLINE Ints operator+(const Ints& a, const Ints& b) {
+    return {a.v + b.v};
+}
+BARYON_INLINE Ints operator*(const Ints& a, const Ints& b) {
+    return {a.v * b.v};
+}
+BARYON_INLINE Ints to_int(const Floats& a) {
+    return {__builtin_convertvector(a.v, VectorInts)};
+}
+#endif
+template <class T>
+using IntsOf = decltype(to_int(T{}));
+
+// The plan of one sample, every field as T (or its integers): per level, the level, the offsets
+// of the four texels in it and their weights; the weights of the two levels; whether the texels
+// are filtered linearly (else only o00 is read) and whether two levels are blended.
 template <class T>
 struct PlanOf {
-    T d[2], x0[2], x1[2], y0[2], y1[2], ax[2], ay[2], f;
+    IntsOf<T> level[2], o00[2], o10[2], o01[2], o11[2];
+    T w00[2], w10[2], w01[2], w11[2], f, g;
     MaskOf<T> linear, two;
 };
 
 template <class T>
 BARYON_INLINE void plan(const float* widths, const float* heights, float q, const Sampler& sampler,
                         T u, T v, T lambda, PlanOf<T>& p) {
-    choose_levels(lambda, sampler, q, p.d[0], p.d[1], p.f, p.linear, p.two);
+    T d[2];
+    choose_levels(lambda, sampler, q, d[0], d[1], p.f, p.linear, p.two);
+    p.g = 1.0f - p.f;
     for (int k = 0; k < 2; ++k) {
         if (k == 1 && !any(p.two)) {
-            p.d[1] = p.d[0], p.x0[1] = p.x0[0], p.x1[1] = p.x1[0], p.y0[1] = p.y0[0];
-            p.y1[1] = p.y1[0], p.ax[1] = p.ax[0], p.ay[1] = p.ay[0];
+            p.level[1] = p.level[0], p.o00[1] = p.o00[0], p.o10[1] = p.o10[0];
+            p.o01[1] = p.o01[0], p.o11[1] = p.o11[0], p.w00[1] = p.w00[0];
+            p.w10[1] = p.w10[0], p.w01[1] = p.w01[0], p.w11[1] = p.w11[0];
             break;
         }
-        axis_taps(u, side_of(widths, p.d[k]), sampler.wrap_s, p.linear, p.x0[k], p.x1[k], p.ax[k]);
-        axis_taps(v, side_of(heights, p.d[k]), sampler.wrap_t, p.linear, p.y0[k], p.y1[k], p.ay[k]);
+        const T w = side_of(widths, d[k]);
+        T x0, x1, ax, y0, y1, ay;
+        axis_taps(u, w, sampler.wrap_s, p.linear, x0, x1, ax);
+        axis_taps(v, side_of(heights, d[k]), sampler.wrap_t, p.linear, y0, y1, ay);
+        // Offsets in integers: a row times the width reaches 2^28, past a float's exact range.
+        const IntsOf<T> row0 = to_int(y0) * to_int(w), row1 = to_int(y1) * to_int(w);
+        const IntsOf<T> column0 = to_int(x0), column1 = to_int(x1);
+        p.level[k] = to_int(d[k]);
+        p.o00[k] = row0 + column0, p.o10[k] = row0 + column1;
+        p.o01[k] = row1 + column0, p.o11[k] = row1 + column1;
+        // GL's weights: (1 - a)(1 - b) t00 + a (1 - b) t10 + (1 - a) b t01 + a b t11.
+        const T bx = 1.0f - ax, by = 1.0f - ay;
+        p.w00[k] = bx * by, p.w10[k] = ax * by, p.w01[k] = bx * ay, p.w11[k] = ax * ay;
     }
 }
 
 // ---- reading the texels -------------------------------------------------------------------------
 
-BARYON_INLINE glm::vec4 read_level(const TextureLevel& l, bool linear, const LevelTaps& t) {
-    if (!linear) return l.at(t.x0, t.y0);
-    // GL's weights: (1 - a)(1 - b) t00 + a (1 - b) t10 + (1 - a) b t01 + a b t11.
-    const float bx = 1.0f - t.ax, by = 1.0f - t.ay;
-    return ((l.at(t.x0, t.y0) * (bx * by) + l.at(t.x1, t.y0) * (t.ax * by)) +
-            l.at(t.x0, t.y1) * (bx * t.ay)) +
-           l.at(t.x1, t.y1) * (t.ax * t.ay);
-}
-
-BARYON_INLINE glm::vec4 read(std::span<const TextureLevel> levels, const Plan& p) {
-    const glm::vec4 first = read_level(levels[std::size_t(p.taps[0].level)], p.linear, p.taps[0]);
-    if (!p.two) return first;
-    const glm::vec4 second = read_level(levels[std::size_t(p.taps[1].level)], p.linear, p.taps[1]);
-    return first * (1.0f - p.f) + second * p.f;
-}
-
-// The sides of every level as floats, for the planning template; a chain has at most 15 levels.
-struct Sides {
+// The texels of every level, and their sides as floats for the planning template; a chain has
+// at most 15 levels.
+struct Chain {
+    const glm::vec4* texels[16];
     float widths[16], heights[16];
     float q;
-    explicit Sides(std::span<const TextureLevel> levels) {
+    explicit Chain(std::span<const TextureLevel> levels) {
         const std::size_t n = levels.size() < 16 ? levels.size() : 16;
-        for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t k = 0; k < n; ++k) {
+            texels[k] = levels[k].texels.data();
             widths[k] = float(levels[k].width), heights[k] = float(levels[k].height);
+        }
         q = float(n - 1);
     }
 };
 
+// Lane i of a plan (for one lane, T = float, i is 0 and ignored).
+BARYON_INLINE float lane_of(float a, int) {
+    return a;
+}
+BARYON_INLINE int lane_of(int a, int) {
+    return a;
+}
+BARYON_INLINE bool lane_of(bool a, int) {
+    return a;
+}
+#if BARYON_SIMD
+BARYON_INLINE float lane_of(const Floats& a, int i) {
+    return a.v[i];
+}
+BARYON_INLINE int lane_of(const Ints& a, int i) {
+    return a.v[i];
+}
+BARYON_INLINE bool lane_of(const FloatMask& a, int i) {
+    return a.v[i] != 0;
+}
+#endif
+
+template <class T>
+BARYON_INLINE glm::vec4 read_level(const Chain& chain, const PlanOf<T>& p, int k, bool linear,
+                                   int i) {
+    const glm::vec4* t = chain.texels[lane_of(p.level[k], i)];
+    if (!linear) return t[lane_of(p.o00[k], i)];
+    return ((t[lane_of(p.o00[k], i)] * lane_of(p.w00[k], i) +
+             t[lane_of(p.o10[k], i)] * lane_of(p.w10[k], i)) +
+            t[lane_of(p.o01[k], i)] * lane_of(p.w01[k], i)) +
+           t[lane_of(p.o11[k], i)] * lane_of(p.w11[k], i);
+}
+
+template <class T>
+BARYON_INLINE glm::vec4 read(const Chain& chain, const PlanOf<T>& p, int i) {
+    const bool linear = lane_of(p.linear, i);
+    const glm::vec4 first = read_level(chain, p, 0, linear, i);
+    if (!lane_of(p.two, i)) return first;
+    return first * lane_of(p.g, i) + read_level(chain, p, 1, linear, i) * lane_of(p.f, i);
+}
+
 }  // namespace
 
-glm::vec4 sample(std::span<const TextureLevel> levels, const Sampler& sampler, glm::vec2 uv,
-                 float lambda) {
+// Cloned too: on the baseline x86-64 target std::floor is a call into libm, with AVX2 one
+// instruction; both clones give the same bits.
+BARYON_TARGET_CLONES glm::vec4 sample(std::span<const TextureLevel> levels, const Sampler& sampler,
+                                      glm::vec2 uv, float lambda) {
     if (levels.empty()) return glm::vec4(0.0f);
-    const Sides sides(levels);
+    const Chain chain(levels);
     PlanOf<float> p;
-    plan<float>(sides.widths, sides.heights, sides.q, sampler, uv.x, uv.y, lambda, p);
-    Plan lane;
-    for (int k = 0; k < 2; ++k)
-        lane.taps[k] = {int(p.d[k]),  int(p.x0[k]), int(p.x1[k]), int(p.y0[k]),
-                        int(p.y1[k]), p.ax[k],      p.ay[k]};
-    lane.f = p.f, lane.linear = p.linear, lane.two = p.two;
-    return read(levels, lane);
+    plan<float>(chain.widths, chain.heights, chain.q, sampler, uv.x, uv.y, lambda, p);
+    return read(chain, p, 0);
 }
 
 glm::vec4 sample(const Texture& texture, const Sampler& sampler, glm::vec2 uv, float lambda) {
@@ -267,19 +330,11 @@ BARYON_TARGET_CLONES void sample8(std::span<const TextureLevel> levels, const Sa
         for (int i = 0; i < kSampleLanes; ++i) out[i] = glm::vec4(0.0f);
         return;
     }
-    const Sides sides(levels);
+    const Chain chain(levels);
     PlanOf<Floats> p;
-    plan<Floats>(sides.widths, sides.heights, sides.q, sampler, Floats::load(u), Floats::load(v),
+    plan<Floats>(chain.widths, chain.heights, chain.q, sampler, Floats::load(u), Floats::load(v),
                  Floats::load(lambda), p);
-    for (int i = 0; i < kSampleLanes; ++i) {
-        Plan lane;
-        for (int k = 0; k < 2; ++k)
-            lane.taps[k] = {int(p.d[k].v[i]),  int(p.x0[k].v[i]), int(p.x1[k].v[i]),
-                            int(p.y0[k].v[i]), int(p.y1[k].v[i]), p.ax[k].v[i],
-                            p.ay[k].v[i]};
-        lane.f = p.f.v[i], lane.linear = p.linear.v[i] != 0, lane.two = p.two.v[i] != 0;
-        out[i] = read(levels, lane);
-    }
+    for (int i = 0; i < kSampleLanes; ++i) out[i] = read(chain, p, i);
 }
 
 #else
