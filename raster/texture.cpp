@@ -105,7 +105,7 @@ TextureLevel half_level(const TextureLevel& from) {
 
 const std::vector<TextureLevel>& Texture::levels() const {
     std::call_once(mips_once_, [this] {
-        const std::size_t count = levels_.capacity();
+        const std::size_t count = std::size_t(mip_level_count(width(), height()));
         while (levels_.size() < count) {
             TextureLevel next = half_level(levels_.back());
             levels_.push_back(std::move(next));

@@ -42,7 +42,10 @@ struct Sampler {
 };
 
 // KHR_texture_transform: uv' = T(offset) * R(rotation) * S(scale) * uv, rotation in radians
-// counter-clockwise in uv space as the extension defines it.
+// counter-clockwise in uv space as the extension defines it: u' = cos r su + sin r sv + ox,
+// v' = -sin r su + cos r sv + oy with (su, sv) = scale * uv. The map is affine, so applying it to
+// the vertices' coordinates before interpolating (perspective-correct or not) gives the same
+// coordinates, and derivatives, as applying it per pixel; apply() evaluates cos and sin each time.
 struct UvTransform {
     glm::vec2 offset{0.0f, 0.0f};
     float rotation = 0.0f;
