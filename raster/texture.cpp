@@ -137,6 +137,28 @@ std::uint32_t big_endian(const std::uint8_t* p, int n) {
     return v;
 }
 
+// The Huffman tables of a DHT segment: each a class and index byte, 16 code counts and that many
+// symbols. stb_image 2.27 does not check that the counts add up to at most 256 and writes past
+// its table when they do not (a fuzz finding), so that is checked here, with the rest.
+std::string huffman_tables_problem(std::span<const std::uint8_t> d) {
+    std::size_t at = 0;
+    while (at < d.size()) {
+        if (d.size() - at < 17) return "corrupt JPEG (a Huffman table is cut short)";
+        if ((d[at] >> 4) > 1 || (d[at] & 15) > 3)
+            return "corrupt JPEG (a Huffman table of class " + std::to_string(d[at] >> 4) +
+                   " and index " + std::to_string(d[at] & 15) + ")";
+        std::size_t codes = 0;
+        for (int i = 1; i <= 16; ++i) codes += d[at + std::size_t(i)];
+        if (codes > 256)
+            return "corrupt JPEG (a Huffman table of " + std::to_string(codes) +
+                   " codes; at most 256)";
+        at += 17;
+        if (codes > d.size() - at) return "corrupt JPEG (a Huffman table is cut short)";
+        at += codes;
+    }
+    return {};
+}
+
 // stb_image decodes a JPEG whose entropy-coded data stops short as if the rest were zeros, so a
 // truncated file would pass for a whole one. Walks the markers: every segment must fit in the
 // file, and an end-of-image marker must follow the image data. Returns the problem, or "".
@@ -161,6 +183,10 @@ std::string jpeg_structure_problem(std::span<const std::uint8_t> b) {
         if (length < 2 || length > b.size() - at)
             return "truncated JPEG (a segment at byte " + std::to_string(at - 2) + " claims " +
                    std::to_string(length) + " bytes, " + std::to_string(b.size() - at) + " follow)";
+        if (marker == 0xC4)
+            if (std::string problem = huffman_tables_problem(b.subspan(at + 2, length - 2));
+                !problem.empty())
+                return problem;
         at += length;
         if (marker != 0xDA) continue;
         // Entropy-coded data: a 0xFF in it is followed by 0x00 (a stuffed byte) or a restart

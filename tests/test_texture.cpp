@@ -198,6 +198,18 @@ TEST_CASE("a truncated JPEG is refused wherever it is cut") {
     CHECK(cache.bytes_used() == 0);
 }
 
+TEST_CASE("a JPEG Huffman table of more than 256 codes is refused before stb_image builds it") {
+    Bytes jpeg = baryon::test::jpeg_file(8, 8, 3, random_pixels(8, 8, 3, 9));
+    std::size_t dht = 2;
+    while (dht + 1 < jpeg.size() && !(jpeg[dht] == 0xFF && jpeg[dht + 1] == 0xC4)) ++dht;
+    REQUIRE(dht + 21 < jpeg.size());
+    jpeg[dht + 5 + 15] = 255;  // the count of 16-bit codes of the first table
+    TextureCache cache;
+    const std::string message = error_of([&] { cache.load_bytes(source_of(jpeg, "a.jpg"), "k"); });
+    CHECK(contains(message, "a.jpg (material 'Logo'): corrupt JPEG (a Huffman table of "));
+    CHECK(contains(message, "codes; at most 256)"));
+}
+
 TEST_CASE("a PNG declaring 100000 x 100000 texels is refused from its header, before decoding") {
     TextureCache cache;
     const std::string message = error_of(
