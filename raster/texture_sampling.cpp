@@ -1,0 +1,350 @@
+#include "raster/texture_sampling.h"
+
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+
+#include "core/simd.h"
+#include "raster/detail/lanes.h"
+
+namespace baryon::raster {
+
+float level_of_detail(glm::vec2 duv_dx, glm::vec2 duv_dy, int width, int height) {
+    const float w = float(width), h = float(height);
+    const float ux = duv_dx.x * w, vx = duv_dx.y * h, uy = duv_dy.x * w, vy = duv_dy.y * h;
+    const float rho_x = std::sqrt(ux * ux + vx * vx), rho_y = std::sqrt(uy * uy + vy * vy);
+    // std::max would drop a NaN in the second place; a NaN footprint stays NaN (magnification).
+    const float rho = rho_x != rho_x || rho_x > rho_y ? rho_x : rho_y;
+    return std::log2(rho);
+}
+
+namespace {
+
+// A sample is planned (its level or levels, its texels and their weights) by one template for
+// one lane (float) and for eight (Floats), then read by the same scalar code, so that the two
+// paths agree bit for bit.
+
+// ---- the vocabulary the planning template is written in -----------------------------------------
+
+BARYON_INLINE float floor_of(float a) {
+    return std::floor(a);
+}
+BARYON_INLINE float ceil_of(float a) {
+    return std::ceil(a);
+}
+BARYON_INLINE float abs_of(float a) {
+    return std::fabs(a);
+}
+BARYON_INLINE float side_of(const float* sides, float d) {
+    return sides[int(d)];
+}
+
+// Floats in the fast range below are integers of at most 2^23, where the remainder is exact.
+constexpr float kExactRange = 0x1p23f;
+
+// t mod p in [0, p) for an integer-valued finite t and an integer p in [1, 32768], exactly: from
+// floor(t / p), which can be one off when t / p rounds across an integer (then one step of
+// correction); beyond 2^23 by fmod, which is exact but slow.
+BARYON_INLINE float modulo_large(float t, float p) {
+    const float r = std::fmod(t, p);
+    return r < 0.0f ? r + p : r;
+}
+BARYON_INLINE float modulo(float t, float p) {
+    if (!(abs_of(t) < kExactRange)) return modulo_large(t, p);
+    float r = t - floor_of(t / p) * p;
+    r = r < 0.0f ? r + p : r;
+    return r >= p ? r - p : r;
+}
+
+#if BARYON_SIMD
+
+// |a| for comparisons (-0 and NaN compare as std::fabs's results do).
+BARYON_INLINE Floats abs_of(const Floats& a) {
+    return select(a < 0.0f, -a, a);
+}
+// floor in vector instructions (a lane loop of std::floor stays scalar): below 2^23 the
+// truncation, one less where it rounded up; from 2^23 on (and for NaN and the infinities) a
+// float is its own floor. A zero takes the sign of `a`, as std::floor's does. Exact, so equal to
+// std::floor in every lane.
+BARYON_INLINE Floats floor_of(const Floats& a) {
+    const FloatMask small = abs_of(a) < kExactRange;
+    const Floats inside = select(small, a, Floats(0.0f));
+    Floats t = {
+        __builtin_convertvector(__builtin_convertvector(inside.v, VectorInts), VectorFloats)};
+    t = select(t > inside, t - 1.0f, t);
+    t = select(t == 0.0f, a * 0.0f, t);
+    return select(small, t, a);
+}
+// ceil(a) = -floor(-a), exactly, signed zeros included.
+BARYON_INLINE Floats ceil_of(const Floats& a) {
+    return -floor_of(-a);
+}
+BARYON_INLINE Floats side_of(const float* sides, const Floats& d) {
+    Floats r;
+    for (int i = 0; i < kShadeRun; ++i) r.v[i] = sides[int(d.v[i])];
+    return r;
+}
+BARYON_INLINE Floats modulo(const Floats& t, const Floats& p) {
+    Floats r = t - floor_of(t / p) * p;
+    r = select(r < 0.0f, r + p, r);
+    r = select(r >= p, r - p, r);
+    const FloatMask large = !(abs_of(t) < kExactRange);
+    if (any(large))
+        for (int i = 0; i < kShadeRun; ++i)
+            if (large.v[i]) r.v[i] = modulo_large(t.v[i], p.v[i]);
+    return r;
+}
+
+#endif  // BARYON_SIMD
+
+// ---- planning -----------------------------------------------------------------------------------
+
+// The texels of one axis: i0, i1 (integer-valued) and the weight `a` of i1, for a coordinate `s`
+// on a side of `n` texels. NEAREST reads i0 = wrap(floor(s n)); LINEAR i0 = wrap(floor(s n - 1/2)),
+// i1 = wrap of the next one, a = frac(s n - 1/2), as GL 4.6 section 8.14.2.
+template <class T>
+BARYON_INLINE void axis_taps(T s, T n, Wrap wrap, MaskOf<T> linear, T& i0, T& i1, T& a) {
+    i0 = i1 = T(0.0f);
+    T x = s * n;
+    // NaN samples as 0; so does an infinite position (or one s * n overflows) where the texture
+    // repeats, while clamping takes it to the edge.
+    x = select(x == x, x, T(0.0f));
+    if (wrap != Wrap::clamp_to_edge) x = select(abs_of(x) <= FLT_MAX, x, T(0.0f));
+    x = x - select(linear, T(0.5f), T(0.0f));
+    const T t = floor_of(x);
+    a = select(abs_of(x) <= FLT_MAX, x - t, T(0.0f));
+    switch (wrap) {
+        case Wrap::repeat: {
+            const T m = modulo(t, n);
+            i0 = m;
+            i1 = select(m + 1.0f >= n, T(0.0f), m + 1.0f);
+            break;
+        }
+        case Wrap::mirrored_repeat: {
+            // Period 2n: texel m of the first half, 2n - 1 - m of the second (mirrored).
+            const T period = n + n, last = period - 1.0f;
+            const T m = modulo(t, period);
+            const T m1 = select(m + 1.0f >= period, T(0.0f), m + 1.0f);
+            i0 = select(m < n, m, last - m);
+            i1 = select(m1 < n, m1, last - m1);
+            break;
+        }
+        case Wrap::clamp_to_edge: {
+            // Clamped to [-1, n] first, so that the next texel is still exact for huge t.
+            const T c = select(t < -1.0f, T(-1.0f), select(t > n, n, t));
+            const T c1 = c + 1.0f, top = n - 1.0f;
+            i0 = select(c < 0.0f, T(0.0f), select(c > top, top, c));
+            i1 = select(c1 < 0.0f, T(0.0f), select(c1 > top, top, c1));
+            break;
+        }
+    }
+}
+
+// The level(s) for lambda: d1, d2 (integer-valued), the weight f of d2, whether the texels are
+// filtered linearly and whether two levels are blended.
+template <class T>
+BARYON_INLINE void choose_levels(T lambda, const Sampler& sampler, float q, T& d1, T& d2, T& f,
+                                 MaskOf<T>& linear, MaskOf<T>& two) {
+    const MaskOf<T> magnify = !(lambda > 0.0f);
+    const bool mag_linear = sampler.mag == MagFilter::linear;
+    const auto with = [&](bool min_linear) {
+        linear = select(magnify, T(mag_linear ? 1.0f : 0.0f), T(min_linear ? 1.0f : 0.0f)) > 0.0f;
+    };
+    d1 = T(0.0f), d2 = T(0.0f), f = T(0.0f);
+    two = T(0.0f) > 0.0f;
+    linear = two;
+    switch (sampler.min) {
+        case MinFilter::nearest:
+        case MinFilter::linear:
+            with(sampler.min == MinFilter::linear);
+            break;
+        case MinFilter::nearest_mipmap_nearest:
+        case MinFilter::linear_mipmap_nearest: {
+            with(sampler.min == MinFilter::linear_mipmap_nearest);
+            // GL's nearest level: 0 up to 1/2, then ceil(lambda + 1/2) - 1, q past q + 1/2.
+            const T d = select(lambda <= 0.5f, T(0.0f),
+                               select(lambda > q + 0.5f, T(q), ceil_of(lambda + 0.5f) - 1.0f));
+            d1 = select(magnify, T(0.0f), d);
+            d2 = d1;
+            break;
+        }
+        case MinFilter::nearest_mipmap_linear:
+        case MinFilter::linear_mipmap_linear: {
+            with(sampler.min == MinFilter::linear_mipmap_linear);
+            const MaskOf<T> one = magnify | (lambda >= q);
+            const T below = floor_of(select(one, T(0.0f), lambda));
+            d1 = select(magnify, T(0.0f), select(lambda >= q, T(q), below));
+            d2 = select(one, d1, below + 1.0f);
+            f = select(one, T(0.0f), lambda - below);
+            two = !one;
+            break;
+        }
+    }
+}
+
+// Integer lanes: the conversion of an integer-valued float (exact: every value converted here is
+// a texel index or a level below 2^15).
+BARYON_INLINE int to_int(float a) {
+    return int(a);
+}
+#if BARYON_SIMD
+// In a struct, as Floats: one ABI for the AVX2 and the baseline clone.
+struct Ints {
+    VectorInts v;
+};
+BARYON_INLINE Ints operator+(const Ints& a, const Ints& b) {
+    return {a.v + b.v};
+}
+BARYON_INLINE Ints operator*(const Ints& a, const Ints& b) {
+    return {a.v * b.v};
+}
+BARYON_INLINE Ints to_int(const Floats& a) {
+    return {__builtin_convertvector(a.v, VectorInts)};
+}
+#endif
+template <class T>
+using IntsOf = decltype(to_int(T{}));
+
+// The plan of one sample, every field as T (or its integers): per level, the level, the offsets
+// of the four texels in it and their weights; the weights of the two levels; whether the texels
+// are filtered linearly (else only o00 is read) and whether two levels are blended.
+template <class T>
+struct PlanOf {
+    IntsOf<T> level[2], o00[2], o10[2], o01[2], o11[2];
+    T w00[2], w10[2], w01[2], w11[2], f, g;
+    MaskOf<T> linear, two;
+};
+
+template <class T>
+BARYON_INLINE void plan(const float* widths, const float* heights, float q, const Sampler& sampler,
+                        T u, T v, T lambda, PlanOf<T>& p) {
+    T d[2];
+    choose_levels(lambda, sampler, q, d[0], d[1], p.f, p.linear, p.two);
+    p.g = 1.0f - p.f;
+    for (int k = 0; k < 2; ++k) {
+        if (k == 1 && !any(p.two)) {
+            p.level[1] = p.level[0], p.o00[1] = p.o00[0], p.o10[1] = p.o10[0];
+            p.o01[1] = p.o01[0], p.o11[1] = p.o11[0], p.w00[1] = p.w00[0];
+            p.w10[1] = p.w10[0], p.w01[1] = p.w01[0], p.w11[1] = p.w11[0];
+            break;
+        }
+        const T w = side_of(widths, d[k]);
+        T x0, x1, ax, y0, y1, ay;
+        axis_taps(u, w, sampler.wrap_s, p.linear, x0, x1, ax);
+        axis_taps(v, side_of(heights, d[k]), sampler.wrap_t, p.linear, y0, y1, ay);
+        // Offsets in integers: a row times the width reaches 2^28, past a float's exact range.
+        const IntsOf<T> row0 = to_int(y0) * to_int(w), row1 = to_int(y1) * to_int(w);
+        const IntsOf<T> column0 = to_int(x0), column1 = to_int(x1);
+        p.level[k] = to_int(d[k]);
+        p.o00[k] = row0 + column0, p.o10[k] = row0 + column1;
+        p.o01[k] = row1 + column0, p.o11[k] = row1 + column1;
+        // GL's weights: (1 - a)(1 - b) t00 + a (1 - b) t10 + (1 - a) b t01 + a b t11.
+        const T bx = 1.0f - ax, by = 1.0f - ay;
+        p.w00[k] = bx * by, p.w10[k] = ax * by, p.w01[k] = bx * ay, p.w11[k] = ax * ay;
+    }
+}
+
+// ---- reading the texels -------------------------------------------------------------------------
+
+// The texels of every level, and their sides as floats for the planning template; a chain has
+// at most 15 levels.
+struct Chain {
+    const glm::vec4* texels[16];
+    float widths[16], heights[16];
+    float q;
+    explicit Chain(std::span<const TextureLevel> levels) {
+        const std::size_t n = levels.size() < 16 ? levels.size() : 16;
+        for (std::size_t k = 0; k < n; ++k) {
+            texels[k] = levels[k].texels.data();
+            widths[k] = float(levels[k].width), heights[k] = float(levels[k].height);
+        }
+        q = float(n - 1);
+    }
+};
+
+// Lane i of a plan (for one lane, T = float, i is 0 and ignored).
+BARYON_INLINE float lane_of(float a, int) {
+    return a;
+}
+BARYON_INLINE int lane_of(int a, int) {
+    return a;
+}
+BARYON_INLINE bool lane_of(bool a, int) {
+    return a;
+}
+#if BARYON_SIMD
+BARYON_INLINE float lane_of(const Floats& a, int i) {
+    return a.v[i];
+}
+BARYON_INLINE int lane_of(const Ints& a, int i) {
+    return a.v[i];
+}
+BARYON_INLINE bool lane_of(const FloatMask& a, int i) {
+    return a.v[i] != 0;
+}
+#endif
+
+template <class T>
+BARYON_INLINE glm::vec4 read_level(const Chain& chain, const PlanOf<T>& p, int k, bool linear,
+                                   int i) {
+    const glm::vec4* t = chain.texels[lane_of(p.level[k], i)];
+    if (!linear) return t[lane_of(p.o00[k], i)];
+    return ((t[lane_of(p.o00[k], i)] * lane_of(p.w00[k], i) +
+             t[lane_of(p.o10[k], i)] * lane_of(p.w10[k], i)) +
+            t[lane_of(p.o01[k], i)] * lane_of(p.w01[k], i)) +
+           t[lane_of(p.o11[k], i)] * lane_of(p.w11[k], i);
+}
+
+template <class T>
+BARYON_INLINE glm::vec4 read(const Chain& chain, const PlanOf<T>& p, int i) {
+    const bool linear = lane_of(p.linear, i);
+    const glm::vec4 first = read_level(chain, p, 0, linear, i);
+    if (!lane_of(p.two, i)) return first;
+    return first * lane_of(p.g, i) + read_level(chain, p, 1, linear, i) * lane_of(p.f, i);
+}
+
+}  // namespace
+
+// Cloned too: on the baseline x86-64 target std::floor is a call into libm, with AVX2 one
+// instruction; both clones give the same bits.
+BARYON_TARGET_CLONES glm::vec4 sample(std::span<const TextureLevel> levels, const Sampler& sampler,
+                                      glm::vec2 uv, float lambda) {
+    if (levels.empty()) return glm::vec4(0.0f);
+    const Chain chain(levels);
+    PlanOf<float> p;
+    plan<float>(chain.widths, chain.heights, chain.q, sampler, uv.x, uv.y, lambda, p);
+    return read(chain, p, 0);
+}
+
+glm::vec4 sample(const Texture& texture, const Sampler& sampler, glm::vec2 uv, float lambda) {
+    if (uses_mipmaps(sampler.min)) return sample(texture.levels(), sampler, uv, lambda);
+    return sample(std::span(&texture.base(), 1), sampler, uv, lambda);
+}
+
+#if BARYON_SIMD
+
+BARYON_TARGET_CLONES void sample8(std::span<const TextureLevel> levels, const Sampler& sampler,
+                                  const float* u, const float* v, const float* lambda,
+                                  glm::vec4* out) {
+    if (levels.empty()) {
+        for (int i = 0; i < kSampleLanes; ++i) out[i] = glm::vec4(0.0f);
+        return;
+    }
+    const Chain chain(levels);
+    PlanOf<Floats> p;
+    plan<Floats>(chain.widths, chain.heights, chain.q, sampler, Floats::load(u), Floats::load(v),
+                 Floats::load(lambda), p);
+    for (int i = 0; i < kSampleLanes; ++i) out[i] = read(chain, p, i);
+}
+
+#else
+
+void sample8(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+             const float* v, const float* lambda, glm::vec4* out) {
+    for (int i = 0; i < kSampleLanes; ++i)
+        out[i] = sample(levels, sampler, {u[i], v[i]}, lambda[i]);
+}
+
+#endif  // BARYON_SIMD
+
+}  // namespace baryon::raster
