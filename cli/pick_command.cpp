@@ -29,7 +29,9 @@ nearest hit: the node path (names from the root), the mesh and triangle, the bar
 coordinates (alpha, beta, gamma) of the hit in that triangle, the ray parameter t and the
 distance in world units, the world position, the geometric normal and the interpolated
 shading normal (both unit, world space; the shading normal moved as --normal-transform says,
-the geometric normal always the triangle's own), or that nothing was hit.
+the geometric normal always the triangle's own), the texture coordinates (u, v) there when the
+mesh has them (the corners' uvs blended by the barycentric coordinates, of the set the
+material's texture uses; glTF's convention, v down), or that nothing was hit.
 
   --pixel X,Y             the ray through the centre of pixel (X, Y) of the image `render` would
                           make with the same flags (row 0 at the top), and only hits between the
@@ -56,7 +58,8 @@ the geometric normal always the triangle's own), or that nothing was hit.
                           parallel to the plane. Exit 0 either way; an unknown PATH or INDEX is
                           exit 2 naming what exists
   --json                  print one JSON object: hit, node, mesh, triangle, barycentric, t,
-                          distance, distance_from, position, normal, shading_normal; with --trace
+                          distance, distance_from, position, normal, shading_normal, uv (when
+                          the mesh has texture coordinates); with --trace
                           also model_origin, model_direction, model_direction_length,
                           model_distance, world_distance, model_point, corners_model,
                           corners_world, vertex_normals_world, blended_normal for the hit, and
@@ -365,6 +368,7 @@ void print_hit_json(const scene::Scene& s, const scene::Ray& ray,
         out["position"] = json_vec(hit->position);
         out["normal"] = json_vec(hit->geometric_normal);
         out["shading_normal"] = json_vec(hit->shading_normal);
+        if (hit->uv) out["uv"] = {unsigned_zero(hit->uv->x), unsigned_zero(hit->uv->y)};
         if (!s.materials.empty() && hit->material < s.materials.size())
             out["material"] = s.materials[hit->material].name;
     }
@@ -412,6 +416,9 @@ void print_hit_text(const scene::Scene& s, const scene::Ray& ray,
               << "position: " << vec(hit->position) << '\n'
               << "geometric normal: " << vec(hit->geometric_normal) << '\n'
               << "shading normal: " << vec(hit->shading_normal) << '\n';
+    if (hit->uv)
+        std::cout << "uv: " << num_text(hit->uv->x, true) << ", " << num_text(hit->uv->y, true)
+                  << '\n';
     if (!s.materials.empty() && hit->material < s.materials.size())
         std::cout << "material: '" << s.materials[hit->material].name << "'\n";
     if (trace) print_trace(s, ray, traced);

@@ -17,6 +17,9 @@ void validate_sizes(const TriangleSoup& soup) {
     if (!soup.colors.empty() && soup.colors.size() != n)
         throw Error("triangle soup: " + std::to_string(soup.colors.size()) + " colours for " +
                     std::to_string(n) + " positions");
+    if (!soup.uvs.empty() && soup.uvs.size() != n)
+        throw Error("triangle soup: " + std::to_string(soup.uvs.size()) +
+                    " texture coordinates for " + std::to_string(n) + " positions");
     if (soup.object_ids.size() != t || soup.material_ids.size() != t)
         throw Error("triangle soup: object and material ids must be given for every triangle");
     if (!soup.vertex_materials.empty() && soup.vertex_materials.size() != n)
@@ -29,6 +32,9 @@ void validate_vertices(const TriangleSoup& soup, std::size_t first, std::size_t 
         const glm::vec3& p = soup.positions[i];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             throw Error("triangle soup: position " + std::to_string(i) + " is not finite");
+        if (!soup.uvs.empty() && (!std::isfinite(soup.uvs[i].x) || !std::isfinite(soup.uvs[i].y)))
+            throw Error("triangle soup: texture coordinate " + std::to_string(i) +
+                        " is not finite");
         if (!soup.vertex_materials.empty() && !soup.materials.empty() &&
             soup.vertex_materials[i] >= soup.materials.size())
             throw Error("triangle soup: vertex " + std::to_string(i) + " has material " +

@@ -76,8 +76,11 @@ void check_flatten_limits(const SceneCounts& c, std::uint64_t memory_limit) {
 
 void append_instance(const Mesh& mesh, std::uint32_t material,
                      const std::vector<glm::vec3>& normals, const Transform& world,
-                     NormalTransform how, bool with_colors, std::uint32_t object, Flattened& out) {
+                     NormalTransform how, bool with_colors, bool with_uvs, std::uint32_t object,
+                     Flattened& out) {
     raster::TriangleSoup& soup = out.soup;
+    // The set the instance's material samples its texture with; a mesh without it gets (0, 0).
+    const std::vector<glm::vec2>* uvs = with_uvs ? uv_set(mesh, soup.materials, material) : nullptr;
     const auto base = static_cast<std::uint32_t>(soup.positions.size());
     // Chosen once per instance, so the vertex loop is the same for every choice.
     const glm::mat3 normal_matrix = rendering_normal_matrix(world, how);
@@ -89,6 +92,7 @@ void append_instance(const Mesh& mesh, std::uint32_t material,
             unit_normal(normal_matrix * normals[i]).value_or(glm::vec3(0, 0, 1)));
         if (with_colors)
             soup.colors.push_back(mesh.colors.empty() ? glm::vec3(1.0f) : mesh.colors[i]);
+        if (with_uvs) soup.uvs.push_back(uvs ? (*uvs)[i] : glm::vec2(0.0f));
     }
     const bool mirror = world.flips_handedness();
     // Every vertex of an instance belongs to its one material (the mesh's, or its path's
@@ -104,13 +108,26 @@ void append_instance(const Mesh& mesh, std::uint32_t material,
 
 }  // namespace
 
+const std::vector<glm::vec2>* uv_set(const Mesh& mesh,
+                                     const std::vector<raster::Material>& materials,
+                                     std::uint32_t material) {
+    const bool second =
+        material < materials.size() && materials[material].base_color_texture.tex_coord == 1;
+    const std::vector<glm::vec2>& set = second ? mesh.uvs1 : mesh.uvs;
+    return set.empty() ? nullptr : &set;
+}
+
 Flattened flatten(const Scene& scene, const FlattenOptions& options) {
     const std::uint64_t memory_limit = options.memory_limit;
     check_scene_meshes(scene);
     const SceneCounts counts = count_instances(scene);
     check_flatten_limits(counts, memory_limit);
     bool with_colors = false;
-    for (const Mesh& mesh : scene.meshes) with_colors |= !mesh.colors.empty();
+    bool with_uvs = false;
+    for (const Mesh& mesh : scene.meshes) {
+        with_colors |= !mesh.colors.empty();
+        with_uvs |= !mesh.uvs.empty() || !mesh.uvs1.empty();
+    }
 
     // Meshes without normals get area-weighted ones, computed once per mesh, not per instance.
     std::vector<std::optional<std::vector<glm::vec3>>> computed(scene.meshes.size());
@@ -128,6 +145,7 @@ Flattened flatten(const Scene& scene, const FlattenOptions& options) {
     baryon::reserve_for_writing(out.soup.positions, counts.vertices);
     baryon::reserve_for_writing(out.soup.normals, counts.vertices);
     if (with_colors) baryon::reserve_for_writing(out.soup.colors, counts.vertices);
+    if (with_uvs) baryon::reserve_for_writing(out.soup.uvs, counts.vertices);
     baryon::reserve_for_writing(out.soup.vertex_materials, counts.vertices);
     baryon::reserve_for_writing(out.soup.triangles, counts.triangles);
     baryon::reserve_for_writing(out.soup.object_ids, counts.triangles);
@@ -138,7 +156,8 @@ Flattened flatten(const Scene& scene, const FlattenOptions& options) {
             const auto object = static_cast<std::uint32_t>(out.instances.size());
             const auto first = static_cast<std::uint32_t>(out.soup.triangles.size());
             append_instance(scene.meshes[mesh], instance_material(scene, path, mesh),
-                            normals_of(mesh), world, options.normals, with_colors, object, out);
+                            normals_of(mesh), world, options.normals, with_colors, with_uvs, object,
+                            out);
             out.instances.push_back(
                 Instance{{path.begin(), path.end()},
                          mesh,

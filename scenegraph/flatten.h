@@ -52,6 +52,15 @@ inline Flattened flatten(const Scene& scene, std::uint64_t memory_limit = 0) {
     return flatten(scene, FlattenOptions{memory_limit});
 }
 
+// The texture coordinate set a mesh drawn with `material` (an index into `materials`) is
+// textured by: uvs1 (TEXCOORD_1) when the material's base_color_texture.tex_coord is 1, else
+// uvs (TEXCOORD_0); null when the mesh lacks that set. flatten() writes it into
+// TriangleSoup::uvs ((0, 0) where null, all of it empty when no mesh has any) and the ray caster
+// interpolates it into Hit::uv, so both agree.
+const std::vector<glm::vec2>* uv_set(const Mesh& mesh,
+                                     const std::vector<raster::Material>& materials,
+                                     std::uint32_t material);
+
 // The memory flatten() and a render of its soup need for `counts`, in bytes (saturating).
 std::uint64_t flattened_memory(const SceneCounts& counts);
 

@@ -41,6 +41,7 @@ Mesh faceted(const Mesh& mesh) {
     out.name = mesh.name;
     out.material = mesh.material;
     const bool has_colors = !mesh.colors.empty();
+    const bool has_uvs = !mesh.uvs.empty(), has_uvs1 = !mesh.uvs1.empty();
     out.positions.reserve(mesh.triangles.size() * 3);
     out.normals.reserve(mesh.triangles.size() * 3);
     out.triangles.reserve(mesh.triangles.size());
@@ -54,6 +55,8 @@ Mesh faceted(const Mesh& mesh) {
             out.positions.push_back(p[k]);
             out.normals.push_back(n);
             if (has_colors) out.colors.push_back(mesh.colors[t[k]]);
+            if (has_uvs) out.uvs.push_back(mesh.uvs[t[k]]);
+            if (has_uvs1) out.uvs1.push_back(mesh.uvs1[t[k]]);
         }
         out.triangles.emplace_back(base, base + 1, base + 2);
     }
@@ -63,6 +66,19 @@ Mesh faceted(const Mesh& mesh) {
 namespace {
 bool finite(const glm::vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+void check_uvs(const Mesh& mesh, const std::vector<glm::vec2>& uvs, const char* set,
+               const std::string& where) {
+    if (uvs.empty()) return;
+    if (uvs.size() != mesh.positions.size())
+        throw Error(where + ": mesh '" + mesh.name + "' has " + std::to_string(uvs.size()) + " " +
+                    set + " texture coordinates for " + std::to_string(mesh.positions.size()) +
+                    " positions");
+    for (std::size_t i = 0; i < uvs.size(); ++i)
+        if (!std::isfinite(uvs[i].x) || !std::isfinite(uvs[i].y))
+            throw Error(where + ": mesh '" + mesh.name + "': " + set + " texture coordinate " +
+                        std::to_string(i) + " is not finite");
 }
 }  // namespace
 
@@ -75,6 +91,8 @@ void check_mesh(const Mesh& mesh, const std::string& where) {
     if (!mesh.colors.empty() && mesh.colors.size() != n)
         throw Error(where + ": mesh '" + mesh.name + "' has " + std::to_string(mesh.colors.size()) +
                     " colours for " + std::to_string(n) + " positions");
+    check_uvs(mesh, mesh.uvs, "TEXCOORD_0", where);
+    check_uvs(mesh, mesh.uvs1, "TEXCOORD_1", where);
     for (std::size_t i = 0; i < n; ++i)
         if (!finite(mesh.positions[i]))
             throw Error(where + ": mesh '" + mesh.name + "': position " + std::to_string(i) +

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <optional>
 #include <string>
@@ -12,8 +13,12 @@ namespace baryon::scene {
 struct Mesh {
     std::string name;
     std::vector<glm::vec3> positions;
-    std::vector<glm::vec3> normals;     // rendering normals: empty, or one unit vector per position
-    std::vector<glm::vec3> colors;      // empty, or one per position; multiplies the base colour
+    std::vector<glm::vec3> normals;  // rendering normals: empty, or one unit vector per position
+    std::vector<glm::vec3> colors;   // empty, or one per position; multiplies the base colour
+    // Texture coordinate sets TEXCOORD_0 and TEXCOORD_1: each empty or one per position, in
+    // glTF's convention (raster/texture.h: (0, 0) the image's top-left corner, v down).
+    std::vector<glm::vec2> uvs;
+    std::vector<glm::vec2> uvs1;
     std::vector<glm::uvec3> triangles;  // counter-clockwise seen from outside
     std::uint32_t material = 0;         // index into Scene::materials
 
@@ -34,11 +39,12 @@ std::optional<glm::vec3> unit_normal(const glm::vec3& n);
 std::vector<glm::vec3> area_weighted_normals(const Mesh& mesh);
 
 // The same surface with no shared vertices: every triangle gets its own three corners, each
-// carrying the triangle's geometric normal, so smooth shading shows the facets.
+// carrying the triangle's geometric normal (and its corners' colours and texture coordinates), so
+// smooth shading shows the facets.
 Mesh faceted(const Mesh& mesh);
 
-// Throws baryon::Error naming `where` (a file, a mesh) when indices, attribute sizes or
-// positions are invalid.
+// Throws baryon::Error naming `where` (a file, a mesh) when indices, attribute sizes, positions
+// or texture coordinates (not finite) are invalid.
 void check_mesh(const Mesh& mesh, const std::string& where);
 
 }  // namespace baryon::scene

@@ -2,6 +2,10 @@
 // Curved surfaces carry smooth (analytic) normals; flat sides and caps carry their face normal.
 // Pass a result through faceted() (scenegraph/mesh.h) to see the triangles. Closed meshes are
 // watertight by position. No colours, material 0, `name` set to the shape ("cube", "sphere", ...).
+// Texture coordinates (Mesh::uvs, glTF's convention: v down) cover 0..1: around the Y axis u grows
+// counter-clockwise seen from +Y from 0 at -X (three.js's SphereGeometry), with a seam column of
+// vertices repeated at u = 1; along a side v runs from 0 at the top to 1 at the bottom; caps, the
+// plane and each cube face carry the whole image, upright seen from outside.
 // Every function throws baryon::Error, naming itself and the argument, for a size that is not
 // positive and finite, a count below its minimum, or more than 2^24 triangles.
 #pragma once
@@ -13,8 +17,9 @@ namespace baryon::scene {
 // Axis-aligned cube with edge length `size`; each face has its own four vertices: 12 triangles.
 Mesh make_cube(float size = 1.0f);
 
-// UV sphere: `segments` around the Y axis (>= 3), `rings` from pole to pole (>= 2). One shared
-// vertex per pole and a fan of one triangle per segment there: 2*segments*(rings-1) triangles.
+// UV sphere: `segments` around the Y axis (>= 3), `rings` from pole to pole (>= 2). A fan of one
+// triangle per segment at each pole, each with its own copy of the pole (the u of the segment's
+// middle): 2*segments*(rings-1) triangles.
 Mesh make_uv_sphere(float radius = 1.0f, int segments = 32, int rings = 16);
 
 // Cylinder along Y from -height/2 to +height/2, with flat caps: 4*segments triangles.

@@ -65,8 +65,8 @@ HitSteps hit_steps(const Mesh& mesh, std::span<const glm::vec3> normals,
 
 // Everything a Hit says beyond (object, triangle, barycentric, t), brought back to world space.
 void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
-                  const Transform& world_from_model, NormalTransform how, const Ray& ray,
-                  Hit& hit) {
+                  const std::vector<raster::Material>& materials, const Transform& world_from_model,
+                  NormalTransform how, const Ray& ray, Hit& hit) {
     hit.position = ray.origin + hit.t * ray.direction;
     hit.distance = hit.t * glm::length(ray.direction);
     const glm::uvec3& tri = mesh.triangles[hit.triangle];
@@ -83,6 +83,9 @@ void complete_hit(const Mesh& mesh, std::span<const glm::vec3> normals,
     hit.shading_normal =
         unit_normal(hit_steps(mesh, normals, world_from_model, how, hit).blended_normal)
             .value_or(hit.geometric_normal);
+    if (const std::vector<glm::vec2>* uvs = uv_set(mesh, materials, hit.material))
+        hit.uv = hit.barycentric.x * (*uvs)[tri.x] + hit.barycentric.y * (*uvs)[tri.y] +
+                 hit.barycentric.z * (*uvs)[tri.z];
 }
 
 struct MeshRecord {
@@ -250,7 +253,8 @@ Hit RaycastScene::Impl::to_hit(const Candidate& c, const Ray& ray, bool with_pat
     hit.barycentric = c.hit.barycentric;
     hit.t = c.hit.t;
     hit.material = instance_material(*scene, instance.path, instance.mesh);
-    complete_hit(mesh, meshes[instance.mesh].normals, instance.world_from_model, normals, ray, hit);
+    complete_hit(mesh, meshes[instance.mesh].normals, scene->materials, instance.world_from_model,
+                 normals, ray, hit);
     return hit;
 }
 
@@ -377,8 +381,8 @@ std::optional<Hit> raycast_brute_force(const Scene& scene, const Ray& ray,
                 computed[mesh_id] = area_weighted_normals(mesh);
             best->path_names = path_string(scene, path);
             best->material = instance_material(scene, path, mesh_id);
-            complete_hit(mesh, mesh.normals.empty() ? computed[mesh_id] : mesh.normals, world,
-                         normals, ray, *best);
+            complete_hit(mesh, mesh.normals.empty() ? computed[mesh_id] : mesh.normals,
+                         scene.materials, world, normals, ray, *best);
         });
     return best;
 }

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <memory>
 #include <optional>
@@ -40,6 +41,11 @@ struct Hit {
     // writes them), made unit: what the image is shaded with.
     glm::vec3 shading_normal{0.0f};
     std::uint32_t material = 0;
+    // The texture coordinates at the hit: the barycentric blend of the corners' uvs, of the set
+    // flatten() writes into the soup for this material (uv_set(): TEXCOORD_1 when the material's
+    // base_color_texture.tex_coord is 1, else TEXCOORD_0); empty when the mesh has no such set.
+    // glTF's convention (raster/texture.h: v down), before the binding's UvTransform.
+    std::optional<glm::vec2> uv;
 };
 
 // The steps from a model-space hit to its world-space shading normal, in the lecture's order

@@ -208,16 +208,17 @@ TEST_CASE("triangle and vertex counts follow from the tessellation parameters") 
     for (const auto& [segments, rings] : tessellations) {
         const Mesh sphere = make_uv_sphere(1.0f, segments, rings);
         CHECK(sphere.triangle_count() == std::size_t(2 * segments * (rings - 1)));
-        CHECK(sphere.vertex_count() == std::size_t(2 + segments * (rings - 1)));
+        // A copy of each pole per segment, and a seam copy per ring (texture coordinates).
+        CHECK(sphere.vertex_count() == std::size_t(2 * segments + (segments + 1) * (rings - 1)));
         const Mesh torus = make_torus(1.0f, 0.25f, segments, rings + 1);
         CHECK(torus.triangle_count() == std::size_t(2 * segments * (rings + 1)));
-        CHECK(torus.vertex_count() == std::size_t(segments * (rings + 1)));
+        CHECK(torus.vertex_count() == std::size_t((segments + 1) * (rings + 2)));
     }
     for (const int segments : {3, 4, 31}) {
         CHECK(make_cylinder(1.0f, 2.0f, segments).triangle_count() == std::size_t(4 * segments));
-        CHECK(make_cylinder(1.0f, 2.0f, segments).vertex_count() == std::size_t(4 * segments + 2));
+        CHECK(make_cylinder(1.0f, 2.0f, segments).vertex_count() == std::size_t(4 * segments + 4));
         CHECK(make_cone(1.0f, 2.0f, segments).triangle_count() == std::size_t(2 * segments));
-        CHECK(make_cone(1.0f, 2.0f, segments).vertex_count() == std::size_t(3 * segments + 1));
+        CHECK(make_cone(1.0f, 2.0f, segments).vertex_count() == std::size_t(3 * segments + 2));
     }
     for (const int n : {1, 2, 9}) {
         CHECK(make_plane(1.0f, n).triangle_count() == std::size_t(2 * n * n));
@@ -225,7 +226,9 @@ TEST_CASE("triangle and vertex counts follow from the tessellation parameters") 
     }
 }
 
-TEST_CASE("sphere vertices lie at the radius, with normals radial and one vertex per pole") {
+TEST_CASE(
+    "sphere vertices lie at the radius, with normals radial and one copy of each pole per "
+    "segment") {
     for (const float radius : {0.5f, 1.0f, 20.0f}) {
         const Mesh m = baryon::scene::make_uv_sphere(radius, 12, 7);
         int off_sphere = 0, not_radial = 0, poles = 0;
@@ -237,7 +240,7 @@ TEST_CASE("sphere vertices lie at the radius, with normals radial and one vertex
         }
         CHECK(off_sphere == 0);
         CHECK(not_radial == 0);
-        CHECK(poles == 2);
+        CHECK(poles == 2 * 12);
     }
 }
 

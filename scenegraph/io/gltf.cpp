@@ -42,9 +42,14 @@ namespace fs = std::filesystem;
 // Accessor data is read with memcpy into host floats and integers; glTF is little-endian.
 static_assert(std::endian::native == std::endian::little, "the glTF reader assumes little-endian");
 
-// Textures are not used yet: the images are neither decoded nor kept.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                const unsigned char*, int, void*) {
+// tinygltf would decode images with its own copy of stb_image; this callback only keeps the
+// encoded bytes of images inside the model (data URIs and buffer views), so that decoding goes
+// through raster::TextureCache (one decoder, Baryon's limits and messages) and only for images a
+// material uses. An image in a file of its own (`uri` set) is read again by the cache, by its
+// path, so a file shared by several models is decoded once.
+bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void*) {
+    if (image->uri.empty() && bytes && size > 0) image->image.assign(bytes, bytes + size);
     return true;
 }
 
@@ -99,7 +104,7 @@ bool never_write(std::string* err, const std::string&, const std::vector<unsigne
 tinygltf::Model run_tinygltf(const CheckedGltf& file, const fs::path& folder,
                              const std::string& where, std::vector<std::string>& found) {
     tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(&skip_image, nullptr);
+    loader.SetImageLoader(&keep_image_bytes, nullptr);
     loader.SetFsCallbacks({&file_exists, &path_as_is, &read_checked, &never_write, nullptr});
     tinygltf::Model model;
     std::string err;
@@ -191,6 +196,8 @@ int type_components(int type) {
     switch (type) {
         case TINYGLTF_TYPE_SCALAR:
             return 1;
+        case TINYGLTF_TYPE_VEC2:
+            return 2;
         case TINYGLTF_TYPE_VEC3:
             return 3;
         case TINYGLTF_TYPE_VEC4:
@@ -427,6 +434,8 @@ class PrimitiveConverter {
             assemble(primitive_.mode, vertex_order(mesh.positions.size()), place_, notes_);
         const bool has_normals = read_normals(mesh);
         read_colors(mesh);
+        mesh.uvs = read_texcoords("TEXCOORD_0", mesh.positions.size());
+        mesh.uvs1 = read_texcoords("TEXCOORD_1", mesh.positions.size());
         // The specification: "When normals are not specified, client implementations MUST
         // calculate flat normals."
         if (!has_normals) mesh = faceted(mesh);
@@ -528,6 +537,29 @@ class PrimitiveConverter {
         for (glm::vec3& c : mesh.colors) c = clamp_unit(c);
     }
 
+    // The specification allows FLOAT, and normalized UNSIGNED_BYTE or UNSIGNED_SHORT.
+    std::vector<glm::vec2> read_texcoords(const char* name, std::size_t n) const {
+        const std::optional<int> index = attribute(name);
+        if (!index) return {};
+        const AccessorView view =
+            reader_.view(*index, place_, name, {TINYGLTF_TYPE_VEC2},
+                         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                          TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+        same_count(view, name, *index, n);
+        if (view.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT && !view.normalized)
+            throw Error(accessor_place(name, *index),
+                        component_name(view.component_type) +
+                            std::string(" texture coordinates must be normalized (0 to 1)"));
+        std::vector<glm::vec2> out(view.count);
+        for (std::size_t i = 0; i < view.count; ++i) {
+            out[i] = glm::vec2(component(view, i, 0), component(view, i, 1));
+            if (!std::isfinite(out[i].x) || !std::isfinite(out[i].y))
+                throw Error(accessor_place(name, *index),
+                            "element " + std::to_string(i) + " is not finite");
+        }
+        return out;
+    }
+
     const Reader& reader_;
     const tinygltf::Primitive& primitive_;
     const std::string& place_;  // the mesh and primitive: "meshes[0] 'arm' primitives[1]"
@@ -549,8 +581,160 @@ float to_float(double value, const Place& at, const std::string& what) {
     });
 }
 
+// What binding a material's base colour texture needs: the model, where its files are, the
+// checked KHR_texture_transform facts, and the cache that decodes images.
+struct TextureContext {
+    const tinygltf::Model& model;
+    const fs::path& folder;
+    const std::string& where;
+    const std::vector<std::optional<TextureTransformFacts>>& transforms;
+    raster::TextureCache& cache;
+};
+
+raster::Wrap convert_wrap(int value, const Place& at, const char* what) {
+    switch (value) {
+        case TINYGLTF_TEXTURE_WRAP_REPEAT:
+            return raster::Wrap::repeat;
+        case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+            return raster::Wrap::clamp_to_edge;
+        case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+            return raster::Wrap::mirrored_repeat;
+        default:
+            throw Error(Place(at.file, at.path + "." + what),
+                        std::to_string(value) +
+                            " is not a glTF wrap mode (10497 REPEAT, 33071 CLAMP_TO_EDGE, 33648 "
+                            "MIRRORED_REPEAT)");
+    }
+}
+
+// glTF's sampler: absent (or -1 in tinygltf) fields are the defaults, REPEAT, and for the
+// filters the implementation's choice, LINEAR and LINEAR_MIPMAP_LINEAR (raster::Sampler's).
+raster::Sampler convert_sampler(const tinygltf::Sampler& s, const Place& at) {
+    raster::Sampler out;
+    out.wrap_s = convert_wrap(s.wrapS, at, "wrapS");
+    out.wrap_t = convert_wrap(s.wrapT, at, "wrapT");
+    switch (s.magFilter) {
+        case -1:
+            break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST:
+            out.mag = raster::MagFilter::nearest;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR:
+            out.mag = raster::MagFilter::linear;
+            break;
+        default:
+            throw Error(Place(at.file, at.path + ".magFilter"),
+                        std::to_string(s.magFilter) +
+                            " is not a glTF magnification filter (9728 NEAREST, 9729 LINEAR)");
+    }
+    switch (s.minFilter) {
+        case -1:
+            break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST:
+            out.min = raster::MinFilter::nearest;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR:
+            out.min = raster::MinFilter::linear;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST:
+            out.min = raster::MinFilter::nearest_mipmap_nearest;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST:
+            out.min = raster::MinFilter::linear_mipmap_nearest;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR:
+            out.min = raster::MinFilter::nearest_mipmap_linear;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR:
+            out.min = raster::MinFilter::linear_mipmap_linear;
+            break;
+        default:
+            throw Error(Place(at.file, at.path + ".minFilter"),
+                        std::to_string(s.minFilter) +
+                            " is not a glTF minification filter (9728 NEAREST, 9729 LINEAR, "
+                            "9984-9987 the mipmap modes)");
+    }
+    return out;
+}
+
+// The decoded image of `image_index`: from its own file (a URI beside the model, URI-decoded),
+// or from the bytes tinygltf kept for a data URI or a buffer view.
+std::shared_ptr<const raster::Texture> load_image(const TextureContext& c, std::size_t image_index,
+                                                  const std::string& origin) {
+    const tinygltf::Image& image = c.model.images[image_index];
+    const std::string name = c.where + ": images" + index_step(image_index) + quoted(image.name);
+    if (!image.uri.empty()) {
+        const std::string file = url_decode(image.uri);
+        if (file.find("://") != std::string::npos || file.find('\0') != std::string::npos)
+            throw Error(
+                Place(c.where, "images" + index_step(image_index)),
+                "'" + image.uri + "' is not a file beside the model (used by " + origin + ")");
+        // Joined as tinygltf joins buffers (folder + "/" + name).
+        return c.cache.load_file(
+            c.folder.empty() ? fs::path(file) : fs::path(c.folder.string() + "/" + file), origin);
+    }
+    if (image.image.empty())
+        throw Error(Place(c.where, "images" + index_step(image_index)),
+                    "has no image data (used by " + origin + ")");
+    raster::TextureSource source;
+    source.name =
+        name + (image.bufferView >= 0 ? " (buffer view " + std::to_string(image.bufferView) + ")"
+                                      : std::string(" (data URI)"));
+    source.origin = origin;
+    source.bytes = image.image;
+    return c.cache.load_bytes(source, c.where + ": images" + index_step(image_index));
+}
+
+// pbrMetallicRoughness.baseColorTexture: textures[index] -> its sampler and its source image,
+// the texCoord set, and KHR_texture_transform (whose texCoord, when given, wins).
+raster::TextureBinding base_color_texture(const TextureContext& c, const tinygltf::Material& m,
+                                          std::size_t i, const Place& at,
+                                          const std::string& material_name) {
+    raster::TextureBinding binding;
+    const tinygltf::TextureInfo& info = m.pbrMetallicRoughness.baseColorTexture;
+    if (info.index < 0) return binding;
+    const Place here(at.file,
+                     "materials" + index_step(i) + ".pbrMetallicRoughness.baseColorTexture");
+    const std::string origin = "material '" + material_name + "'";
+    if (static_cast<std::size_t>(info.index) >= c.model.textures.size())
+        throw Error(here, "texture " + std::to_string(info.index) + " does not exist (" +
+                              counted(c.model.textures.size(), "texture", "textures") +
+                              "; used by " + origin + ")");
+    const tinygltf::Texture& texture = c.model.textures[static_cast<std::size_t>(info.index)];
+    const Place texture_at(c.where, "textures" + index_step(static_cast<std::size_t>(info.index)));
+    if (texture.source < 0)
+        throw Error(texture_at, "has no source image (used by " + origin +
+                                    "; images from extensions such as KHR_texture_basisu are "
+                                    "not supported)");
+    if (static_cast<std::size_t>(texture.source) >= c.model.images.size())
+        throw Error(texture_at, "source image " + std::to_string(texture.source) +
+                                    " does not exist (" +
+                                    counted(c.model.images.size(), "image", "images") +
+                                    "; used by " + origin + ")");
+    if (texture.sampler >= 0) {
+        if (static_cast<std::size_t>(texture.sampler) >= c.model.samplers.size())
+            throw Error(texture_at,
+                        "sampler " + std::to_string(texture.sampler) + " does not exist (" +
+                            counted(c.model.samplers.size(), "sampler", "samplers") + ")");
+        binding.sampler = convert_sampler(
+            c.model.samplers[static_cast<std::size_t>(texture.sampler)],
+            Place(c.where, "samplers" + index_step(static_cast<std::size_t>(texture.sampler))));
+    }
+    binding.tex_coord = info.texCoord;
+    if (i < c.transforms.size() && c.transforms[i]) {
+        binding.transform = c.transforms[i]->transform;
+        if (c.transforms[i]->tex_coord) binding.tex_coord = *c.transforms[i]->tex_coord;
+    }
+    if (binding.tex_coord > 1)
+        throw Error(here, "texCoord " + std::to_string(binding.tex_coord) + " of " + origin +
+                              " is not supported (TEXCOORD_0 and TEXCOORD_1 are read)");
+    binding.texture = load_image(c, static_cast<std::size_t>(texture.source), origin);
+    return binding;
+}
+
 raster::Material convert_material(const tinygltf::Material& m, std::size_t i,
-                                  const std::string& where) {
+                                  const TextureContext& textures) {
+    const std::string& where = textures.where;
     const Place at(where, "materials" + index_step(i) + quoted(m.name));
     raster::Material material;
     material.name = m.name.empty() ? "material_" + std::to_string(i) : m.name;
@@ -575,6 +759,7 @@ raster::Material convert_material(const tinygltf::Material& m, std::size_t i,
     const float alpha = roughness * roughness;
     material.shininess =
         alpha > 0.0f ? std::clamp(2.0f / (alpha * alpha) - 2.0f, 1.0f, 1024.0f) : 1024.0f;
+    material.base_color_texture = base_color_texture(textures, m, i, at, material.name);
     return material;
 }
 
@@ -703,9 +888,9 @@ void check_acyclic(const Scene& scene, const std::string& where) {
 }
 
 // Materials, in file order; the default one is added at the end, if some primitive has none.
-void convert_materials(const tinygltf::Model& model, const std::string& where, Scene& scene) {
+void convert_materials(const tinygltf::Model& model, const TextureContext& textures, Scene& scene) {
     for (std::size_t i = 0; i < model.materials.size(); ++i)
-        scene.add_material(convert_material(model.materials[i], i, where));
+        scene.add_material(convert_material(model.materials[i], i, textures));
 }
 
 // Meshes: one Mesh per triangle primitive, so a glTF mesh is a list of them (indexed by glTF
@@ -823,8 +1008,20 @@ void note_ignored(const tinygltf::Model& model, PrimitiveNotes& notes,
             counted(notes.replaced_normals, "zero-length normal", "zero-length normals") +
             " replaced by computed ones");
     for (std::string& message : notes.messages) found.push_back(std::move(message));
-    if (!model.textures.empty())
-        found.push_back("texture(s) ignored: " + std::to_string(model.textures.size()));
+    // Only base colour is textured; normal, occlusion, emissive and metallic-roughness maps
+    // are not drawn.
+    std::size_t other_textures = 0;
+    for (const tinygltf::Material& m : model.materials)
+        for (const int index :
+             {m.normalTexture.index, m.occlusionTexture.index, m.emissiveTexture.index,
+              m.pbrMetallicRoughness.metallicRoughnessTexture.index})
+            if (index >= 0) ++other_textures;
+    if (other_textures > 0)
+        found.push_back(counted(other_textures,
+                                "normal, occlusion, emissive or metallic-roughness "
+                                "texture",
+                                "normal, occlusion, emissive or metallic-roughness textures") +
+                        " ignored (only base colour is textured)");
     if (!model.skins.empty())
         found.push_back("skin(s) ignored: " + std::to_string(model.skins.size()) +
                         " (meshes are drawn in their bind pose)");
@@ -835,7 +1032,9 @@ void note_ignored(const tinygltf::Model& model, PrimitiveNotes& notes,
 }  // namespace
 
 Scene load_gltf(const std::filesystem::path& path, std::optional<int> scene_index,
-                std::vector<std::string>* warnings) {
+                std::vector<std::string>* warnings, raster::TextureCache* textures) {
+    raster::TextureCache own_textures;
+    if (!textures) textures = &own_textures;
     const std::string where = path.string();
     CheckedGltf file = read_checked_gltf(path, where);
     std::vector<std::string> found = std::move(file.warnings);  // without the file name yet
@@ -843,7 +1042,9 @@ Scene load_gltf(const std::filesystem::path& path, std::optional<int> scene_inde
     file.bytes = {};  // tinygltf has copied what it keeps
 
     Scene scene;
-    convert_materials(model, where, scene);
+    const fs::path folder = path.parent_path();
+    convert_materials(
+        model, TextureContext{model, folder, where, file.base_color_transforms, *textures}, scene);
     PrimitiveNotes notes;
     const std::vector<std::vector<MeshId>> meshes_of = convert_meshes(model, where, scene, notes);
     std::vector<CameraNode> cameras;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "raster/texture.h"
 #include "scenegraph/scene.h"
 
 namespace baryon::scene {
@@ -17,9 +18,17 @@ namespace baryon::scene {
 // with no scenes at all is an error). Throws baryon::Error naming the file and the place
 // (accessor, mesh, primitive, node) for anything invalid: indices out of range, non-finite
 // positions, missing buffers, unsupported sparse accessors or Draco compression, glTF 1.0.
-// Non-fatal things (textures that cannot be used yet, skipped points and lines) are appended
+// Non-fatal things (textures other than base colour, skipped points and lines) are appended
 // to `warnings` once each when it is given.
+//
+// TEXCOORD_0 and TEXCOORD_1 (float, or normalized unsigned byte / short) become Mesh::uvs and
+// uvs1. A material's pbrMetallicRoughness.baseColorTexture becomes its base_color_texture: the
+// image (a data URI, a buffer view, or a file beside the model) decoded by `textures` (null: a
+// cache of this call's own), the texture's sampler, texCoord and KHR_texture_transform. A
+// missing or undecodable image, an index out of range or a bad sampler enum throws, naming the
+// file, the place and the material.
 Scene load_gltf(const std::filesystem::path& path, std::optional<int> scene_index = std::nullopt,
-                std::vector<std::string>* warnings = nullptr);
+                std::vector<std::string>* warnings = nullptr,
+                raster::TextureCache* textures = nullptr);
 
 }  // namespace baryon::scene

@@ -451,7 +451,8 @@ void check_required_extensions(const json& doc, const std::string& where,
     }
 }
 
-// tinygltf's reading of a URI: '+' is a space, %XY a byte.
+}  // namespace
+
 std::string url_decode(const std::string& uri) {
     const auto hex = [](char c) -> int {
         if (c >= '0' && c <= '9') return c - '0';
@@ -472,6 +473,8 @@ std::string url_decode(const std::string& uri) {
     }
     return out;
 }
+
+namespace {
 
 // An external buffer must be a file beside the glTF file. tinygltf would also look in the
 // current folder, and say only "File not found".
@@ -525,6 +528,58 @@ void check_buffer_views(const json& doc, const std::string& where) {
     }
 }
 
+// KHR_texture_transform on each material's baseColorTexture: "offset" and "scale" two numbers,
+// "rotation" a number (radians), "texCoord" an index, each a 32-bit float where it is one.
+std::vector<std::optional<TextureTransformFacts>> base_color_transforms(const json& doc,
+                                                                        const std::string& where) {
+    std::vector<std::optional<TextureTransformFacts>> out;
+    const auto materials = doc.find("materials");
+    if (materials == doc.end()) return out;
+    out.resize(materials->size());
+    for (std::size_t i = 0; i < materials->size(); ++i) {
+        const json& m = (*materials)[i];
+        const std::string path = "materials" + index_step(i) +
+                                 ".pbrMetallicRoughness.baseColorTexture.extensions."
+                                 "KHR_texture_transform";
+        const json* t = &m;
+        for (const char* key :
+             {"pbrMetallicRoughness", "baseColorTexture", "extensions", "KHR_texture_transform"}) {
+            const auto it = t->find(key);
+            if (it == t->end()) {
+                t = nullptr;
+                break;
+            }
+            t = &*it;
+        }
+        if (!t) continue;
+        TextureTransformFacts facts;
+        const auto fail_at = [&](const std::string& key) {
+            return [&, key](const std::string& problem) {
+                throw Error(Place{where, path + "." + key}, problem);
+            };
+        };
+        const auto pair = [&](const char* key, glm::vec2& v) {
+            const auto it = t->find(key);
+            if (it == t->end()) return;
+            if (!it->is_array() || it->size() != 2)
+                fail_at(key)(expected("an array of 2 numbers", *it));
+            v = glm::vec2(read_float((*it)[0], fail_at(key + std::string("[0]"))),
+                          read_float((*it)[1], fail_at(key + std::string("[1]"))));
+        };
+        pair("offset", facts.transform.offset);
+        pair("scale", facts.transform.scale);
+        if (const auto it = t->find("rotation"); it != t->end())
+            facts.transform.rotation = read_float(*it, fail_at("rotation"));
+        if (const auto it = t->find("texCoord"); it != t->end()) {
+            if (!is_index(*it))
+                fail_at("texCoord")(expected("an index (an integer from 0 to 2147483647)", *it));
+            facts.tex_coord = it->get<int>();
+        }
+        out[i] = facts;
+    }
+    return out;
+}
+
 std::vector<CameraFacts> camera_facts(const json& doc) {
     std::vector<CameraFacts> facts;
     const auto cameras = doc.find("cameras");
@@ -560,6 +615,7 @@ CheckedGltf read_checked_gltf(const fs::path& path, const std::string& where) {
     check_external_buffers(doc, path.parent_path(), where);
     check_buffer_views(doc, where);
     checked.cameras = camera_facts(doc);
+    checked.base_color_transforms = base_color_transforms(doc, where);
     return checked;
 }
 

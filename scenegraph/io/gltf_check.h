@@ -5,9 +5,12 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "raster/texture.h"
 
 namespace baryon::scene {
 
@@ -18,13 +21,25 @@ struct CameraFacts {
     bool has_aspect = false;
 };
 
+// A material's baseColorTexture.extensions.KHR_texture_transform, checked (tinygltf keeps
+// extensions as untyped values): the transform and the texCoord it may override.
+struct TextureTransformFacts {
+    raster::UvTransform transform;
+    std::optional<int> tex_coord;
+};
+
 // A glTF file read once and checked. tinygltf is handed `bytes`, never the path.
 struct CheckedGltf {
-    std::string bytes;                  // the whole file
-    bool binary = false;                // a .glb (by name or by its magic number)
-    std::vector<CameraFacts> cameras;   // one per "cameras" entry
+    std::string bytes;                 // the whole file
+    bool binary = false;               // a .glb (by name or by its magic number)
+    std::vector<CameraFacts> cameras;  // one per "cameras" entry
+    // One per "materials" entry: its base colour texture's KHR_texture_transform, if any.
+    std::vector<std::optional<TextureTransformFacts>> base_color_transforms;
     std::vector<std::string> warnings;  // without the file name
 };
+
+// A URI's file name as tinygltf reads it: '+' is a space, %XY a byte.
+std::string url_decode(const std::string& uri);
 
 // Throws baryon::Error with `where` as the file and the JSON path of the problem.
 CheckedGltf read_checked_gltf(const std::filesystem::path& path, const std::string& where);

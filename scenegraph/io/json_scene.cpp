@@ -49,6 +49,8 @@ struct OpenFile {
 constexpr std::uint64_t kMaxIncludedElements = std::uint64_t{1} << 28;
 constexpr std::uint64_t kMaxIncludedFiles = 4096;
 struct Includes {
+    // Decodes every texture of the load once, for this file and every file it pulls in.
+    raster::TextureCache* textures = nullptr;
     std::vector<OpenFile> chain;
     std::uint64_t files = 0;     // JSON scene files read for includes
     std::uint64_t elements = 0;  // nodes, vertices and triangles of every included scene
@@ -206,12 +208,14 @@ class Loader {
     float non_negative(const Json& j, const Where& w) const;
     int integer(const Json& j, const Where& w, std::int64_t lo, std::int64_t hi) const;
     glm::vec3 vec3(const Json& j, const Where& w) const;
+    glm::vec2 vec2(const Json& j, const Where& w) const;
     glm::vec3 color(const Json& j, const Where& w) const;
 
     void read_image(const Json& j, const Where& w);
     void read_camera(const Json& j, const Where& w);
     void read_lights(const Json& j, const Where& w);
     void read_materials(const Json& j, const Where& w);
+    void read_texture(const Json& j, const Where& w, raster::Material& m) const;
     void read_meshes(const Json& j, const Where& w);
     void read_mesh(const std::string& name, const Json& j, const Where& w);
     Mesh read_primitive(const std::string& shape, const Json& j, const Where& w) const;
@@ -288,6 +292,13 @@ glm::vec3 Loader::vec3(const Json& j, const Where& w) const {
         fail(w, "expected an array of 3 numbers, got " +
                     (j.is_array() ? "an array of " + std::to_string(j.size()) : describe(j)));
     return {number(j[0], w.at(0)), number(j[1], w.at(1)), number(j[2], w.at(2))};
+}
+
+glm::vec2 Loader::vec2(const Json& j, const Where& w) const {
+    if (!j.is_array() || j.size() != 2)
+        fail(w, "expected an array of 2 numbers, got " +
+                    (j.is_array() ? "an array of " + std::to_string(j.size()) : describe(j)));
+    return {number(j[0], w.at(0)), number(j[1], w.at(1))};
 }
 
 // A colour: [r, g, b], linear components as glTF has them, or "#rrggbb" / "#rgb", sRGB bytes as
@@ -591,7 +602,9 @@ void Loader::read_materials(const Json& j, const Where& w) {
     for (const auto& [name, value] : j.items()) {
         if (is_note(name)) continue;
         const Where mw = w.key(name);
-        check_object(value, mw, {"color", "specular", "shininess", "unlit"});
+        check_object(
+            value, mw,
+            {"color", "specular", "shininess", "unlit", "texture", "sampler", "uv_transform"});
         raster::Material m;
         m.name = name;
         if (const Json* v = member(value, "color")) m.base_color = color(*v, mw.key("color"));
@@ -600,7 +613,81 @@ void Loader::read_materials(const Json& j, const Where& w) {
         if (const Json* v = member(value, "shininess"))
             m.shininess = non_negative(*v, mw.key("shininess"));
         if (const Json* v = member(value, "unlit")) m.unlit = boolean(*v, mw.key("unlit"));
+        read_texture(value, mw, m);
         materials_[name] = scene_.add_material(std::move(m));
+    }
+}
+
+// A material's "texture" ("file.png" relative to this file, or "builtin:checker:N"), with its
+// "sampler" ({"wrap_s", "wrap_t", "mag", "min"}: glTF's names in lower case) and "uv_transform"
+// ({"offset": [u, v], "rotation": degrees, "scale": [u, v]}: KHR_texture_transform's).
+void Loader::read_texture(const Json& j, const Where& w, raster::Material& m) const {
+    const Json* texture = member(j, "texture");
+    for (const char* key : {"sampler", "uv_transform"})
+        if (!texture && member(j, key))
+            fail(w.key(key), std::string("\"") + key + "\" needs a \"texture\" beside it");
+    if (!texture) return;
+    const Where tw = w.key("texture");
+    const std::string& spec = string(*texture, tw);
+    if (spec.empty()) fail(tw, "the texture's file name is empty");
+    raster::TextureBinding& binding = m.base_color_texture;
+    const std::string origin = "material " + quote(m.name) + " of " + file_;
+    try {
+        if (spec.starts_with("builtin:")) {
+            binding.texture = includes_.textures->builtin(spec, origin);
+        } else {
+            const fs::path given(spec);
+            binding.texture = includes_.textures->load_file(
+                given.is_absolute() ? given : path_.parent_path() / given, origin);
+        }
+    } catch (const Error& e) {
+        fail(tw, e.what());
+    }
+    if (const Json* v = member(j, "sampler")) {
+        const Where sw = w.key("sampler");
+        check_object(*v, sw, {"wrap_s", "wrap_t", "mag", "min"});
+        const auto choose = [&](const char* key, const auto& names, auto& out) {
+            const Json* value = member(*v, key);
+            if (!value) return;
+            const std::string& text = string(*value, sw.key(key));
+            std::string known;
+            for (const auto& [name, choice] : names) {
+                if (text == name) {
+                    out = choice;
+                    return;
+                }
+                known += (known.empty() ? "" : ", ") + quote(name);
+            }
+            fail(sw.key(key),
+                 "unknown " + std::string(key) + " " + quote(text) + " (expected " + known + ")");
+        };
+        using raster::MagFilter, raster::MinFilter, raster::Wrap;
+        const std::pair<const char*, Wrap> wraps[] = {{"repeat", Wrap::repeat},
+                                                      {"clamp_to_edge", Wrap::clamp_to_edge},
+                                                      {"mirrored_repeat", Wrap::mirrored_repeat}};
+        const std::pair<const char*, MagFilter> mags[] = {{"nearest", MagFilter::nearest},
+                                                          {"linear", MagFilter::linear}};
+        const std::pair<const char*, MinFilter> mins[] = {
+            {"nearest", MinFilter::nearest},
+            {"linear", MinFilter::linear},
+            {"nearest_mipmap_nearest", MinFilter::nearest_mipmap_nearest},
+            {"linear_mipmap_nearest", MinFilter::linear_mipmap_nearest},
+            {"nearest_mipmap_linear", MinFilter::nearest_mipmap_linear},
+            {"linear_mipmap_linear", MinFilter::linear_mipmap_linear}};
+        choose("wrap_s", wraps, binding.sampler.wrap_s);
+        choose("wrap_t", wraps, binding.sampler.wrap_t);
+        choose("mag", mags, binding.sampler.mag);
+        choose("min", mins, binding.sampler.min);
+    }
+    if (const Json* v = member(j, "uv_transform")) {
+        const Where uw = w.key("uv_transform");
+        check_object(*v, uw, {"offset", "rotation", "scale"});
+        if (const Json* o = member(*v, "offset"))
+            binding.transform.offset = vec2(*o, uw.key("offset"));
+        if (const Json* r = member(*v, "rotation"))
+            binding.transform.rotation = glm::radians(number(*r, uw.key("rotation")));
+        if (const Json* sc = member(*v, "scale"))
+            binding.transform.scale = vec2(*sc, uw.key("scale"));
     }
 }
 
@@ -631,7 +718,7 @@ void Loader::read_meshes(const Json& j, const Where& w) {
 void Loader::read_mesh(const std::string& name, const Json& j, const Where& w) {
     check_object(j, w,
                  {"name", "cube", "sphere", "cylinder", "cone", "plane", "torus", "file",
-                  "vertices", "triangles", "normals", "colors", "material", "faceted"},
+                  "vertices", "triangles", "normals", "colors", "uvs", "material", "faceted"},
                  "a mesh (an object)");
     // A mesh is named by its key; a "name" inside may repeat it (as a self-contained mesh
     // entry copied from elsewhere would), never contradict it.
@@ -652,7 +739,7 @@ void Loader::read_mesh(const std::string& name, const Json& j, const Where& w) {
              "a mesh needs one of \"cube\", \"sphere\", \"cylinder\", \"cone\", \"plane\", "
              "\"torus\", \"file\" or \"vertices\" (with \"triangles\")");
     const bool inline_data = std::string(shape) == "vertices";
-    for (const char* key : {"triangles", "normals", "colors"})
+    for (const char* key : {"triangles", "normals", "colors", "uvs"})
         if (!inline_data && member(j, key))
             fail(w.key(key),
                  std::string("\"") + key +
@@ -802,6 +889,16 @@ Mesh Loader::read_inline_mesh(const Json& j, const Where& w) const {
         mesh.colors = per_vertex(*v, w.key("colors"), n, "colours",
                                  "an array of colours ([r, g, b] or \"#rrggbb\"), one per vertex",
                                  &Loader::color);
+    if (const Json* v = member(j, "uvs")) {
+        const Where uw = w.key("uvs");
+        const Json& list = array(*v, uw, "an array of [u, v] texture coordinates, one per vertex");
+        if (list.size() != n)
+            fail(uw, "expected " + std::to_string(n) +
+                         " texture coordinates (one per vertex), got " +
+                         std::to_string(list.size()));
+        mesh.uvs.reserve(n);
+        for (std::size_t i = 0; i < n; ++i) mesh.uvs.push_back(vec2(list[i], uw.at(i)));
+    }
     return mesh;
 }
 
@@ -812,7 +909,7 @@ Scene Loader::read_file_mesh(const Json& j, const Where& w) {
     const fs::path resolved = given.is_absolute() ? given : path_.parent_path() / given;
     if (lower(resolved.extension().string()) != ".json") {
         try {
-            return load_scene(resolved, {}, warnings_);
+            return load_scene(resolved, {}, warnings_, includes_.textures);
         } catch (const Error& e) {
             fail(w, e.what());
         }
@@ -1090,11 +1187,14 @@ void Loader::attach_meshes() {
 
 }  // namespace
 
-Scene load_json_scene(const std::filesystem::path& path, std::vector<std::string>* warnings) {
+Scene load_json_scene(const std::filesystem::path& path, std::vector<std::string>* warnings,
+                      raster::TextureCache* textures) {
+    raster::TextureCache own_textures;
     std::error_code ec;
     fs::path identity = fs::weakly_canonical(path, ec);
     if (ec) identity = path.lexically_normal();
     Includes includes;
+    includes.textures = textures ? textures : &own_textures;
     includes.chain = {{identity, path.string()}};
     return Loader(path, includes, warnings).load();
 }

@@ -8,13 +8,17 @@
 #include <string>
 #include <vector>
 
+#include "raster/texture.h"
 #include "scenegraph/scene.h"
 
 namespace baryon::scene {
 
 // Throws baryon::Error whose message names the file and the JSON path of the problem, e.g.
 // `scene.json: nodes[3].children[1]: no node named "forearm"`.
+// `textures` decodes every texture of the scene and of the files it pulls in, each once (null: a
+// cache of this call's own).
 Scene load_json_scene(const std::filesystem::path& path,
-                      std::vector<std::string>* warnings = nullptr);
+                      std::vector<std::string>* warnings = nullptr,
+                      raster::TextureCache* textures = nullptr);
 
 }  // namespace baryon::scene

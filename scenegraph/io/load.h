@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "raster/texture.h"
 #include "scenegraph/scene.h"
 
 namespace baryon::scene {
@@ -16,7 +17,11 @@ struct LoadOptions {
 };
 
 // Throws baryon::Error naming the file on any problem; warnings are appended when given.
+// `textures` decodes the scene's textures, shared by every file the load pulls in (a JSON scene
+// naming OBJ and glTF files), so an image used by many materials or files is decoded once;
+// null: one cache for this load.
 Scene load_scene(const std::filesystem::path& path, const LoadOptions& options = {},
-                 std::vector<std::string>* warnings = nullptr);
+                 std::vector<std::string>* warnings = nullptr,
+                 raster::TextureCache* textures = nullptr);
 
 }  // namespace baryon::scene

@@ -180,19 +180,21 @@ TextFacts scan_text(std::string_view text, const std::string& where) {
     TextFacts facts;
     std::size_t vertices = 0;
     std::size_t normals = 0;
+    std::size_t texcoords = 0;
     for_each_line(text, [&](std::size_t line_number, std::string_view line) {
         line = trim_leading_blanks(line);
         check_exponents(line, line_number, where);
         check_skin_weights(line, line_number, where);
         const bool vertex = has_keyword(line, "v");
-        if (!vertex && !has_keyword(line, "vn")) return true;
-        const std::size_t number = vertex ? ++vertices : ++normals;
+        const bool texcoord = !vertex && has_keyword(line, "vt");
+        if (!vertex && !texcoord && !has_keyword(line, "vn")) return true;
+        const std::size_t number = vertex ? ++vertices : texcoord ? ++texcoords : ++normals;
+        const char* what = vertex ? "vertex " : texcoord ? "texture coordinate " : "normal ";
         int values = 0;
         for_each_word(line.substr(vertex ? 1 : 2), [&](std::string_view word) {
             if (word.front() == '#') return false;  // a trailing comment
             if (spells_non_finite(word))
-                throw Error(Place{where, (vertex ? "vertex " : "normal ") + std::to_string(number),
-                                  line_number},
+                throw Error(Place{where, what + std::to_string(number), line_number},
                             "'" + std::string(word) + "' is not a finite number");
             ++values;
             return true;
@@ -247,19 +249,21 @@ struct BadFace {
     std::string problem;
 };
 
-// Only on the error path: reads the text again to find the first face whose vertex or normal
-// index is out of range ("face 3 (line 12): vertex index 9 out of range ..."). The triangles
-// tinyobjloader returns cannot be traced back to lines, and it drops some bad faces.
+// Only on the error path: reads the text again to find the first face whose vertex, texture
+// coordinate or normal index is out of range ("face 3 (line 12): vertex index 9 out of range ...").
+// The triangles tinyobjloader returns cannot be traced back to lines, and it drops some bad faces.
 std::optional<BadFace> locate_bad_face(std::string_view text, std::size_t num_positions,
-                                       std::size_t num_normals) {
+                                       std::size_t num_normals, std::size_t num_texcoords) {
     std::optional<BadFace> found;
     std::size_t vertices = 0;
     std::size_t normals = 0;
+    std::size_t texcoords = 0;
     std::size_t faces = 0;
     for_each_line(text, [&](std::size_t line_number, std::string_view line) {
         line = trim_leading_blanks(line);
         if (has_keyword(line, "v")) ++vertices;
         if (has_keyword(line, "vn")) ++normals;
+        if (has_keyword(line, "vt")) ++texcoords;
         if (!has_keyword(line, "f")) return true;
         ++faces;
         for_each_word(line.substr(1), [&](std::string_view corner) {
@@ -269,6 +273,10 @@ std::optional<BadFace> locate_bad_face(std::string_view text, std::size_t num_po
             const std::size_t slash = corner.find('/');
             const std::size_t slash2 =
                 slash == std::string_view::npos ? slash : corner.find('/', slash + 1);
+            if (!problem && slash != std::string_view::npos && slash + 1 != slash2 &&
+                slash + 1 < corner.size())
+                problem = index_problem(read_index(corner.substr(slash + 1)), texcoords,
+                                        num_texcoords, "texture coordinate", "texture coordinates");
             if (!problem && slash2 != std::string_view::npos)
                 problem = index_problem(read_index(corner.substr(slash2 + 1)), normals, num_normals,
                                         "normal", "normals");
@@ -352,6 +360,15 @@ glm::vec3 vec3_at(const std::vector<tinyobj::real_t>& values, std::size_t i) {
                      static_cast<float>(values[3 * i + 2]));
 }
 
+// A "vt u v" flipped to glTF's convention (v down from the image's top row), as every OBJ reader
+// flips it: OBJ's v = 0 is the bottom row. -1 (no vt) is (0, 0).
+glm::vec2 texcoord_at(const std::vector<tinyobj::real_t>& values, int i) {
+    if (i < 0) return glm::vec2(0.0f);
+    const auto at = static_cast<std::size_t>(i);
+    return glm::vec2(static_cast<float>(values[2 * at]),
+                     1.0f - static_cast<float>(values[2 * at + 1]));
+}
+
 // The place of the `number`-th (1-based) "v" or "vn" line: "vertex 3 (line 9)".
 Place element_place(const std::string& where, std::string_view text, const char* what,
                     std::string_view keyword, std::size_t number) {
@@ -391,6 +408,49 @@ raster::Material to_material(const tinyobj::material_t& m, const std::string& wh
     return material;
 }
 
+// The .mtl's "map_Kd [options] file": the file relative to the .mtl's folder, decoded once by
+// `textures`, with OBJ's default sampler (REPEAT, or CLAMP_TO_EDGE for "-clamp on"). "-o" and
+// "-s" (offset and scale of the texture coordinates, in OBJ's v-up space) become the binding's
+// UvTransform; the options that have no equivalent here are named in a warning.
+void bind_diffuse_texture(raster::Material& material, const tinyobj::material_t& m,
+                          const fs::path& mtl, raster::TextureCache& textures,
+                          std::vector<std::string>& found) {
+    if (m.diffuse_texname.empty()) return;
+    std::string name = m.diffuse_texname;
+    // Exporters on Windows write "textures\\wood.png"; no OBJ file name has a backslash.
+    std::replace(name.begin(), name.end(), '\\', '/');
+    const std::string origin = "material '" + m.name + "' (map_Kd in " + mtl.string() + ")";
+    raster::TextureBinding& binding = material.base_color_texture;
+    binding.texture = textures.load_file(mtl.parent_path() / name, origin);
+    const tinyobj::texture_option_t& o = m.diffuse_texopt;
+    if (o.clamp) binding.sampler.wrap_s = binding.sampler.wrap_t = raster::Wrap::clamp_to_edge;
+    const glm::vec2 offset(static_cast<float>(o.origin_offset[0]),
+                           static_cast<float>(o.origin_offset[1]));
+    const glm::vec2 scale(static_cast<float>(o.scale[0]), static_cast<float>(o.scale[1]));
+    if (!std::isfinite(offset.x) || !std::isfinite(offset.y) || !std::isfinite(scale.x) ||
+        !std::isfinite(scale.y))
+        throw Error(Place{mtl.string(), "material '" + m.name + "'"},
+                    "map_Kd -o or -s is not finite");
+    // OBJ looks up t = s * (u, v) + o with v up; in glTF's v' = 1 - v that is
+    // t' = (s_u u' + o_u, s_v v' + 1 - s_v - o_v).
+    binding.transform.scale = scale;
+    binding.transform.offset = glm::vec2(offset.x, 1.0f - scale.y - offset.y);
+    std::vector<std::string> ignored;
+    if (o.sharpness != 1.0f) ignored.push_back("-boost");
+    if (o.brightness != 0.0f || o.contrast != 1.0f) ignored.push_back("-mm");
+    if (o.turbulence[0] != 0.0f || o.turbulence[1] != 0.0f || o.turbulence[2] != 0.0f)
+        ignored.push_back("-t");
+    if (o.bump_multiplier != 1.0f) ignored.push_back("-bm");
+    if (!o.blendu || !o.blendv) ignored.push_back("-blendu/-blendv");
+    if (o.imfchan != 'm') ignored.push_back("-imfchan");
+    if (o.type != tinyobj::TEXTURE_TYPE_NONE) ignored.push_back("-type");
+    if (o.texture_resolution != -1) ignored.push_back("-texres");
+    if (!o.colorspace.empty()) ignored.push_back("-colorspace");
+    if (!ignored.empty())
+        found.push_back("material '" + m.name +
+                        "': map_Kd options ignored: " + joined(ignored, ", "));
+}
+
 // The .mtl files an OBJ names, looked up beside it. tinyobjloader's own reader opens whatever
 // the name leads to, so "mtllib ../../dev/zero" or a named pipe would never finish reading;
 // only regular files are read here (and the folder is not split at ':' as tinyobjloader's is).
@@ -426,12 +486,17 @@ class MaterialFiles : public tinyobj::MaterialReader {
         }
         note_illumination(text);
         MemoryStream mtl(text);
+        const std::size_t before = materials->size();
         tinyobj::LoadMtl(names, materials, &mtl, warn, err);
+        source_.resize(before);
+        source_.resize(materials->size(), file);
         return true;
     }
 
     // Materials whose block's last "illum" is 0.
     const std::set<std::string>& unlit() const { return unlit_; }
+    // The .mtl file each material (by tinyobjloader's index) came from.
+    const std::vector<fs::path>& sources() const { return source_; }
 
   private:
     // tinyobjloader starts every material at illum 0, so its value cannot tell "illum 0" from no
@@ -466,11 +531,13 @@ class MaterialFiles : public tinyobj::MaterialReader {
 
     fs::path folder_;
     std::set<std::string> unlit_;
+    std::vector<fs::path> source_;
 };
 
 struct Corner {
     int position;
-    int normal;  // -1: none
+    int normal;    // -1: none
+    int texcoord;  // -1: none
 };
 
 // The triangles of one material, gathered from every shape.
@@ -485,6 +552,7 @@ struct ParsedObj {
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
     std::set<std::string> unlit_materials;
+    std::vector<fs::path> material_sources;  // the .mtl of each material
     TinyobjNotes notes;
 };
 
@@ -501,6 +569,8 @@ ParsedObj parse_obj(std::string_view text, const fs::path& folder, const std::st
         throw Error(Place{where}, errors.empty() ? "cannot read" : joined(errors, "; "));
     }
     parsed.unlit_materials = material_files.unlit();
+    parsed.material_sources = material_files.sources();
+    parsed.material_sources.resize(parsed.materials.size());
     parsed.notes = sort_notes(tinyobj_warnings + "\n" + tinyobj_errors);
     return parsed;
 }
@@ -519,6 +589,10 @@ CheckedNumbers check_numbers(const tinyobj::attrib_t& attrib, bool text_has_colo
     for (std::size_t i = 0; i < num_positions; ++i)
         if (!finite(vec3_at(attrib.vertices, i)))
             throw Error(element_place(where, text, "vertex", "v", i + 1), "position is not finite");
+    for (std::size_t i = 0; i < attrib.texcoords.size(); ++i)
+        if (!std::isfinite(static_cast<float>(attrib.texcoords[i])))
+            throw Error(element_place(where, text, "texture coordinate", "vt", i / 2 + 1),
+                        "not finite");
     const bool colors_usable = attrib.colors.size() == attrib.vertices.size();
     bool any_non_white = false;
     if (colors_usable) {
@@ -564,7 +638,8 @@ class FaceGatherer {
           text_(text),
           where_(where),
           num_positions_(parsed.attrib.vertices.size() / 3),
-          num_normals_(parsed.attrib.normals.size() / 3) {}
+          num_normals_(parsed.attrib.normals.size() / 3),
+          num_texcoords_(parsed.attrib.texcoords.size() / 2) {}
 
     Faces gather() {
         if (parsed_.notes.dropped_bad_face)
@@ -583,7 +658,7 @@ class FaceGatherer {
   private:
     // Throws naming the first bad face in the text, else `path` and `problem`.
     [[noreturn]] void fail_index(std::string path, const std::string& problem) const {
-        if (const auto bad = locate_bad_face(text_, num_positions_, num_normals_))
+        if (const auto bad = locate_bad_face(text_, num_positions_, num_normals_, num_texcoords_))
             throw Error(Place{where_, "face " + std::to_string(bad->face), bad->line},
                         bad->problem);
         throw Error(Place{where_, std::move(path)}, problem);
@@ -645,7 +720,17 @@ class FaceGatherer {
             fail_index(place(), "normal index " + std::to_string(index.normal_index + 1) +
                                     " out of range (file has " +
                                     counted(num_normals_, "normal", "normals") + ")");
-        return Corner{index.vertex_index, index.normal_index};
+        if (index.texcoord_index < -1)
+            fail_index(place(),
+                       "a relative texture coordinate index reaches before the first "
+                       "texture coordinate");
+        if (index.texcoord_index >= static_cast<long long>(num_texcoords_))
+            fail_index(place(),
+                       "texture coordinate index " + std::to_string(index.texcoord_index + 1) +
+                           " out of range (file has " +
+                           counted(num_texcoords_, "texture coordinate", "texture coordinates") +
+                           ")");
+        return Corner{index.vertex_index, index.normal_index, index.texcoord_index};
     }
 
     const ParsedObj& parsed_;
@@ -653,6 +738,7 @@ class FaceGatherer {
     const std::string& where_;
     std::size_t num_positions_;
     std::size_t num_normals_;
+    std::size_t num_texcoords_;
     Faces faces_;
     std::map<int, std::size_t> group_of_material_;
 };
@@ -689,19 +775,44 @@ Mesh build_mesh(const Group& group, const tinyobj::attrib_t& attrib, const Check
     if (!given_normals && some_given)
         found.push_back("mesh '" + mesh.name +
                         "': some corners lack a usable normal, so all its normals are computed");
+    // Texture coordinates where any corner has one; a corner without gets (0, 0).
+    std::size_t with_texcoord = 0, corners = 0;
+    for (const auto& triangle : group.triangles)
+        for (const Corner& c : triangle) {
+            ++corners;
+            if (c.texcoord >= 0) ++with_texcoord;
+        }
+    const bool uvs = with_texcoord > 0;
+    if (uvs && with_texcoord < corners)
+        found.push_back("mesh '" + mesh.name + "': " + std::to_string(corners - with_texcoord) +
+                        " of " + std::to_string(corners) +
+                        " corners lack a texture coordinate and get (0, 0)");
 
-    // One vertex per distinct (position, normal) pair. With computed normals the normal index
-    // is left out of the key, so corners sharing a position share one smooth normal.
-    std::unordered_map<std::uint64_t, std::uint32_t> vertex_of;
+    // One vertex per distinct (position, normal, texture coordinate): a position with another
+    // normal or another vt in another face is split, as at a texture seam. With computed normals
+    // the normal index is left out of the key, so corners sharing a position share one smooth
+    // normal.
+    struct Key {
+        int position, normal, texcoord;
+        bool operator==(const Key&) const = default;
+    };
+    struct KeyHash {
+        std::size_t operator()(const Key& k) const {
+            const std::uint64_t a =
+                (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.position)) << 32) |
+                static_cast<std::uint32_t>(k.normal);
+            return std::hash<std::uint64_t>{}(a * 0x9E3779B97F4A7C15ull ^
+                                              static_cast<std::uint32_t>(k.texcoord));
+        }
+    };
+    std::unordered_map<Key, std::uint32_t, KeyHash> vertex_of;
     vertex_of.reserve(group.triangles.size() * 2);
     mesh.triangles.reserve(group.triangles.size());
     for (const auto& triangle : group.triangles) {
         glm::uvec3 t;
         for (int k = 0; k < 3; ++k) {
             const Corner& c = triangle[k];
-            const int normal = given_normals ? c.normal : -1;
-            const std::uint64_t key = (static_cast<std::uint64_t>(c.position) << 32) |
-                                      static_cast<std::uint32_t>(normal + 1);
+            const Key key{c.position, given_normals ? c.normal : -1, uvs ? c.texcoord : -1};
             const auto next = static_cast<std::uint32_t>(mesh.positions.size());
             auto [it, added] = vertex_of.try_emplace(key, next);
             if (added) {
@@ -710,6 +821,7 @@ Mesh build_mesh(const Group& group, const tinyobj::attrib_t& attrib, const Check
                 if (given_normals) mesh.normals.push_back(numbers.unit_normals[c.normal]);
                 if (numbers.keep_colors)
                     mesh.colors.push_back(clamp_unit(vec3_at(attrib.colors, p)));
+                if (uvs) mesh.uvs.push_back(texcoord_at(attrib.texcoords, c.texcoord));
             }
             t[k] = it->second;
         }
@@ -721,7 +833,10 @@ Mesh build_mesh(const Group& group, const tinyobj::attrib_t& attrib, const Check
 
 }  // namespace
 
-Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warnings) {
+Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warnings,
+               raster::TextureCache* textures) {
+    raster::TextureCache own_textures;
+    if (!textures) textures = &own_textures;
     const std::string where = path.string();
     // The one read of the file: the scans below and tinyobjloader all parse these bytes.
     const std::string text = read_input_file(path, where);
@@ -745,6 +860,9 @@ Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warn
             group.material_id < 0
                 ? raster::Material{}
                 : to_material(parsed.materials[group.material_id], where, parsed.unlit_materials);
+        if (group.material_id >= 0)
+            bind_diffuse_texture(material, parsed.materials[group.material_id],
+                                 parsed.material_sources[group.material_id], *textures, found);
         Mesh mesh = build_mesh(group, parsed.attrib, numbers, stem + "/" + material.name, found);
         check_mesh(mesh, where);
         mesh.material = scene.add_material(std::move(material));

@@ -1,14 +1,19 @@
 // Wavefront OBJ through tinyobjloader: one root node named after the file, one mesh per material
 // used (so each mesh has a single material). Faces are triangulated; `v x y z r g b` vertex
 // colours and `usemtl` / .mtl diffuse colours (Kd) are kept; missing normals are computed as
-// area-weighted vertex normals. tinyobjloader accepts out-of-range indices silently, so every
-// index and every number is checked here.
+// area-weighted vertex normals. `vt` texture coordinates become Mesh::uvs, flipped to glTF's v
+// down (v' = 1 - v), a position split into several vertices where faces give it different
+// normals or vt; a material's `map_Kd` (relative to its .mtl) is decoded through the
+// TextureCache and bound as its base colour texture, "-o" / "-s" as its UvTransform and "-clamp"
+// as CLAMP_TO_EDGE (other options are warned about and ignored). tinyobjloader accepts out-of-range
+// indices silently, so every index and every number is checked here.
 #pragma once
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "raster/texture.h"
 #include "scenegraph/scene.h"
 
 namespace baryon::scene {
@@ -16,6 +21,9 @@ namespace baryon::scene {
 // Throws baryon::Error ("FILE: what and where") on a missing or unreadable file, an index out of
 // range, or a non-finite number. Non-fatal oddities (points or lines skipped, a missing .mtl)
 // are appended to `warnings` when it is given.
-Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
+// `textures` decodes the materials' images (shared by every file of a scene load: each image is
+// decoded once); null: a cache of this call's own. A missing or undecodable map_Kd image throws.
+Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr,
+               raster::TextureCache* textures = nullptr);
 
 }  // namespace baryon::scene

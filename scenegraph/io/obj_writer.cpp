@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
@@ -93,6 +94,36 @@ class RunNames {
     std::set<std::string> taken_;
 };
 
+// A base colour texture as "map_Kd [options] file" when it was read from a file (its name is
+// then the path of an existing file, written absolute so the MTL reads it from anywhere); a
+// texture from inside a model or a built-in one has no file to name, which a comment says.
+// OBJ's -o / -s are its UvTransform back in OBJ's v-up space (obj.cpp's mapping inverted), and
+// -clamp on is CLAMP_TO_EDGE on both axes; a rotation, mixed wrap modes, the filters and the
+// texture coordinate set have no MTL form.
+void write_texture(Buffered& mtl, const raster::TextureBinding& binding) {
+    if (!binding) return;
+    const std::string& name = binding.texture->name();
+    std::error_code ec;
+    const std::filesystem::path file(name);
+    if (name.empty() || name.find_first_of("\r\n") != std::string::npos ||
+        !std::filesystem::is_regular_file(file, ec)) {
+        mtl << "# base colour texture " << line_text(name)
+            << " did not come from a file: no map_Kd\n";
+        return;
+    }
+    const raster::UvTransform& t = binding.transform;
+    const raster::Sampler& s = binding.sampler;
+    if (t.rotation != 0.0f) mtl << "# its uv rotation has no MTL form: left out\n";
+    mtl << "map_Kd";
+    if (s.wrap_s == raster::Wrap::clamp_to_edge && s.wrap_t == raster::Wrap::clamp_to_edge)
+        mtl << " -clamp on";
+    if (t.offset != glm::vec2(0.0f) || t.scale != glm::vec2(1.0f)) {
+        mtl << " -o " << t.offset.x << ' ' << (1.0f - t.scale.y - t.offset.y) << " 0";
+        mtl << " -s " << t.scale.x << ' ' << t.scale.y << " 1";
+    }
+    mtl << ' ' << line_text(std::filesystem::absolute(file, ec).string()) << '\n';
+}
+
 void write_material(Buffered& mtl, const std::string& name, const raster::Material& m,
                     const std::string& first_name) {
     if (name != first_name)
@@ -103,7 +134,9 @@ void write_material(Buffered& mtl, const std::string& name, const raster::Materi
     mtl << "Ks " << glm::vec3(m.specular) << '\n';
     mtl << "Ns " << m.shininess << '\n';
     // illum 0: colour only, no lighting; 2: diffuse and highlight.
-    mtl << "illum " << (m.unlit ? "0" : "2") << "\n\n";
+    mtl << "illum " << (m.unlit ? "0" : "2") << '\n';
+    write_texture(mtl, m.base_color_texture);
+    mtl << '\n';
 }
 
 }  // namespace
@@ -121,6 +154,7 @@ ObjWriteSummary write_obj(const Scene& scene, const Flattened& flat, const ObjWr
         soup.materials.empty() ? std::vector<raster::Material>{raster::Material{}} : soup.materials;
     const bool with_normals = !soup.normals.empty();
     const bool with_colors = !soup.colors.empty();
+    const bool with_uvs = !soup.uvs.empty();
 
     Buffered obj(obj_sink), mtl(mtl_sink);
     if (!options.comment.empty())
@@ -162,6 +196,10 @@ ObjWriteSummary write_obj(const Scene& scene, const Flattened& flat, const ObjWr
             if (with_colors) obj << ' ' << soup.colors[i];
             obj << '\n';
         }
+        // OBJ's v grows upward, glTF's (the soup's) downward: v_obj = 1 - v.
+        if (with_uvs)
+            for (std::uint32_t i = lo; i <= hi; ++i)
+                obj << "vt " << soup.uvs[i].x << ' ' << 1.0f - soup.uvs[i].y << '\n';
         if (with_normals)
             for (std::uint32_t i = lo; i <= hi; ++i) obj << "vn " << soup.normals[i] << '\n';
         summary.vertices += hi - lo + 1;
@@ -185,7 +223,8 @@ ObjWriteSummary write_obj(const Scene& scene, const Flattened& flat, const ObjWr
                 // OBJ indices count every vertex written so far, from 1.
                 const std::size_t index = written + 1 + (soup.triangles[t][k] - lo);
                 obj << ' ' << index;
-                if (with_normals) obj << "//" << index;
+                if (with_uvs) obj << '/' << index;
+                if (with_normals) obj << (with_uvs ? "/" : "//") << index;
             }
             obj << '\n';
         }

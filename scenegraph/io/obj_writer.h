@@ -1,11 +1,13 @@
 // A flattened scene written back as a Wavefront OBJ and its MTL (what `baryon flatten` writes):
 // every instance's world-space triangles as they are in the soup, in the soup's order, one
 // `o` group per node path, positions, `v x y z r g b` vertex colours when the soup has any,
-// rendering normals as `vn` (moved by whichever NormalTransform the flatten used), and the
-// materials. Numbers are printed shortest-round-trip, so they read back to the same floats.
+// rendering normals as `vn` (moved by whichever NormalTransform the flatten used), the soup's
+// texture coordinates as `vt` (flipped back to OBJ's v up: 1 - v) when it has any, faces as
+// `f v/vt/vn`, and the materials, with `map_Kd` for a base colour texture read from a file. Numbers
+// are printed shortest-round-trip, so they read back to the same floats.
 //
 // Made to be read back by scenegraph/io/obj.cpp into the same picture: that reader keeps one
-// vertex per (position, normal) pair of a face corner and draws the faces of one material name
+// vertex per (position, normal, vt) of a face corner and draws the faces of one material name
 // together, in the order the names are first used. So every soup vertex is written once with
 // its own normal, and a material that is used again after another one is written under a new
 // name ("steel.2", the same values): the triangles then come back in the soup's order, which
