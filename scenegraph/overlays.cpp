@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <unordered_map>
 #include <unordered_set>
+#include <vector>
 
 #include "scenegraph/traverse.h"
 
@@ -44,13 +46,59 @@ float default_overlay_length(const raster::TriangleSoup& soup) {
     return 0.05f * glm::length(box.hi - box.lo);
 }
 
+namespace {
+
+// Which vertices are texture-seam copies: a vertex of the same instance as an earlier one, with
+// its position and normal bit for bit but other texture coordinates (a primitive's seam column
+// and pole copies, an OBJ position split by its vt). The surface has one normal there, which is
+// drawn once and counted once, so the overlay is the one the surface had without texture
+// coordinates. A copy with the same uv too (a faceted mesh's corners) is a vertex as before.
+std::vector<char> seam_copies(const raster::TriangleSoup& soup) {
+    std::vector<char> copy(soup.positions.size(), 0);
+    if (soup.uvs.size() != soup.positions.size()) return copy;
+    constexpr std::uint32_t kNone = ~0u;
+    std::vector<std::uint32_t> object(soup.positions.size(), kNone);
+    for (std::size_t t = 0; t < soup.triangles.size() && t < soup.object_ids.size(); ++t)
+        for (int k = 0; k < 3; ++k)
+            if (soup.triangles[t][k] < object.size())
+                object[soup.triangles[t][k]] = soup.object_ids[t];
+    struct Key {
+        glm::vec3 p, n;
+        std::uint32_t object;
+        bool operator==(const Key& o) const { return p == o.p && n == o.n && object == o.object; }
+    };
+    struct Hash {
+        std::size_t operator()(const Key& k) const {
+            std::size_t h = k.object;
+            for (const float f : {k.p.x, k.p.y, k.p.z, k.n.x, k.n.y, k.n.z})
+                h = h * 1000003u ^ std::hash<float>{}(f);
+            return h;
+        }
+    };
+    std::unordered_map<Key, glm::vec2, Hash> first_uv;
+    for (std::size_t v = 0; v < soup.positions.size(); ++v) {
+        if (object[v] == kNone) continue;
+        const auto [it, added] =
+            first_uv.try_emplace(Key{soup.positions[v], soup.normals[v], object[v]}, soup.uvs[v]);
+        copy[v] = !added && it->second != soup.uvs[v];
+    }
+    return copy;
+}
+
+}  // namespace
+
 raster::Overlay vertex_normals(const raster::TriangleSoup& soup, float length, std::size_t every) {
     raster::Overlay out;
     if (soup.normals.size() != soup.positions.size() || every == 0) return out;
     out.lines.reserve(soup.positions.size() / every + 1);
-    for (std::size_t v = 0; v < soup.positions.size(); v += every)
+    const std::vector<char> copy = seam_copies(soup);
+    std::size_t counted = 0;  // vertices that are not seam copies, before v
+    for (std::size_t v = 0; v < soup.positions.size(); ++v) {
+        if (copy[v]) continue;
+        if (counted++ % every != 0) continue;
         add_normal(out, soup.positions[v], soup.normals[v], length,
                    overlay_color::rendering_normal);
+    }
     return out;
 }
 

@@ -41,7 +41,9 @@ float default_overlay_length(const raster::TriangleSoup& soup);
 
 // The soup's rendering normals as segments of `length` from every `every`-th vertex (vertex
 // index divisible by it), as flatten() wrote them: with NormalTransform::direction they show the
-// wrong normals. Nothing for a soup without normals.
+// wrong normals. Nothing for a soup without normals. Texture-seam copies of a vertex (same
+// instance, position and normal, other uv) are neither drawn nor counted: the surface has one
+// normal there.
 raster::Overlay vertex_normals(const raster::TriangleSoup& soup, float length,
                                std::size_t every = 1);
 

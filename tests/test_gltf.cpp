@@ -238,8 +238,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "BoxTextured as .gltf, .glb and embedded .gltf gives the same 12 triangles, its "
-    "texture ignored with one warning") {
+    "BoxTextured as .gltf, .glb and embedded .gltf gives the same 12 triangles with uvs and its "
+    "211 x 211 logo bound with the file's sampler") {
     if (!have_models()) return;
     for (const char* file :
          {"BoxTextured-glTF/BoxTextured.gltf", "BoxTextured-glTF-Binary/BoxTextured.glb",
@@ -248,11 +248,43 @@ TEST_CASE(
         std::vector<std::string> warnings;
         const Scene scene = load_gltf(kModels / file, {}, &warnings);
         CHECK(triangle_count(scene) == 12);
-        REQUIRE(warnings.size() == 1);
-        CHECK(warnings[0] == (kModels / file).string() + ": texture(s) ignored: 1");
+        CHECK(warnings.empty());
         REQUIRE(scene.materials.size() == 1);
         CHECK(scene.materials[0].name == "Texture");
+        const baryon::raster::TextureBinding& logo = scene.materials[0].base_color_texture;
+        REQUIRE(logo);
+        CHECK(logo.texture->width() == 211);
+        CHECK(logo.texture->height() == 211);
+        // The .gltf's sampler says MIRRORED_REPEAT and CLAMP_TO_EDGE, the other two REPEAT.
+        const bool separate = std::string(file) == "BoxTextured-glTF/BoxTextured.gltf";
+        CHECK(logo.sampler.wrap_s ==
+              (separate ? baryon::raster::Wrap::mirrored_repeat : baryon::raster::Wrap::repeat));
+        CHECK(logo.sampler.wrap_t ==
+              (separate ? baryon::raster::Wrap::clamp_to_edge : baryon::raster::Wrap::repeat));
+        CHECK(logo.sampler.mag == baryon::raster::MagFilter::linear);
+        CHECK(logo.sampler.min == baryon::raster::MinFilter::nearest_mipmap_linear);
+        // TEXCOORD_0 only; the file's u runs to 6 (its faces repeat the image).
+        for (const Mesh& m : scene.meshes) {
+            CHECK(m.uvs.size() == m.vertex_count());
+            CHECK(m.uvs1.empty());
+        }
     }
+}
+
+TEST_CASE(
+    "TextureTransformTest's materials carry KHR_texture_transform's offset, rotation, scale") {
+    if (!have_models()) return;
+    const Scene scene = load_gltf(kModels / "textureTransform/TextureTransformTest.gltf");
+    int offset = 0, rotated = 0, scaled = 0;
+    for (const auto& m : scene.materials) {
+        const auto& t = m.base_color_texture.transform;
+        offset += t.offset != glm::vec2(0.0f);
+        rotated += t.rotation != 0.0f;
+        scaled += t.scale != glm::vec2(1.0f);
+    }
+    CHECK(offset > 0);
+    CHECK(rotated > 0);
+    CHECK(scaled > 0);
 }
 
 TEST_CASE("Cameras.gltf yields a perspective and an orthographic camera node") {

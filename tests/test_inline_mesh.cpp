@@ -123,7 +123,8 @@ TEST_CASE("a bad inline mesh is refused with the file and the JSON path of the b
              {R"({"cube": {}, "triangles": [[0,1,2]]})", "meshes.tri.triangles",
               "belongs to a mesh given inline"},
              {R"({"cube": {}, )" + tri + R"(, "triangles": []})", "meshes.tri", "has both"},
-             {"{" + tri + R"(, "triangles": [], "uvs": []})", "meshes.tri", "unknown key \"uvs\""},
+             {"{" + tri + R"(, "triangles": [], "texcoords": []})", "meshes.tri",
+              "unknown key \"texcoords\""},
          }) {
         CAPTURE(c.mesh);
         const std::string e = load_error(c.mesh);

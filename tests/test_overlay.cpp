@@ -317,8 +317,12 @@ TEST_CASE("a node's frame and name are drawn once per path that reaches it") {
 TEST_CASE("normals overlays: every N-th vertex, face normals perpendicular, 5% default length") {
     const GoldenScene coarse = sphere(12, 6);
     const raster::TriangleSoup& soup = coarse.soup;
-    CHECK(scene::vertex_normals(soup, 1.0f).lines.size() == soup.positions.size());
-    CHECK(scene::vertex_normals(soup, 1.0f, 4).lines.size() == (soup.positions.size() + 3) / 4);
+    // One normal per surface point: the sphere's 2 poles and 5 rings of 12, not its texture
+    // seam copies (the pole copies and each ring's repeated seam vertex).
+    const std::size_t points = 2 + 12 * 5;
+    CHECK(soup.positions.size() > points);
+    CHECK(scene::vertex_normals(soup, 1.0f).lines.size() == points);
+    CHECK(scene::vertex_normals(soup, 1.0f, 4).lines.size() == (points + 3) / 4);
     const raster::Overlay faces = scene::face_normals(soup, 0.2f);
     REQUIRE(faces.lines.size() == soup.triangles.size());
     for (std::size_t t = 0; t < soup.triangles.size(); ++t) {

@@ -230,13 +230,14 @@ TEST_CASE("flatten -o writes map_Kd for a texture from a file, a comment for a b
     write_obj(
         builtin, flatten(builtin), options, [](std::string_view) {},
         [&](std::string_view t) { mtl += t; });
-    CHECK(mtl.find("map_Kd") == std::string::npos);
+    CHECK(mtl.find("\nmap_Kd") == std::string::npos);
     CHECK(mtl.find("did not come from a file") != std::string::npos);
 }
 
 TEST_CASE("baryon pick prints the hit's uv as text and JSON when the mesh has uvs") {
     const TempDir dir;
     const fs::path scene = dir.write("quad.json", R"({
+      "baryon": 1,
       "meshes": {"q": {"vertices": [[0,0,0],[2,0,0],[2,1,0],[0,1,0]],
                        "triangles": [[0,1,2],[0,2,3]],
                        "uvs": [[0,1],[1,1],[1,0],[0,0]]}},

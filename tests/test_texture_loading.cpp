@@ -477,6 +477,7 @@ TEST_CASE("a JSON scene's inline mesh reads uvs, and its material a texture, sam
     const TempDir dir;
     dir.write("img/wood.png", tiny_png(3, 3));
     const fs::path file = dir.write("scene.json", R"({
+      "baryon": 1,
       "materials": {
         "checker": {"texture": "builtin:checker:4",
                     "sampler": {"wrap_s": "clamp_to_edge", "wrap_t": "mirrored_repeat",
@@ -526,24 +527,27 @@ TEST_CASE("JSON scene texture mistakes name the file and the JSON path") {
         CHECK(contains(e, file.string()));
         return e;
     };
-    CHECK(contains(error_for(R"({"meshes": {"q": {"vertices": [[0,0,0],[1,0,0],[0,1,0]],
+    CHECK(
+        contains(error_for(R"({"baryon": 1, "meshes": {"q": {"vertices": [[0,0,0],[1,0,0],[0,1,0]],
         "triangles": [[0,1,2]], "uvs": [[0,0],[1,0]]}}, "nodes": [{"mesh": "q"}]})"),
-                   "meshes.q.uvs: expected 3 texture coordinates (one per vertex), got 2"));
-    CHECK(contains(error_for(R"({"meshes": {"q": {"vertices": [[0,0,0],[1,0,0],[0,1,0]],
+                 "meshes.q.uvs: expected 3 texture coordinates (one per vertex), got 2"));
+    CHECK(
+        contains(error_for(R"({"baryon": 1, "meshes": {"q": {"vertices": [[0,0,0],[1,0,0],[0,1,0]],
         "triangles": [[0,1,2]], "uvs": [[0,0],[1,0],[0,"a"]]}}, "nodes": [{"mesh": "q"}]})"),
-                   "meshes.q.uvs[2][1]"));
-    CHECK(contains(error_for(R"({"meshes": {"c": {"cube": {}, "uvs": []}}})"), "meshes.c.uvs"));
-    CHECK(contains(error_for(R"({"materials": {"m": {"texture": "builtin:checker:4",
+                 "meshes.q.uvs[2][1]"));
+    CHECK(contains(error_for(R"({"baryon": 1, "meshes": {"c": {"cube": {}, "uvs": []}}})"),
+                   "meshes.c.uvs"));
+    CHECK(contains(error_for(R"({"baryon": 1, "materials": {"m": {"texture": "builtin:checker:4",
         "sampler": {"wrap_s": "clamp"}}}})"),
                    "materials.m.sampler.wrap_s: unknown wrap_s \"clamp\""));
-    CHECK(contains(error_for(R"({"materials": {"m": {"texture": "builtin:checker:4",
+    CHECK(contains(error_for(R"({"baryon": 1, "materials": {"m": {"texture": "builtin:checker:4",
         "sampler": {"minify": "linear"}}}})"),
                    "materials.m.sampler: unknown key \"minify\""));
-    CHECK(contains(error_for(R"({"materials": {"m": {"sampler": {}}}})"),
+    CHECK(contains(error_for(R"({"baryon": 1, "materials": {"m": {"sampler": {}}}})"),
                    "materials.m.sampler: \"sampler\" needs a \"texture\""));
-    CHECK(contains(error_for(R"({"materials": {"m": {"texture": "nope.png"}}})"),
+    CHECK(contains(error_for(R"({"baryon": 1, "materials": {"m": {"texture": "nope.png"}}})"),
                    "materials.m.texture"));
-    CHECK(contains(error_for(R"({"materials": {"m": {"texture": "builtin:checker:4",
+    CHECK(contains(error_for(R"({"baryon": 1, "materials": {"m": {"texture": "builtin:checker:4",
         "uv_transform": {"scale": [1]}}}})"),
                    "materials.m.uv_transform.scale: expected an array of 2 numbers"));
 }
@@ -554,6 +558,7 @@ TEST_CASE("a JSON scene and the OBJ files it names share one texture cache") {
     dir.write("m.mtl", "newmtl a\nmap_Kd t.png\n");
     dir.write("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
     const fs::path file = dir.write("scene.json", R"({
+      "baryon": 1,
       "materials": {"direct": {"texture": "t.png"}},
       "meshes": {"one": {"file": "m.obj"}, "two": {"file": "m.obj"},
                  "q": {"cube": {}, "material": "direct"}},

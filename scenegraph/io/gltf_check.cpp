@@ -447,6 +447,9 @@ void check_required_extensions(const json& doc, const std::string& where,
                         "meshopt-compressed buffers (" + name + ") are not supported");
         if (name == "KHR_mesh_quantization")
             throw Error(Place{where}, "quantized meshes (KHR_mesh_quantization) are not supported");
+        // Read for the base colour texture (gltf.cpp); elsewhere it changes textures Baryon
+        // does not draw.
+        if (name == "KHR_texture_transform") continue;
         found.push_back("required extension " + name + " is not supported; it is ignored");
     }
 }
