@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "raster/texture.h"
 #include "raster/triangle_soup.h"
 #include "scenegraph/builtin_scenes.h"
 #include "scenegraph/io/load.h"
@@ -281,12 +282,16 @@ PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions&
     PreparedScene p;
     const auto load_start = Clock::now();
     const std::string file = scene_name(f);
-    if (f.scene_path && scene::is_builtin_scene(f.scene_path->string()))
+    if (f.scene_path && scene::is_builtin_scene(f.scene_path->string())) {
         p.scene = scene::make_builtin_scene(f.scene_path->string());
-    else if (f.scene_path)
-        p.scene = scene::load_scene(*f.scene_path, scene::LoadOptions{f.gltf_scene}, &p.warnings);
-    else
+    } else if (f.scene_path) {
+        // The scene's textures count against --memory-limit as they are decoded.
+        raster::TextureCache textures(f.memory_limit.value_or(0));
+        p.scene = scene::load_scene(*f.scene_path, scene::LoadOptions{f.gltf_scene}, &p.warnings,
+                                    &textures);
+    } else {
         p.scene = scene::make_default_scene(f.pose.value_or(scene::RobotArmPose{}));
+    }
     for (std::size_t i = 0; i < f.sets.size(); ++i) {
         try {
             scene::apply_pose(p.scene, f.sets[i]);

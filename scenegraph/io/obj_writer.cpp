@@ -114,9 +114,16 @@ void write_texture(Buffered& mtl, const raster::TextureBinding& binding) {
     const raster::UvTransform& t = binding.transform;
     const raster::Sampler& s = binding.sampler;
     if (t.rotation != 0.0f) mtl << "# its uv rotation has no MTL form: left out\n";
+    const bool clamped =
+        s.wrap_s == raster::Wrap::clamp_to_edge && s.wrap_t == raster::Wrap::clamp_to_edge;
+    const raster::Sampler plain;
+    if (!clamped && (s.wrap_s != plain.wrap_s || s.wrap_t != plain.wrap_t))
+        mtl << "# its wrap modes have no MTL form (only -clamp on for both): left out\n";
+    if (s.mag != plain.mag || s.min != plain.min)
+        mtl << "# its filters have no MTL form: left out\n";
+    if (binding.tex_coord != 0) mtl << "# it samples TEXCOORD_1, written here as vt\n";
     mtl << "map_Kd";
-    if (s.wrap_s == raster::Wrap::clamp_to_edge && s.wrap_t == raster::Wrap::clamp_to_edge)
-        mtl << " -clamp on";
+    if (clamped) mtl << " -clamp on";
     if (t.offset != glm::vec2(0.0f) || t.scale != glm::vec2(1.0f)) {
         mtl << " -o " << t.offset.x << ' ' << (1.0f - t.scale.y - t.offset.y) << " 0";
         mtl << " -s " << t.scale.x << ' ' << t.scale.y << " 1";
