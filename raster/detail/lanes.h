@@ -41,8 +41,9 @@ BARYON_INLINE float select(bool m, float a, float b) {
 BARYON_INLINE float sqrt_of(float v) {
     return std::sqrt(v);
 }
-BARYON_INLINE float floor_of(float v) {
-    return std::floor(v);
+// v - floor(v): the fractional part, in [0, 1) for finite v.
+BARYON_INLINE float fractional_part(float v) {
+    return v - std::floor(v);
 }
 // highlight += color * pow(base, exponent) where `m`; the power is taken only there.
 BARYON_INLINE void add_power(bool m, float base, float exponent, const glm::vec3& color,
@@ -131,10 +132,10 @@ BARYON_INLINE Floats sqrt_of(const Floats& a) {
     for (int i = 0; i < kShadeRun; ++i) r.v[i] = std::sqrt(r.v[i]);
     return r;
 }
-// Each lane's floor.
-BARYON_INLINE Floats floor_of(const Floats& a) {
+// Each lane's fractional_part().
+BARYON_INLINE Floats fractional_part(const Floats& a) {
     Floats r = a;
-    for (int i = 0; i < kShadeRun; ++i) r.v[i] = std::floor(r.v[i]);
+    for (int i = 0; i < kShadeRun; ++i) r.v[i] = a.v[i] - std::floor(a.v[i]);
     return r;
 }
 // The power, like the scalar add_power(), only in the lanes that use it: pow is the costliest

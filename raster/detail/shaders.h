@@ -386,7 +386,7 @@ struct UvShader {
         if (!tri.has_uvs) return splat<T>(glm::vec3(0.0f));
         T u, v;
         tri.at(b, u, v);
-        return {u - floor_of(u), v - floor_of(v), T(0.0f)};
+        return {fractional_part(u), fractional_part(v), T(0.0f)};
     }
 };
 
