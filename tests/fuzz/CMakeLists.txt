@@ -9,6 +9,12 @@
 # objects come first on the link line, so they are the ones used.
 add_library(baryon_fuzz_readers OBJECT instrumented_readers.cpp instrumented_stb.cpp)
 target_compile_options(baryon_fuzz_readers PRIVATE -w ${BARYON_FUZZ_FLAGS})
+# stb_image 2.27's JPEG bit reader shifts by 32 or more where a scan's data ends inside a code
+# (tests/fuzz/regressions/texture/jpeg_stb_shift_of_negative_bit_count): undefined behaviour in
+# the library that decodes garbage pixels and touches no memory it should not. It is not ours to
+# fix, so that one check is left out of stb's object; every other check stays.
+set_source_files_properties(instrumented_stb.cpp PROPERTIES COMPILE_OPTIONS
+                            -fno-sanitize=shift-exponent)
 target_link_libraries(baryon_fuzz_readers PRIVATE tinyobjloader::tinyobjloader
                       TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::STB)
 
