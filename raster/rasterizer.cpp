@@ -499,7 +499,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
         const auto at = [&]<class S>(const typename S::Triangle& tri) BARYON_INLINE_LAMBDA {
             Vec3<float> b{};
             if constexpr (S::kBarycentric) b = from_glm<float>(perspective_barycentric(edges, q));
-            return to_glm(S::template shade<float>(in, tri, b));
+            return to_glm(S::template shade<float>(in, tri, b, {q.x, q.y}));
         };
         if (any_unlit && current_unlit) return at.template operator()<UnlitShader>(unlit_triangle);
         return at.template operator()<Shader>(triangle);
@@ -551,7 +551,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
             for (int s = 0; s < samples; ++s) ids[s] = rows[s][x - x0];
             queue.add(
                 ids, px, [&](glm::vec2 p) { return sample_ndc(x, y, p); },
-                [&](std::uint32_t t) { return any_unlit && in.is_unlit(t); },
+                [&](std::uint32_t t) { return (any_unlit && in.is_unlit(t)) || in.is_textured(t); },
                 [&](std::uint32_t t, const glm::vec3& q) {
                     select(t);
                     return shade_at(q);
@@ -813,6 +813,7 @@ void Renderer::render(const TriangleSoup& soup, const Camera& camera, const Ligh
     ShadingInputs in(soup, camera, lighting);
     in.set_options(options);
     r.vertex_stage(soup, camera.clip_from_world(frame.viewport.aspect()), frame);
+    in.clip = r.clip.data();
     r.stats.vertex_ms = ms_since(start);
     // The shading mode is chosen here, once per frame: setup and the tile loop are compiled
     // for each shader.

@@ -54,6 +54,7 @@ constexpr int kRowsPerTask = 8;
 struct PixelHit {
     std::uint32_t triangle = raster::kNoTriangle;  // soup index
     glm::vec3 barycentric{0.0f};                   // in the soup triangle's corner order
+    glm::vec2 ndc{0.0f};                           // where it was seen, in NDC
     bool back_facing = false;
 };
 
@@ -62,11 +63,12 @@ struct PixelHit {
 template <class Shader>
 BARYON_INLINE glm::vec3 shade_hit(const raster::ShadingInputs& in, const PixelHit& h) {
     if (Shader::kLit && in.is_unlit(h.triangle))
-        return raster::shade_point<raster::UnlitShader>(in, h.triangle, h.barycentric,
+        return raster::shade_point<raster::UnlitShader>(in, h.triangle, h.barycentric, h.ndc,
                                                         h.back_facing, nullptr);
     glm::vec3 corners[3];
     if constexpr (Shader::kCorners) Shader::light_corners(in, h.triangle, h.back_facing, corners);
-    return raster::shade_point<Shader>(in, h.triangle, h.barycentric, h.back_facing, corners);
+    return raster::shade_point<Shader>(in, h.triangle, h.barycentric, h.ndc, h.back_facing,
+                                       corners);
 }
 
 // The soup triangle's geometric normal (p2 - p1) x (p3 - p1), not normalised: only its sign
@@ -179,7 +181,11 @@ struct ShadePass {
         if (t == raster::kNoTriangle) return options.background;
         const std::uint32_t all = (std::uint32_t(1) << n) - 1u;
         if (centre.triangle != t) return shade(t, glm::vec2(0.5f), all);
-        const glm::vec3 color = shade_hit<Shader>(in, centre);
+        PixelHit hit = centre;
+        const glm::vec3 q =
+            viewport.ndc_point(raster::Viewport::centre(x), raster::Viewport::centre(y));
+        hit.ndc = {q.x, q.y};
+        const glm::vec3 color = shade_hit<Shader>(in, hit);
         return options.wireframe ? with_wireframe(color, t, x, y, n, all) : color;
     }
 
@@ -190,8 +196,10 @@ struct ShadePass {
         const float px = float(x) + point.x, py = float(y) + point.y;
         PixelHit h;
         h.triangle = t;
-        h.barycentric = raster::perspective_barycentric(
-            triangle_edges(*in.soup, t, clip_from_world), viewport.ndc_point(px, py));
+        const glm::vec3 q = viewport.ndc_point(px, py);
+        h.barycentric =
+            raster::perspective_barycentric(triangle_edges(*in.soup, t, clip_from_world), q);
+        h.ndc = {q.x, q.y};
         h.back_facing =
             glm::dot(facing_normal(*in.soup, t), pixel_rays.ray(px, py).direction) > 0.0f;
         const glm::vec3 color = shade_hit<Shader>(in, h);
@@ -262,6 +270,11 @@ void render_raycast(const RaycastScene& rays, const Flattened& flat, const raste
     // Pass 2: shade each pixel with the rasterizer's shading code and resolve.
     raster::ShadingInputs in(flat.soup, camera, lighting);
     in.set_options(options);
+    // Each vertex in clip space, as the rasterizer's vertex stage has it (textures read it).
+    std::vector<glm::vec4> clip(flat.soup.positions.size());
+    for (std::size_t v = 0; v < clip.size(); ++v)
+        clip[v] = clip_from_world * glm::vec4(flat.soup.positions[v], 1.0f);
+    in.clip = clip.data();
     if (!options.depth_range && options.shading == raster::ShadingMode::depth)
         raster::visible_depth_range(vis, camera, in.depth_near, in.depth_far);
     raster::dispatch(options.shading, [&](auto shader) {

@@ -76,7 +76,7 @@ void check_rows(const MixedRows& rows, int samples, int triangles, std::mt19937&
     };
     const auto shade_alone = [&](std::uint32_t t, const glm::vec3& q) {
         const glm::vec3 b = perspective_barycentric(rows.edges(t), q);
-        return shade_point<Shader>(in, t, b, rows.back_facing[t], &rows.lit[3 * t]);
+        return shade_point<Shader>(in, t, b, {q.x, q.y}, rows.back_facing[t], &rows.lit[3 * t]);
     };
     int mixed = 0;
     for (int row = 0; row < 6; ++row) {

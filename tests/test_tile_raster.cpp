@@ -201,7 +201,8 @@ TEST_CASE("eight pixels shaded together give the bytes of eight pixels shaded al
                                  ndc_x, ndc_y, together);
         for (int i = 0; i < kShadeRun; ++i) {
             const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
-            write_color(alone + 3 * i, shade_point<GouraudShader>(in, 0, b, false, corners));
+            write_color(alone + 3 * i,
+                        shade_point<GouraudShader>(in, 0, b, {ndc_x[i], ndc_y}, false, corners));
             lit_pixels += alone[3 * i] > 0 && alone[3 * i] < 255;
         }
         REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
@@ -391,7 +392,8 @@ TEST_CASE("eight pixels shaded together in phong give the bytes of eight pixels 
         PhongShader::shade_run(in, t, edges, ndc_x, ndc_y, together);
         for (int i = 0; i < kShadeRun; ++i) {
             const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
-            write_color(alone + 3 * i, shade_point<PhongShader>(in, 0, b, back_facing, nullptr));
+            write_color(alone + 3 * i, shade_point<PhongShader>(in, 0, b, {ndc_x[i], ndc_y},
+                                                                back_facing, nullptr));
             lit_pixels += alone[3 * i] > 0 && alone[3 * i] < 255;
         }
         CAPTURE(round);
@@ -448,8 +450,10 @@ TEST_CASE("every shader's eight-wide shade gives the bytes of its one-pixel shad
                 for (int i = 0; i < kShadeRun; ++i) {
                     const glm::vec3 b =
                         perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
-                    write_color(alone + 3 * i, shade_point<Shader>(in, 0, b, back_facing, corners),
-                                in.encoding);
+                    write_color(
+                        alone + 3 * i,
+                        shade_point<Shader>(in, 0, b, {ndc_x[i], ndc_y}, back_facing, corners),
+                        in.encoding);
                     shaded += alone[3 * i] > 0 && alone[3 * i] < 255;
                 }
                 CAPTURE(to_string(mode));

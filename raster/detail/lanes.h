@@ -27,6 +27,11 @@ template <class T>
 struct Vec3 {
     T x, y, z;
 };
+// Where a pixel (or sample) is shaded, in NDC.
+template <class T>
+struct ScreenPoint {
+    T x, y;
+};
 
 // The scalar side: a mask is a bool.
 BARYON_INLINE bool any(bool m) {

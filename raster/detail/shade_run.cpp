@@ -26,14 +26,14 @@ BARYON_TARGET_CLONES void GouraudShader::shade_fragments(const ShadingInputs& in
                                                          const TriangleLanes& tri,
                                                          const FragmentLanes& fragments,
                                                          Vec3<Floats>& out) {
-    out = shade<Floats>(in, tri, barycentric_lanes(fragments));
+    out = shade<Floats>(in, tri, barycentric_lanes(fragments), {fragments.x, fragments.y});
 }
 
 BARYON_TARGET_CLONES void PhongShader::shade_fragments(const ShadingInputs& in,
                                                        const TriangleLanes& tri,
                                                        const FragmentLanes& fragments,
                                                        Vec3<Floats>& out) {
-    out = shade<Floats>(in, tri, barycentric_lanes(fragments));
+    out = shade<Floats>(in, tri, barycentric_lanes(fragments), {fragments.x, fragments.y});
 }
 
 namespace {

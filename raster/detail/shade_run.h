@@ -92,7 +92,8 @@ template <class Shader>
 BARYON_INLINE void shade_lanes(const ShadingInputs& in, const typename Shader::Triangle& tri,
                                const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
                                std::uint8_t* out) {
-    write_lanes(Shader::template shade<Floats>(in, tri, barycentric_lanes(edges, ndc_x, ndc_y)),
+    const ScreenPoint<Floats> q{Floats::load(ndc_x), Floats(ndc_y)};
+    write_lanes(Shader::template shade<Floats>(in, tri, barycentric_lanes(edges, ndc_x, ndc_y), q),
                 in.encoding, out);
 }
 

@@ -23,6 +23,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <iterator>
+#include <span>
 #include <tuple>
 #include <type_traits>
 #include <utility>
@@ -32,6 +33,8 @@
 #include "raster/detail/lanes.h"
 #include "raster/detail/shading.h"
 #include "raster/render_options.h"
+#include "raster/texture.h"
+#include "raster/texture_sampling.h"
 
 namespace baryon::raster {
 
@@ -138,44 +141,185 @@ BARYON_INLINE T clamp01(const T& v) {
 
 }  // namespace shader_parts
 
+namespace shader_parts {
+
+// A triangle's texture coordinates, interpolated as RenderOptions::texture_interpolation says:
+// with the perspective-correct barycentric coordinates b, or (affine) with the screen-space ones,
+// which are b_i w_i / sum_j b_j w_j for the corners' clip-space w (b_i is proportional to
+// lambda_i / w_i for screen-space lambda). The material's KHR_texture_transform is applied at
+// the corners: it is affine, so the interpolated values and their derivatives are the same.
+struct Uvs {
+    glm::vec2 uv[3]{};
+    float w[3] = {1.0f, 1.0f, 1.0f};  // each corner's clip w
+    HomogeneousEdges edges{};         // from the clip-space corners, for derivatives
+    bool has_uvs = false, affine = false;
+
+    explicit Uvs(const ShadingInputs& in)
+        : has_uvs(!in.soup->uvs.empty()), affine(in.affine_textures) {}
+    void gather(const ShadingInputs& in, std::uint32_t t, const UvTransform* transform = nullptr) {
+        if (!has_uvs) return;
+        const glm::uvec3 idx = in.soup->triangles[t];
+        for (int k = 0; k < 3; ++k) {
+            uv[k] = in.soup->uvs[idx[k]];
+            if (transform) uv[k] = transform->apply(uv[k]);
+            w[k] = in.clip[idx[k]].w;
+        }
+        edges = homogeneous_edges(in.clip[idx.x], in.clip[idx.y], in.clip[idx.z]);
+    }
+    // The interpolation weights at b: b itself, or the affine ones.
+    template <class T>
+    BARYON_INLINE Vec3<T> weights(const Vec3<T>& b) const {
+        if (!affine) return b;
+        // A triangle cut by the near plane has corners behind the eye (w <= 0), where the
+        // screen-space weights mean nothing: there they stay perspective-correct.
+        const T x = b.x * w[0], y = b.y * w[1], z = b.z * w[2];
+        const T sum = (x + y) + z;
+        const MaskOf<T> usable = sum > 0.0f;
+        return {select(usable, x / sum, b.x), select(usable, y / sum, b.y),
+                select(usable, z / sum, b.z)};
+    }
+    template <class T>
+    BARYON_INLINE void at(const Vec3<T>& b, T& u, T& v) const {
+        const Vec3<T> weight = weights(b);
+        u = (weight.x * uv[0].x + weight.y * uv[1].x) + weight.z * uv[2].x;
+        v = (weight.x * uv[0].y + weight.y * uv[1].y) + weight.z * uv[2].y;
+    }
+    // d(u, v)/d(pixel x) and d(u, v)/d(pixel y) at the point q (NDC), analytically from the plane
+    // equations: the weights are F_i(q) / sum_j F_j(q) with F_i(q) = f_i . (q.x, q.y, 1), f_i the
+    // homogeneous edge e_i (times w_i for affine, whose weights are then screen-space linear), so
+    // dW_i/dq.x = (f_i.x - W_i s.x) / S with s = sum_j f_j and S = s . q; a pixel step is 2 / width
+    // in NDC x and -2 / height in NDC y. No neighbouring pixels (GL's 2 x 2 quads) are needed.
+    template <class T>
+    BARYON_INLINE void derivatives(const ShadingInputs& in, const ScreenPoint<T>& q, T duv_dx[2],
+                                   T duv_dy[2]) const {
+        glm::vec3 f[3];
+        for (int k = 0; k < 3; ++k) f[k] = affine ? edges.e[k] * w[k] : edges.e[k];
+        const glm::vec3 sum = (f[0] + f[1]) + f[2];
+        T F[3];
+        for (int k = 0; k < 3; ++k) F[k] = (f[k].x * q.x + f[k].y * q.y) + f[k].z;
+        const T S = (F[0] + F[1]) + F[2];
+        for (int c = 0; c < 2; ++c) duv_dx[c] = duv_dy[c] = T(0.0f);
+        for (int k = 0; k < 3; ++k) {
+            const T weight = F[k] / S;
+            const T dx = (f[k].x - weight * sum.x) / S * in.ndc_per_pixel.x;
+            const T dy = (f[k].y - weight * sum.y) / S * in.ndc_per_pixel.y;
+            for (int c = 0; c < 2; ++c) {
+                duv_dx[c] = duv_dx[c] + dx * uv[k][c];
+                duv_dy[c] = duv_dy[c] + dy * uv[k][c];
+            }
+        }
+    }
+};
+
+// Texel colour of the material's base-colour texture at b (point q), in linear RGB; the level of
+// detail from Uvs::derivatives(), sampled by texture_sampling.h (eight lanes by sample8(), the
+// same bits as sample()).
+BARYON_INLINE Vec3<float> texel(const ShadingInputs& in, const TextureBinding& binding,
+                                const Uvs& uvs, const Vec3<float>& b, const ScreenPoint<float>& q) {
+    float u, v, dx[2], dy[2];
+    uvs.at(b, u, v);
+    uvs.derivatives(in, q, dx, dy);
+    const Texture& texture = *binding.texture;
+    const float lambda =
+        level_of_detail({dx[0], dx[1]}, {dy[0], dy[1]}, texture.width(), texture.height());
+    const glm::vec4 c = sample(texture, binding.sampler, {u, v}, lambda);
+    return {c.x, c.y, c.z};
+}
+#if BARYON_SIMD
+BARYON_INLINE Vec3<Floats> texel(const ShadingInputs& in, const TextureBinding& binding,
+                                 const Uvs& uvs, const Vec3<Floats>& b,
+                                 const ScreenPoint<Floats>& q) {
+    Floats u, v, dx[2], dy[2];
+    uvs.at(b, u, v);
+    uvs.derivatives(in, q, dx, dy);
+    const Texture& texture = *binding.texture;
+    float lanes_u[kShadeRun], lanes_v[kShadeRun], lambda[kShadeRun];
+    for (int i = 0; i < kShadeRun; ++i) {
+        lanes_u[i] = u.v[i];
+        lanes_v[i] = v.v[i];
+        lambda[i] = level_of_detail({dx[0].v[i], dx[1].v[i]}, {dy[0].v[i], dy[1].v[i]},
+                                    texture.width(), texture.height());
+    }
+    glm::vec4 c[kShadeRun];
+    const std::span<const TextureLevel> levels =
+        uses_mipmaps(binding.sampler.min) ? std::span<const TextureLevel>(texture.levels())
+                                          : std::span<const TextureLevel>(&texture.base(), 1);
+    sample8(levels, binding.sampler, lanes_u, lanes_v, lambda, c);
+    Vec3<Floats> out;
+    for (int i = 0; i < kShadeRun; ++i) set_lane(out, i, glm::vec3(c[i].x, c[i].y, c[i].z));
+    return out;
+}
+#endif
+
+// What a lit or unlit shader reads of a textured material: the texture and the triangle's uvs.
+// Untextured (binding null) where the material has no texture or the mesh no uvs.
+struct Texturing {
+    const TextureBinding* binding = nullptr;
+    Uvs uvs;
+    explicit Texturing(const ShadingInputs& in) : uvs(in) {}
+    void gather(const ShadingInputs& in, std::uint32_t t, const Material& m) {
+        binding = m.base_color_texture && uvs.has_uvs ? &m.base_color_texture : nullptr;
+        if (binding)
+            uvs.gather(in, t, binding->transform.is_identity() ? nullptr : &binding->transform);
+    }
+    // color x texel, or color untextured.
+    template <class T>
+    BARYON_INLINE Vec3<T> modulate(const ShadingInputs& in, const Vec3<T>& color, const Vec3<T>& b,
+                                   const ScreenPoint<T>& q) const {
+        if (!binding) return color;
+        const Vec3<T> t = texel(in, *binding, uvs, b, q);
+        return {color.x * t.x, color.y * t.y, color.z * t.z};
+    }
+};
+
+}  // namespace shader_parts
+
 // base colour x interpolated vertex colours, unlit.
 struct UnlitShader {
     static constexpr ShadingMode kMode = ShadingMode::unlit;
     static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
     struct Triangle {
         shader_parts::Corners corners;
+        shader_parts::Texturing texturing;
         glm::vec3 base_color{0.0f};
-        explicit Triangle(const ShadingInputs& in) : corners(in) {}
+        explicit Triangle(const ShadingInputs& in) : corners(in), texturing(in) {}
     };
     static void gather(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*,
                        Triangle& tri) {
         tri.corners.gather(in, t);
-        tri.base_color = in.material(t).base_color;
+        const Material& m = in.material(t);
+        tri.base_color = m.base_color;
+        tri.texturing.gather(in, t, m);
     }
     template <class T>
-    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
-                                       const Vec3<T>& b) {
-        return shader_parts::albedo(tri.base_color, tri.corners, b);
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Triangle& tri,
+                                       const Vec3<T>& b, const ScreenPoint<T>& q) {
+        return tri.texturing.modulate(in, shader_parts::albedo(tri.base_color, tri.corners, b), b,
+                                      q);
     }
 };
 
 // The face lit once, at its centroid with the geometric normal.
 struct FlatShader {
     static constexpr ShadingMode kMode = ShadingMode::flat;
-    static constexpr bool kLit = true, kCorners = true, kBarycentric = false, kRuns = false;
+    // Barycentric only for a texture's coordinates: the light is the face's.
+    static constexpr bool kLit = true, kCorners = true, kBarycentric = true, kRuns = false;
     struct Triangle {
         glm::vec3 color{0.0f};
-        explicit Triangle(const ShadingInputs&) {}
+        shader_parts::Texturing texturing;
+        explicit Triangle(const ShadingInputs& in) : texturing(in) {}
     };
     static void light_corners(const ShadingInputs& in, std::uint32_t t, bool back_facing,
                               glm::vec3 corners[3]);
-    static void gather(const ShadingInputs&, std::uint32_t, bool, const glm::vec3* corners,
+    static void gather(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3* corners,
                        Triangle& tri) {
         tri.color = corners[0];
+        tri.texturing.gather(in, t, in.material(t));
     }
     template <class T>
-    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri, const Vec3<T>&) {
-        return splat<T>(tri.color);
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Triangle& tri,
+                                       const Vec3<T>& b, const ScreenPoint<T>& q) {
+        return tri.texturing.modulate(in, splat<T>(tri.color), b, q);
     }
 };
 
@@ -186,28 +330,35 @@ struct GouraudShader {
     static constexpr ShadingMode kMode = ShadingMode::gouraud;
     static constexpr bool kLit = true, kCorners = true, kBarycentric = true, kRuns = true;
     static constexpr bool kVertexLighting = true;
+    // A texture multiplies the whole interpolated light (fixed-function GL's GL_MODULATE):
+    // the corners hold base colour x light, not the two apart.
     struct Triangle {
         const glm::vec3* corner = nullptr;  // the three lit corners, read where they were lit
-        explicit Triangle(const ShadingInputs&) {}
+        shader_parts::Texturing texturing;
+        explicit Triangle(const ShadingInputs& in) : texturing(in) {}
     };
     static void light_corners(const ShadingInputs& in, std::uint32_t t, bool back_facing,
                               glm::vec3 corners[3]);
-    static void gather(const ShadingInputs&, std::uint32_t, bool, const glm::vec3* corners,
+    static void gather(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3* corners,
                        Triangle& tri) {
         tri.corner = corners;
+        tri.texturing.gather(in, t, in.material(t));
     }
     template <class T, class Tri>
-    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Tri& tri, const Vec3<T>& b) {
-        return interpolate(b, tri.corner);
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Tri& tri, const Vec3<T>& b,
+                                       const ScreenPoint<T>& q) {
+        return tri.texturing.modulate(in, interpolate(b, tri.corner), b, q);
     }
 #if BARYON_SIMD
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
                           const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
                           std::uint8_t* out);
     // A triangle per lane (FragmentQueue).
+    // Untextured triangles only: FragmentQueue shades a textured one alone.
     struct TriangleLanes {
         Vec3<Floats> corner[3]{};
-        explicit TriangleLanes(const ShadingInputs&) {}
+        shader_parts::Texturing texturing;  // none
+        explicit TriangleLanes(const ShadingInputs& in) : texturing(in) {}
         void restart() {}
         bool accepts(const Triangle&) const { return true; }
         void load(int lane, const Triangle& tri) {
@@ -226,20 +377,24 @@ struct PhongShader {
     static constexpr bool kLit = true, kCorners = false, kBarycentric = true, kRuns = true;
     struct Triangle {
         shader_parts::Corners corners;
+        shader_parts::Texturing texturing;
         const Material* material = nullptr;
         bool back_facing = false;
-        explicit Triangle(const ShadingInputs& in) : corners(in) {}
+        explicit Triangle(const ShadingInputs& in) : corners(in), texturing(in) {}
     };
     static void gather(const ShadingInputs& in, std::uint32_t t, bool back_facing, const glm::vec3*,
                        Triangle& tri) {
         tri.corners.gather(in, t);
         tri.material = &in.material(t);
+        tri.texturing.gather(in, t, *tri.material);
         tri.back_facing = back_facing;
     }
     template <class T, class Tri>
-    BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Tri& tri, const Vec3<T>& b) {
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Tri& tri, const Vec3<T>& b,
+                                       const ScreenPoint<T>& q) {
         const Material& m = *tri.material;
-        const Vec3<T> albedo = shader_parts::albedo(m.base_color, tri.corners, b);
+        const Vec3<T> albedo =
+            tri.texturing.modulate(in, shader_parts::albedo(m.base_color, tri.corners, b), b, q);
         const Vec3<T> n =
             shader_parts::turned(tri.back_facing, shader_parts::shading_normal(tri.corners, b));
         const Vec3<T> view = in.orthographic
@@ -253,11 +408,13 @@ struct PhongShader {
                           std::uint8_t* out);
     // A triangle per lane (FragmentQueue); the lanes share one material, which Blinn-Phong
     // reads as a whole.
+    // Untextured triangles only: FragmentQueue shades a textured one alone.
     struct TriangleLanes {
         shader_parts::CornerLanes corners;
+        shader_parts::Texturing texturing;  // none
         const Material* material = nullptr;
         FloatMask back_facing{};
-        explicit TriangleLanes(const ShadingInputs& in) : corners(in) {}
+        explicit TriangleLanes(const ShadingInputs& in) : corners(in), texturing(in) {}
         // A new batch: any material again.
         void restart() { material = nullptr; }
         bool accepts(const Triangle& tri) const {
@@ -283,7 +440,8 @@ struct BarycentricShader {
     };
     static void gather(const ShadingInputs&, std::uint32_t, bool, const glm::vec3*, Triangle&) {}
     template <class T>
-    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle&, const Vec3<T>& b) {
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle&, const Vec3<T>& b,
+                                       const ScreenPoint<T>&) {
         return b;
     }
 };
@@ -298,8 +456,8 @@ struct NormalShader {
         tri.gather(in, t);
     }
     template <class T>
-    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
-                                       const Vec3<T>& b) {
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri, const Vec3<T>& b,
+                                       const ScreenPoint<T>&) {
         const Vec3<T> n = shader_parts::shading_normal(tri, b);
         return {n.x * 0.5f + 0.5f, n.y * 0.5f + 0.5f, n.z * 0.5f + 0.5f};
     }
@@ -320,7 +478,7 @@ struct DepthShader {
     }
     template <class T>
     BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Triangle& tri,
-                                       const Vec3<T>& b) {
+                                       const Vec3<T>& b, const ScreenPoint<T>&) {
         const Vec3<T> p = interpolate(b, tri.position);
         const Vec3<T> from_eye{p.x - in.eye.x, p.y - in.eye.y, p.z - in.eye.z};
         const T depth = dot(from_eye, in.forward);
@@ -329,46 +487,6 @@ struct DepthShader {
         return {grey, grey, grey};
     }
 };
-
-namespace shader_parts {
-
-// A triangle's texture coordinates, interpolated as RenderOptions::texture_interpolation says:
-// with the perspective-correct barycentric coordinates b, or (affine) with the screen-space ones,
-// which are b_i w_i / sum_j b_j w_j for the corners' clip-space w (b_i is proportional to
-// lambda_i / w_i for screen-space lambda).
-struct Uvs {
-    glm::vec2 uv[3]{};
-    float w[3] = {1.0f, 1.0f, 1.0f};  // for affine: each corner's clip w
-    bool has_uvs = false, affine = false;
-
-    explicit Uvs(const ShadingInputs& in)
-        : has_uvs(!in.soup->uvs.empty()), affine(in.affine_textures) {}
-    void gather(const ShadingInputs& in, std::uint32_t t) {
-        if (!has_uvs) return;
-        const glm::uvec3 idx = in.soup->triangles[t];
-        for (int k = 0; k < 3; ++k) {
-            uv[k] = in.soup->uvs[idx[k]];
-            if (affine) w[k] = in.clip_w(in.soup->positions[idx[k]]);
-        }
-    }
-    template <class T>
-    BARYON_INLINE void at(const Vec3<T>& b, T& u, T& v) const {
-        Vec3<T> weight = b;
-        if (affine) {
-            // A triangle cut by the near plane has corners behind the eye (w <= 0), where the
-            // screen-space weights mean nothing: there they stay perspective-correct.
-            const T x = b.x * w[0], y = b.y * w[1], z = b.z * w[2];
-            const T sum = (x + y) + z;
-            const MaskOf<T> usable = sum > 0.0f;
-            weight = {select(usable, x / sum, b.x), select(usable, y / sum, b.y),
-                      select(usable, z / sum, b.z)};
-        }
-        u = (weight.x * uv[0].x + weight.y * uv[1].x) + weight.z * uv[2].x;
-        v = (weight.x * uv[0].y + weight.y * uv[1].y) + weight.z * uv[2].y;
-    }
-};
-
-}  // namespace shader_parts
 
 // Teaching view: the texture coordinates' fractional parts as (red, green), blue 0; black where
 // the mesh has none.
@@ -381,8 +499,8 @@ struct UvShader {
         tri.gather(in, t);
     }
     template <class T>
-    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri,
-                                       const Vec3<T>& b) {
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs&, const Triangle& tri, const Vec3<T>& b,
+                                       const ScreenPoint<T>&) {
         if (!tri.has_uvs) return splat<T>(glm::vec3(0.0f));
         T u, v;
         tri.at(b, u, v);
@@ -439,13 +557,14 @@ inline typename Shader::Triangle triangle_of(const ShadingInputs& in, std::uint3
     return tri;
 }
 
-// The colour that Shader gives triangle t at barycentric coordinates b (see triangle_of()). For
+// The colour that Shader gives triangle t at barycentric coordinates b, seen at q (NDC: where a
+// texture's level of detail is taken) (see triangle_of()). For
 // callers that shade one point of a triangle at a time (the ray caster).
 template <class Shader>
 inline glm::vec3 shade_point(const ShadingInputs& in, std::uint32_t t, const glm::vec3& b,
-                             bool back_facing, const glm::vec3* corners) {
+                             glm::vec2 q, bool back_facing, const glm::vec3* corners) {
     const typename Shader::Triangle tri = triangle_of<Shader>(in, t, back_facing, corners);
-    return to_glm(Shader::template shade<float>(in, tri, from_glm<float>(b)));
+    return to_glm(Shader::template shade<float>(in, tri, from_glm<float>(b), {q.x, q.y}));
 }
 
 // Gouraud's light at vertex v with material m, front and back (the soup has rendering normals).

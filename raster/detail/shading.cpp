@@ -1,7 +1,6 @@
 #include "raster/detail/shading.h"
 
 #include <algorithm>
-#include <glm/gtc/matrix_access.hpp>
 
 namespace baryon::raster {
 
@@ -15,12 +14,14 @@ ShadingInputs::ShadingInputs(const TriangleSoup& s, const Camera& camera, const 
       single_material(s.materials.empty()),
       any_unlit(std::any_of(s.materials.begin(), s.materials.end(),
                             [](const Material& m) { return m.unlit; })),
+      any_textured(!s.uvs.empty() &&
+                   std::any_of(s.materials.begin(), s.materials.end(),
+                               [](const Material& m) { return bool(m.base_color_texture); })),
       lighting(normalized(l)),
       eye(camera.eye),
       forward(glm::normalize(camera.target - camera.eye)),
       orthographic(camera.projection == Projection::orthographic),
       depth_near(camera.near),
-      depth_far(camera.far),
-      clip_w_row(glm::row(camera.clip_from_world(1.0f), 3)) {}
+      depth_far(camera.far) {}
 
 }  // namespace baryon::raster

@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 #include <type_traits>
 #include <vector>
 
@@ -41,6 +43,8 @@ struct ShadingInputs {
     // Some material is unlit: only then do the lit modes look for triangles to leave unlit, once
     // per triangle (see is_unlit()).
     bool any_unlit = false;
+    // Some material has a texture and the soup has texture coordinates.
+    bool any_textured = false;
     Lighting lighting;  // normalized()
     glm::vec3 eye{0.0f};
     glm::vec3 forward{0.0f, 0.0f, -1.0f};  // unit viewing direction
@@ -51,8 +55,11 @@ struct ShadingInputs {
     ColorSpace encoding = ColorSpace::linear;
     // Texture coordinates interpolated in screen space (TextureInterpolation::affine).
     bool affine_textures = false;
-    // The camera's clip_from_world row that gives clip w, for affine interpolation.
-    glm::vec4 clip_w_row{0.0f, 0.0f, 0.0f, 1.0f};
+    // Per soup vertex, its clip-space position (set by the renderer before shading): a texture's
+    // level of detail and affine interpolation read the triangle's plane in clip space.
+    const glm::vec4* clip = nullptr;
+    // One pixel step in NDC, x and y (2 / width, -2 / height: NDC y grows up, rows down).
+    glm::vec2 ndc_per_pixel{2.0f / 800.0f, -2.0f / 600.0f};
 
     ShadingInputs() = default;
     // The depth range starts as the camera's near..far; renderers set it to the options'
@@ -63,11 +70,12 @@ struct ShadingInputs {
         depth_near = range.near;
         depth_far = range.far;
     }
-    // What the options say of shading: the encoding, the texture interpolation and any depth
-    // range.
+    // What the options say of shading: the encoding, the texture interpolation, the pixel size
+    // in NDC and any depth range.
     void set_options(const RenderOptions& options) {
         encoding = output_color_space(options);
         affine_textures = options.texture_interpolation == TextureInterpolation::affine;
+        ndc_per_pixel = {2.0f / float(options.width), -2.0f / float(options.height)};
         if (options.depth_range) set_depth_range(*options.depth_range);
     }
 
@@ -79,13 +87,12 @@ struct ShadingInputs {
     }
     // Triangle t's material is unlit: the lit modes draw it as the unlit mode does.
     bool is_unlit(std::uint32_t t) const { return any_unlit && material(t).unlit; }
+    // Triangle t is drawn with its material's texture (the soup has texture coordinates).
+    bool is_textured(std::uint32_t t) const {
+        return any_textured && bool(material(t).base_color_texture);
+    }
     glm::vec3 to_eye(const glm::vec3& p) const {
         return orthographic ? -forward : glm::normalize(eye - p);
-    }
-    // Clip-space w of world point p: the view depth for a perspective camera, 1 for an
-    // orthographic one.
-    float clip_w(const glm::vec3& p) const {
-        return (clip_w_row.x * p.x + clip_w_row.y * p.y) + (clip_w_row.z * p.z + clip_w_row.w);
     }
     glm::vec3 vertex_color(std::uint32_t v) const {
         return soup->colors.empty() ? glm::vec3(1.0f) : soup->colors[v];
