@@ -103,37 +103,29 @@ Json triangle_gltf() {
     put<std::uint16_t>(buffer, 68, {0, 65535, 13107, 0, 65535, 32768});
     const std::string png = tiny_png();
     buffer += png;
-    Json doc = {{"asset", {{"version", "2.0"}}},
-                {"scene", 0},
-                {"scenes", {{{"nodes", {0}}}}},
-                {"nodes", {{{"mesh", 0}}}},
-                {"meshes",
-                 {{{"primitives",
-                    {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}, {"TEXCOORD_1", 2}}},
-                      {"material", 0}}}}}}},
-                {"buffers",
-                 {{{"byteLength", buffer.size()},
-                   {"uri", "data:application/octet-stream;base64," + base64(buffer)}}}},
-                {"bufferViews",
-                 {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}},
-                  {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 24}},
-                  {{"buffer", 0}, {"byteOffset", 60}, {"byteLength", 6}},
-                  {{"buffer", 0}, {"byteOffset", 68}, {"byteLength", 12}},
-                  {{"buffer", 0}, {"byteOffset", 80}, {"byteLength", png.size()}}}},
-                {"accessors",
-                 {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
-                  {{"bufferView", 1}, {"componentType", 5126}, {"count", 3}, {"type", "VEC2"}},
-                  {{"bufferView", 2},
-                   {"componentType", 5121},
-                   {"normalized", true},
-                   {"count", 3},
-                   {"type", "VEC2"}},
-                  {{"bufferView", 3},
-                   {"componentType", 5123},
-                   {"normalized", true},
-                   {"count", 3},
-                   {"type", "VEC2"}}}},
-                {"materials", {{{"name", "Logo"}, {"pbrMetallicRoughness", Json::object()}}}}};
+    // Parsed from text: braced initialisers make a one-element list the element itself.
+    Json doc = Json::parse(R"({
+      "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+      "nodes": [{"mesh": 0}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1, "TEXCOORD_1": 2},
+                                  "material": 0}]}],
+      "buffers": [{"byteLength": 0, "uri": ""}],
+      "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36},
+                      {"buffer": 0, "byteOffset": 36, "byteLength": 24},
+                      {"buffer": 0, "byteOffset": 60, "byteLength": 6},
+                      {"buffer": 0, "byteOffset": 68, "byteLength": 12},
+                      {"buffer": 0, "byteOffset": 80, "byteLength": 0}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"},
+                    {"bufferView": 2, "componentType": 5121, "normalized": true, "count": 3,
+                     "type": "VEC2"},
+                    {"bufferView": 3, "componentType": 5123, "normalized": true, "count": 3,
+                     "type": "VEC2"}],
+      "materials": [{"name": "Logo", "pbrMetallicRoughness": {}}]
+    })");
+    doc["buffers"][0]["byteLength"] = buffer.size();
+    doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(buffer);
+    doc["bufferViews"][4]["byteLength"] = png.size();
     return doc;
 }
 
@@ -145,8 +137,9 @@ Scene load_doc(const TempDir& dir, const Json& doc, TextureCache* cache = nullpt
 // The doc with material 0 textured by texture 0 of image `image` (and `sampler` when given).
 Json textured(Json doc, const Json& image, const Json& texture_info = {{"index", 0}}) {
     doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = texture_info;
-    doc["textures"] = {{{"source", 0}}};
-    doc["images"] = {image};
+    // Json::array: a braced list of one JSON value is that value itself, not an array of it.
+    doc["textures"] = Json::array({{{"source", 0}}});
+    doc["images"] = Json::array({image});
     return doc;
 }
 
@@ -399,8 +392,12 @@ TEST_CASE("glTF sampler enums map to raster::Sampler, and a bad one names the sa
     for (const auto& c : cases) {
         Json doc = textured(triangle_gltf(), {{"bufferView", 4}, {"mimeType", "image/png"}});
         doc["textures"][0]["sampler"] = 0;
-        doc["samplers"] = {
-            {{"wrapS", c.wrap_s}, {"wrapT", c.wrap_t}, {"magFilter", c.mag}, {"minFilter", c.min}}};
+        Json entry = Json::object();
+        entry["wrapS"] = c.wrap_s;
+        entry["wrapT"] = c.wrap_t;
+        entry["magFilter"] = c.mag;
+        entry["minFilter"] = c.min;
+        doc["samplers"] = Json::array({entry});
         const auto sampler = load_doc(dir, doc).materials[0].base_color_texture.sampler;
         CHECK(sampler.wrap_s == c.ws);
         CHECK(sampler.wrap_t == c.wt);
@@ -409,11 +406,11 @@ TEST_CASE("glTF sampler enums map to raster::Sampler, and a bad one names the sa
     }
     Json doc = textured(triangle_gltf(), {{"bufferView", 4}, {"mimeType", "image/png"}});
     doc["textures"][0]["sampler"] = 0;
-    doc["samplers"] = {{{"wrapS", 12345}}};
+    doc["samplers"] = Json::array({{{"wrapS", 12345}}});
     const std::string e = error_of([&] { load_doc(dir, doc); });
     CHECK(contains(e, "model.gltf: samplers[0].wrapS"));
     CHECK(contains(e, "12345 is not a glTF wrap mode"));
-    doc["samplers"] = {{{"minFilter", 9730}}};
+    doc["samplers"] = Json::array({{{"minFilter", 9730}}});
     CHECK(contains(error_of([&] { load_doc(dir, doc); }), "samplers[0].minFilter"));
 }
 
