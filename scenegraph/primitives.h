@@ -4,8 +4,10 @@
 // watertight by position. No colours, material 0, `name` set to the shape ("cube", "sphere", ...).
 // Texture coordinates (Mesh::uvs, glTF's convention: v down) cover 0..1: around the Y axis u grows
 // counter-clockwise seen from +Y from 0 at -X (three.js's SphereGeometry), with a seam column of
-// vertices repeated at u = 1; along a side v runs from 0 at the top to 1 at the bottom; caps, the
-// plane and each cube face carry the whole image, upright seen from outside.
+// vertices repeated at u = 1; along a side v runs from 0 at the top to 1 at the bottom (the
+// sphere's from the north pole, the torus's once around the tube, falling as the tube angle rises
+// from the outer equator, with its first ring repeated at v = 0); caps, the plane and each cube
+// face carry the whole image, upright seen from outside. No triangle's image is mirrored.
 // Every function throws baryon::Error, naming itself and the argument, for a size that is not
 // positive and finite, a count below its minimum, or more than 2^24 triangles.
 #pragma once

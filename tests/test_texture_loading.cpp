@@ -451,6 +451,13 @@ TEST_CASE("glTF texture errors name the file, the place and the material") {
     CHECK(contains(e, "model.gltf: textures[0]"));
     CHECK(contains(e, "source image 7 does not exist (1 image"));
     CHECK(contains(e, "Logo"));
+    Json no_source = textured(triangle_gltf(), {{"bufferView", 4}, {"mimeType", "image/png"}});
+    no_source["textures"][0].erase("source");
+    std::vector<std::string> warnings;
+    CHECK_FALSE(load_doc(dir, no_source, nullptr, &warnings).materials[0].base_color_texture);
+    REQUIRE(warnings.size() == 1);
+    CHECK(contains(warnings[0], "textures[0] has no source image"));
+    CHECK(contains(warnings[0], "material 'Logo' is drawn untextured"));
     doc = textured(triangle_gltf(), {{"uri", "missing.png"}}, {{"index", 3}});
     e = error_of([&] { load_doc(dir, doc); });
     CHECK(contains(e, "model.gltf: materials[0].pbrMetallicRoughness.baseColorTexture"));

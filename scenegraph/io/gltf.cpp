@@ -589,6 +589,7 @@ struct TextureContext {
     const std::string& where;
     const std::vector<std::optional<TextureTransformFacts>>& transforms;
     raster::TextureCache& cache;
+    std::vector<std::string>& found;  // warnings, without the file name
 };
 
 raster::Wrap convert_wrap(int value, const Place& at, const char* what) {
@@ -702,10 +703,16 @@ raster::TextureBinding base_color_texture(const TextureContext& c, const tinyglt
                               "; used by " + origin + ")");
     const tinygltf::Texture& texture = c.model.textures[static_cast<std::size_t>(info.index)];
     const Place texture_at(c.where, "textures" + index_step(static_cast<std::size_t>(info.index)));
-    if (texture.source < 0)
-        throw Error(texture_at, "has no source image (used by " + origin +
-                                    "; images from extensions such as KHR_texture_basisu are "
-                                    "not supported)");
+    // The specification lets an extension supply the image instead (KHR_texture_basisu,
+    // EXT_texture_webp without a fallback): a format not read here, so the material is drawn as
+    // if untextured rather than the whole file refused.
+    if (texture.source < 0) {
+        c.found.push_back(texture_at.path +
+                          " has no source image Baryon reads (its image comes "
+                          "from an extension): " +
+                          origin + " is drawn untextured");
+        return binding;
+    }
     if (static_cast<std::size_t>(texture.source) >= c.model.images.size())
         throw Error(texture_at, "source image " + std::to_string(texture.source) +
                                     " does not exist (" +
@@ -1044,7 +1051,8 @@ Scene load_gltf(const std::filesystem::path& path, std::optional<int> scene_inde
     Scene scene;
     const fs::path folder = path.parent_path();
     convert_materials(
-        model, TextureContext{model, folder, where, file.base_color_transforms, *textures}, scene);
+        model, TextureContext{model, folder, where, file.base_color_transforms, *textures, found},
+        scene);
     PrimitiveNotes notes;
     const std::vector<std::vector<MeshId>> meshes_of = convert_meshes(model, where, scene, notes);
     std::vector<CameraNode> cameras;

@@ -26,7 +26,8 @@ namespace baryon::scene {
 // image (a data URI, a buffer view, or a file beside the model) decoded by `textures` (null: a
 // cache of this call's own), the texture's sampler, texCoord and KHR_texture_transform. A
 // missing or undecodable image, an index out of range or a bad sampler enum throws, naming the
-// file, the place and the material.
+// file, the place and the material; a texture whose image only an extension supplies (no
+// `source`) leaves its material untextured, with a warning.
 Scene load_gltf(const std::filesystem::path& path, std::optional<int> scene_index = std::nullopt,
                 std::vector<std::string>* warnings = nullptr,
                 raster::TextureCache* textures = nullptr);
