@@ -34,7 +34,8 @@ sRGB as a colour picker gives it (quote it in a shell, '#ff8000', or write --col
                           or a teaching view: barycentric (alpha, beta, gamma as R, G, B),
                           normal (world-space rendering normal as RGB), depth (linear depth as
                           grey, near = white), uv (texture coordinates' fractional parts as
-                          R, G)
+                          R, G), mip-level (the texture level sampled: blue 0, cyan 1, green 2,
+                          yellow 3, red 4, magenta 5+)
   --depth-range NEAR,FAR  the depth view's grey ramp, linear in view depth (distance from the
                           eye along the viewing axis): white at NEAR, black at FAR, clamped
                           outside; 0 <= NEAR < FAR (default: the nearest and farthest visible
@@ -45,7 +46,7 @@ sRGB as a colour picker gives it (quote it in a shell, '#ff8000', or write --col
                           positions; each visible triangle is shaded once per pixel and the
                           samples averaged in linear light (multisample anti-aliasing)
   --color-space S         how colour is written: srgb or linear (default: srgb for the lit
-                          modes and unlit, linear for barycentric, normal, depth and uv)
+                          modes and unlit, linear for the teaching views)
   --wireframe             draw triangle edges over any mode, about one pixel wide
   --wireframe-color R,G,B colour of the wireframe, or #rrggbb (default: 0,0,0)
   --compare FLAG=V1,V2,.. render the same view once per value of one render flag and put the

@@ -27,6 +27,8 @@ const char* to_string(ShadingMode mode) {
             return "depth";
         case ShadingMode::uv:
             return "uv";
+        case ShadingMode::mip_level:
+            return "mip-level";
     }
     return "?";
 }
@@ -58,6 +60,7 @@ ColorSpace default_color_space(ShadingMode mode) {
         case ShadingMode::normal:
         case ShadingMode::depth:
         case ShadingMode::uv:
+        case ShadingMode::mip_level:
             return ColorSpace::linear;
         default:
             return ColorSpace::srgb;

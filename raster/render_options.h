@@ -19,14 +19,17 @@ namespace baryon::raster {
 // world-space rendering normal as n * 0.5 + 0.5; depth shows linear view depth as grey,
 // white at the nearest and black at the farthest visible depth (or RenderOptions::depth_range);
 // uv shows the texture coordinates (u, v) as (R, G), their fractional parts, so that seams and
-// stretching show (black where the mesh has none).
+// stretching show (black where the mesh has none); mip-level shows the level of detail a
+// texture is sampled at as a colour ramp (blue 0, cyan 1, green 2, yellow 3, red 4, magenta 5+;
+// grey where untextured).
 // Each mode is drawn by one shader object (raster/detail/shaders.h, which says how to add one).
-enum class ShadingMode { flat, gouraud, phong, unlit, barycentric, normal, depth, uv };
+enum class ShadingMode { flat, gouraud, phong, unlit, barycentric, normal, depth, uv, mip_level };
 
 // Every mode, in the order above.
 inline constexpr ShadingMode kShadingModes[] = {
     ShadingMode::flat,        ShadingMode::gouraud, ShadingMode::phong, ShadingMode::unlit,
-    ShadingMode::barycentric, ShadingMode::normal,  ShadingMode::depth, ShadingMode::uv};
+    ShadingMode::barycentric, ShadingMode::normal,  ShadingMode::depth, ShadingMode::uv,
+    ShadingMode::mip_level};
 
 const char* to_string(ShadingMode mode);
 std::optional<ShadingMode> parse_shading_mode(const std::string& name);
@@ -80,7 +83,8 @@ struct RenderOptions {
     // the samples are averaged in linear light.
     int samples = 1;
     // How the image's bytes encode linear colour. Unset: sRGB for the lit modes and unlit, linear
-    // for the teaching views that show data (barycentric, normal, depth, uv), whose numbers are the
+    // for the teaching views that show data (barycentric, normal, depth, uv, mip-level), whose
+// numbers are the
     // point (see output_color_space()).
     std::optional<ColorSpace> color_space;
     TextureInterpolation texture_interpolation = TextureInterpolation::perspective;

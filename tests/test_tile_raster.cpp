@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cstring>
+#include <memory>
 #include <random>
 #include <set>
 
@@ -463,5 +464,85 @@ TEST_CASE("every shader's eight-wide shade gives the bytes of its one-pixel shad
         });
     }
     CHECK(shaded > 5000);  // not only clamped values were compared
+}
+#endif
+
+#if BARYON_SIMD
+TEST_CASE("textured shaders' eight-wide shade gives the bytes of their one-pixel shade") {
+    // The texel is sampled by sample8() in lanes and sample() alone, at a level of detail from
+    // the same derivatives; every filter of the sampler is tried.
+    std::mt19937 rng(41);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), w(0.5f, 3.0f), t(-2.0f, 3.0f);
+    TextureLevel level;
+    level.width = 16;
+    level.height = 8;
+    for (int i = 0; i < 16 * 8; ++i)
+        level.texels.push_back({0.1f + 0.8f * (0.5f + 0.5f * u(rng)), 0.5f + 0.4f * u(rng),
+                                0.3f + 0.2f * u(rng), 1.0f});
+    const auto texture = std::make_shared<const Texture>("test texels", std::move(level));
+    TriangleSoup soup;
+    for (int k = 0; k < 3; ++k) {
+        soup.positions.push_back(2.0f * glm::vec3(u(rng), u(rng), u(rng)));
+        soup.normals.push_back(glm::normalize(glm::vec3(u(rng), u(rng), u(rng))));
+        soup.colors.push_back(glm::vec3(0.5f + 0.5f * u(rng), 0.8f, 0.5f + 0.5f * u(rng)));
+        soup.uvs.push_back({t(rng), t(rng)});
+    }
+    soup.triangles = {glm::uvec3(0, 1, 2)};
+    soup.object_ids = {0};
+    soup.material_ids = {0};
+    Material m;
+    m.specular = 0.6f;
+    m.shininess = 31.0f;
+    m.base_color_texture.texture = texture;
+    m.base_color_texture.transform.rotation = 0.3f;
+    soup.materials = {m};
+    Camera camera;
+    camera.eye = {0.2f, 0.3f, 5.0f};
+    const MinFilter filters[] = {MinFilter::nearest, MinFilter::linear,
+                                 MinFilter::nearest_mipmap_nearest,
+                                 MinFilter::linear_mipmap_linear};
+    int shaded = 0;
+    for (const ShadingMode mode : {ShadingMode::flat, ShadingMode::gouraud, ShadingMode::phong,
+                                   ShadingMode::unlit, ShadingMode::mip_level}) {
+        dispatch(mode, [&](auto shader) {
+            using Shader = typename decltype(shader)::type;
+            for (int round = 0; round < 200; ++round) {
+                soup.materials[0].base_color_texture.sampler.min = filters[round % 4];
+                soup.materials[0].base_color_texture.sampler.mag =
+                    round % 3 == 0 ? MagFilter::nearest : MagFilter::linear;
+                ShadingInputs in(soup, camera, two_lights());
+                in.affine_textures = round % 5 == 0;
+                in.ndc_per_pixel = {2.0f / 64.0f, -2.0f / 48.0f};
+                const glm::vec4 c[3] = {{u(rng), u(rng), u(rng), w(rng)},
+                                        {u(rng), u(rng), u(rng), w(rng)},
+                                        {u(rng), u(rng), u(rng), w(rng)}};
+                in.clip = c;
+                const bool back_facing = round % 2 == 1;
+                glm::vec3 corners[3] = {{0.9f, 0.1f, 0.4f}, {0.2f, 0.8f, 0.3f}, {0.5f, 0.5f, 1.1f}};
+                if constexpr (Shader::kCorners) Shader::light_corners(in, 0, back_facing, corners);
+                const auto tri = triangle_of<Shader>(in, 0, back_facing, corners);
+                const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
+                float ndc_x[kShadeRun];
+                const float start = u(rng), step = 0.02f * w(rng);
+                for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
+                const float ndc_y = u(rng);
+                std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
+                shade_lanes<Shader>(in, tri, edges, ndc_x, ndc_y, together);
+                for (int i = 0; i < kShadeRun; ++i) {
+                    const glm::vec3 b =
+                        perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
+                    write_color(
+                        alone + 3 * i,
+                        shade_point<Shader>(in, 0, b, {ndc_x[i], ndc_y}, back_facing, corners),
+                        in.encoding);
+                    shaded += alone[3 * i] > 0 && alone[3 * i] < 255;
+                }
+                CAPTURE(to_string(mode));
+                CAPTURE(round);
+                REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
+            }
+        });
+    }
+    CHECK(shaded > 4000);
 }
 #endif

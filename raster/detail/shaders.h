@@ -153,6 +153,7 @@ struct Uvs {
     float w[3] = {1.0f, 1.0f, 1.0f};  // each corner's clip w
     HomogeneousEdges edges{};         // from the clip-space corners, for derivatives
     bool has_uvs = false, affine = false;
+    bool affine_here = false;  // affine, and this triangle wholly in front of the eye
 
     explicit Uvs(const ShadingInputs& in)
         : has_uvs(!in.soup->uvs.empty()), affine(in.affine_textures) {}
@@ -165,18 +166,17 @@ struct Uvs {
             w[k] = in.clip[idx[k]].w;
         }
         edges = homogeneous_edges(in.clip[idx.x], in.clip[idx.y], in.clip[idx.z]);
+        // A triangle with a corner at or behind the eye's plane (w <= 0) has no screen-space
+        // triangle to be affine in (the near plane cuts it), so it stays perspective-correct.
+        affine_here = affine && w[0] > 0.0f && w[1] > 0.0f && w[2] > 0.0f;
     }
     // The interpolation weights at b: b itself, or the affine ones.
     template <class T>
     BARYON_INLINE Vec3<T> weights(const Vec3<T>& b) const {
-        if (!affine) return b;
-        // A triangle cut by the near plane has corners behind the eye (w <= 0), where the
-        // screen-space weights mean nothing: there they stay perspective-correct.
+        if (!affine_here) return b;
         const T x = b.x * w[0], y = b.y * w[1], z = b.z * w[2];
         const T sum = (x + y) + z;
-        const MaskOf<T> usable = sum > 0.0f;
-        return {select(usable, x / sum, b.x), select(usable, y / sum, b.y),
-                select(usable, z / sum, b.z)};
+        return {x / sum, y / sum, z / sum};
     }
     template <class T>
     BARYON_INLINE void at(const Vec3<T>& b, T& u, T& v) const {
@@ -193,7 +193,7 @@ struct Uvs {
     BARYON_INLINE void derivatives(const ShadingInputs& in, const ScreenPoint<T>& q, T duv_dx[2],
                                    T duv_dy[2]) const {
         glm::vec3 f[3];
-        for (int k = 0; k < 3; ++k) f[k] = affine ? edges.e[k] * w[k] : edges.e[k];
+        for (int k = 0; k < 3; ++k) f[k] = affine_here ? edges.e[k] * w[k] : edges.e[k];
         const glm::vec3 sum = (f[0] + f[1]) + f[2];
         T F[3];
         for (int k = 0; k < 3; ++k) F[k] = (f[k].x * q.x + f[k].y * q.y) + f[k].z;
@@ -250,6 +250,29 @@ BARYON_INLINE Vec3<Floats> texel(const ShadingInputs& in, const TextureBinding& 
     return out;
 }
 #endif
+
+// The mip-level view's colour for level of detail lambda: level 0 (and magnification) blue,
+// then cyan, green, yellow, red at levels 1 to 4 and magenta from 5 on, blended linearly between
+// levels as trilinear filtering blends them; clamped to the texture's last level `last`, as
+// sampling clamps it. NaN (no footprint) counts as magnification.
+template <class T>
+BARYON_INLINE Vec3<T> mip_ramp(const T& lambda, float last) {
+    constexpr glm::vec3 kRamp[] = {{0.0f, 0.1f, 1.0f},   {0.0f, 0.8f, 0.9f},  {0.1f, 0.8f, 0.1f},
+                                   {0.95f, 0.85f, 0.0f}, {0.95f, 0.1f, 0.0f}, {0.8f, 0.0f, 0.8f}};
+    constexpr int kSteps = int(std::size(kRamp)) - 1;
+    const T positive = select(lambda > 0.0f, lambda, T(0.0f));  // NaN too
+    const T level = select(positive > last, T(last), positive);
+    Vec3<T> color = splat<T>(kRamp[kSteps]);
+    for (int k = kSteps - 1; k >= 0; --k) {
+        const T f = level - float(k);
+        const MaskOf<T> here = level < float(k + 1);
+        const Vec3<T> blend{kRamp[k].x + (kRamp[k + 1].x - kRamp[k].x) * f,
+                            kRamp[k].y + (kRamp[k + 1].y - kRamp[k].y) * f,
+                            kRamp[k].z + (kRamp[k + 1].z - kRamp[k].z) * f};
+        color = select(here, blend, color);
+    }
+    return color;
+}
 
 // What a lit or unlit shader reads of a textured material: the texture and the triangle's uvs.
 // Untextured (binding null) where the material has no texture or the mesh no uvs.
@@ -508,9 +531,45 @@ struct UvShader {
     }
 };
 
+// Teaching view: the level of detail a texture is sampled at, as a ramp over the mip levels
+// (shader_parts::mip_ramp()); grey where a triangle is untextured.
+struct MipLevelShader {
+    static constexpr ShadingMode kMode = ShadingMode::mip_level;
+    static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
+    using Triangle = shader_parts::Texturing;
+    static void gather(const ShadingInputs& in, std::uint32_t t, bool, const glm::vec3*,
+                       Triangle& tri) {
+        tri.gather(in, t, in.material(t));
+    }
+    template <class T>
+    BARYON_INLINE static Vec3<T> shade(const ShadingInputs& in, const Triangle& tri, const Vec3<T>&,
+                                       const ScreenPoint<T>& q) {
+        if (!tri.binding) return splat<T>(glm::vec3(0.25f));
+        T dx[2], dy[2];
+        tri.uvs.derivatives(in, q, dx, dy);
+        const Texture& texture = *tri.binding->texture;
+        return shader_parts::mip_ramp(
+            level_lanes(dx, dy, texture.width(), texture.height()),
+            float(mip_level_count(texture.width(), texture.height()) - 1));
+    }
+
+  private:
+    BARYON_INLINE static float level_lanes(const float dx[2], const float dy[2], int w, int h) {
+        return level_of_detail({dx[0], dx[1]}, {dy[0], dy[1]}, w, h);
+    }
+#if BARYON_SIMD
+    BARYON_INLINE static Floats level_lanes(const Floats dx[2], const Floats dy[2], int w, int h) {
+        Floats lambda;
+        for (int i = 0; i < kShadeRun; ++i)
+            lambda.v[i] = level_of_detail({dx[0].v[i], dx[1].v[i]}, {dy[0].v[i], dy[1].v[i]}, w, h);
+        return lambda;
+    }
+#endif
+};
+
 // Every shader, in the order of kShadingModes.
 using Shaders = std::tuple<FlatShader, GouraudShader, PhongShader, UnlitShader, BarycentricShader,
-                           NormalShader, DepthShader, UvShader>;
+                           NormalShader, DepthShader, UvShader, MipLevelShader>;
 
 namespace shader_parts {
 template <std::size_t... i>
