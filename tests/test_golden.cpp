@@ -5,6 +5,7 @@
 // reference fails (it is never created silently).
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -413,4 +414,79 @@ TEST_CASE(
                  raster::compose_panels({raster_panel, ray_panel},
                                         {"rasterizer: top-left rule", "ray caster: watertight"}, 2,
                                         8, glm::vec3(1.0f)));
+}
+
+namespace {
+
+// A scene file rendered through its own camera and lights, or through `camera` when it has none
+// (the glTF sample models carry no camera).
+raster::Image render_file(const fs::path& path, const raster::RenderOptions& o,
+                          const std::optional<raster::Camera>& camera = std::nullopt) {
+    const scene::Scene s = scene::load_scene(path);
+    GoldenScene g{{},
+                  scene::flatten(s).soup,
+                  camera ? *camera : *s.camera,
+                  s.lighting ? *s.lighting : raster::Lighting::default_lighting()};
+    return render(g, o);
+}
+
+const fs::path kSampleModels = "/usr/share/assimp/models/glTF2";
+
+raster::Camera box_camera() {
+    raster::Camera camera;
+    camera.eye = {1.5f, 1.2f, 2.2f};
+    camera.target = {0.0f, 0.0f, 0.0f};
+    camera.near = 0.1f;
+    camera.far = 20.0f;
+    return camera;
+}
+
+fs::path checker_floor() {
+    return fs::path(BARYON_SOURCE_DIR) / "examples/scenes/checker_floor.json";
+}
+
+}  // namespace
+
+TEST_CASE("golden: textured glTF sample models") {
+    const fs::path box = kSampleModels / "BoxTextured-glTF/BoxTextured.gltf";
+    check_golden("textured_box_phong", render_file(box, options(ShadingMode::phong), box_camera()));
+    raster::RenderOptions four = options(ShadingMode::phong);
+    four.samples = 4;
+    check_golden("textured_box_phong_4x", render_file(box, four, box_camera()));
+    check_golden("textured_box_uv", render_file(box, options(ShadingMode::uv), box_camera()));
+    raster::Camera front;
+    front.eye = {0.0f, 0.0f, 3.2f};
+    front.target = {0.0f, 0.0f, 0.0f};
+    front.near = 0.1f;
+    front.far = 20.0f;
+    check_golden("texture_transform",
+                 render_file(kSampleModels / "textureTransform/TextureTransformTest.gltf",
+                             options(ShadingMode::unlit, 320, 240), front));
+}
+
+TEST_CASE("golden: a checkered floor, affine beside perspective-correct, and its mip levels") {
+    std::vector<raster::Image> panels;
+    std::vector<std::string> labels;
+    for (const raster::TextureInterpolation how :
+         {raster::TextureInterpolation::affine, raster::TextureInterpolation::perspective}) {
+        raster::RenderOptions o = options(ShadingMode::phong, 320, 214);
+        o.texture_interpolation = how;
+        panels.push_back(render_file(checker_floor(), o));
+        labels.push_back(std::string("texture-interpolation=") + raster::to_string(how));
+    }
+    check_golden("teach_texture_interpolation", raster::compose_panels(panels, labels, 2));
+    check_golden("teach_mip_level",
+                 render_file(checker_floor(), options(ShadingMode::mip_level, 320, 214)));
+}
+
+TEST_CASE("golden: a checkered plane crossing the near plane") {
+    // The floor runs from behind the eye to the horizon: its triangles are clipped at the near
+    // plane, and their texture coordinates still come from the unclipped corners.
+    raster::Camera camera;
+    camera.eye = {0.3f, 1.0f, 0.0f};
+    camera.target = {0.0f, 0.2f, -4.0f};
+    camera.near = 0.3f;
+    camera.far = 60.0f;
+    check_golden("textured_near_plane",
+                 render_file(checker_floor(), options(ShadingMode::phong, 320, 214), camera));
 }
