@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "raster/texture.h"
+#include "raster/texture_sampling.h"
 #include "raster/triangle_soup.h"
 #include "scenegraph/builtin_scenes.h"
 #include "scenegraph/io/load.h"
@@ -302,6 +303,11 @@ PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions&
         raster::TextureCache textures(f.memory_limit.value_or(0));
         p.scene = scene::load_scene(*f.scene_path, scene::LoadOptions{f.gltf_scene}, &p.warnings,
                                     &textures);
+        // Mip chains are built here, once, so that a frame only samples them (and the load time
+        // reports them, apart from the frames).
+        for (const raster::Material& m : p.scene.materials)
+            if (m.base_color_texture && raster::uses_mipmaps(m.base_color_texture.sampler.min))
+                m.base_color_texture.texture->levels();
     } else {
         p.scene = scene::make_default_scene(f.pose.value_or(scene::RobotArmPose{}));
     }

@@ -48,10 +48,10 @@ std::optional<TextureInterpolation> parse_texture_interpolation(const std::strin
 // about 14 with one sample.
 constexpr std::uint64_t kBytesPerPixel = 20;
 constexpr std::uint64_t kBytesPerExtraSample = 8;
-// Per vertex and per triangle of a flattened scene: the soup (position, normal, colour,
+// Per vertex and per triangle of a flattened scene: the soup (position, normal, colour, uv,
 // material; indices, object and material ids) and the renderer's working copies (clip and
 // screen positions, lit corners, the triangle as set up and binned into one tile).
-constexpr std::uint64_t kBytesPerVertex = 96;
+constexpr std::uint64_t kBytesPerVertex = 104;
 constexpr std::uint64_t kBytesPerTriangle = 128;
 
 // kBytesPerPixel per pixel and kBytesPerExtraSample per sample beyond the first, without
