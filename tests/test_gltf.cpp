@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <unistd.h>
+#include "error_text.h"
 #include "temp_dir.h"
 
 #include <algorithm>
@@ -34,6 +35,9 @@ using baryon::scene::MeshId;
 using baryon::scene::NodeId;
 using baryon::scene::Scene;
 
+using baryon::test::contains;
+using baryon::test::error_of;
+
 namespace {
 
 const fs::path kModels = "/usr/share/assimp/models/glTF2";
@@ -51,21 +55,6 @@ using baryon::test::TempDir;
 std::string read_bytes(const fs::path& file) {
     std::ifstream in(file, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// The message of the baryon::Error that `load` throws, or "" when it throws none. Any other
-// exception escapes and fails the test.
-std::string error_of(const std::function<void()>& load) {
-    try {
-        load();
-    } catch (const baryon::Error& e) {
-        return e.what();
-    }
-    return {};
-}
-
-bool contains(const std::string& text, const std::string& part) {
-    return text.find(part) != std::string::npos;
 }
 
 std::size_t count_containing(const std::vector<std::string>& lines, const std::string& part) {

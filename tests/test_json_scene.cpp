@@ -4,6 +4,7 @@
 // files into a fresh folder.
 #include <doctest/doctest.h>
 
+#include "error_text.h"
 #include "temp_dir.h"
 
 #include <atomic>
@@ -35,25 +36,14 @@ using baryon::scene::load_json_scene;
 using baryon::scene::NodeId;
 using baryon::scene::Scene;
 
+using baryon::test::contains;
+using baryon::test::error_of;
+
 namespace {
 
 const fs::path kSource = BARYON_SOURCE_DIR;
 
 using baryon::test::TempDir;
-
-// The message of the baryon::Error that `load` throws, or "" when it throws none.
-std::string error_of(const std::function<void()>& load) {
-    try {
-        load();
-    } catch (const baryon::Error& e) {
-        return e.what();
-    }
-    return {};
-}
-
-bool contains(const std::string& text, const std::string& part) {
-    return text.find(part) != std::string::npos;
-}
 
 // A scene file around `body`, the members after "baryon": 1.
 std::string scene_text(const std::string& body) {

@@ -2,6 +2,7 @@
 // checks on untrusted indices and numbers. Each test writes its small files into a fresh folder.
 #include <doctest/doctest.h>
 
+#include "error_text.h"
 #include "temp_dir.h"
 
 #include <atomic>
@@ -23,23 +24,12 @@ using baryon::scene::load_obj;
 using baryon::scene::Mesh;
 using baryon::scene::Scene;
 
+using baryon::test::contains;
+using baryon::test::error_of;
+
 namespace {
 
 using baryon::test::TempDir;
-
-// The message of the baryon::Error that `load` throws, or "" when it throws none.
-std::string error_of(const std::function<void()>& load) {
-    try {
-        load();
-    } catch (const baryon::Error& e) {
-        return e.what();
-    }
-    return {};
-}
-
-bool contains(const std::string& text, const std::string& part) {
-    return text.find(part) != std::string::npos;
-}
 
 bool any_contains(const std::vector<std::string>& lines, const std::string& part) {
     for (const std::string& line : lines)

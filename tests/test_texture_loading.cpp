@@ -4,6 +4,7 @@
 // "texture", "sampler" and "uv_transform"; bad inputs fail naming the file and the place.
 #include <doctest/doctest.h>
 
+#include "error_text.h"
 #include "temp_dir.h"
 
 #include <cstring>
@@ -31,20 +32,10 @@ using baryon::scene::Scene;
 using baryon::test::TempDir;
 using Json = nlohmann::json;
 
+using baryon::test::contains;
+using baryon::test::error_of;
+
 namespace {
-
-std::string error_of(const std::function<void()>& load) {
-    try {
-        load();
-    } catch (const baryon::Error& e) {
-        return e.what();
-    }
-    return {};
-}
-
-bool contains(const std::string& text, const std::string& part) {
-    return text.find(part) != std::string::npos;
-}
 
 // A w x h PNG whose pixel (x, y) is (x * 60, y * 60, 200).
 std::string tiny_png(int w = 2, int h = 3) {

@@ -405,6 +405,39 @@ TEST_CASE("eight pixels shaded together in phong give the bytes of eight pixels 
 #endif
 
 #if BARYON_SIMD
+namespace {
+
+// Shader's eight-wide shade of triangle 0 at eight pixel centres along a random row, against its
+// one-pixel shade of each; `c` are the triangle's clip-space corners. Returns how many pixels had
+// a first byte strictly between 0 and 255.
+template <class Shader>
+int check_eight_wide(const ShadingInputs& in, const glm::vec4 c[3], bool back_facing,
+                     std::mt19937& rng) {
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), w(0.5f, 3.0f);
+    glm::vec3 corners[3] = {{0.9f, 0.1f, 0.4f}, {0.2f, 0.8f, 0.3f}, {0.5f, 0.5f, 1.1f}};
+    if constexpr (Shader::kCorners) Shader::light_corners(in, 0, back_facing, corners);
+    const auto tri = triangle_of<Shader>(in, 0, back_facing, corners);
+    const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
+    float ndc_x[kShadeRun];
+    const float start = u(rng), step = 0.02f * w(rng);
+    for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
+    const float ndc_y = u(rng);
+    std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
+    shade_lanes<Shader>(in, tri, edges, ndc_x, ndc_y, together);
+    int shaded = 0;
+    for (int i = 0; i < kShadeRun; ++i) {
+        const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
+        write_color(alone + 3 * i,
+                    shade_point<Shader>(in, 0, b, {ndc_x[i], ndc_y}, back_facing, corners),
+                    in.encoding);
+        shaded += alone[3 * i] > 0 && alone[3 * i] < 255;
+    }
+    REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
+    return shaded;
+}
+
+}  // namespace
+
 TEST_CASE("every shader's eight-wide shade gives the bytes of its one-pixel shade") {
     // One template per shader serves both widths; this checks what the compiler made of the
     // vector instance, for every mode, including those whose runs the tile loop does not use.
@@ -432,34 +465,14 @@ TEST_CASE("every shader's eight-wide shade gives the bytes of its one-pixel shad
         dispatch(mode, [&](auto shader) {
             using Shader = typename decltype(shader)::type;
             for (int round = 0; round < 300; ++round) {
-                const bool back_facing = round % 2 == 1;
                 // Both encodings: sRGB is looked up per lane, linear rounded in lanes.
                 in.encoding = round % 3 == 0 ? ColorSpace::linear : ColorSpace::srgb;
-                glm::vec3 corners[3] = {{0.9f, 0.1f, 0.4f}, {0.2f, 0.8f, 0.3f}, {0.5f, 0.5f, 1.1f}};
-                if constexpr (Shader::kCorners) Shader::light_corners(in, 0, back_facing, corners);
-                const auto tri = triangle_of<Shader>(in, 0, back_facing, corners);
                 const glm::vec4 c[3] = {{u(rng), u(rng), u(rng), w(rng)},
                                         {u(rng), u(rng), u(rng), w(rng)},
                                         {u(rng), u(rng), u(rng), w(rng)}};
-                const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
-                float ndc_x[kShadeRun];
-                const float start = u(rng), step = 0.02f * w(rng);
-                for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
-                const float ndc_y = u(rng);
-                std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
-                shade_lanes<Shader>(in, tri, edges, ndc_x, ndc_y, together);
-                for (int i = 0; i < kShadeRun; ++i) {
-                    const glm::vec3 b =
-                        perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
-                    write_color(
-                        alone + 3 * i,
-                        shade_point<Shader>(in, 0, b, {ndc_x[i], ndc_y}, back_facing, corners),
-                        in.encoding);
-                    shaded += alone[3 * i] > 0 && alone[3 * i] < 255;
-                }
                 CAPTURE(to_string(mode));
                 CAPTURE(round);
-                REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
+                shaded += check_eight_wide<Shader>(in, c, round % 2 == 1, rng);
             }
         });
     }
@@ -517,29 +530,9 @@ TEST_CASE("textured shaders' eight-wide shade gives the bytes of their one-pixel
                                         {u(rng), u(rng), u(rng), w(rng)},
                                         {u(rng), u(rng), u(rng), w(rng)}};
                 in.clip = c;
-                const bool back_facing = round % 2 == 1;
-                glm::vec3 corners[3] = {{0.9f, 0.1f, 0.4f}, {0.2f, 0.8f, 0.3f}, {0.5f, 0.5f, 1.1f}};
-                if constexpr (Shader::kCorners) Shader::light_corners(in, 0, back_facing, corners);
-                const auto tri = triangle_of<Shader>(in, 0, back_facing, corners);
-                const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
-                float ndc_x[kShadeRun];
-                const float start = u(rng), step = 0.02f * w(rng);
-                for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
-                const float ndc_y = u(rng);
-                std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
-                shade_lanes<Shader>(in, tri, edges, ndc_x, ndc_y, together);
-                for (int i = 0; i < kShadeRun; ++i) {
-                    const glm::vec3 b =
-                        perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
-                    write_color(
-                        alone + 3 * i,
-                        shade_point<Shader>(in, 0, b, {ndc_x[i], ndc_y}, back_facing, corners),
-                        in.encoding);
-                    shaded += alone[3 * i] > 0 && alone[3 * i] < 255;
-                }
                 CAPTURE(to_string(mode));
                 CAPTURE(round);
-                REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
+                shaded += check_eight_wide<Shader>(in, c, round % 2 == 1, rng);
             }
         });
     }
