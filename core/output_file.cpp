@@ -84,6 +84,24 @@ OutputFile::OutputFile(std::filesystem::path path) : path_(std::move(path)) {
         throw Error(where + ": cannot write: " + dir.string() + " is not a folder");
     if (std::filesystem::is_directory(path_, ec))
         throw Error(where + ": cannot write: it is a folder");
+    // A symbolic link stays a link: the file it leads to is the one replaced.
+    target_ = path_;
+    if (std::filesystem::is_symlink(path_, ec)) {
+        const std::filesystem::path resolved = std::filesystem::weakly_canonical(path_, ec);
+        if (!ec) target_ = resolved;
+        dir = target_.parent_path();
+        if (dir.empty()) dir = ".";
+    }
+    // A device, a pipe or a socket (-o /dev/null, -o /dev/stdout) is written straight into:
+    // renaming over it would replace it with a plain file, and a stream cannot be whole or not
+    // at all anyway.
+    const std::filesystem::file_status existing = std::filesystem::status(target_, ec);
+    if (std::filesystem::exists(existing) && !std::filesystem::is_regular_file(existing)) {
+        fd_ = ::open(target_.c_str(), O_WRONLY | O_CLOEXEC);
+        if (fd_ < 0) throw Error(where + ": cannot write: " + system_error(errno));
+        stream_ = true;
+        return;
+    }
 
     // A hidden name beside the target, so that the rename stays within one file system; made
     // absolute so that a signal handler finds it whatever the working folder is by then.
@@ -116,7 +134,7 @@ OutputFile::~OutputFile() {
 void OutputFile::discard() noexcept {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
-    if (!done_ && !temp_.empty()) ::unlink(temp_.c_str());
+    if (!done_ && !stream_ && !temp_.empty()) ::unlink(temp_.c_str());
     release_slot(slot_);
     slot_ = -1;
     done_ = true;
@@ -153,7 +171,7 @@ void OutputFile::finish() {
     if (fd_ < 0) return;  // finished already
     // On disk before the rename, so that a crash of the machine cannot leave an empty file under
     // the target's name. File systems that cannot sync (EINVAL) are taken as they are.
-    if (::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS) fail(errno);
+    if (!stream_ && ::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS) fail(errno);
     const int closed = ::close(fd_);
     fd_ = -1;
     if (closed != 0) fail(errno);
@@ -161,7 +179,7 @@ void OutputFile::finish() {
 
 void OutputFile::commit() {
     finish();
-    if (std::rename(temp_.c_str(), path_.c_str()) != 0) fail(errno);
+    if (!stream_ && std::rename(temp_.c_str(), target_.c_str()) != 0) fail(errno);
     done_ = true;
     release_slot(slot_);
     slot_ = -1;

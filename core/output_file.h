@@ -4,6 +4,8 @@
 // renames it over the target. Until then the target is untouched: an exception, a destructor
 // that runs before commit(), or SIGINT/SIGTERM/SIGHUP with remove_partial_outputs_on_signals()
 // installed, removes the temporary file and leaves whatever was at the target before.
+// A target that is a symbolic link stays one (the file it leads to is replaced); a target that
+// is not a regular file (a device such as /dev/null, a pipe) is written straight into instead.
 #pragma once
 
 #include <cstdint>
@@ -40,8 +42,10 @@ class OutputFile {
   private:
     [[noreturn]] void fail(int error);
 
-    std::filesystem::path path_;
+    std::filesystem::path path_;    // as given, for messages
+    std::filesystem::path target_;  // what is replaced: path_, or the file a link leads to
     std::filesystem::path temp_;
+    bool stream_ = false;  // target_ is not a regular file: written straight into
     int fd_ = -1;
     int slot_ = -1;  // the entry that lets a signal handler find temp_, or -1
     bool done_ = false;

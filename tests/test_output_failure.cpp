@@ -14,6 +14,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <string>
 #include <thread>
@@ -21,7 +22,9 @@
 
 #include "cli_support.h"
 #include "core/error.h"
+#include "core/output_file.h"
 #include "raster/image.h"
+#include "temp_dir.h"
 
 namespace fs = std::filesystem;
 using namespace baryon::test;
@@ -298,4 +301,43 @@ TEST_CASE("compare never writes its diff image over an input, by any name") {
         }
     }
     CHECK(bytes_of(a) == a_bytes);
+}
+
+TEST_CASE("a pipe or a device as the target is written into, not replaced by a file") {
+    const TempDir dir;
+    const fs::path fifo = dir.path() / "stream";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    std::string received;
+    std::thread reader([&] {
+        std::ifstream in(fifo, std::ios::binary);
+        received.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    });
+    {
+        baryon::OutputFile out(fifo);
+        out.append(std::string_view("through the pipe"));
+        out.commit();
+    }
+    reader.join();
+    CHECK(received == "through the pipe");
+    CHECK(fs::is_fifo(fifo));
+    // The usual way of throwing output away.
+    baryon::OutputFile null("/dev/null");
+    null.append(std::string_view("nothing"));
+    null.commit();
+    CHECK(fs::is_character_file("/dev/null"));
+}
+
+TEST_CASE("a symbolic link as the target stays a link to the file it replaces") {
+    const TempDir dir;
+    const fs::path file = dir.path() / "picture.png", link = dir.path() / "latest.png";
+    std::ofstream(file) << "old";
+    fs::create_symlink(file, link);
+    baryon::OutputFile out(link);
+    out.append(std::string_view("new"));
+    out.commit();
+    CHECK(fs::is_symlink(link));
+    std::ifstream in(file);
+    std::string text;
+    in >> text;
+    CHECK(text == "new");
 }
