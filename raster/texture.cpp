@@ -140,13 +140,15 @@ std::uint32_t big_endian(const std::uint8_t* p, int n) {
 // The Huffman tables of a DHT segment: each a class and index byte, 16 code counts and that many
 // symbols. stb_image 2.27 does not check that the counts add up to at most 256 and writes past
 // its table when they do not (a fuzz finding), so that is checked here, with the rest.
-std::string huffman_tables_problem(std::span<const std::uint8_t> d) {
+// Each table it defines sets bit (class * 4 + index) of `defined`.
+std::string huffman_tables_problem(std::span<const std::uint8_t> d, unsigned& defined) {
     std::size_t at = 0;
     while (at < d.size()) {
         if (d.size() - at < 17) return "corrupt JPEG (a Huffman table is cut short)";
         if ((d[at] >> 4) > 1 || (d[at] & 15) > 3)
             return "corrupt JPEG (a Huffman table of class " + std::to_string(d[at] >> 4) +
                    " and index " + std::to_string(d[at] & 15) + ")";
+        defined |= 1u << ((d[at] >> 4) * 4 + (d[at] & 15));
         std::size_t codes = 0;
         for (int i = 1; i <= 16; ++i) codes += d[at + std::size_t(i)];
         if (codes > 256)
@@ -159,12 +161,37 @@ std::string huffman_tables_problem(std::span<const std::uint8_t> d) {
     return {};
 }
 
+// A scan header (SOS): every Huffman table its components use must have been defined by a DHT
+// segment before it; stb_image 2.27 decodes with the empty table otherwise and stops on an
+// assertion (a fuzz finding). A DC table is used unless the scan holds AC coefficients only
+// (spectral start > 0) or refines DC bits (successive approximation high > 0); an AC table
+// when the scan holds AC coefficients (spectral end > 0).
+std::string scan_tables_problem(std::span<const std::uint8_t> d, unsigned defined) {
+    if (d.empty() || d.size() < 1 + std::size_t(d[0]) * 2 + 3)
+        return "corrupt JPEG (a scan header is cut short)";
+    const std::size_t components = d[0];
+    const std::uint8_t start = d[1 + components * 2], end = d[2 + components * 2],
+                       approximation_high = d[3 + components * 2] >> 4;
+    const bool uses_dc = start == 0 && approximation_high == 0, uses_ac = end > 0;
+    for (std::size_t c = 0; c < components; ++c) {
+        const int dc = d[2 + c * 2] >> 4, ac = d[2 + c * 2] & 15;
+        if (uses_dc && (dc > 3 || !(defined & (1u << dc))))
+            return "corrupt JPEG (a scan uses DC Huffman table " + std::to_string(dc) +
+                   ", which no DHT segment before it defines)";
+        if (uses_ac && (ac > 3 || !(defined & (1u << (4 + ac)))))
+            return "corrupt JPEG (a scan uses AC Huffman table " + std::to_string(ac) +
+                   ", which no DHT segment before it defines)";
+    }
+    return {};
+}
+
 // stb_image decodes a JPEG whose entropy-coded data stops short as if the rest were zeros, so a
 // truncated file would pass for a whole one. Walks the markers: every segment must fit in the
 // file, and an end-of-image marker must follow the image data. Returns the problem, or "".
 std::string jpeg_structure_problem(std::span<const std::uint8_t> b) {
     std::size_t at = 2;  // past SOI
     bool seen_scan = false;
+    unsigned huffman_defined = 0;  // huffman_tables_problem()'s bits
     while (true) {
         if (at >= b.size() || b[at] != 0xFF)
             return at >= b.size()
@@ -184,7 +211,13 @@ std::string jpeg_structure_problem(std::span<const std::uint8_t> b) {
             return "truncated JPEG (a segment at byte " + std::to_string(at - 2) + " claims " +
                    std::to_string(length) + " bytes, " + std::to_string(b.size() - at) + " follow)";
         if (marker == 0xC4)
-            if (std::string problem = huffman_tables_problem(b.subspan(at + 2, length - 2));
+            if (std::string problem =
+                    huffman_tables_problem(b.subspan(at + 2, length - 2), huffman_defined);
+                !problem.empty())
+                return problem;
+        if (marker == 0xDA)
+            if (std::string problem =
+                    scan_tables_problem(b.subspan(at + 2, length - 2), huffman_defined);
                 !problem.empty())
                 return problem;
         at += length;
