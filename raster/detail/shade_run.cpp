@@ -16,6 +16,12 @@ BARYON_TARGET_CLONES void GouraudShader::shade_run(const ShadingInputs& in, cons
     shade_lanes<GouraudShader>(in, tri, edges, ndc_x, ndc_y, out);
 }
 
+BARYON_TARGET_CLONES void UnlitShader::shade_run(const ShadingInputs& in, const Triangle& tri,
+                                                 const HomogeneousEdges& edges, const float* ndc_x,
+                                                 float ndc_y, std::uint8_t* out) {
+    shade_lanes<UnlitShader>(in, tri, edges, ndc_x, ndc_y, out);
+}
+
 BARYON_TARGET_CLONES void PhongShader::shade_run(const ShadingInputs& in, const Triangle& tri,
                                                  const HomogeneousEdges& edges, const float* ndc_x,
                                                  float ndc_y, std::uint8_t* out) {

@@ -300,7 +300,8 @@ struct Texturing {
 // base colour x interpolated vertex colours, unlit.
 struct UnlitShader {
     static constexpr ShadingMode kMode = ShadingMode::unlit;
-    static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = false;
+    // Runs: a texel is sampled eight at a time (sample8()).
+    static constexpr bool kLit = false, kCorners = false, kBarycentric = true, kRuns = true;
     struct Triangle {
         shader_parts::Corners corners;
         shader_parts::Texturing texturing;
@@ -320,6 +321,11 @@ struct UnlitShader {
         return tri.texturing.modulate(in, shader_parts::albedo(tri.base_color, tri.corners, b), b,
                                       q);
     }
+#if BARYON_SIMD
+    static void shade_run(const ShadingInputs& in, const Triangle& tri,
+                          const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
+                          std::uint8_t* out);
+#endif
 };
 
 // The face lit once, at its centroid with the geometric normal.
