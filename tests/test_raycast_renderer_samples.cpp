@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "golden_scenes.h"
+#include "pixel_camera.h"
 #include "raster/color_space.h"
 #include "raster/rasterizer.h"
 #include "raster/samples.h"
@@ -16,6 +17,7 @@
 
 using namespace baryon;
 using raster::ShadingMode;
+using baryon::test::pixel_camera;
 
 namespace {
 
@@ -42,19 +44,6 @@ raster::RenderOptions options(int samples, ShadingMode mode = ShadingMode::phong
     o.samples = samples;
     o.threads = 2;
     return o;
-}
-
-// Orthographic, down -z onto the plane z = 0, one world unit per pixel: pixel (x, y) of a
-// w x h image spans world x in [x, x + 1] and y in [h - y - 1, h - y] (row 0 is the top).
-raster::Camera pixel_camera(int w, int h) {
-    raster::Camera camera;
-    camera.projection = raster::Projection::orthographic;
-    camera.eye = {0.5f * float(w), 0.5f * float(h), 5.0f};
-    camera.target = {0.5f * float(w), 0.5f * float(h), 0.0f};
-    camera.ortho_height = float(h);
-    camera.near = 1.0f;
-    camera.far = 10.0f;
-    return camera;
 }
 
 // Where sample s of pixel (x, y) lies on the plane z = 0 under pixel_camera(), from the

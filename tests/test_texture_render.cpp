@@ -8,6 +8,7 @@
 #include <memory>
 #include <random>
 
+#include "pixel_camera.h"
 #include "raster/color_space.h"
 #include "raster/rasterizer.h"
 #include "raster/texture.h"
@@ -16,6 +17,7 @@
 #include "scenegraph/raycast_renderer.h"
 
 using namespace baryon;
+using baryon::test::pixel_camera;
 using raster::ShadingMode;
 
 namespace {
@@ -54,17 +56,6 @@ raster::TriangleSoup textured_square(float size, int image, const raster::Textur
     return soup;
 }
 
-raster::Camera pixel_camera(int size) {
-    raster::Camera camera;
-    camera.projection = raster::Projection::orthographic;
-    camera.eye = {0.5f * float(size), 0.5f * float(size), 5.0f};
-    camera.target = {0.5f * float(size), 0.5f * float(size), 0.0f};
-    camera.ortho_height = float(size);
-    camera.near = 1.0f;
-    camera.far = 10.0f;
-    return camera;
-}
-
 raster::RenderOptions square_options(int size, ShadingMode mode, int samples = 1) {
     raster::RenderOptions o;
     o.width = o.height = size;
@@ -85,7 +76,7 @@ TEST_CASE("each pixel centre shows its own texel's colour at one texel per pixel
     binding.sampler.min = raster::MinFilter::nearest;
     for (const int samples : {1, 4}) {
         const raster::Image image = raster::render(
-            textured_square(32.0f, 32, binding), pixel_camera(32),
+            textured_square(32.0f, 32, binding), pixel_camera(32, 32),
             raster::Lighting::default_lighting(), square_options(32, ShadingMode::unlit, samples));
         // sRGB out, sRGB in: the decode and the encode are exact inverses on bytes.
         for (int y = 0; y < 32; ++y)
@@ -109,7 +100,7 @@ TEST_CASE("the level of detail is 0 at one texel per pixel and k at 2^k texels p
     for (int k = 0; k < 4; ++k) {
         const int size = 64 >> k;
         const raster::Image image = raster::render(
-            textured_square(float(size), 64, binding), pixel_camera(64),
+            textured_square(float(size), 64, binding), pixel_camera(64, 64),
             raster::Lighting::default_lighting(), square_options(64, ShadingMode::mip_level));
         for (int y = 0; y < size; ++y)
             for (int x = 0; x < size; ++x)
