@@ -37,7 +37,9 @@ NodeId Scene::add_node(std::string name, const LocalTransform& local,
     const auto id = static_cast<NodeId>(nodes.size());
     if (parent && *parent >= nodes.size())
         throw Error("add_node: parent " + std::to_string(*parent) + " does not exist");
-    nodes.push_back(Node{std::move(name), local, {}, {}, {}});
+    Node& node = nodes.emplace_back();
+    node.name = std::move(name);
+    node.local = local;
     if (parent)
         nodes[*parent].children.push_back(id);
     else
@@ -88,14 +90,24 @@ NodeId Scene::append(const Scene& other, std::string name) {
         for (MeshId& m : node.meshes) m += mesh_base;
         // An override names one of other's materials (which other then has: it is not empty).
         if (node.material) node.material = material_base + *node.material;
+        if (node.skin) *node.skin += static_cast<std::uint32_t>(skins.size());
         nodes.push_back(std::move(node));
+    }
+    for (Skin skin : other.skins) {
+        for (NodeId& j : skin.joints) j += node_base;
+        if (skin.skeleton) *skin.skeleton += node_base;
+        skins.push_back(std::move(skin));
+    }
+    for (Animation animation : other.animations) {
+        for (AnimationChannel& c : animation.channels) c.node += node_base;
+        animations.push_back(std::move(animation));
     }
     for (CameraNode camera : other.cameras) {
         camera.node += node_base;
         cameras.push_back(std::move(camera));
     }
     const auto group = static_cast<NodeId>(nodes.size());
-    nodes.push_back(Node{std::move(name), {}, {}, {}, {}});
+    nodes.emplace_back().name = std::move(name);
     for (NodeId r : other.roots) nodes[group].children.push_back(r + node_base);
     return group;
 }

@@ -51,6 +51,46 @@ struct Node {
     // own (the nearest such node on the path wins), so one stored mesh can appear in several
     // colours.
     std::optional<std::uint32_t> material;
+    // glTF skinning: the index into Scene::skins whose joints deform this node's meshes.
+    std::optional<std::uint32_t> skin;
+    // Morph target weights of this node's meshes (glTF node.weights, written by animation
+    // channels whose path is `weights`); empty means each mesh's own default weights.
+    std::vector<float> weights;
+};
+
+// A skin (glTF 2.0, "Skins"): the joints are nodes of this scene; a vertex bound to joint j is
+// moved by world_from_joint(j) * inverse_bind_matrices[j].
+struct Skin {
+    std::string name;
+    std::vector<NodeId> joints;
+    std::vector<glm::mat4> inverse_bind_matrices;  // one per joint (identity when the file has none)
+    std::optional<NodeId> skeleton;                // the file's common root of the joints, if given
+};
+
+// Keyframed animation with glTF's semantics ("Animations"): each channel drives one property of
+// one node's local transform (or its morph weights) through a sampler of key times and values.
+enum class AnimationPath { translation, rotation, scale, weights };
+enum class Interpolation { linear, step, cubic_spline };
+
+struct AnimationSampler {
+    std::vector<float> times;  // seconds, strictly increasing, at least one
+    // Per key, the property's components (3 for translation and scale, 4 for a rotation as
+    // x, y, z, w, the number of morph targets for weights); for cubic_spline each key holds
+    // in-tangent, value, out-tangent, in that order (glTF's layout).
+    std::vector<float> values;
+    Interpolation interpolation = Interpolation::linear;
+};
+
+struct AnimationChannel {
+    NodeId node = 0;
+    AnimationPath path = AnimationPath::translation;
+    std::uint32_t sampler = 0;  // index into Animation::samplers
+};
+
+struct Animation {
+    std::string name;
+    std::vector<AnimationSampler> samplers;
+    std::vector<AnimationChannel> channels;
 };
 
 // A camera that lives in the graph (glTF's camera nodes): it looks down the node's -Z with +Y up,
@@ -81,6 +121,8 @@ struct Scene {
     std::optional<raster::Camera> camera;      // the scene's own camera, if it has one
     std::optional<raster::Lighting> lighting;  // the scene's own lights, if it has any
     std::vector<CameraNode> cameras;           // cameras placed in the graph
+    std::vector<Skin> skins;                   // Node::skin indexes this list
+    std::vector<Animation> animations;
     RenderDefaults defaults;
 
     // Adds a node under `parent` (or as a root when parent is empty) and returns its id.

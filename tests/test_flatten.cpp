@@ -129,8 +129,8 @@ TEST_CASE("an index out of range met before a cycle is the error reported, and t
     CHECK_THROWS_WITH_AS(flatten(s), "scene: node cycle: r/a/r (a node is its own ancestor)",
                          Error);
     Scene bad_mesh;
-    bad_mesh.nodes.push_back(Node{"m", {}, {}, {9}, {}});
-    bad_mesh.roots.push_back(0);
+    bad_mesh.add_node("m");
+    bad_mesh.nodes[0].meshes = {9};
     CHECK_THROWS_WITH_AS(flatten(bad_mesh), "scene: node 'm' uses mesh 9 of 0", Error);
 }
 

@@ -119,7 +119,7 @@ TEST_CASE("counts agree with what flatten produces, on random DAGs with repeated
         CAPTURE(trial);
         Scene s;
         const int n = 1 + int(rng() % 14);
-        for (int i = 0; i < n; ++i) s.nodes.push_back(Node{std::to_string(i), {}, {}, {}, {}});
+        for (int i = 0; i < n; ++i) s.nodes.emplace_back().name = std::to_string(i);
         s.add_mesh(triangle_mesh());
         Mesh quad = triangle_mesh();
         quad.positions.push_back({1, 1, 0});
