@@ -21,6 +21,27 @@ void check_gl(const char* where) {
         throw Error(std::string("OSMesa: ") + where + ": GL error " + std::to_string(unsigned(e)));
 }
 
+GLint gl_wrap(raster::Wrap w) {
+    switch (w) {
+    case raster::Wrap::repeat: return GL_REPEAT;
+    case raster::Wrap::clamp_to_edge: return GL_CLAMP_TO_EDGE;
+    case raster::Wrap::mirrored_repeat: return GL_MIRRORED_REPEAT;
+    }
+    return GL_REPEAT;
+}
+
+GLint gl_min_filter(raster::MinFilter f) {
+    switch (f) {
+    case raster::MinFilter::nearest: return GL_NEAREST;
+    case raster::MinFilter::linear: return GL_LINEAR;
+    case raster::MinFilter::nearest_mipmap_nearest: return GL_NEAREST_MIPMAP_NEAREST;
+    case raster::MinFilter::linear_mipmap_nearest: return GL_LINEAR_MIPMAP_NEAREST;
+    case raster::MinFilter::nearest_mipmap_linear: return GL_NEAREST_MIPMAP_LINEAR;
+    case raster::MinFilter::linear_mipmap_linear: return GL_LINEAR_MIPMAP_LINEAR;
+    }
+    return GL_LINEAR_MIPMAP_LINEAR;
+}
+
 GLenum color_format(raster::ColorSpace encoding) {
     return encoding == raster::ColorSpace::srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8;
 }
@@ -164,5 +185,40 @@ std::vector<glm::vec2> GlFramebuffer::sample_positions() const {
     check_gl("glGetMultisamplefv(GL_SAMPLE_POSITION)");
     return positions;
 }
+
+GlTexture::GlTexture(const raster::TextureBinding& binding) {
+    PFNGLGENERATEMIPMAPPROC generate_mipmap = nullptr;
+    look_up(generate_mipmap, "glGenerateMipmap");
+    const raster::TextureLevel& base = binding.texture->base();
+    // The texels are linear; encoded back to sRGB bytes they are the file's bytes again (the
+    // decode is the exact inverse on 8-bit values).
+    std::vector<std::uint8_t> bytes(std::size_t(base.width) * std::size_t(base.height) * 4);
+    for (std::size_t i = 0; i < base.texels.size(); ++i) {
+        const glm::vec4& t = base.texels[i];
+        bytes[4 * i + 0] = raster::srgb_byte(t.x);
+        bytes[4 * i + 1] = raster::srgb_byte(t.y);
+        bytes[4 * i + 2] = raster::srgb_byte(t.z);
+        bytes[4 * i + 3] = raster::to_byte(t.w);
+    }
+    glGenTextures(1, &texture_);
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    // Rows top first, as Baryon's v grows downward from the first row: GL's t = v then reads the
+    // same texel, GL's row 0 being the first one uploaded.
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, base.width, base.height, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, bytes.data());
+    generate_mipmap(GL_TEXTURE_2D);
+    const raster::Sampler& s = binding.sampler;
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, gl_wrap(s.wrap_s));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, gl_wrap(s.wrap_t));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER,
+                    s.mag == raster::MagFilter::nearest ? GL_NEAREST : GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, gl_min_filter(s.min));
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    glEnable(GL_TEXTURE_2D);
+    check_gl("texture upload");
+}
+
+GlTexture::~GlTexture() { glDeleteTextures(1, &texture_); }
 
 }  // namespace baryon::bench

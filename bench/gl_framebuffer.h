@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "raster/color_space.h"
+#include "raster/texture.h"
 
 namespace baryon::bench {
 
@@ -75,6 +76,22 @@ class GlFramebuffer {
     GLuint draw_ = 0;         // colour and depth, `samples` each
     GLuint resolved_ = 0;     // single-sample colour; the same as draw_ for one sample
     GLuint buffers_[3] = {};  // colour and depth of draw_, colour of resolved_
+};
+
+// A material's base-colour texture as GL samples it: level 0 stored as GL_SRGB8_ALPHA8 (the
+// encoded bytes of the image file, which GL decodes to linear light when it samples, as Baryon
+// decodes at load), the mip chain made by glGenerateMipmap, and the binding's wrap and filter
+// modes. Bound to texture unit 0 and enabled for fixed-function texturing, modulating the
+// (lit) vertex colour as Baryon modulates by the texel. Needs a current context.
+class GlTexture {
+  public:
+    explicit GlTexture(const raster::TextureBinding& binding);
+    ~GlTexture();
+    GlTexture(const GlTexture&) = delete;
+    GlTexture& operator=(const GlTexture&) = delete;
+
+  private:
+    GLuint texture_ = 0;
 };
 
 }  // namespace baryon::bench

@@ -6,7 +6,9 @@
 //   baryon_osmesa_bench SCENE [--size WxH] [--shading gouraud|unlit|flat] [--frames N]
 //                             [--samples N] [--color-space linear|srgb] [--output OUT.png] [--json]
 //
-// The geometry goes into buffer objects once; a frame is glClear + glDrawElements + glFinish,
+// A textured scene (the first textured material's base-colour texture) is drawn with that texture
+// in GL_SRGB8_ALPHA8, mip-mapped by glGenerateMipmap, with the material's sampler, modulating the
+// vertex colour. The geometry goes into buffer objects once; a frame is glClear + glDrawElements + glFinish,
 // Mesa's fast path, plus the resolve when multisampling. llvmpipe takes its thread count from
 // LP_NUM_THREADS.
 #include <sys/resource.h>
@@ -181,6 +183,8 @@ struct GlMesh {
     std::span<const glm::vec3> positions, normals;
     std::vector<glm::vec3> own_positions, own_normals;
     std::vector<glm::vec3> colors;  // albedo: material base colour * vertex colour
+    // Texture coordinates with the texture's KHR_texture_transform applied; empty untextured.
+    std::vector<glm::vec2> uvs;
     std::vector<std::uint32_t> indices;
     struct Draw {
         float specular = 0.0f, shininess = 0.0f;
@@ -189,7 +193,28 @@ struct GlMesh {
     std::vector<Draw> draws;
 };
 
-GlMesh make_gl_mesh(const raster::TriangleSoup& soup, bool lit) {
+// The one texture the bench draws with: the first textured material's, when the soup has texture
+// coordinates. Fixed-function GL binds one texture for the draw; a scene whose materials use
+// other textures or none gets a warning, and is drawn with this one throughout.
+const raster::TextureBinding* bench_texture(const raster::TriangleSoup& soup,
+                                            std::vector<std::string>& warnings) {
+    if (soup.uvs.empty()) return nullptr;
+    const raster::TextureBinding* found = nullptr;
+    bool several = false, untextured = false;
+    for (const raster::Material& m : soup.materials) {
+        const raster::TextureBinding& b = m.base_color_texture;
+        untextured = untextured || !b;
+        if (b && !found) found = &b;
+        several = several || (b && b.texture != found->texture);
+    }
+    if (found && (several || untextured))
+        warnings.push_back("llvmpipe draws every triangle with one texture, '" +
+                           found->texture->name() + "'; this scene's materials differ");
+    return found;
+}
+
+GlMesh make_gl_mesh(const raster::TriangleSoup& soup, bool lit,
+                    const raster::TextureBinding* texture) {
     const raster::Material default_material;
     const auto material = [&](std::size_t t) -> const raster::Material& {
         return soup.materials.empty() ? default_material : soup.materials[soup.material_ids[t]];
@@ -225,6 +250,7 @@ GlMesh make_gl_mesh(const raster::TriangleSoup& soup, bool lit) {
             const float length = glm::length(ng);
             ng = length > 0.0f ? ng / length : glm::vec3(0.0f, 0.0f, 1.0f);
             for (int k = 0; k < 3; ++k) {
+                if (texture) m.uvs.push_back(texture->transform.apply(soup.uvs[idx[k]]));
                 m.own_positions.push_back(soup.positions[idx[k]]);
                 if (lit) m.own_normals.push_back(soup.normals.empty() ? ng : soup.normals[idx[k]]);
                 m.colors.push_back(material(t).base_color * vertex_color(idx[k]));
@@ -235,6 +261,8 @@ GlMesh make_gl_mesh(const raster::TriangleSoup& soup, bool lit) {
     } else {
         m.positions = soup.positions;
         if (lit) m.normals = soup.normals;
+        if (texture)
+            for (const glm::vec2& uv : soup.uvs) m.uvs.push_back(texture->transform.apply(uv));
         m.colors.assign(soup.positions.size(), default_material.base_color);
         for (std::size_t v = 0; v < soup.positions.size(); ++v)
             m.colors[v] *= vertex_color(std::uint32_t(v));
@@ -504,15 +532,18 @@ int run(const Options& o) {
 
     // Upload: the GL arrays are made from the soup and copied into buffer objects, once.
     const auto upload_start = Clock::now();
-    const GlMesh mesh = make_gl_mesh(soup, lit);
+    const raster::TextureBinding* texture = bench_texture(soup, warnings);
+    const GlMesh mesh = make_gl_mesh(soup, lit, texture);
+    std::optional<bench::GlTexture> gl_texture;
+    if (texture) gl_texture.emplace(*texture);
     for (const GlMesh::Draw& d : mesh.draws)
         if (lit && (d.shininess < 0.0f || d.shininess > 128.0f)) {
             warnings.push_back("shininess " + std::to_string(d.shininess) +
                                " clamped to GL's range 0..128");
             break;
         }
-    GLuint buffers[4] = {};
-    gl.gen(4, buffers);
+    GLuint buffers[5] = {};
+    gl.gen(5, buffers);
     const auto upload = [&](GLenum target, GLuint buffer, const void* data, std::size_t bytes) {
         gl.bind(target, buffer);
         gl.data(target, GLsizeiptr(bytes), data, GL_STATIC_DRAW);
@@ -527,6 +558,11 @@ int run(const Options& o) {
         upload(GL_ARRAY_BUFFER, buffers[2], mesh.normals.data(), mesh.normals.size_bytes());
         glNormalPointer(GL_FLOAT, 0, nullptr);
         glEnableClientState(GL_NORMAL_ARRAY);
+    }
+    if (texture) {
+        upload(GL_ARRAY_BUFFER, buffers[4], mesh.uvs.data(), mesh.uvs.size() * 8);
+        glTexCoordPointer(2, GL_FLOAT, 0, nullptr);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
     }
     upload(GL_ELEMENT_ARRAY_BUFFER, buffers[3], mesh.indices.data(), mesh.indices.size() * 4);
     glFinish();
@@ -561,7 +597,7 @@ int run(const Options& o) {
             framebuffer ? framebuffer->read() : context.pixels(), o.width, o.height, o.color_space);
         raster::write_png(image, *o.output);
     }
-    gl.remove(4, buffers);
+    gl.remove(5, buffers);
 
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
@@ -586,6 +622,11 @@ int run(const Options& o) {
     out["threads"] = llvmpipe_threads();
     out["frames"] = o.frames;
     out["draw_calls"] = mesh.draws.size();
+    out["textured"] = texture != nullptr;
+    if (texture) {
+        out["texture"] = texture->texture->name();
+        out["texture_size"] = {texture->texture->width(), texture->texture->height()};
+    }
     out["ms_median"] = ms;
     out["ms_min"] = *std::min_element(total.begin(), total.end());
     out["ms_max"] = *std::max_element(total.begin(), total.end());
