@@ -139,6 +139,10 @@ endforeach()
 
 add_executable(baryon
   cli/args.cpp
+  cli/batch_command.cpp
+  cli/batch_jobs.cpp
+  cli/batch_shard.cpp
+  cli/batch_workers.cpp
   cli/bench_command.cpp
   cli/compare_command.cpp
   cli/compare_flag.cpp

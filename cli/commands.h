@@ -2,6 +2,7 @@
 // throws UsageError (exit 2), bad input throws baryon::Error (exit 1).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,17 @@ namespace baryon::cli {
 
 int render_command(const std::vector<std::string>& args);
 extern const char* const kRenderHelp;
+// render's whole --help text, the scene and overlay flags included: what `batch` reads render's
+// flags from.
+std::string render_help();
+
+// Runs a render per line of a JSONL file over a pool of worker processes, optionally one shard
+// of the file (--shard K/N, Slurm job arrays, Kubernetes Indexed Jobs).
+int batch_command(const std::vector<std::string>& args);
+
+// Runs `command` as main() does: its exit code, or the message of what it threw on stderr and
+// 2 (bad usage) or 1 (anything else). The batch workers run each job through it.
+int run_reporting_errors(const std::function<int()>& command);
 
 // Exit 0 when the images agree within tolerance, 1 when they do not, 2 on bad usage or an
 // unreadable image (as cmp and diff do, so that "differ" and "trouble" stay apart).

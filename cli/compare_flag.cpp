@@ -39,8 +39,8 @@ std::vector<std::string> with(std::vector<std::string> argv, const std::string& 
 
 }  // namespace
 
-std::vector<std::string> flags_in_help(const std::string& help) {
-    std::vector<std::string> flags;
+std::vector<HelpOption> options_in_help(const std::string& help) {
+    std::vector<HelpOption> options;
     std::istringstream in(help);
     std::string line;
     while (std::getline(in, line)) {
@@ -52,11 +52,22 @@ std::vector<std::string> flags_in_help(const std::string& help) {
             std::size_t end = column.find(", ", start);
             if (end == std::string::npos) end = column.size();
             const std::string part = column.substr(start, end - start);
-            const std::string name = part.substr(0, part.find(' '));
-            if (!name.empty() && name[0] == '-' && !listed(flags, name)) flags.push_back(name);
+            const std::size_t space = part.find(' ');
+            const std::string name = part.substr(0, space);
+            const bool listed_before =
+                std::any_of(options.begin(), options.end(),
+                            [&](const HelpOption& o) { return o.name == name; });
+            if (!name.empty() && name[0] == '-' && !listed_before)
+                options.push_back(HelpOption{name, space != std::string::npos});
             start = end + 2;
         }
     }
+    return options;
+}
+
+std::vector<std::string> flags_in_help(const std::string& help) {
+    std::vector<std::string> flags;
+    for (const HelpOption& option : options_in_help(help)) flags.push_back(option.name);
     return flags;
 }
 

@@ -28,7 +28,17 @@ struct PanelArgs {
     std::string value;              // "flat", or "on" / "off" for a switch
 };
 
-// The flags a command's help text lists ("  -o, --output FILE", "  --near N, --far F"), in order.
+// An option as a command's help text lists it: "--size WxH" takes a value, "--wireframe" is a
+// switch (the help writes no value after it).
+struct HelpOption {
+    std::string name;  // "--size", "-o"
+    bool takes_value = false;
+};
+
+// The options a command's help text lists ("  -o, --output FILE", "  --near N, --far F"), in
+// order, each once.
+std::vector<HelpOption> options_in_help(const std::string& help);
+// Their names alone.
 std::vector<std::string> flags_in_help(const std::string& help);
 
 // Expands `spec` ("FLAG=V1,V2,...", FLAG with or without its leading "--") of the command line

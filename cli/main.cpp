@@ -24,6 +24,7 @@ commands:
   flatten [SCENE] -o WORLD.obj   write the flattened scene as a world-space OBJ + MTL
   bench SCENE       render frames of SCENE (or builtin:sphere:N, builtin:grid:N) and time them
   compare A.png B.png   compare two images: metrics, a diff image, exit 1 when they differ
+  batch JOBS.jsonl  one render per line, over worker processes; shards for Slurm and Kubernetes
   help              show this text
 
 options:
@@ -49,22 +50,22 @@ int run(const std::vector<std::string>& args) {
     if (args[0] == "pick") return baryon::cli::pick_command(rest);
     if (args[0] == "bench") return baryon::cli::bench_command(rest);
     if (args[0] == "flatten") return baryon::cli::flatten_command(rest);
+    if (args[0] == "batch") return baryon::cli::batch_command(rest);
     throw baryon::cli::UsageError("unknown command '" + args[0] + "' (see baryon --help)");
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    // Ctrl-C or a kill during a long render removes the output's temporary file, so no partial
-    // PNG is ever left behind, and earlier outputs stay as they were.
-    baryon::remove_partial_outputs_on_signals();
+namespace baryon::cli {
+
+int run_reporting_errors(const std::function<int()>& command) {
     try {
-        return run(std::vector<std::string>(argv + 1, argv + argc));
-    } catch (const baryon::cli::UsageError& e) {
+        return command();
+    } catch (const UsageError& e) {
         std::cerr << "baryon: " << e.what() << '\n';
         return 2;
-    } catch (const baryon::Error& e) {
-        std::cerr << "baryon: error: " << baryon::compose(e.place(), e.problem()) << '\n';
+    } catch (const Error& e) {
+        std::cerr << "baryon: error: " << compose(e.place(), e.problem()) << '\n';
         return 1;
     } catch (const std::bad_alloc&) {
         std::cerr << "baryon: error: out of memory\n";
@@ -73,4 +74,14 @@ int main(int argc, char** argv) {
         std::cerr << "baryon: error: " << e.what() << '\n';
         return 1;
     }
+}
+
+}  // namespace baryon::cli
+
+int main(int argc, char** argv) {
+    // Ctrl-C or a kill during a long render removes the output's temporary file, so no partial
+    // PNG is ever left behind, and earlier outputs stay as they were.
+    baryon::remove_partial_outputs_on_signals();
+    return baryon::cli::run_reporting_errors(
+        [&] { return run(std::vector<std::string>(argv + 1, argv + argc)); });
 }

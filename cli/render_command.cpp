@@ -397,13 +397,6 @@ int run_crosscheck(const PreparedScene& p, raster::Renderer& renderer, const Ren
     return pass ? 0 : 1;
 }
 
-std::string render_help() {
-    std::string help = kRenderHelp;
-    help.replace(help.find("%SCENE_FLAGS%"), 13, kSceneFlagsHelp);
-    help.replace(help.find("%OVERLAY_FLAGS%"), 15, kOverlayFlagsHelp);
-    return help;
-}
-
 // What renders a prepared scene: the rasterizer, and the ray caster, built on first use for the
 // scene it was built from.
 struct Renderers {
@@ -536,6 +529,13 @@ raster::Image render_panels(const std::vector<Panel>& panels, std::optional<Prep
 }
 
 }  // namespace
+
+std::string render_help() {
+    std::string help = kRenderHelp;
+    help.replace(help.find("%SCENE_FLAGS%"), 13, kSceneFlagsHelp);
+    help.replace(help.find("%OVERLAY_FLAGS%"), 15, kOverlayFlagsHelp);
+    return help;
+}
 
 int render_command(const std::vector<std::string>& argv) {
     const RenderRequest r = parse_render_args(argv);
