@@ -19,6 +19,7 @@
 #include "cli/batch_workers.h"
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/output_file.h"
 #include "raster/image.h"
 
 namespace baryon::cli {
@@ -254,6 +255,8 @@ void run_jobs(const std::vector<const BatchJob*>& queue, const BatchRequest& r, 
     std::vector<std::string> started(queue.size());
     const auto take = [&] {
         auto [i, run] = pool.wait();
+        // A crashed worker had no chance to remove its output's temporary file.
+        if (run.status == JobRun::Status::crashed) remove_leftover_temporaries(queue[i]->output);
         reporter.report(*queue[i], status_name(run.status), run, started[i]);
     };
     for (std::size_t i = 0; i < queue.size(); ++i) {

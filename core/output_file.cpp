@@ -202,4 +202,23 @@ void remove_partial_outputs_on_signals() {
     }
 }
 
+std::size_t remove_leftover_temporaries(const std::filesystem::path& path) noexcept {
+    std::error_code ec;
+    const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
+    std::string prefix = ".";  // built in steps, as the constructor names it
+    prefix += path.filename().string();
+    prefix += '.';
+    std::size_t removed = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.size() <= prefix.size() + 4 || name.rfind(prefix, 0) != 0 ||
+            !name.ends_with(".tmp"))
+            continue;
+        const std::string number = name.substr(prefix.size(), name.size() - prefix.size() - 4);
+        if (number.find_first_not_of("0123456789") != std::string::npos) continue;
+        removed += std::filesystem::remove(entry.path(), ec) ? 1 : 0;
+    }
+    return removed;
+}
+
 }  // namespace baryon

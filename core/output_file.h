@@ -57,4 +57,10 @@ class OutputFile {
 // SIGTERM). For programs; the library never installs handlers by itself.
 void remove_partial_outputs_on_signals();
 
+// Removes the temporary files an OutputFile for `path` left behind when its process was killed
+// by a signal no handler can catch (SIGKILL, SIGSEGV): the hidden ".NAME.NUMBER.tmp" files beside
+// it. Only for a caller that knows no other process is writing `path` now (a batch whose
+// worker crashed). Returns how many it removed.
+std::size_t remove_leftover_temporaries(const std::filesystem::path& path) noexcept;
+
 }  // namespace baryon
