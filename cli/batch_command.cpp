@@ -50,12 +50,15 @@ another line writes too) fails alone, with its line number; the others still run
   --shard-count N         the shard is JOB_COMPLETION_INDEX of N (a Kubernetes Indexed Job with
                           completions: N)
   --jobs-per-worker N     replace a worker process after N jobs (default: 0, never)
-  --quiet                 print only failed jobs and the summary
+  --quiet                 print only the first line, failed jobs and the summary
+  --worker                (internal) be a worker: render's arguments as a JSON array per line
+                          on stdin, each job's exit code as a line on descriptor 3
 
 Without --shard or --shard-count, a Slurm job array shards itself: shard (SLURM_ARRAY_TASK_ID -
 SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP of SLURM_ARRAY_TASK_COUNT. Flags beat the
 environment; the progress output says which was used. A worker is a process: a job that crashes
-is reported as crashed, and the others go on. See docs/scale.md for Slurm and Kubernetes.
+is reported as crashed, and the others go on (BARYON_BATCH_WORKER, for tests only, names a
+program to run in the worker's place). See docs/scale.md for Slurm and Kubernetes.
 
 Exit status: 0 when every job of the shard succeeded (or was skipped), 1 when any failed or
 crashed or JOBS.jsonl cannot be read, 2 on bad usage (of batch's flags or the environment).
@@ -119,6 +122,10 @@ BatchRequest parse_batch_args(const std::vector<std::string>& argv) {
         }
     }
     if (!have_file && !r.help && !r.worker) throw UsageError("batch: give a JOBS.jsonl file");
+    std::error_code ec;
+    if (r.results && (r.results->lexically_normal() == r.jobs_file.lexically_normal() ||
+                      std::filesystem::equivalent(*r.results, r.jobs_file, ec)))
+        throw UsageError("--results " + r.results->string() + " is the jobs file itself");
     return r;
 }
 

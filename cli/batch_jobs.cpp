@@ -151,7 +151,9 @@ void refuse_shared_outputs(std::vector<BatchJob>& jobs) {
     std::map<std::filesystem::path, std::size_t> first_line;
     for (BatchJob& job : jobs) {
         if (job.error) continue;
-        const std::filesystem::path key = std::filesystem::absolute(job.output).lexically_normal();
+        std::error_code ec;
+        const std::filesystem::path key =
+            std::filesystem::absolute(job.output, ec).lexically_normal();
         const auto [it, added] = first_line.emplace(key, job.line);
         if (!added) {
             job.error = "the output " + job.output.string() + " is also line " +

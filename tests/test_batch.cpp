@@ -235,6 +235,11 @@ TEST_CASE("bad shard flags and environment values are usage errors naming the fl
             env.empty() ? flags.substr(0, flags.find(' ')) : env.substr(0, env.find('='));
         CHECK_MESSAGE(r.err.find(named) != std::string::npos, r.err);
     }
+    // Truncating the results file must never empty the jobs file.
+    const Run same = run_baryon(batch(jobs, "--results " + jobs.string()));
+    CHECK(same.code == 2);
+    CHECK(same.err.find("is the jobs file itself") != std::string::npos);
+    CHECK(read_text(jobs).find("out1.png") != std::string::npos);
     CHECK_FALSE(fs::exists(dir / "out0.png"));
 }
 
