@@ -18,6 +18,7 @@
 #include "cli/batch_shard.h"
 #include "cli/batch_workers.h"
 #include "cli/commands.h"
+#include "cli/report.h"
 #include "core/error.h"
 #include "core/output_file.h"
 #include "raster/image.h"
@@ -50,6 +51,8 @@ another line writes too) fails alone, with its line number; the others still run
   --shard-count N         the shard is JOB_COMPLETION_INDEX of N (a Kubernetes Indexed Job with
                           completions: N)
   --jobs-per-worker N     replace a worker process after N jobs (default: 0, never)
+  --timeout SECONDS       kill a job (and its worker) that runs longer: status failed, with
+                          the signal (9) and "timed out" in the message (default: no limit)
   --quiet                 print only the first line, failed jobs and the summary
   --worker                (internal) be a worker: render's arguments as a JSON array per line
                           on stdin, each job's exit code as a line on descriptor 3
@@ -71,12 +74,13 @@ struct BatchRequest {
     bool resume = false;
     std::optional<std::string> shard, shard_count;
     std::size_t jobs_per_worker = 0;
+    std::optional<double> timeout;  // seconds
     bool quiet = false;
     bool help = false;
     bool worker = false;
 };
 
-int parse_positive(const std::string& flag, const std::string& text, int low, int high) {
+int parse_in_range(const std::string& flag, const std::string& text, int low, int high) {
     const int value = parse_int(flag, text);
     if (value < low || value > high)
         throw UsageError(flag + " must be between " + std::to_string(low) + " and " +
@@ -95,7 +99,7 @@ BatchRequest parse_batch_args(const std::vector<std::string>& argv) {
         } else if (flag == "--worker") {
             r.worker = true;
         } else if (flag == "--jobs" || flag == "-j") {
-            r.workers = parse_positive(flag, args.value(flag), 1, 1024);
+            r.workers = parse_in_range(flag, args.value(flag), 1, 1024);
         } else if (flag == "--results") {
             r.results = args.value(flag);
             if (r.results->empty()) throw UsageError("--results needs a file name");
@@ -107,7 +111,11 @@ BatchRequest parse_batch_args(const std::vector<std::string>& argv) {
         } else if (flag == "--shard-count") {
             r.shard_count = args.value(flag);
         } else if (flag == "--jobs-per-worker") {
-            r.jobs_per_worker = std::size_t(parse_positive(flag, args.value(flag), 0, 1 << 30));
+            r.jobs_per_worker = std::size_t(parse_in_range(flag, args.value(flag), 0, 1 << 30));
+        } else if (flag == "--timeout") {
+            r.timeout = parse_float(flag, args.value(flag));
+            if (!(*r.timeout > 0.0f) || *r.timeout > 1e6f)
+                throw UsageError("--timeout must be above 0 and at most 1000000 seconds");
         } else if (flag == "--quiet") {
             args.no_value(flag);
             r.quiet = true;
@@ -258,12 +266,19 @@ void run_jobs(const std::vector<const BatchJob*>& queue, const BatchRequest& r, 
               Reporter& reporter) {
     const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
     const std::string threads = "--threads=" + std::to_string(std::max(1, cores / workers));
-    WorkerPool pool(worker_executable(), workers, r.jobs_per_worker);
+    std::optional<std::chrono::duration<double>> timeout;
+    if (r.timeout) timeout = std::chrono::duration<double>(*r.timeout);
+    WorkerPool pool(worker_executable(), workers, r.jobs_per_worker, timeout);
     std::vector<std::string> started(queue.size());
     const auto take = [&] {
         auto [i, run] = pool.wait();
-        // A crashed worker had no chance to remove its output's temporary file.
-        if (run.status == JobRun::Status::crashed) remove_leftover_temporaries(queue[i]->output);
+        // A crashed or killed worker had no chance to remove its output's temporary file.
+        if (run.signal) remove_leftover_temporaries(queue[i]->output);
+        if (run.timed_out) {
+            run.status = JobRun::Status::failed;
+            run.printed += (run.printed.empty() ? "" : "\n") + std::string("timed out after ") +
+                           num_text(*r.timeout) + " s";
+        }
         reporter.report(*queue[i], status_name(run.status), run, started[i]);
     };
     for (std::size_t i = 0; i < queue.size(); ++i) {

@@ -71,9 +71,11 @@ void write_all(int fd, const std::string& text) {
 
 }  // namespace
 
-WorkerPool::WorkerPool(std::string executable, int workers, std::size_t jobs_per_worker)
+WorkerPool::WorkerPool(std::string executable, int workers, std::size_t jobs_per_worker,
+                       std::optional<std::chrono::duration<double>> timeout)
     : executable_(std::move(executable)),
       jobs_per_worker_(jobs_per_worker),
+      timeout_(timeout),
       workers_(std::size_t(std::max(1, workers))) {
     // A worker that dies while being sent a job must not end the whole batch.
     std::signal(SIGPIPE, SIG_IGN);
@@ -188,6 +190,7 @@ JobRun WorkerPool::finish(Worker& w, JobRun run) {
     run.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - w.started).count();
     w.job.reset();
+    w.timed_out = false;
     ++w.jobs_done;
     if (jobs_per_worker_ > 0 && w.jobs_done >= jobs_per_worker_ && w.pid > 0) stop(w);
     return run;
@@ -212,6 +215,7 @@ std::optional<std::pair<std::size_t, JobRun>> WorkerPool::collect(Worker& w) {
     // The worker ended in the middle of the job: by a signal (a crash), or by exiting early.
     const int status = stop(w);
     JobRun run;
+    run.timed_out = w.timed_out;
     if (WIFSIGNALED(status)) {
         run.status = JobRun::Status::crashed;
         run.signal = WTERMSIG(status);
@@ -220,6 +224,30 @@ std::optional<std::pair<std::size_t, JobRun>> WorkerPool::collect(Worker& w) {
         run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
     }
     return std::make_pair(id, finish(w, std::move(run)));
+}
+
+// How long poll() may wait: until the first running job's time is up (-1: no limit).
+int WorkerPool::poll_timeout_ms() const {
+    if (!timeout_) return -1;
+    const auto now = std::chrono::steady_clock::now();
+    double soonest = 1e9;
+    for (const Worker& w : workers_)
+        if (w.job && !w.timed_out)
+            soonest = std::min(soonest,
+                               std::chrono::duration<double>(w.started + *timeout_ - now).count());
+    return soonest >= 1e9 ? -1 : int(std::clamp(soonest * 1000.0 + 1.0, 0.0, 1e9));
+}
+
+// A job past its time is killed (SIGKILL: a hung job may not answer anything softer); its
+// worker's end then arrives on the pipe as any crash does.
+void WorkerPool::kill_overdue() {
+    if (!timeout_) return;
+    const auto now = std::chrono::steady_clock::now();
+    for (Worker& w : workers_)
+        if (w.job && !w.timed_out && now - w.started >= *timeout_) {
+            ::kill(w.pid, SIGKILL);
+            w.timed_out = true;
+        }
 }
 
 std::pair<std::size_t, JobRun> WorkerPool::wait() {
@@ -232,13 +260,14 @@ std::pair<std::size_t, JobRun> WorkerPool::wait() {
                 busy.push_back(&w);
             }
         if (fds.empty()) throw Error("batch: no job is running");
-        if (::poll(fds.data(), fds.size(), -1) < 0) {
+        if (::poll(fds.data(), fds.size(), poll_timeout_ms()) < 0) {
             if (errno == EINTR) continue;
             fail("poll");
         }
         for (std::size_t i = 0; i < fds.size(); ++i)
             if (fds[i].revents != 0)
                 if (auto done = collect(*busy[i])) return std::move(*done);
+        kill_overdue();
     }
 }
 

@@ -24,6 +24,7 @@ struct JobRun {
     std::optional<int> signal;     // what ended the worker, if it crashed
     std::string printed;           // what the job wrote to stdout and stderr
     double seconds = 0;            // wall time, from handing the job over to its answer
+    bool timed_out = false;        // killed (SIGKILL) for running longer than the timeout
 };
 
 class WorkerPool {
@@ -31,8 +32,9 @@ class WorkerPool {
     // `workers` processes at most, each started when first needed; a worker is ended and
     // replaced after `jobs_per_worker` jobs (0: never), as the leaky-job limit of other pools
     // (Apache's MaxRequestsPerChild, Celery's max-tasks-per-child) does. `executable` is run as
-    // `executable batch --worker`.
-    WorkerPool(std::string executable, int workers, std::size_t jobs_per_worker);
+    // `executable batch --worker`. A job running longer than `timeout` is killed with its worker.
+    WorkerPool(std::string executable, int workers, std::size_t jobs_per_worker,
+               std::optional<std::chrono::duration<double>> timeout = std::nullopt);
     ~WorkerPool();
     WorkerPool(const WorkerPool&) = delete;
     WorkerPool& operator=(const WorkerPool&) = delete;
@@ -55,6 +57,7 @@ class WorkerPool {
         std::optional<std::size_t> job;  // the job it is running
         std::chrono::steady_clock::time_point started;
         std::string answer;  // bytes of the answer line read so far
+        bool timed_out = false;
     };
 
     void start(Worker& w);
@@ -64,9 +67,12 @@ class WorkerPool {
     // Reads what the worker has sent; the finished job when its answer (or its end) arrived.
     std::optional<std::pair<std::size_t, JobRun>> collect(Worker& w);
     JobRun finish(Worker& w, JobRun run);
+    int poll_timeout_ms() const;
+    void kill_overdue();
 
     std::string executable_;
     std::size_t jobs_per_worker_;
+    std::optional<std::chrono::duration<double>> timeout_;
     std::vector<Worker> workers_;
 };
 

@@ -4,6 +4,7 @@
 // halfway resumed without redoing what it finished.
 #include <doctest/doctest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -151,11 +152,14 @@ TEST_CASE("shards run as separate processes do every job exactly once, with whol
     std::string script;
     for (int k = 0; k < shards; ++k)
         script += std::string(BARYON_EXE) + " " +
-                  batch(jobs, "--jobs 2 --quiet --shard " + std::to_string(k) + "/" +
-                                  std::to_string(shards) + " --results " +
-                                  numbered(dir, "r", k, ".jsonl").string()) +
-                  " & ";
-    const Run r = run_program("sh", "-c '" + script + "wait'");
+                  // Worker processes kept (0), or replaced after every job or every two.
+                  batch(jobs, "--jobs 2 --quiet --jobs-per-worker " + std::to_string(k) +
+                                  " --shard " + std::to_string(k) + "/" + std::to_string(shards) +
+                                  " --results " + numbered(dir, "r", k, ".jsonl").string()) +
+                  " & p" + std::to_string(k) + "=$!; ";
+    // Each shard's own exit status (a bare `wait` would always be 0).
+    for (int k = 0; k < shards; ++k) script += (k ? " && wait $p" : "wait $p") + std::to_string(k);
+    const Run r = run_program("sh", "-c '" + script + "'");
     REQUIRE(r.code == 0);
     std::vector<json> all;
     for (int k = 0; k < shards; ++k)
@@ -332,6 +336,8 @@ TEST_CASE("a shard killed halfway and resumed does the rest, redoing none of wha
     ::waitpid(pid, &wstatus, 0);
     const std::map<int, std::string> before = statuses(read_results(first));
     CHECK(before.size() >= 2);
+    WARN_MESSAGE(before.size() < std::size_t(count),
+                 "the kill came after every job had finished: nothing was left to resume");
     const fs::path second = dir / "r2.jsonl";
     const Run r = run_baryon(batch(jobs, "--jobs 2 --resume --results " + second.string()));
     REQUIRE(r.code == 0);
@@ -346,4 +352,35 @@ TEST_CASE("a shard killed halfway and resumed does the rest, redoing none of wha
     }
     for (const auto& entry : fs::directory_iterator(dir))
         CHECK_MESSAGE(entry.path().extension() != ".tmp", entry.path());
+}
+
+TEST_CASE("--timeout kills a job that hangs, and only that job") {
+    const fs::path dir = folder("batch_timeout");
+    // render blocks opening a FIFO output until something reads it: a hang with no reader.
+    const fs::path fifo = dir / "hang.png";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const fs::path jobs = dir / "jobs.jsonl";
+    std::ofstream(jobs) << R"({"size": "24x16", "output": ")" << (dir / "a.png").string() << "\"}\n"
+                        << R"({"size": "24x16", "output": ")" << fifo.string() << "\"}\n"
+                        << R"({"size": "24x16", "output": ")" << (dir / "b.png").string()
+                        << "\"}\n";
+    const fs::path results = dir / "r.jsonl";
+    const Run r = run_baryon(batch(jobs, "--jobs 2 --timeout 0.2 --results " + results.string()));
+    CHECK(r.code == 1);
+    const std::vector<json> records = read_results(results);
+    const std::map<int, std::string> status = statuses(records);
+    REQUIRE(status.size() == 3);
+    CHECK(status.at(0) == "ok");
+    CHECK(status.at(2) == "ok");
+    CHECK(status.at(1) == "failed");
+    for (const json& rec : records)
+        if (rec["job"] == 1) {
+            CHECK(rec["signal"] == SIGKILL);
+            CHECK(rec["message"].get<std::string>().find("timed out after 0.2 s") !=
+                  std::string::npos);
+            CHECK(rec["seconds"].get<double>() >= 0.2);
+        }
+    CHECK(whole_png(dir / "a.png", 24, 16));
+    CHECK(whole_png(dir / "b.png", 24, 16));
+    CHECK(run_baryon(batch(jobs, "--timeout 0")).code == 2);
 }
