@@ -11,7 +11,6 @@
 #include <deque>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "cli/args.h"
 #include "cli/batch_jobs.h"
@@ -21,6 +20,7 @@
 #include "cli/report.h"
 #include "core/error.h"
 #include "core/output_file.h"
+#include "core/platform.h"
 #include "raster/image.h"
 
 namespace baryon::cli {
@@ -39,8 +39,9 @@ a command line. A job means what the same `baryon render` command line means, e.
 A line that is no such job (bad JSON, an unknown key, a wrong type, a blank line, an output
 another line writes too) fails alone, with its line number; the others still run.
 
-  --jobs N                worker processes (default: the cores); each render gets cores / N
-                          threads unless its job gives "threads" (the image is the same)
+  --jobs N                worker processes (default: the CPUs this process may run on, e.g.
+                          Slurm's --cpus-per-task); each render gets CPUs / N threads unless
+                          its job gives "threads" (the image is the same for any count)
   --results FILE          append one JSON line per job as it finishes: job (0-based), line,
                           output, status (ok, failed, skipped, crashed), exit (render's exit
                           code), signal (what killed a crashed job), message (what the job
@@ -69,7 +70,7 @@ crashed or JOBS.jsonl cannot be read, 2 on bad usage (of batch's flags or the en
 
 struct BatchRequest {
     std::filesystem::path jobs_file;
-    int workers = int(std::max(1u, std::thread::hardware_concurrency()));
+    int workers = int(available_cpus());
     std::optional<std::filesystem::path> results;
     bool resume = false;
     std::optional<std::string> shard, shard_count;
@@ -264,7 +265,7 @@ bool decodes(const std::filesystem::path& output) {
 // Runs the queued jobs over the pool, each render with `threads` threads unless it says.
 void run_jobs(const std::vector<const BatchJob*>& queue, const BatchRequest& r, int workers,
               Reporter& reporter) {
-    const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+    const int cores = int(available_cpus());
     const std::string threads = "--threads=" + std::to_string(std::max(1, cores / workers));
     std::optional<std::chrono::duration<double>> timeout;
     if (r.timeout) timeout = std::chrono::duration<double>(*r.timeout);
@@ -301,9 +302,9 @@ int run_batch(const BatchRequest& r) {
     ResultsFile results(r.results, r.resume);
     const int workers =
         int(std::min<std::size_t>(std::size_t(r.workers), std::max<std::size_t>(1, mine.size())));
-    std::fprintf(stderr, "baryon batch: %s: %zu jobs; shard %zu/%zu (%s): %zu jobs, %d workers\n",
+    std::fprintf(stderr, "baryon batch: %s: %zu jobs; shard %zu/%zu (%s): %zu jobs, %d worker%s\n",
                  r.jobs_file.c_str(), jobs.size(), shard.index, shard.count, shard.source.c_str(),
-                 mine.size(), workers);
+                 mine.size(), workers, workers == 1 ? "" : "s");
     Reporter reporter(results, r.quiet, mine.size());
     std::vector<const BatchJob*> queue;
     for (const BatchJob* job : mine) {

@@ -1,6 +1,7 @@
 #include "core/platform.h"
 
 #if defined(__linux__)
+#include <sched.h>
 #include <sys/mman.h>
 
 #include <fstream>
@@ -8,6 +9,9 @@
 #if defined(__unix__) || defined(__APPLE__)
 #include <unistd.h>
 #endif
+
+#include <algorithm>
+#include <thread>
 
 namespace baryon {
 
@@ -40,6 +44,16 @@ std::uint64_t cgroup_memory_limit_bytes() {
     }
 #endif
     return 0;
+}
+
+unsigned available_cpus() {
+#if defined(__linux__)
+    cpu_set_t mask;
+    CPU_ZERO(&mask);
+    if (::sched_getaffinity(0, sizeof mask, &mask) == 0 && CPU_COUNT(&mask) > 0)
+        return unsigned(CPU_COUNT(&mask));
+#endif
+    return std::max(1u, std::thread::hardware_concurrency());
 }
 
 }  // namespace baryon

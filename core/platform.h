@@ -21,4 +21,9 @@ std::uint64_t physical_memory_bytes();
 // is none ("max"), none can be read, or the system is not Linux.
 std::uint64_t cgroup_memory_limit_bytes();
 
+// How many CPUs this process may run on: its affinity mask on Linux (what Slurm's
+// --cpus-per-task, taskset or numactl allot it; a CPU quota such as a Kubernetes limit is not a
+// mask and is not seen), else the machine's hardware threads. At least 1.
+unsigned available_cpus();
+
 }  // namespace baryon

@@ -3,6 +3,7 @@
 // a results line per job, bad lines and crashed workers failing alone, and a batch killed
 // halfway resumed without redoing what it finished.
 #include <doctest/doctest.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -101,6 +102,25 @@ TEST_CASE("a batch job renders what the same render command line renders, byte f
                        direct.string())
                 .code == 0);
     CHECK(read_text(dir / "job.png") == read_text(direct));
+}
+
+TEST_CASE("without --jobs, a batch has a worker per CPU it may run on") {
+    const fs::path dir = folder("batch_affinity");
+    const fs::path jobs = write_jobs(dir, 3);
+    // taskset pins the batch to one CPU, as Slurm's --cpus-per-task=1 does: one this test
+    // may run on itself.
+    cpu_set_t mask;
+    CPU_ZERO(&mask);
+    REQUIRE(::sched_getaffinity(0, sizeof mask, &mask) == 0);
+    int cpu = 0;
+    while (!CPU_ISSET(cpu, &mask)) ++cpu;
+    const Run one =
+        run_program("taskset -c " + std::to_string(cpu) + " " + BARYON_EXE, batch(jobs, ""));
+    REQUIRE(one.code == 0);
+    CHECK(one.err.find("3 jobs, 1 worker\n") != std::string::npos);
+    const Run two = run_baryon(batch(jobs, "--jobs 2"));
+    REQUIRE(two.code == 0);
+    CHECK(two.err.find("3 jobs, 2 workers\n") != std::string::npos);
 }
 
 TEST_CASE("bad lines fail alone with their line numbers, and the batch exits 1") {
