@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cli_support.h"
+#include "core/output_file.h"
 #include "raster/image.h"
 
 namespace fs = std::filesystem;
@@ -403,4 +404,18 @@ TEST_CASE("--timeout kills a job that hangs, and only that job") {
     CHECK(whole_png(dir / "a.png", 24, 16));
     CHECK(whole_png(dir / "b.png", 24, 16));
     CHECK(run_baryon(batch(jobs, "--timeout 0")).code == 2);
+}
+
+TEST_CASE("a crashed job's leftover temporary files are removed, and nothing else") {
+    const fs::path dir = folder("batch_leftovers");
+    for (const char* name : {".x.png.123.tmp", ".x.png.4567.tmp", ".x.png.abc.tmp", ".y.png.1.tmp",
+                             "x.png", ".x.png.tmp"})
+        std::ofstream(dir / name) << "bytes";
+    CHECK(baryon::remove_leftover_temporaries(dir / "x.png") == 2);
+    std::vector<std::string> left;
+    for (const auto& entry : fs::directory_iterator(dir))
+        left.push_back(entry.path().filename().string());
+    std::sort(left.begin(), left.end());
+    CHECK(left ==
+          std::vector<std::string>{".x.png.abc.tmp", ".x.png.tmp", ".y.png.1.tmp", "x.png"});
 }
