@@ -95,6 +95,7 @@ add_library(baryon_scenegraph STATIC
   scenegraph/builtin_scenes.cpp
   scenegraph/bvh.cpp
   scenegraph/default_scene.cpp
+  scenegraph/deform.cpp
   scenegraph/flatten.cpp
   scenegraph/io/checked_json.cpp
   scenegraph/io/gltf.cpp

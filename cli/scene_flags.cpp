@@ -9,6 +9,7 @@
 #include "raster/texture_sampling.h"
 #include "raster/triangle_soup.h"
 #include "scenegraph/builtin_scenes.h"
+#include "scenegraph/deform.h"
 #include "scenegraph/io/load.h"
 
 namespace baryon::cli {
@@ -342,6 +343,7 @@ PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions&
     }
     const auto flatten_start = Clock::now();
     try {
+        scene::apply_skins_and_morphs(p.scene, limit - image_bytes);
         p.flat =
             scene::flatten(p.scene, scene::FlattenOptions{limit - image_bytes, f.normal_transform});
     } catch (const Error& e) {

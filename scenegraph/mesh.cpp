@@ -40,6 +40,10 @@ Mesh faceted(const Mesh& mesh) {
     Mesh out;
     out.name = mesh.name;
     out.material = mesh.material;
+    out.default_weights = mesh.default_weights;
+    out.joint_sets.resize(mesh.joint_sets.size());
+    // Normal displacements are dropped: a faceted mesh's normals are its faces'.
+    out.targets.resize(mesh.targets.size());
     const bool has_colors = !mesh.colors.empty();
     const bool has_uvs = !mesh.uvs.empty(), has_uvs1 = !mesh.uvs1.empty();
     out.positions.reserve(mesh.triangles.size() * 3);
@@ -57,6 +61,13 @@ Mesh faceted(const Mesh& mesh) {
             if (has_colors) out.colors.push_back(mesh.colors[t[k]]);
             if (has_uvs) out.uvs.push_back(mesh.uvs[t[k]]);
             if (has_uvs1) out.uvs1.push_back(mesh.uvs1[t[k]]);
+            for (std::size_t j = 0; j < mesh.joint_sets.size(); ++j) {
+                out.joint_sets[j].joints.push_back(mesh.joint_sets[j].joints[t[k]]);
+                out.joint_sets[j].weights.push_back(mesh.joint_sets[j].weights[t[k]]);
+            }
+            for (std::size_t m = 0; m < mesh.targets.size(); ++m)
+                if (!mesh.targets[m].positions.empty())
+                    out.targets[m].positions.push_back(mesh.targets[m].positions[t[k]]);
         }
         out.triangles.emplace_back(base, base + 1, base + 2);
     }
@@ -80,7 +91,70 @@ void check_uvs(const Mesh& mesh, const std::vector<glm::vec2>& uvs, const char* 
             throw Error(where + ": mesh '" + mesh.name + "': " + set + " texture coordinate " +
                         std::to_string(i) + " is not finite");
 }
+std::string mesh_label(const Mesh& mesh, const std::string& where) {
+    return where + ": mesh '" + mesh.name + "'";
+}
+
+void check_count(const Mesh& mesh, std::size_t count, const std::string& what,
+                 const std::string& where) {
+    if (count != mesh.positions.size())
+        throw Error(mesh_label(mesh, where) + " has " + std::to_string(count) + " " + what +
+                    " for " + std::to_string(mesh.positions.size()) + " positions");
+}
+
+void check_finite(const Mesh& mesh, const std::vector<glm::vec3>& values, const std::string& what,
+                  const std::string& where) {
+    for (std::size_t i = 0; i < values.size(); ++i)
+        if (!finite(values[i]))
+            throw Error(mesh_label(mesh, where) + ": " + what + " " + std::to_string(i) +
+                        " is not finite");
+}
+
+void check_deformation(const Mesh& mesh, const std::string& where) {
+    for (std::size_t s = 0; s < mesh.joint_sets.size(); ++s) {
+        const JointSet& set = mesh.joint_sets[s];
+        const std::string name = std::to_string(s);
+        check_count(mesh, set.joints.size(), "JOINTS_" + name + " entries", where);
+        check_count(mesh, set.weights.size(), "WEIGHTS_" + name + " entries", where);
+        for (std::size_t i = 0; i < set.weights.size(); ++i)
+            for (int k = 0; k < 4; ++k)
+                if (!(set.weights[i][k] >= 0.0f) || !std::isfinite(set.weights[i][k]))
+                    throw Error(mesh_label(mesh, where) + ": WEIGHTS_" + name + " of vertex " +
+                                std::to_string(i) + " is not a finite, non-negative number");
+    }
+    for (std::size_t t = 0; t < mesh.targets.size(); ++t) {
+        const MorphTarget& target = mesh.targets[t];
+        const std::string name = "morph target " + std::to_string(t);
+        if (!target.positions.empty()) {
+            check_count(mesh, target.positions.size(), name + " positions", where);
+            check_finite(mesh, target.positions, name + " position", where);
+        }
+        if (!target.normals.empty()) {
+            check_count(mesh, target.normals.size(), name + " normals", where);
+            check_finite(mesh, target.normals, name + " normal", where);
+        }
+    }
+    if (!mesh.default_weights.empty() && mesh.default_weights.size() != mesh.targets.size())
+        throw Error(mesh_label(mesh, where) + " has " +
+                    std::to_string(mesh.default_weights.size()) + " default morph weights for " +
+                    std::to_string(mesh.targets.size()) + " morph targets");
+    for (const float w : mesh.default_weights)
+        if (!std::isfinite(w))
+            throw Error(mesh_label(mesh, where) + ": a morph weight is not finite");
+}
+
 }  // namespace
+
+void check_mesh_joints(const Mesh& mesh, std::size_t joint_count, const std::string& where) {
+    for (std::size_t s = 0; s < mesh.joint_sets.size(); ++s)
+        for (std::size_t i = 0; i < mesh.joint_sets[s].joints.size(); ++i)
+            for (int k = 0; k < 4; ++k)
+                if (mesh.joint_sets[s].joints[i][k] >= joint_count)
+                    throw Error(mesh_label(mesh, where) + ": JOINTS_" + std::to_string(s) +
+                                " of vertex " + std::to_string(i) + " names joint " +
+                                std::to_string(mesh.joint_sets[s].joints[i][k]) +
+                                ", but the skin has " + std::to_string(joint_count) + " joints");
+}
 
 void check_mesh(const Mesh& mesh, const std::string& where) {
     const std::size_t n = mesh.positions.size();
@@ -103,6 +177,7 @@ void check_mesh(const Mesh& mesh, const std::string& where) {
                 throw Error(where + ": mesh '" + mesh.name + "': triangle " + std::to_string(t) +
                             " uses vertex " + std::to_string(mesh.triangles[t][k]) + " of " +
                             std::to_string(n));
+    check_deformation(mesh, where);
 }
 
 }  // namespace baryon::scene

@@ -2,13 +2,28 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/gtc/type_precision.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace baryon::scene {
+
+// One glTF JOINTS_n / WEIGHTS_n pair: per vertex, four indices into the skin's joints and their
+// four weights. A vertex's weights are summed over all of a mesh's sets.
+struct JointSet {
+    std::vector<glm::u16vec4> joints;  // one per position
+    std::vector<glm::vec4> weights;    // one per position: finite, not negative
+};
+
+// One morph target: displacements added, scaled by the target's weight, to the base mesh.
+struct MorphTarget {
+    std::vector<glm::vec3> positions;  // empty, or one per position
+    std::vector<glm::vec3> normals;    // empty, or one per position
+};
 
 struct Mesh {
     std::string name;
@@ -21,6 +36,10 @@ struct Mesh {
     std::vector<glm::vec2> uvs1;
     std::vector<glm::uvec3> triangles;  // counter-clockwise seen from outside
     std::uint32_t material = 0;         // index into Scene::materials
+    // Deformation (deform.h); all empty for a rigid mesh, so it costs three empty vectors.
+    std::vector<JointSet> joint_sets;    // skinning influences, used when a node gives a skin
+    std::vector<MorphTarget> targets;    // morph targets
+    std::vector<float> default_weights;  // empty, or one per target (glTF mesh.weights)
 
     std::size_t vertex_count() const { return positions.size(); }
     std::size_t triangle_count() const { return triangles.size(); }
@@ -43,8 +62,10 @@ std::vector<glm::vec3> area_weighted_normals(const Mesh& mesh);
 // smooth shading shows the facets.
 Mesh faceted(const Mesh& mesh);
 
-// Throws baryon::Error naming `where` (a file, a mesh) when indices, attribute sizes, positions
-// or texture coordinates (not finite) are invalid.
+// Throws baryon::Error naming `where` (a file, a mesh) when indices, attribute sizes, positions,
+// texture coordinates, morph targets (not finite) or skin weights (not finite, or negative) are
+// invalid, or, given the skin's joint count, when a vertex names a joint the skin lacks.
 void check_mesh(const Mesh& mesh, const std::string& where);
+void check_mesh_joints(const Mesh& mesh, std::size_t joint_count, const std::string& where);
 
 }  // namespace baryon::scene

@@ -123,7 +123,11 @@ tinygltf::Model run_tinygltf(const CheckedGltf& file, const fs::path& folder,
     }
     // tinygltf may also report an error and carry on (a primitive it could not parse is dropped);
     // the checks before should leave it nothing to complain about, so any complaint is fatal.
-    const std::vector<std::string> errors = message_lines(err);
+    std::vector<std::string> errors = message_lines(err);
+    // tinygltf 2.7 wrongly requires a skin's inverseBindMatrices (the specification makes it
+    // optional, identity matrices when absent); it complains and carries on, so that one
+    // complaint is dropped.
+    std::erase(errors, "'inverseBindMatrices' property is missing in Skin.");
     if (!ok || !errors.empty())
         throw Error(Place{where}, errors.empty() ? "tinygltf failed" : joined(errors));
     for (std::string& line : message_lines(warn)) found.push_back(std::move(line));
@@ -202,6 +206,8 @@ int type_components(int type) {
             return 3;
         case TINYGLTF_TYPE_VEC4:
             return 4;
+        case TINYGLTF_TYPE_MAT4:
+            return 16;  // inverse bind matrices
         default:
             return 0;  // never allowed for what Baryon reads
     }
@@ -369,7 +375,13 @@ struct PrimitiveNotes {
     std::size_t skipped = 0;            // points and lines
     std::size_t replaced_normals = 0;   // zero-length normals, computed instead
     std::vector<std::string> messages;  // other warnings
+    // Morph target displacements read so far: many primitives may name one large accessor, so
+    // a small file could otherwise ask for far more memory than it holds.
+    std::size_t target_elements = 0;
 };
+
+// Morph target displacements (positions and normals) a file may hold in all: 384 MiB of them.
+constexpr std::size_t kMaxTargetElements = std::size_t{1} << 25;
 
 // The vertex order of a primitive becomes triangles, counter-clockwise as in the file.
 std::vector<glm::uvec3> assemble(int mode, const std::vector<std::uint32_t>& v,
@@ -436,9 +448,16 @@ class PrimitiveConverter {
         read_colors(mesh);
         mesh.uvs = read_texcoords("TEXCOORD_0", mesh.positions.size());
         mesh.uvs1 = read_texcoords("TEXCOORD_1", mesh.positions.size());
+        read_joint_sets(mesh);
+        read_targets(mesh, has_normals);
         // The specification: "When normals are not specified, client implementations MUST
         // calculate flat normals."
-        if (!has_normals) mesh = faceted(mesh);
+        if (!has_normals) {
+            mesh = faceted(mesh);
+            // Of the deformed surface: without normals flatten() computes them from the
+            // deformed corners, which faceted() keeps apart, so they are the faces' own.
+            if (!mesh.targets.empty() || !mesh.joint_sets.empty()) mesh.normals.clear();
+        }
         return mesh;
     }
 
@@ -558,6 +577,111 @@ class PrimitiveConverter {
                             "element " + std::to_string(i) + " is not finite");
         }
         return out;
+    }
+
+    // JOINTS_n and WEIGHTS_n, in pairs from n = 0 (glTF: "Skinned Mesh Attributes").
+    void read_joint_sets(Mesh& mesh) const {
+        const std::size_t n = mesh.positions.size();
+        for (std::size_t s = 0;; ++s) {
+            const std::string joints_name = "JOINTS_" + std::to_string(s);
+            const std::string weights_name = "WEIGHTS_" + std::to_string(s);
+            const std::optional<int> joints = attribute(joints_name.c_str());
+            const std::optional<int> weights = attribute(weights_name.c_str());
+            if (!joints && !weights) break;
+            if (!joints || !weights)
+                throw Error(Place(reader_.where(), place_),
+                            (joints ? joints_name + " has no " + weights_name
+                                    : weights_name + " has no " + joints_name));
+            JointSet set;
+            set.joints = read_joints(*joints, joints_name.c_str(), n);
+            set.weights = read_weights(*weights, weights_name.c_str(), n);
+            mesh.joint_sets.push_back(std::move(set));
+        }
+        // A set after a gap (JOINTS_0, JOINTS_2) is not one the loop above reached.
+        const std::size_t sets = mesh.joint_sets.size();
+        for (const auto& entry : primitive_.attributes) {
+            const std::string& name = entry.first;
+            const std::size_t digits = name.starts_with("JOINTS_")    ? 7
+                                       : name.starts_with("WEIGHTS_") ? 8
+                                                                      : 0;
+            if (digits == 0) continue;
+            const std::string number = name.substr(digits);
+            bool read = false;
+            for (std::size_t s = 0; s < sets; ++s) read |= number == std::to_string(s);
+            if (!read)
+                notes_.messages.push_back(place_ + ": attribute " + name +
+                                          " ignored (joint sets are numbered from 0 on)");
+        }
+    }
+
+    std::vector<glm::u16vec4> read_joints(int index, const char* name, std::size_t n) const {
+        const AccessorView view = reader_.view(
+            index, place_, name, {TINYGLTF_TYPE_VEC4},
+            {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+        same_count(view, name, index, n);
+        if (view.normalized)
+            throw Error(accessor_place(name, index), "joint indices must not be normalized");
+        std::vector<glm::u16vec4> out(n);
+        for (std::size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 4; ++c)
+                out[i][c] = static_cast<std::uint16_t>(component(view, i, c));
+        return out;
+    }
+
+    // FLOAT, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT, as the specification allows.
+    std::vector<glm::vec4> read_weights(int index, const char* name, std::size_t n) const {
+        const AccessorView view =
+            reader_.view(index, place_, name, {TINYGLTF_TYPE_VEC4},
+                         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                          TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+        same_count(view, name, index, n);
+        if (view.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT && !view.normalized)
+            throw Error(accessor_place(name, index),
+                        component_name(view.component_type) +
+                            std::string(" weights must be normalized (0 to 1)"));
+        std::vector<glm::vec4> out(n);
+        for (std::size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 4; ++c) {
+                out[i][c] = component(view, i, c);
+                if (!(out[i][c] >= 0.0f) || !std::isfinite(out[i][c]))
+                    throw Error(
+                        accessor_place(name, index),
+                        "element " + std::to_string(i) + " is not a finite, non-negative weight");
+            }
+        return out;
+    }
+
+    // Morph targets: POSITION and NORMAL displacements; TANGENT is ignored (Baryon has no
+    // tangents), any other attribute is noted and ignored.
+    void read_targets(Mesh& mesh, bool has_normals) const {
+        const std::size_t n = mesh.positions.size();
+        for (std::size_t t = 0; t < primitive_.targets.size(); ++t) {
+            const std::string at = place_ + ": targets" + index_step(t);
+            MorphTarget target;
+            for (const auto& [name, index] : primitive_.targets[t]) {
+                if (name == "POSITION" || (name == "NORMAL" && has_normals)) {
+                    if (n > kMaxTargetElements - notes_.target_elements)
+                        throw Error(Place(reader_.where(), at),
+                                    "the file's morph targets hold more than " +
+                                        std::to_string(kMaxTargetElements) + " displacements");
+                    notes_.target_elements += n;
+                    const AccessorView view =
+                        reader_.view(index, at, name.c_str(), {TINYGLTF_TYPE_VEC3},
+                                     {TINYGLTF_COMPONENT_TYPE_FLOAT});
+                    const Place where(reader_.where(),
+                                      at + ": " + name + ": accessors" + index_step(index));
+                    if (view.count != n)
+                        throw Error(where, std::to_string(view.count) +
+                                               " elements, but POSITION has " + std::to_string(n));
+                    (name == "POSITION" ? target.positions : target.normals) =
+                        read_vec3s(view, where);
+                } else if (name != "TANGENT" && name != "NORMAL") {
+                    notes_.messages.push_back(at + ": morph target attribute " + name +
+                                              " ignored (only POSITION and NORMAL are applied)");
+                }
+            }
+            mesh.targets.push_back(std::move(target));
+        }
     }
 
     const Reader& reader_;
@@ -900,6 +1024,115 @@ void convert_materials(const tinygltf::Model& model, const TextureContext& textu
         scene.add_material(convert_material(model.materials[i], i, textures));
 }
 
+std::vector<float> to_floats(const std::vector<double>& values, const Place& at,
+                             const std::string& what) {
+    std::vector<float> out(values.size());
+    for (std::size_t k = 0; k < values.size(); ++k)
+        out[k] = to_float(values[k], at, what + index_step(k));
+    return out;
+}
+
+// glTF mesh.weights, the default morph weights of each of its primitives, which must all have
+// as many targets as there are weights ("Morph Targets").
+void set_default_weights(const tinygltf::Mesh& gm, const Place& at, Mesh& mesh) {
+    const std::size_t targets = gm.primitives.empty() ? 0 : gm.primitives[0].targets.size();
+    for (std::size_t k = 0; k < gm.primitives.size(); ++k)
+        if (gm.primitives[k].targets.size() != targets)
+            throw Error(
+                Place(at.file, at.path + " primitives" + index_step(k)),
+                "has " + counted(gm.primitives[k].targets.size(), "morph target", "morph targets") +
+                    ", primitives[0] has " + std::to_string(targets) +
+                    " (every primitive of a mesh must have as many)");
+    if (gm.weights.empty()) return;
+    if (gm.weights.size() != targets)
+        throw Error(Place(at.file, at.path + ": weights"),
+                    counted(gm.weights.size(), "weight", "weights") + " for " +
+                        counted(targets, "morph target", "morph targets"));
+    mesh.default_weights = to_floats(gm.weights, at, "weights");
+}
+
+// Skins: joints, inverse bind matrices (identity without the accessor) and skeleton, checked.
+void convert_skins(const tinygltf::Model& model, const std::string& where, Scene& scene) {
+    const Reader reader(model, where);
+    const std::size_t node_count = model.nodes.size();
+    for (std::size_t i = 0; i < model.skins.size(); ++i) {
+        const tinygltf::Skin& gs = model.skins[i];
+        const std::string place = "skins" + index_step(i) + quoted(gs.name);
+        const Place at(where, place);
+        Skin skin;
+        skin.name = gs.name.empty() ? "skin_" + std::to_string(i) : gs.name;
+        if (gs.joints.empty()) throw Error(at, "joints: a skin needs at least one joint");
+        std::vector<std::uint8_t> seen(node_count, 0);
+        for (std::size_t k = 0; k < gs.joints.size(); ++k) {
+            const int joint = gs.joints[k];
+            const Place joint_at(where, place + ": joints" + index_step(k));
+            if (joint < 0 || static_cast<std::size_t>(joint) >= node_count)
+                throw Error(joint_at, "node " + std::to_string(joint) + " does not exist (" +
+                                          counted(node_count, "node", "nodes") + ")");
+            if (seen[static_cast<std::size_t>(joint)]++)
+                throw Error(joint_at, "node " + std::to_string(joint) + " is listed twice");
+            skin.joints.push_back(static_cast<NodeId>(joint));
+        }
+        if (gs.skeleton >= 0) {
+            if (static_cast<std::size_t>(gs.skeleton) >= node_count)
+                throw Error(at, "skeleton " + std::to_string(gs.skeleton) + " does not exist (" +
+                                    counted(node_count, "node", "nodes") + ")");
+            skin.skeleton = static_cast<NodeId>(gs.skeleton);
+        }
+        skin.inverse_bind_matrices.assign(skin.joints.size(), glm::mat4(1.0f));
+        if (gs.inverseBindMatrices >= 0) {
+            const AccessorView view =
+                reader.view(gs.inverseBindMatrices, place, "inverseBindMatrices",
+                            {TINYGLTF_TYPE_MAT4}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+            const Place view_at(where, place + ": inverseBindMatrices: accessors" +
+                                           index_step(gs.inverseBindMatrices));
+            if (view.count < skin.joints.size())
+                throw Error(view_at, counted(view.count, "matrix", "matrices") + " for " +
+                                         counted(skin.joints.size(), "joint", "joints"));
+            for (std::size_t k = 0; k < skin.joints.size(); ++k) {
+                glm::mat4& m = skin.inverse_bind_matrices[k];
+                for (int c = 0; c < 16; ++c) {
+                    m[c / 4][c % 4] = component(view, k, c);  // column-major, as glm
+                    if (!std::isfinite(m[c / 4][c % 4]))
+                        throw Error(view_at, "matrix " + std::to_string(k) + " is not finite");
+                }
+                // A skin moves points by affine matrices; rounding in the last row is forgiven.
+                const glm::vec4 row(m[0][3], m[1][3], m[2][3], m[3][3]);
+                if (glm::length(row - glm::vec4(0, 0, 0, 1)) > 1e-3f)
+                    throw Error(view_at, "matrix " + std::to_string(k) +
+                                             " is not affine (its last row is not 0, 0, 0, 1)");
+                m[0][3] = m[1][3] = m[2][3] = 0.0f;
+                m[3][3] = 1.0f;
+            }
+        }
+        scene.skins.push_back(std::move(skin));
+    }
+}
+
+// A node's skin and morph weights, checked against its meshes: every joint a vertex names must
+// be in the skin, and node.weights must have one weight per morph target.
+void convert_deformation(const tinygltf::Node& gn, const Place& at, Node& node, Scene& scene) {
+    if (gn.skin >= 0) {
+        if (static_cast<std::size_t>(gn.skin) >= scene.skins.size())
+            throw Error(at, "skin " + std::to_string(gn.skin) + " does not exist (" +
+                                counted(scene.skins.size(), "skin", "skins") + ")");
+        node.skin = static_cast<std::uint32_t>(gn.skin);
+        for (const MeshId id : node.meshes)
+            check_mesh_joints(scene.meshes[id], scene.skins[*node.skin].joints.size(), at.str());
+    }
+    if (gn.weights.empty()) return;
+    if (node.meshes.empty() && gn.mesh < 0)
+        throw Error(Place(at.file, at.path + ": weights"), "the node has no mesh to morph");
+    for (const MeshId id : node.meshes)
+        if (scene.meshes[id].targets.size() != gn.weights.size())
+            throw Error(
+                Place(at.file, at.path + ": weights"),
+                counted(gn.weights.size(), "weight", "weights") + " for " +
+                    counted(scene.meshes[id].targets.size(), "morph target", "morph targets") +
+                    " of its mesh");
+    node.weights = to_floats(gn.weights, at, "weights");
+}
+
 // Meshes: one Mesh per triangle primitive, so a glTF mesh is a list of them (indexed by glTF
 // mesh).
 std::vector<std::vector<MeshId>> convert_meshes(const tinygltf::Model& model,
@@ -929,6 +1162,8 @@ std::vector<std::vector<MeshId>> convert_meshes(const tinygltf::Model& model,
                 if (!default_material) default_material = scene.add_material({});
                 mesh->material = *default_material;
             }
+            set_default_weights(gm, Place(where, "meshes" + index_step(m) + quoted(gm.name)),
+                                *mesh);
             meshes_of[m].push_back(scene.add_mesh(std::move(*mesh)));
         }
     }
@@ -961,6 +1196,7 @@ void convert_nodes(const tinygltf::Model& model, const std::vector<std::vector<M
                                     counted(model.meshes.size(), "mesh", "meshes") + ")");
             node.meshes = meshes_of[static_cast<std::size_t>(gn.mesh)];
         }
+        convert_deformation(gn, at, node, scene);
         if (gn.camera >= 0) {
             if (static_cast<std::size_t>(gn.camera) >= cameras.size())
                 throw Error(at, "camera " + std::to_string(gn.camera) + " does not exist (" +
@@ -1029,9 +1265,6 @@ void note_ignored(const tinygltf::Model& model, PrimitiveNotes& notes,
                                 "texture",
                                 "normal, occlusion, emissive or metallic-roughness textures") +
                         " ignored (only base colour is textured)");
-    if (!model.skins.empty())
-        found.push_back("skin(s) ignored: " + std::to_string(model.skins.size()) +
-                        " (meshes are drawn in their bind pose)");
     if (!model.animations.empty())
         found.push_back("animation(s) ignored: " + std::to_string(model.animations.size()));
 }
@@ -1059,6 +1292,7 @@ Scene load_gltf(const std::filesystem::path& path, std::optional<int> scene_inde
     for (std::size_t i = 0; i < model.cameras.size(); ++i)
         cameras.push_back(convert_camera(
             model.cameras[i], i, i < file.cameras.size() ? file.cameras[i] : CameraFacts{}, where));
+    convert_skins(model, where, scene);
     convert_nodes(model, meshes_of, cameras, where, scene);
     check_acyclic(scene, where);
     choose_scene(model, scene_index, where, scene);
