@@ -211,6 +211,12 @@ void apply_skins_and_morphs(Scene& scene, std::uint64_t memory_limit) {
                     baryon::format_bytes(need) + " of memory; the limit is " +
                     baryon::format_bytes(limit));
 
+    // A mesh only one instance uses is deformed in place, so the scene keeps its mesh count.
+    std::vector<std::uint32_t> uses(scene.meshes.size(), 0);
+    for (const Node& node : scene.nodes)
+        for (const MeshId m : node.meshes)
+            if (m < uses.size()) ++uses[m];
+
     for (NodeId id = 0; id < scene.nodes.size(); ++id) {
         if (!worlds.of[id] || scene.nodes[id].meshes.empty()) continue;
         std::vector<glm::mat4> joints;
@@ -233,8 +239,11 @@ void apply_skins_and_morphs(Scene& scene, std::uint64_t memory_limit) {
             copy.targets.clear();
             copy.joint_sets.clear();
             copy.default_weights.clear();
-            const MeshId added = scene.add_mesh(std::move(copy));
-            scene.nodes[id].meshes[k] = added;
+            const MeshId original = scene.nodes[id].meshes[k];
+            if (uses[original] == 1)
+                scene.meshes[original] = std::move(copy);
+            else
+                scene.nodes[id].meshes[k] = scene.add_mesh(std::move(copy));
         }
     }
 }

@@ -1,14 +1,17 @@
 // The scenes of the golden-image suite, shared with the renderer cross-check: the default scene,
-// a coarse and a fine sphere, an instanced scene, and a scene that crosses the near plane, each
-// with its own fixed camera and lights.
+// a coarse and a fine sphere, an instanced scene, a scene that crosses the near plane and a bent
+// skinned tube, each with its own fixed camera and lights.
 #pragma once
 
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <string>
 
 #include "raster/camera.h"
 #include "raster/lighting.h"
 #include "raster/triangle_soup.h"
 #include "scenegraph/default_scene.h"
+#include "scenegraph/deform.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/primitives.h"
 
@@ -95,6 +98,45 @@ inline GoldenScene near_plane_crossing() {
     camera.target = {0.0f, 0.4f, -2.0f};
     camera.near = 0.3f;
     camera.far = 50.0f;
+    raster::TriangleSoup soup = scene::flatten(s).soup;
+    return {std::move(s), std::move(soup), camera, raster::Lighting::default_lighting()};
+}
+
+// A tube (a stretched sphere) skinned to two joints at its middle, the upper one turned 50
+// degrees about +Z; the weights blend over the middle third, so the bend is smooth and its
+// normals come from the blended matrices.
+inline GoldenScene bent_tube() {
+    scene::Scene s;
+    scene::Mesh tube = scene::make_uv_sphere(1.0f, 24, 24);
+    const glm::vec3 stretch(0.35f, 1.2f, 0.35f);
+    scene::JointSet set;
+    for (std::size_t i = 0; i < tube.positions.size(); ++i) {
+        tube.positions[i] *= stretch;
+        tube.normals[i] = glm::normalize(tube.normals[i] / stretch);
+        const float t = glm::clamp((tube.positions[i].y + 0.4f) / 0.8f, 0.0f, 1.0f);
+        const float upper = t * t * (3.0f - 2.0f * t);
+        set.joints.emplace_back(0, 1, 0, 0);
+        set.weights.emplace_back(1.0f - upper, upper, 0.0f, 0.0f);
+    }
+    tube.joint_sets.push_back(std::move(set));
+    tube.material = s.add_material(material({0.75f, 0.45f, 0.85f}, 0.6f, 30.0f));
+    const scene::NodeId lower = s.add_node("lower");
+    const scene::NodeId upper =
+        s.add_node("upper",
+                   scene::LocalTransform::from_trs(
+                       {0, 0, 0}, glm::angleAxis(glm::radians(50.0f), glm::vec3(0, 0, 1))),
+                   lower);
+    const scene::NodeId body = s.add_node("body");
+    s.add_instance(body, s.add_mesh(std::move(tube)));
+    // Both joints are bound where they stand unposed, at the origin: identity inverse binds.
+    s.skins.push_back(scene::Skin{"tube", {lower, upper}, {glm::mat4(1.0f), glm::mat4(1.0f)}, {}});
+    s.nodes[body].skin = 0;
+    scene::apply_skins_and_morphs(s);
+    raster::Camera camera;
+    camera.eye = {0.0f, 0.3f, 4.5f};
+    camera.target = {-0.2f, 0.3f, 0.0f};
+    camera.near = 2.0f;
+    camera.far = 8.0f;
     raster::TriangleSoup soup = scene::flatten(s).soup;
     return {std::move(s), std::move(soup), camera, raster::Lighting::default_lighting()};
 }

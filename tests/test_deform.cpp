@@ -263,7 +263,8 @@ TEST_CASE("AnimatedMorphCube: weight 0 is the base mesh, weight 1 is base + targ
     // The default weights apply when the node has none: here 0, the base mesh, left alone.
     Scene scene = loaded;
     apply_skins_and_morphs(scene);
-    CHECK(scene.meshes.size() == 1);
+    REQUIRE(scene.meshes.size() == 1);
+    CHECK(scene.meshes[0].targets.size() == 2);  // not deformed: nothing to do
     // Half of each target, through the mesh's default weights.
     scene.meshes[0].default_weights = {0.5f, 0.5f};
     apply_skins_and_morphs(scene);

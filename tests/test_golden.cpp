@@ -89,6 +89,11 @@ TEST_CASE("golden: a scene crossing the near plane in every lit mode") {
     check_all_modes("near_plane", near_plane_crossing());
 }
 
+TEST_CASE("golden: a skinned tube bent at its middle joint, in phong and gouraud") {
+    check_golden("bent_tube_phong", render(bent_tube(), options(ShadingMode::phong)));
+    check_golden("bent_tube_gouraud", render(bent_tube(), options(ShadingMode::gouraud)));
+}
+
 TEST_CASE("golden: every golden scene multisampled at 4x in phong, and the default at 16x") {
     raster::RenderOptions o = options(ShadingMode::phong);
     o.samples = 4;
