@@ -417,3 +417,23 @@ TEST_CASE("pick sees the posed skin: a ray beside the bind pose hits the turned 
     REQUIRE(posed.code == 0);
     CHECK(contains(posed.out, "\"hit\": true"));
 }
+
+TEST_CASE("normalized unsigned byte weights, unsigned byte joints, morph then skin, by hand") {
+    // tests/fuzz/corpus/gltf/skin_ubyte_weights.gltf: joint 0 is node 1 (turned 45 degrees about
+    // +Z), joint 1 its child node 2 (T(1, 0, 0) S(1, 2, 1), inverse bind T(-1, 0, 0)); vertex 1
+    // at (1, 0, 0) has weights 127/255 and 128/255 and moves by 0.25 in y with target 1, whose
+    // node weight is 0.5.
+    Scene scene =
+        load_gltf(fs::path(BARYON_SOURCE_DIR) / "tests/fuzz/corpus/gltf/skin_ubyte_weights.gltf");
+    const Mesh& mesh = scene.meshes[0];
+    REQUIRE(mesh.joint_sets.size() == 1);
+    CHECK(mesh.joint_sets[0].joints[1] == glm::u16vec4(1, 0, 0, 0));
+    CHECK(mesh.joint_sets[0].weights[1] == glm::vec4(128.0f / 255.0f, 127.0f / 255.0f, 0, 0));
+    CHECK(scene.nodes[0].weights == std::vector<float>{1.0f, 0.5f});
+    apply_skins_and_morphs(scene);
+    // Morphed: (1, 0.125, 0). Joint 0 leaves it there, joint 1 doubles its y about x = 1:
+    // (1, 0.25, 0); blended (1, 0.125 + 0.125 * 128/255, 0), then turned 45 degrees.
+    const float y = 0.125f + 0.125f * 128.0f / 255.0f;
+    const float s = std::sqrt(0.5f);
+    CHECK(near(world_positions(scene)[1], {s * (1.0f - y), s * (1.0f + y), 0.0f}));
+}
