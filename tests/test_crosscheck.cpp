@@ -78,7 +78,7 @@ TEST_CASE("rasterizer and ray caster agree on the golden scenes") {
     for (const auto& [name, g] :
          {std::pair{"default", default_scene()}, std::pair{"sphere_coarse", sphere(12, 6)},
           std::pair{"sphere_fine", sphere(64, 32)}, std::pair{"instanced", instanced()},
-          std::pair{"near_plane", near_plane_crossing()}})
+          std::pair{"near_plane", near_plane_crossing()}, std::pair{"bent_tube", bent_tube()}})
         require_agreement(name, check(g.graph, g.camera, g.lighting));
 }
 
