@@ -1033,8 +1033,8 @@ std::vector<float> to_floats(const std::vector<double>& values, const Place& at,
 }
 
 // glTF mesh.weights, the default morph weights of each of its primitives, which must all have
-// as many targets as there are weights ("Morph Targets").
-void set_default_weights(const tinygltf::Mesh& gm, const Place& at, Mesh& mesh) {
+// as many targets as there are weights ("Morph Targets"); empty when the file gives none.
+std::vector<float> default_weights(const tinygltf::Mesh& gm, const Place& at) {
     const std::size_t targets = gm.primitives.empty() ? 0 : gm.primitives[0].targets.size();
     for (std::size_t k = 0; k < gm.primitives.size(); ++k)
         if (gm.primitives[k].targets.size() != targets)
@@ -1043,12 +1043,12 @@ void set_default_weights(const tinygltf::Mesh& gm, const Place& at, Mesh& mesh) 
                 "has " + counted(gm.primitives[k].targets.size(), "morph target", "morph targets") +
                     ", primitives[0] has " + std::to_string(targets) +
                     " (every primitive of a mesh must have as many)");
-    if (gm.weights.empty()) return;
+    if (gm.weights.empty()) return {};
     if (gm.weights.size() != targets)
         throw Error(Place(at.file, at.path + ": weights"),
                     counted(gm.weights.size(), "weight", "weights") + " for " +
                         counted(targets, "morph target", "morph targets"));
-    mesh.default_weights = to_floats(gm.weights, at, "weights");
+    return to_floats(gm.weights, at, "weights");
 }
 
 // Skins: joints, inverse bind matrices (identity without the accessor) and skeleton, checked.
@@ -1109,16 +1109,40 @@ void convert_skins(const tinygltf::Model& model, const std::string& where, Scene
     }
 }
 
+// The number of joints a mesh's vertices need: one more than the largest index they name,
+// found once per mesh however many skinned nodes use it.
+class JointsNeeded {
+  public:
+    explicit JointsNeeded(const Scene& scene) : scene_(scene), needed_(scene.meshes.size()) {}
+
+    std::size_t operator()(MeshId id) {
+        if (!needed_[id]) {
+            std::size_t most = 0;
+            for (const JointSet& set : scene_.meshes[id].joint_sets)
+                for (const glm::u16vec4& j : set.joints)
+                    for (int k = 0; k < 4; ++k) most = std::max<std::size_t>(most, j[k] + 1u);
+            needed_[id] = most;
+        }
+        return *needed_[id];
+    }
+
+  private:
+    const Scene& scene_;
+    std::vector<std::optional<std::size_t>> needed_;
+};
+
 // A node's skin and morph weights, checked against its meshes: every joint a vertex names must
 // be in the skin, and node.weights must have one weight per morph target.
-void convert_deformation(const tinygltf::Node& gn, const Place& at, Node& node, Scene& scene) {
+void convert_deformation(const tinygltf::Node& gn, const Place& at, Node& node, Scene& scene,
+                         JointsNeeded& joints_needed) {
     if (gn.skin >= 0) {
         if (static_cast<std::size_t>(gn.skin) >= scene.skins.size())
             throw Error(at, "skin " + std::to_string(gn.skin) + " does not exist (" +
                                 counted(scene.skins.size(), "skin", "skins") + ")");
         node.skin = static_cast<std::uint32_t>(gn.skin);
-        for (const MeshId id : node.meshes)
-            check_mesh_joints(scene.meshes[id], scene.skins[*node.skin].joints.size(), at.str());
+        const std::size_t joints = scene.skins[*node.skin].joints.size();
+        for (const MeshId id : node.meshes)  // check_mesh_joints() names the first bad vertex
+            if (joints_needed(id) > joints) check_mesh_joints(scene.meshes[id], joints, at.str());
     }
     if (gn.weights.empty()) return;
     if (node.meshes.empty() && gn.mesh < 0)
@@ -1144,6 +1168,8 @@ std::vector<std::vector<MeshId>> convert_meshes(const tinygltf::Model& model,
     for (std::size_t m = 0; m < model.meshes.size(); ++m) {
         const tinygltf::Mesh& gm = model.meshes[m];
         const std::string base = gm.name.empty() ? "mesh_" + std::to_string(m) : gm.name;
+        const std::vector<float> weights =
+            default_weights(gm, Place(where, "meshes" + index_step(m) + quoted(gm.name)));
         for (std::size_t k = 0; k < gm.primitives.size(); ++k) {
             const tinygltf::Primitive& primitive = gm.primitives[k];
             const std::string place =
@@ -1162,8 +1188,7 @@ std::vector<std::vector<MeshId>> convert_meshes(const tinygltf::Model& model,
                 if (!default_material) default_material = scene.add_material({});
                 mesh->material = *default_material;
             }
-            set_default_weights(gm, Place(where, "meshes" + index_step(m) + quoted(gm.name)),
-                                *mesh);
+            mesh->default_weights = weights;
             meshes_of[m].push_back(scene.add_mesh(std::move(*mesh)));
         }
     }
@@ -1177,6 +1202,7 @@ void convert_nodes(const tinygltf::Model& model, const std::vector<std::vector<M
     if (node_count > std::numeric_limits<NodeId>::max())
         throw Error(Place(where), "too many nodes");
     scene.nodes.resize(node_count);
+    JointsNeeded joints_needed(scene);
     for (std::size_t i = 0; i < node_count; ++i) {
         const tinygltf::Node& gn = model.nodes[i];
         const Place at(where, "nodes" + index_step(i) + quoted(gn.name));
@@ -1196,7 +1222,7 @@ void convert_nodes(const tinygltf::Model& model, const std::vector<std::vector<M
                                     counted(model.meshes.size(), "mesh", "meshes") + ")");
             node.meshes = meshes_of[static_cast<std::size_t>(gn.mesh)];
         }
-        convert_deformation(gn, at, node, scene);
+        convert_deformation(gn, at, node, scene, joints_needed);
         if (gn.camera >= 0) {
             if (static_cast<std::size_t>(gn.camera) >= cameras.size())
                 throw Error(at, "camera " + std::to_string(gn.camera) + " does not exist (" +
