@@ -142,7 +142,8 @@ std::uint64_t copy_bytes(const Mesh& mesh) {
 
 }  // namespace
 
-Mesh morphed(const Mesh& mesh, std::span<const float> weights) {
+Mesh morphed(const Mesh& mesh, std::span<const float> weights, const std::string& where) {
+    check_mesh(mesh, where);
     Mesh out = mesh;
     for (std::size_t t = 0; t < mesh.targets.size() && t < weights.size(); ++t) {
         const float w = weights[t];
@@ -158,7 +159,9 @@ Mesh morphed(const Mesh& mesh, std::span<const float> weights) {
     return out;
 }
 
-Mesh skinned(const Mesh& mesh, std::span<const glm::mat4> joints) {
+Mesh skinned(const Mesh& mesh, std::span<const glm::mat4> joints, const std::string& where) {
+    check_mesh(mesh, where);
+    check_mesh_joints(mesh, joints.size(), where);
     Mesh out = mesh;
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
         glm::mat4 skin(0.0f);
@@ -219,17 +222,17 @@ void apply_skins_and_morphs(Scene& scene, std::uint64_t memory_limit) {
 
     for (NodeId id = 0; id < scene.nodes.size(); ++id) {
         if (!worlds.of[id] || scene.nodes[id].meshes.empty()) continue;
-        std::vector<glm::mat4> joints;
-        if (scene.nodes[id].skin) joints = joint_matrices(scene, id, worlds);
+        std::vector<glm::mat4> joints;  // computed when a mesh of the node needs them
         for (std::size_t k = 0; k < scene.nodes[id].meshes.size(); ++k) {
             if (scene.nodes[id].meshes[k] >= scene.meshes.size()) continue;
             const Mesh& mesh = scene.meshes[scene.nodes[id].meshes[k]];
             const Deformation d = deformation_of(scene, id, mesh);
             if (d.weights.empty() && !d.skin) continue;
-            Mesh copy = d.weights.empty() ? mesh : morphed(mesh, d.weights);
+            const std::string where = "scene: " + node_label(scene, id);
+            Mesh copy = d.weights.empty() ? mesh : morphed(mesh, d.weights, where);
             if (d.skin) {
-                check_mesh_joints(mesh, joints.size(), "scene: " + node_label(scene, id));
-                copy = skinned(copy, joints);
+                if (joints.empty()) joints = joint_matrices(scene, id, worlds);
+                copy = skinned(copy, joints, where);
                 // flatten() reverses the winding of a mirroring M; the skinned positions are
                 // already where the joints put them, so the reversal is undone beforehand.
                 if (worlds.of[id]->mirrors)

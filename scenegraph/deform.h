@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <glm/mat4x4.hpp>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "scenegraph/mesh.h"
@@ -28,15 +29,18 @@ void apply_skins_and_morphs(Scene& scene, std::uint64_t memory_limit = 0);
 
 // The parts, for tests and for callers with their own matrices.
 
-// The mesh with p + sum_i w_i dp_i and n + sum_i w_i dn_i (normals renormalised); weights
-// must be as many as the targets. Keeps the targets.
-Mesh morphed(const Mesh& mesh, std::span<const float> weights);
+// The mesh with p + sum_i w_i dp_i and n + sum_i w_i dn_i (normals renormalised); weights past
+// the last target are ignored, missing ones count as 0. Keeps the targets. Throws as
+// check_mesh() does (naming `where`) for a mesh that is not valid.
+Mesh morphed(const Mesh& mesh, std::span<const float> weights,
+             const std::string& where = "morphed()");
 
 // The mesh skinned: each vertex by sum_k w_k * joint_matrices[j_k] (weights normalised to sum
 // 1; a vertex whose weights sum to 0 is kept as it is), its normal by that matrix's inverse
 // transpose (sign(det) * cofactor, renormalised). joint_matrices[j] is the whole matrix a
-// vertex bound to joint j only is moved by. Keeps the joint sets; every joint index must be
-// below joint_matrices.size() (check_mesh_joints()).
-Mesh skinned(const Mesh& mesh, std::span<const glm::mat4> joint_matrices);
+// vertex bound to joint j only is moved by. Keeps the joint sets. Throws baryon::Error naming
+// `where` for a mesh check_mesh() refuses or a joint index past joint_matrices.
+Mesh skinned(const Mesh& mesh, std::span<const glm::mat4> joint_matrices,
+             const std::string& where = "skinned()");
 
 }  // namespace baryon::scene
