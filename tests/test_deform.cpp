@@ -290,7 +290,7 @@ TEST_CASE("normals of a non-uniformly scaled joint go by the inverse transpose")
     CHECK(std::abs(glm::dot(soup.normals[0], glm::vec3(2, -1, 0))) < 1e-6f);
 }
 
-TEST_CASE("weights are normalised to sum 1; a vertex whose weights sum to 0 stays put") {
+TEST_CASE("weights are normalised to sum 1, and a vertex whose weights sum to 0 stays put") {
     Scene scene = one_joint_scene(baryon::scene::LocalTransform::from_trs({1, 2, 3}));
     Mesh& mesh = scene.meshes[0];
     mesh.joint_sets[0].weights = {glm::vec4(4, 0, 0, 0), glm::vec4(0), glm::vec4(0.3f, 0, 0, 0)};
