@@ -92,6 +92,7 @@ target_link_libraries(baryon_raster PUBLIC baryon_core glm::glm
                       PRIVATE PkgConfig::STB)
 
 add_library(baryon_scenegraph STATIC
+  scenegraph/animation.cpp
   scenegraph/builtin_scenes.cpp
   scenegraph/bvh.cpp
   scenegraph/default_scene.cpp
