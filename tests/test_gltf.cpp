@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "scenegraph/animation.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/gltf.h"
 
@@ -922,4 +923,307 @@ TEST_CASE("a .glb written here loads like the .gltf with the same content") {
     CHECK(scene.meshes[0].positions.size() == 3);  // faceted: the same three corners
     CHECK(contains(error_of([&] { load_gltf(dir.write("text.glb", json)); }),
                    "not a binary glTF file"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Animations: samplers and channels read, checked and played (scene::animate).
+
+namespace {
+
+// A glTF file with a triangle mesh of two morph targets at node 0, a plain node 1 under it and an
+// `animations` array; key data is added as accessors 1, 2, ... (accessor 0: the positions).
+struct AnimatedGltf {
+    Bytes bytes;
+    std::vector<std::string> accessors{accessor_json(0, 3, "VEC3", kFloat)};
+    std::vector<std::string> views{view_json(0, 36)};
+    std::string nodes = R"([{"mesh":0,"children":[1]},{"translation":[1,2,3]}])";
+
+    AnimatedGltf() { bytes.add(kTriangle); }
+
+    template <typename T>
+    int add(const std::vector<T>& values, const char* type, int component,
+            bool normalized = false) {
+        const std::size_t offset = bytes.add(values);
+        views.push_back(view_json(offset, values.size() * sizeof(T)));
+        const std::size_t components = std::string(type) == "SCALAR" ? 1
+                                       : std::string(type) == "VEC3" ? 3
+                                                                     : 4;
+        accessors.push_back(accessor_json(static_cast<int>(views.size() - 1),
+                                          values.size() / components, type, component, 0,
+                                          normalized));
+        return static_cast<int>(accessors.size() - 1);
+    }
+    int floats(const std::vector<float>& values, const char* type) {
+        return add(values, type, kFloat);
+    }
+
+    std::string json(const std::string& animations) const {
+        const auto joined = [](const std::vector<std::string>& parts) {
+            std::string out;
+            for (const std::string& p : parts) out += (out.empty() ? "" : ",") + p;
+            return out;
+        };
+        return "{" + kAsset + R"(,"scene":0,"scenes":[{"nodes":[0]}],"nodes":)" + nodes +
+               R"(,"meshes":[{"primitives":[{"attributes":{"POSITION":0},)" +
+               R"("targets":[{"POSITION":0},{"POSITION":0}]}],"weights":[0,0]}],)" +
+               R"("accessors":[)" + joined(accessors) + R"(],"bufferViews":[)" + joined(views) +
+               R"(],"buffers":[)" + bytes.embedded() + R"(],"animations":)" + animations + "}";
+    }
+};
+
+// One animation of one sampler (input, output, interpolation) and one channel on `node`.
+std::string one_channel(int input, int output, const std::string& path, int node = 1,
+                        const std::string& interpolation = "LINEAR") {
+    return R"([{"name":"go","samplers":[{"input":)" + std::to_string(input) + R"(,"output":)" +
+           std::to_string(output) + R"(,"interpolation":")" + interpolation +
+           R"("}],"channels":[{"sampler":0,"target":{"node":)" + std::to_string(node) +
+           R"(,"path":")" + path + R"("}}]}])";
+}
+
+constexpr int kByte = 5120;
+constexpr int kShort = 5122;
+
+}  // namespace
+
+TEST_CASE("simple_skin's rotation channel turns node 2 by slerp between its keys") {
+    if (!have_models()) return;
+    std::vector<std::string> warnings;
+    Scene scene = load_gltf(kModels / "simple_skin/simple_skin.gltf", {}, &warnings);
+    // The skin is still ignored (another part of the loader); the animation is not.
+    CHECK(count_containing(warnings, "animation") == 0);
+    REQUIRE(scene.animations.size() == 1);
+    const auto& a = scene.animations[0];
+    REQUIRE(a.channels.size() == 1);
+    CHECK(a.channels[0].node == 2);
+    CHECK(a.channels[0].path == baryon::scene::AnimationPath::rotation);
+    // Twelve keys 0.5 s apart: 0, 45, 90, 90, 45, 0, 0, -45, -90, -90, -45, 0 degrees about z
+    // (written with three digits: 0.383, 0.924 and 0.707, 0.707).
+    CHECK(baryon::scene::animation_duration(scene, {}) == 5.5);
+    const auto angle_z = [&](double t) {
+        baryon::scene::animate(scene, {}, t);
+        const glm::quat q = scene.nodes[2].local.rotation;
+        CHECK(std::abs(q.x) < 1e-7f);
+        CHECK(std::abs(q.y) < 1e-7f);
+        CHECK(glm::length(q) == doctest::Approx(1.0f));
+        return 2.0 * std::atan2(double(q.z), double(q.w)) * 180.0 / 3.141592653589793;
+    };
+    const double key45 = 2.0 * std::atan2(0.383, 0.924) * 180.0 / 3.141592653589793;
+    CHECK(angle_z(0.0) == doctest::Approx(0.0));
+    CHECK(angle_z(0.5) == doctest::Approx(key45).epsilon(1e-6));
+    CHECK(angle_z(0.25) == doctest::Approx(key45 / 2).epsilon(1e-5));  // slerp: half the angle
+    CHECK(angle_z(1.25) == doctest::Approx(90.0).epsilon(1e-5));       // between two equal keys
+    CHECK(angle_z(4.0) == doctest::Approx(-90.0).epsilon(1e-5));
+    CHECK(angle_z(100.0) == doctest::Approx(0.0));  // after the last key: the last
+}
+
+TEST_CASE("AnimatedMorphCube's weights channel writes the node's two weights, lerped") {
+    if (!have_models()) return;
+    std::vector<std::string> warnings;
+    Scene scene =
+        load_gltf(kModels / "glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf", {},
+                  &warnings);
+    CHECK(warnings.empty());
+    REQUIRE(scene.animations.size() == 1);
+    CHECK(scene.animations[0].name == "Square");
+    CHECK(baryon::scene::select_animations(scene, {std::nullopt, "Square"}).size() == 1);
+    CHECK(baryon::scene::animation_duration(scene, {}) == doctest::Approx(4.19999743));
+    // Keys 1 and 2 (times 1/30 and 2/30 s as floats) hold weights (0.001284, 0), (0.005064, 0).
+    const double t1 = 0.03333333507180214, t2 = 0.06666667014360428;
+    baryon::scene::animate(scene, {}, (t1 + t2) / 2);
+    REQUIRE(scene.nodes[0].weights.size() == 2);
+    CHECK(scene.nodes[0].weights[0] ==
+          doctest::Approx((0.0012839989503845572 + 0.005063657183200121) / 2));
+    CHECK(scene.nodes[0].weights[1] == 0.0f);
+}
+
+TEST_CASE("glTF LINEAR, STEP and CUBICSPLINE samplers load as written and play by the spec") {
+    AnimatedGltf g;
+    const int times = g.floats({0, 2}, "SCALAR");
+    const int move = g.floats({0, 0, 0, 4, 8, 0}, "VEC3");
+    // Cubic: in-tangent, value, out-tangent per key; x leaves 1 at 3 per second, reaches 5.
+    const int cubic = g.floats({9, 0, 0, 1, 0, 0, 3, 0, 0, -1, 0, 0, 5, 0, 0, 9, 0, 0}, "VEC3");
+    const std::string anims = R"([{"samplers":[{"input":)" + std::to_string(times) +
+                              R"(,"output":)" + std::to_string(move) + R"(},{"input":)" +
+                              std::to_string(times) + R"(,"output":)" + std::to_string(move) +
+                              R"(,"interpolation":"STEP"},{"input":)" + std::to_string(times) +
+                              R"(,"output":)" + std::to_string(cubic) +
+                              R"(,"interpolation":"CUBICSPLINE"}],"channels":[)"
+                              R"({"sampler":0,"target":{"node":1,"path":"translation"}},)"
+                              R"({"sampler":1,"target":{"node":1,"path":"scale"}},)"
+                              R"({"sampler":2,"target":{"node":0,"path":"translation"}}]}])";
+    TempDir dir;
+    std::vector<std::string> warnings;
+    Scene scene = load_gltf(dir.write("a.gltf", g.json(anims)), {}, &warnings);
+    CHECK(warnings.empty());
+    REQUIRE(scene.animations.size() == 1);
+    const auto& samplers = scene.animations[0].samplers;
+    REQUIRE(samplers.size() == 3);
+    CHECK(samplers[1].interpolation == baryon::scene::Interpolation::step);
+    CHECK(samplers[2].interpolation == baryon::scene::Interpolation::cubic_spline);
+    CHECK(samplers[2].values.size() == 18);
+    baryon::scene::animate(scene, {}, 1.0);
+    CHECK(scene.nodes[1].local.translation == glm::vec3(2, 4, 0));
+    CHECK(scene.nodes[1].local.scale == glm::vec3(0));  // STEP: key 0 until t = 2
+    // Hermite at u = 1/2 with an interval of 2 s: 0.5 + 2(1/8)3 + 2.5 + 2(-1/8)(-1) = 4.
+    CHECK(scene.nodes[0].local.translation.x == doctest::Approx(4.0f));
+    baryon::scene::animate(scene, {}, 2.0);
+    CHECK(scene.nodes[1].local.scale == glm::vec3(4, 8, 0));
+}
+
+TEST_CASE("normalised integer rotations and weights are read as the spec maps them") {
+    AnimatedGltf g;
+    const int times = g.floats({0, 1}, "SCALAR");
+    // Signed bytes: 127 is 1, -128 clamps to -1; key 1 is 180 degrees about z.
+    const int rot =
+        g.add(std::vector<std::int8_t>{0, 0, 0, 127, 0, 0, -128, 0}, "VEC4", kByte, true);
+    const int rot16 =
+        g.add(std::vector<std::int16_t>{0, 0, 0, 32767, 0, 0, 32767, 0}, "VEC4", kShort, true);
+    const int weights =
+        g.add(std::vector<std::uint8_t>{0, 255, 51, 0}, "SCALAR", kUnsignedByte, true);
+    const int weights16 =
+        g.add(std::vector<std::uint16_t>{0, 65535, 65535, 0}, "SCALAR", kUnsignedShort, true);
+    TempDir dir;
+    for (const int r : {rot, rot16}) {
+        CAPTURE(r);
+        Scene scene = load_gltf(dir.write("r.gltf", g.json(one_channel(times, r, "rotation"))));
+        const auto& v = scene.animations[0].samplers[0].values;
+        REQUIRE(v.size() == 8);
+        CHECK(v[3] == 1.0f);
+        CHECK(std::abs(v[6]) == 1.0f);
+        baryon::scene::animate(scene, {}, 0.5);
+        const glm::quat q = scene.nodes[1].local.rotation;
+        CHECK(std::abs(q.z) == doctest::Approx(std::sqrt(0.5f)));  // 90 degrees about z
+        CHECK(std::abs(q.w) == doctest::Approx(std::sqrt(0.5f)));
+    }
+    Scene w8 = load_gltf(dir.write("w.gltf", g.json(one_channel(times, weights, "weights", 0))));
+    baryon::scene::animate(w8, {}, 1.0);
+    REQUIRE(w8.nodes[0].weights.size() == 2);
+    CHECK(w8.nodes[0].weights[0] == doctest::Approx(0.2f));
+    CHECK(w8.nodes[0].weights[1] == 0.0f);
+    Scene w16 = load_gltf(dir.write("w.gltf", g.json(one_channel(times, weights16, "weights", 0))));
+    baryon::scene::animate(w16, {}, 0.0);
+    CHECK(w16.nodes[0].weights[1] == 1.0f);
+}
+
+TEST_CASE("bad animation data is refused naming the JSON path of the sampler or channel") {
+    AnimatedGltf g;
+    const float nan = std::nanf("");
+    const int times = g.floats({0, 1}, "SCALAR");
+    const int backwards = g.floats({1, 1}, "SCALAR");
+    const int negative = g.floats({-1, 1}, "SCALAR");
+    const int nan_time = g.floats({0, nan}, "SCALAR");
+    const int vec3_times = g.floats({0, 1, 2}, "VEC3");
+    const int move = g.floats({0, 0, 0, 1, 1, 1}, "VEC3");
+    const int short_move = g.floats({0, 0, 0}, "VEC3");
+    const int nan_move = g.floats({0, 0, 0, 1, nan, 1}, "VEC3");
+    const int quat = g.floats({0, 0, 0, 1, 0, 0, 1, 0}, "VEC4");
+    const int zero_quat = g.floats({0, 0, 0, 1, 0, 0, 0, 0}, "VEC4");
+    const int raw_bytes = g.add(std::vector<std::int8_t>{0, 0, 0, 1, 0, 0, 1, 0}, "VEC4", kByte);
+    const int three_weights = g.floats({0, 0, 0, 1, 1, 1}, "SCALAR");
+    TempDir dir;
+    const auto message = [&](const std::string& animations) {
+        return error_of([&] { load_gltf(dir.write("bad.gltf", g.json(animations))); });
+    };
+    const std::string s = "animations[0].samplers[0]";
+    const std::string c = "animations[0].channels[0]";
+    CHECK(contains(message(one_channel(vec3_times, move, "translation")),
+                   s + ".input: key times: accessors[5]"));
+    CHECK(contains(message(one_channel(vec3_times, move, "translation")),
+                   "key times must be SCALAR of FLOAT, not VEC3 of FLOAT"));
+    CHECK(contains(message(one_channel(backwards, move, "translation")),
+                   s + ".input: accessors[2]: key 1 (1.000000) is not after the key before it"));
+    CHECK(contains(message(one_channel(negative, move, "translation")),
+                   s + ".input: accessors[3]: key 0 (-1.000000) is negative"));
+    CHECK(
+        contains(message(one_channel(nan_time, move, "translation")), "key 1 (nan) is not finite"));
+    CHECK(contains(message(one_channel(times, short_move, "translation")),
+                   s + ".output: accessors[7]: 1 elements, but the input's keys need 2"));
+    CHECK(contains(message(one_channel(times, move, "translation", 1, "CUBICSPLINE")),
+                   "2 elements, but the input's keys need 6"));
+    CHECK(contains(message(one_channel(times, nan_move, "translation")),
+                   s + ".output: accessors[8]: element 1 is not finite"));
+    CHECK(contains(message(one_channel(times, quat, "translation")),
+                   "translation values must be VEC3 of FLOAT, not VEC4 of FLOAT"));
+    CHECK(contains(message(one_channel(times, move, "rotation")),
+                   "rotation values must be VEC4 of FLOAT, BYTE, UNSIGNED_BYTE, SHORT or "
+                   "UNSIGNED_SHORT, not VEC3 of FLOAT"));
+    CHECK(contains(message(one_channel(times, raw_bytes, "rotation")),
+                   "rotation values of integers must be normalized"));
+    CHECK(contains(message(one_channel(times, zero_quat, "rotation")),
+                   s + ".output: key 1 is not a rotation (0, 0, 0, 0)"));
+    CHECK(contains(message(one_channel(times, move, "translation", 1, "SMOOTH")),
+                   s + ".interpolation: 'SMOOTH' is not LINEAR, STEP or CUBICSPLINE"));
+    CHECK(contains(message(one_channel(times, move, "translation", 9)),
+                   c + ".target.node: node 9 does not exist (2 nodes)"));
+    CHECK(contains(message(one_channel(times, three_weights, "weights", 1)),
+                   c + ".target.node: nodes[1] has no mesh with morph targets"));
+    CHECK(contains(message(one_channel(times, three_weights, "weights", 0)),
+                   c + ": sampler 0 holds 3 weight(s) per key, but nodes[0]'s mesh has 2 morph"));
+    CHECK(contains(message(R"([{"samplers":[],"channels":[{"sampler":0,"target":{"node":0,)"
+                           R"("path":"translation"}}]}])"),
+                   c + ".sampler: sampler 0 does not exist (0 samplers)"));
+    CHECK(contains(message(R"([{"samplers":[{"input":1,"output":6}],"channels":[)"
+                           R"({"sampler":0,"target":{"node":0,"path":"translation"}},)"
+                           R"({"sampler":0,"target":{"node":1,"path":"scale"}}]}])"),
+                   "animations[0].channels[1]: sampler 0 drives both translation and scale"));
+    CHECK(contains(message(R"([{"samplers":[{"input":1}],"channels":[]}])"),
+                   s + ": the required 'output' is missing"));
+}
+
+TEST_CASE(
+    "a channel without a target node (KHR_animation_pointer) or with an unknown path is "
+    "skipped with one warning each, and later channels keep their JSON index") {
+    AnimatedGltf g;
+    const int times = g.floats({0, 1}, "SCALAR");
+    const int move = g.floats({0, 0, 0, 1, 1, 1}, "VEC3");
+    const std::string samplers = R"("samplers":[{"input":)" + std::to_string(times) +
+                                 R"(,"output":)" + std::to_string(move) + "}]";
+    const std::string pointer =
+        R"({"sampler":0,"target":{"path":"pointer","extensions":{"KHR_animation_pointer":)"
+        R"({"pointer":"/materials/0/emissiveFactor"}}}})";
+    const std::string unknown = R"({"sampler":0,"target":{"node":0,"path":"visibility"}})";
+    const std::string good = R"({"sampler":0,"target":{"node":1,"path":"translation"}})";
+    TempDir dir;
+    std::vector<std::string> warnings;
+    Scene scene =
+        load_gltf(dir.write("p.gltf", g.json("[{" + samplers + R"(,"channels":[)" + pointer + "," +
+                                             unknown + "," + good + "]}]")),
+                  {}, &warnings);
+    REQUIRE(warnings.size() == 2);
+    CHECK(contains(warnings[0],
+                   "1 animation channel(s) without a target node skipped (first "
+                   "animations[0].channels[0]"));
+    CHECK(contains(warnings[1],
+                   "1 animation channel(s) skipped: their target path is not "
+                   "translation, rotation, scale or weights (first "
+                   "animations[0].channels[1] ('visibility'))"));
+    REQUIRE(scene.animations[0].channels.size() == 1);
+    baryon::scene::animate(scene, {}, 1.0);
+    CHECK(scene.nodes[1].local.translation == glm::vec3(1));
+    // An error after a skipped channel names the channel as the file numbers it.
+    const std::string bad = R"({"sampler":0,"target":{"node":7,"path":"translation"}})";
+    CHECK(contains(error_of([&] {
+                       load_gltf(dir.write("q.gltf", g.json("[{" + samplers + R"(,"channels":[)" +
+                                                            pointer + "," + bad + "]}]")));
+                   }),
+                   "animations[0].channels[1].target.node: node 7 does not exist"));
+}
+
+TEST_CASE("a glTF channel on a matrix node decomposes it; a shearing matrix is refused") {
+    AnimatedGltf g;
+    const int times = g.floats({0, 1}, "SCALAR");
+    const int move = g.floats({0, 0, 0, 1, 1, 1}, "VEC3");
+    TempDir dir;
+    g.nodes = R"([{"mesh":0,"children":[1]},{"matrix":[2,0,0,0,0,2,0,0,0,0,2,0,5,0,0,1]}])";
+    Scene scene = load_gltf(dir.write("m.gltf", g.json(one_channel(times, move, "translation"))));
+    baryon::scene::animate(scene, {}, 1.0);
+    CHECK_FALSE(scene.nodes[1].local.matrix);
+    CHECK(scene.nodes[1].local.translation == glm::vec3(1));
+    CHECK(scene.nodes[1].local.scale.y == doctest::Approx(2.0f));
+    g.nodes = R"([{"mesh":0,"children":[1]},{"matrix":[1,0,0,0,0.5,1,0,0,0,0,1,0,0,0,0,1]}])";
+    CHECK(contains(error_of([&] {
+                       load_gltf(dir.write("s.gltf", g.json(one_channel(times, move, "scale"))));
+                   }),
+                   "animations[0].channels[0].target.node: nodes[1] has a matrix that is not "
+                   "translation * rotation * scale"));
 }

@@ -29,9 +29,11 @@
 #include <utility>
 
 #include "core/error.h"
+#include "scenegraph/animation.h"
 #include "scenegraph/io/checked_json.h"
 #include "scenegraph/io/gltf_check.h"
 #include "scenegraph/io/input_file.h"
+#include "scenegraph/pose.h"
 #include "scenegraph/walk.h"
 
 namespace baryon::scene {
@@ -65,6 +67,20 @@ std::vector<std::string> message_lines(const std::string& text) {
         start = end + 1;
     }
     return lines;
+}
+
+// Removes `count` of tinygltf's two error lines for each animation channel without a target node:
+// gltf_check has counted those channels and warned that they are skipped.
+void drop_expected_channel_errors(std::vector<std::string>& errors, std::size_t count) {
+    for (const char* expected :
+         {"'node' property is missing.", "`node` field is missing in animation.channels.target"}) {
+        std::size_t left = count;
+        std::erase_if(errors, [&](const std::string& line) {
+            if (left == 0 || line != expected) return false;
+            --left;
+            return true;
+        });
+    }
 }
 
 std::string joined(const std::vector<std::string>& lines) {
@@ -123,7 +139,8 @@ tinygltf::Model run_tinygltf(const CheckedGltf& file, const fs::path& folder,
     }
     // tinygltf may also report an error and carry on (a primitive it could not parse is dropped);
     // the checks before should leave it nothing to complain about, so any complaint is fatal.
-    const std::vector<std::string> errors = message_lines(err);
+    std::vector<std::string> errors = message_lines(err);
+    drop_expected_channel_errors(errors, file.channels_without_node);
     if (!ok || !errors.empty())
         throw Error(Place{where}, errors.empty() ? "tinygltf failed" : joined(errors));
     for (std::string& line : message_lines(warn)) found.push_back(std::move(line));
@@ -312,7 +329,8 @@ T load(const unsigned char* p) {
     return v;
 }
 
-// Component `c` of element `i` as a float; integers are mapped to [0, 1] when normalised.
+// Component `c` of element `i` as a float; integers are mapped to [0, 1] (unsigned) or [-1, 1]
+// (signed, as glTF's "Animations" section says) when normalised.
 float component(const AccessorView& view, std::size_t i, int c) {
     const unsigned char* p = view.first + i * view.stride;
     switch (view.component_type) {
@@ -325,6 +343,14 @@ float component(const AccessorView& view, std::size_t i, int c) {
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             const float v = static_cast<float>(load<std::uint16_t>(p + 2 * c));
             return view.normalized ? v / 65535.0f : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_BYTE: {
+            const float v = static_cast<float>(load<std::int8_t>(p + c));
+            return view.normalized ? std::max(v / 127.0f, -1.0f) : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            const float v = static_cast<float>(load<std::int16_t>(p + 2 * c));
+            return view.normalized ? std::max(v / 32767.0f, -1.0f) : v;
         }
         default:
             return 0.0f;  // excluded by the accessor's checks
@@ -1004,6 +1030,228 @@ void choose_scene(const tinygltf::Model& model, std::optional<int> scene_index,
     }
 }
 
+// ---------------------------------------------------------------------------------------------
+// Animations (glTF 2.0, "Animations"): samplers of key times and values, and channels that let
+// them drive a node's translation, rotation, scale or morph weights.
+
+std::optional<AnimationPath> animation_path(const std::string& name) {
+    if (name == "translation") return AnimationPath::translation;
+    if (name == "rotation") return AnimationPath::rotation;
+    if (name == "scale") return AnimationPath::scale;
+    if (name == "weights") return AnimationPath::weights;
+    return std::nullopt;  // "pointer" (KHR_animation_pointer) or another extension's
+}
+
+const char* path_name(AnimationPath path) {
+    switch (path) {
+        case AnimationPath::translation:
+            return "translation";
+        case AnimationPath::rotation:
+            return "rotation";
+        case AnimationPath::scale:
+            return "scale";
+        case AnimationPath::weights:
+            break;
+    }
+    return "weights";
+}
+
+// The morph targets of a node's mesh (the specification: every primitive of a mesh has as many).
+std::size_t morph_target_count(const tinygltf::Model& model, std::size_t node) {
+    const int mesh = model.nodes[node].mesh;
+    if (mesh < 0 || static_cast<std::size_t>(mesh) >= model.meshes.size()) return 0;
+    const std::vector<tinygltf::Primitive>& primitives =
+        model.meshes[static_cast<std::size_t>(mesh)].primitives;
+    return primitives.empty() ? 0 : primitives[0].targets.size();
+}
+
+Interpolation convert_interpolation(const std::string& name, const Place& at) {
+    if (name.empty() || name == "LINEAR") return Interpolation::linear;
+    if (name == "STEP") return Interpolation::step;
+    if (name == "CUBICSPLINE") return Interpolation::cubic_spline;
+    throw Error(at, "'" + name + "' is not LINEAR, STEP or CUBICSPLINE");
+}
+
+// The key times: at least one, finite, non-negative and strictly increasing.
+std::vector<float> read_key_times(const Reader& reader, int accessor, const std::string& place) {
+    const AccessorView view = reader.view(accessor, place, "key times", {TINYGLTF_TYPE_SCALAR},
+                                          {TINYGLTF_COMPONENT_TYPE_FLOAT});
+    const Place at(reader.where(), place + ": accessors" + index_step(accessor));
+    if (view.count == 0) throw Error(at, "has no keys");
+    std::vector<float> times(view.count);
+    for (std::size_t k = 0; k < view.count; ++k) {
+        times[k] = component(view, k, 0);
+        const std::string key = "key " + std::to_string(k) + " (" + std::to_string(times[k]) + ")";
+        if (!std::isfinite(times[k])) throw Error(at, key + " is not finite");
+        if (times[k] < 0.0f) throw Error(at, key + " is negative");
+        if (k > 0 && !(times[k] > times[k - 1]))
+            throw Error(at, key + " is not after the key before it: times must increase");
+    }
+    return times;
+}
+
+// The key values for what the sampler drives (nothing: any of glTF's output types, read only to
+// check them): translation and scale VEC3 of floats, rotation VEC4 and weights SCALAR of floats
+// or normalised integers. Weights hold a whole number of values per key.
+std::vector<float> read_key_values(const Reader& reader, int accessor, const std::string& place,
+                                   std::optional<AnimationPath> path, std::size_t values_per_key) {
+    constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    const auto quantized = {kFloat, TINYGLTF_COMPONENT_TYPE_BYTE,
+                            TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                            TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT};
+    const std::string what = std::string(path ? path_name(*path) : "key") + " values";
+    const AccessorView view = [&] {
+        if (!path)
+            return reader.view(accessor, place, what.c_str(),
+                               {TINYGLTF_TYPE_SCALAR, TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
+                               quantized);
+        if (*path == AnimationPath::rotation)
+            return reader.view(accessor, place, what.c_str(), {TINYGLTF_TYPE_VEC4}, quantized);
+        if (*path == AnimationPath::weights)
+            return reader.view(accessor, place, what.c_str(), {TINYGLTF_TYPE_SCALAR}, quantized);
+        return reader.view(accessor, place, what.c_str(), {TINYGLTF_TYPE_VEC3}, {kFloat});
+    }();
+    const Place at(reader.where(), place + ": accessors" + index_step(accessor));
+    if (view.component_type != kFloat && !view.normalized)
+        throw Error(at, what + " of integers must be normalized");
+    const bool per_target = !path || *path == AnimationPath::weights;
+    const bool whole = per_target ? (view.count > 0 && view.count % values_per_key == 0)
+                                  : view.count == values_per_key;
+    if (!whole)
+        throw Error(at, std::to_string(view.count) + " elements, but the input's keys need " +
+                            (per_target ? "a multiple of " : "") + std::to_string(values_per_key));
+    std::vector<float> values(view.count * static_cast<std::size_t>(view.components));
+    for (std::size_t i = 0; i < view.count; ++i)
+        for (int c = 0; c < view.components; ++c) {
+            float& v =
+                values[i * static_cast<std::size_t>(view.components) + static_cast<std::size_t>(c)];
+            v = component(view, i, c);
+            if (!std::isfinite(v))
+                throw Error(at, "element " + std::to_string(i) + " is not finite");
+        }
+    return values;
+}
+
+AnimationSampler convert_animation_sampler(const Reader& reader,
+                                           const tinygltf::AnimationSampler& s,
+                                           const std::string& place,
+                                           std::optional<AnimationPath> path) {
+    AnimationSampler out;
+    out.interpolation =
+        convert_interpolation(s.interpolation, Place(reader.where(), place + ".interpolation"));
+    out.times = read_key_times(reader, s.input, place + ".input");
+    // A cubic spline's key is an in-tangent, a value and an out-tangent.
+    const std::size_t per_key = out.interpolation == Interpolation::cubic_spline ? 3 : 1;
+    out.values =
+        read_key_values(reader, s.output, place + ".output", path, out.times.size() * per_key);
+    if (path == AnimationPath::rotation) {
+        const std::size_t offset = per_key == 3 ? 4 : 0;
+        for (std::size_t k = 0; k < out.times.size(); ++k) {
+            const float* q = &out.values[k * per_key * 4 + offset];
+            if (!(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0.0f))
+                throw Error(Place(reader.where(), place + ".output"),
+                            "key " + std::to_string(k) + " is not a rotation (0, 0, 0, 0)");
+        }
+    }
+    return out;
+}
+
+// Channels whose target path Baryon does not know, counted for one warning.
+struct SkippedChannels {
+    std::size_t count = 0;
+    std::string first;
+};
+
+// Reads one channel's sampler, node and path into `out`, noting which path each sampler drives.
+void convert_channel(const tinygltf::Model& model, const tinygltf::AnimationChannel& c,
+                     const Place& at, std::vector<std::optional<AnimationPath>>& drives,
+                     const Scene& scene, Animation& out, SkippedChannels& skipped) {
+    const std::optional<AnimationPath> path = animation_path(c.target_path);
+    if (!path) {
+        if (skipped.count++ == 0) skipped.first = at.path + " ('" + c.target_path + "')";
+        return;
+    }
+    if (c.sampler < 0 || static_cast<std::size_t>(c.sampler) >= drives.size())
+        throw Error(Place(at.file, at.path + ".sampler"),
+                    "sampler " + std::to_string(c.sampler) + " does not exist (" +
+                        counted(drives.size(), "sampler", "samplers") + ")");
+    const Place node_at(at.file, at.path + ".target.node");
+    if (c.target_node < 0 || static_cast<std::size_t>(c.target_node) >= model.nodes.size())
+        throw Error(node_at, "node " + std::to_string(c.target_node) + " does not exist (" +
+                                 counted(model.nodes.size(), "node", "nodes") + ")");
+    const auto node = static_cast<std::size_t>(c.target_node);
+    std::optional<AnimationPath>& driven = drives[static_cast<std::size_t>(c.sampler)];
+    if (driven && *driven != *path)
+        throw Error(at, "sampler " + std::to_string(c.sampler) + " drives both " +
+                            path_name(*driven) + " and " + path_name(*path));
+    driven = path;
+    const LocalTransform& local = scene.nodes[node].local;
+    glm::vec3 t, s;
+    glm::quat r;
+    if (*path != AnimationPath::weights && local.matrix && !decompose_trs(*local.matrix, t, r, s))
+        throw Error(node_at, "nodes[" + std::to_string(node) +
+                                 "] has a matrix that is not translation * rotation * scale, so "
+                                 "its " +
+                                 path_name(*path) + " cannot be animated");
+    if (*path == AnimationPath::weights && morph_target_count(model, node) == 0)
+        throw Error(node_at, "nodes[" + std::to_string(node) +
+                                 "] has no mesh with morph targets, so it has no weights");
+    out.channels.push_back(
+        AnimationChannel{static_cast<NodeId>(node), *path, static_cast<std::uint32_t>(c.sampler)});
+}
+
+// A weights channel's sampler must hold one value per morph target of the node's mesh per key.
+void check_weight_counts(const tinygltf::Model& model, const Animation& a,
+                         std::span<const std::string> channel_places, const std::string& where) {
+    for (std::size_t k = 0; k < a.channels.size(); ++k) {
+        const AnimationChannel& c = a.channels[k];
+        if (c.path != AnimationPath::weights) continue;
+        const std::size_t targets = morph_target_count(model, c.node);
+        const std::size_t per_key = key_components(a.samplers[c.sampler], c.path);
+        if (per_key != targets)
+            throw Error(Place(where, channel_places[k]),
+                        "sampler " + std::to_string(c.sampler) + " holds " +
+                            std::to_string(per_key) + " weight(s) per key, but nodes[" +
+                            std::to_string(c.node) + "]'s mesh has " + std::to_string(targets) +
+                            " morph target(s)");
+    }
+}
+
+// Every animation, its channels first (so each sampler is read for what it drives), the channel
+// places as the file numbers them (`json_channels`: see CheckedGltf::animation_channels).
+void convert_animations(const tinygltf::Model& model,
+                        const std::vector<std::vector<std::size_t>>& json_channels,
+                        const std::string& where, Scene& scene, std::vector<std::string>& found) {
+    const Reader reader(model, where);
+    SkippedChannels skipped;
+    for (std::size_t a = 0; a < model.animations.size(); ++a) {
+        const tinygltf::Animation& ga = model.animations[a];
+        const std::string base = "animations" + index_step(a);
+        Animation out;
+        out.name = ga.name;
+        std::vector<std::optional<AnimationPath>> drives(ga.samplers.size());
+        std::vector<std::string> places;
+        for (std::size_t k = 0; k < ga.channels.size(); ++k) {
+            const bool mapped = a < json_channels.size() && k < json_channels[a].size();
+            const Place at(where,
+                           base + ".channels" + index_step(mapped ? json_channels[a][k] : k));
+            const std::size_t before = out.channels.size();
+            convert_channel(model, ga.channels[k], at, drives, scene, out, skipped);
+            if (out.channels.size() > before) places.push_back(at.path);
+        }
+        for (std::size_t s = 0; s < ga.samplers.size(); ++s)
+            out.samplers.push_back(convert_animation_sampler(
+                reader, ga.samplers[s], base + ".samplers" + index_step(s), drives[s]));
+        check_weight_counts(model, out, places, where);
+        scene.animations.push_back(std::move(out));
+    }
+    if (skipped.count > 0)
+        found.push_back(std::to_string(skipped.count) +
+                        " animation channel(s) skipped: their target path is not translation, "
+                        "rotation, scale or weights (first " +
+                        skipped.first + ")");
+}
+
 // What was skipped or approximated, once each.
 void note_ignored(const tinygltf::Model& model, PrimitiveNotes& notes,
                   std::vector<std::string>& found) {
@@ -1032,8 +1280,6 @@ void note_ignored(const tinygltf::Model& model, PrimitiveNotes& notes,
     if (!model.skins.empty())
         found.push_back("skin(s) ignored: " + std::to_string(model.skins.size()) +
                         " (meshes are drawn in their bind pose)");
-    if (!model.animations.empty())
-        found.push_back("animation(s) ignored: " + std::to_string(model.animations.size()));
 }
 
 }  // namespace
@@ -1062,6 +1308,7 @@ Scene load_gltf(const std::filesystem::path& path, std::optional<int> scene_inde
     convert_nodes(model, meshes_of, cameras, where, scene);
     check_acyclic(scene, where);
     choose_scene(model, scene_index, where, scene);
+    convert_animations(model, file.animation_channels, where, scene, found);
     note_ignored(model, notes, found);
 
     // A safety net: the checks above should leave nothing for check_mesh to find.

@@ -598,6 +598,32 @@ std::vector<CameraFacts> camera_facts(const json& doc) {
     return facts;
 }
 
+// Which animation channels tinygltf keeps (those with a target node); the others are skipped
+// with one warning, as the specification asks ("When node isn't defined, channel SHOULD be
+// ignored"): they target something an extension names, such as KHR_animation_pointer's pointer.
+void animation_channels(const json& doc, CheckedGltf& checked) {
+    const auto animations = doc.find("animations");
+    if (animations == doc.end()) return;
+    std::string first;
+    for (std::size_t a = 0; a < animations->size(); ++a) {
+        const json& channels = (*animations)[a].at("channels");
+        std::vector<std::size_t>& kept = checked.animation_channels.emplace_back();
+        for (std::size_t c = 0; c < channels.size(); ++c) {
+            if (channels[c].at("target").contains("node")) {
+                kept.push_back(c);
+                continue;
+            }
+            if (checked.channels_without_node++ == 0)
+                first = "animations" + index_step(a) + ".channels" + index_step(c);
+        }
+    }
+    if (checked.channels_without_node > 0)
+        checked.warnings.push_back(
+            std::to_string(checked.channels_without_node) +
+            " animation channel(s) without a target node skipped (first " + first +
+            "; targets named by extensions, such as KHR_animation_pointer, are not supported)");
+}
+
 }  // namespace
 
 CheckedGltf read_checked_gltf(const fs::path& path, const std::string& where) {
@@ -619,6 +645,7 @@ CheckedGltf read_checked_gltf(const fs::path& path, const std::string& where) {
     check_buffer_views(doc, where);
     checked.cameras = camera_facts(doc);
     checked.base_color_transforms = base_color_transforms(doc, where);
+    animation_channels(doc, checked);
     return checked;
 }
 

@@ -35,6 +35,11 @@ struct CheckedGltf {
     std::vector<CameraFacts> cameras;  // one per "cameras" entry
     // One per "materials" entry: its base colour texture's KHR_texture_transform, if any.
     std::vector<std::optional<TextureTransformFacts>> base_color_transforms;
+    // Per "animations" entry, the JSON index of each channel tinygltf keeps: it drops a channel
+    // whose target has no node (KHR_animation_pointer's), reporting one error for each, which
+    // run_tinygltf expects `channels_without_node` times.
+    std::vector<std::vector<std::size_t>> animation_channels;
+    std::size_t channels_without_node = 0;
     std::vector<std::string> warnings;  // without the file name
 };
 

@@ -1,8 +1,8 @@
 // One libFuzzer target per scene format, from this one file: BARYON_FUZZ_EXTENSION (".obj",
 // ".gltf", ".glb" or ".json") names the file the input is written to, and so the loader that
-// load_scene() picks, exactly as `baryon render FILE` does. A scene that loads is flattened,
-// as every render does next; either step may refuse the input with a baryon::Error, nothing
-// else may happen.
+// load_scene() picks, exactly as `baryon render FILE` does. A scene that loads is posed halfway
+// through its animations (all of them, as the CLI plays them) and flattened, as every render
+// does next; any step may refuse the input with a baryon::Error, nothing else may happen.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "fuzz_support.h"
 #include "fuzz_targets.h"
+#include "scenegraph/animation.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/load.h"
 
@@ -22,7 +23,8 @@ int baryon::fuzz::scene_file_input(const char* extension, const std::uint8_t* da
                                 std::string_view(reinterpret_cast<const char*>(data), size));
     std::vector<std::string> warnings;
     try {
-        const baryon::scene::Scene scene = baryon::scene::load_scene(file, {}, &warnings);
+        baryon::scene::Scene scene = baryon::scene::load_scene(file, {}, &warnings);
+        baryon::scene::animate(scene, {}, baryon::scene::animation_duration(scene, {}) / 2);
         const baryon::scene::Flattened flat = baryon::scene::flatten(scene);
         baryon::raster::validate(flat.soup);
     } catch (const baryon::Error&) {
