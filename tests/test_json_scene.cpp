@@ -23,6 +23,7 @@
 
 #include "core/error.h"
 #include "raster/color_space.h"
+#include "scenegraph/animation.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/json_scene.h"
@@ -709,4 +710,161 @@ TEST_CASE("a malformed colour names the file, the JSON path and the forms a colo
           "scene.json: materials.m.color[1]: a colour component must be >= 0, got -1");
     CHECK(error_in(R"("materials": {"m": {"color": [1, 0]}})") ==
           "scene.json: materials.m.color: expected an array of 3 numbers, got an array of 2");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Animations: keyframed node properties with glTF's semantics.
+
+namespace {
+
+// One node "n" (a mesh, `node` more keys) and one animation of `channels` (JSON text).
+Scene animated_text(const std::string& channels, const std::string& node = "") {
+    return load_text(R"("meshes": {"b": {"cube": {}}}, "nodes": [{"name": "n", "mesh": "b")" +
+                     node + R"(}], "animations": [{"name": "a", "channels": [)" + channels + "]}]");
+}
+
+glm::quat rotation_at(Scene& scene, double t) {
+    baryon::scene::animate(scene, {}, t);
+    return scene.nodes[0].local.rotation;
+}
+
+bool same_rotation(const glm::quat& a, const glm::quat& b) {
+    return std::abs(std::abs(glm::dot(a, b)) - 1.0f) < 1e-6f;
+}
+
+}  // namespace
+
+TEST_CASE("JSON animation keys: translate, uniform scale, rotate by axis and degrees, slerped") {
+    Scene s = animated_text(
+        R"({"node": "n", "property": "translate", "keys": [[1, 0, 0, 0], [3, 4, 2, 0]]},)"
+        R"({"node": "n", "property": "scale", "keys": [[0, 1], [1, 3]]},)"
+        R"({"node": "n", "property": "rotate", "keys": [[0, 0, 0, 1, 0], [1, 0, 0, 1, 90]]})");
+    REQUIRE(s.animations.size() == 1);
+    CHECK(s.animations[0].name == "a");
+    baryon::scene::animate(s, {}, 0.5);
+    const auto& l = s.nodes[0].local;
+    CHECK(l.translation == glm::vec3(0));  // before the first key (t = 1)
+    CHECK(l.scale == glm::vec3(2));
+    CHECK(same_rotation(l.rotation, about(45, {0, 0, 1})));
+    baryon::scene::animate(s, {}, 2.0);
+    CHECK(s.nodes[0].local.translation == glm::vec3(2, 1, 0));
+    CHECK(s.nodes[0].local.scale == glm::vec3(3));
+}
+
+TEST_CASE("JSON rotation keys turn the short way: 170 to 190 degrees passes 180, linear or cubic") {
+    for (const char* mode : {"linear", "cubic"}) {
+        CAPTURE(mode);
+        Scene s = animated_text(R"({"node": "n", "property": "rotate", "interpolation": ")" +
+                                std::string(mode) +
+                                R"(", "keys": [[0, 0, 0, 1, 170], [1, 0, 0, 1, 190]]})");
+        CHECK(same_rotation(rotation_at(s, 0.5), about(180, {0, 0, 1})));
+        CHECK(same_rotation(rotation_at(s, 1.0), about(190, {0, 0, 1})));
+    }
+}
+
+TEST_CASE("JSON step and cubic keys: step holds, cubic eases without tangents and takes them") {
+    Scene step = animated_text(R"({"node": "n", "property": "translate", "interpolation": "step",)"
+                               R"( "keys": [[0, 1, 0, 0], [1, 2, 0, 0]]})");
+    baryon::scene::animate(step, {}, 0.999);
+    CHECK(step.nodes[0].local.translation.x == 1.0f);
+    baryon::scene::animate(step, {}, 1.0);
+    CHECK(step.nodes[0].local.translation.x == 2.0f);
+    // No tangents: 0, so at u = 1/4 the Hermite weights give 0 + (5/32)(8) = 1.25.
+    Scene ease = animated_text(R"({"node": "n", "property": "translate", "interpolation": "cubic",)"
+                               R"( "keys": [[0, 0, 0, 0], [2, 8, 0, 0]]})");
+    baryon::scene::animate(ease, {}, 0.5);
+    CHECK(ease.nodes[0].local.translation.x == doctest::Approx(1.25f));
+    // Tangents after the value, per second: x leaves 1 at 3 per second and reaches 5 at -1:
+    // at u = 1/2 of a 2 s interval, 0.5 + 2(1/8)3 + 2.5 + 2(-1/8)(-1) = 4.
+    Scene tangents = animated_text(
+        R"({"node": "n", "property": "translate", "interpolation": "cubic",)"
+        R"( "keys": [[0, 1, 0, 0, 9, 9, 9, 3, 0, 0], [2, 5, 0, 0, -1, 0, 0, 9, 9, 9]]})");
+    const auto& v = tangents.animations[0].samplers[0].values;
+    REQUIRE(v.size() == 18);  // glTF's layout: in-tangent, value, out-tangent per key
+    CHECK(v[3] == 1.0f);
+    CHECK(v[6] == 3.0f);
+    CHECK(v[9] == -1.0f);
+    baryon::scene::animate(tangents, {}, 1.0);
+    CHECK(tangents.nodes[0].local.translation.x == doctest::Approx(4.0f));
+}
+
+TEST_CASE("JSON animation errors name the animation, channel and key") {
+    const auto channel = [](const std::string& c, const std::string& node = "") {
+        return error_in(R"("meshes": {"b": {"cube": {}}}, "nodes": [{"name": "n", "mesh": "b")" +
+                        node + R"(}], "animations": [{"channels": [)" + c + "]}]");
+    };
+    const std::string at = "scene.json: animations[0].channels[0]";
+    CHECK(channel(R"({"node": "m", "property": "rotate", "keys": [[0, 0, 0, 1, 0]]})") ==
+          at + ".node: no node named \"m\"");
+    CHECK(channel(R"({"node": "n", "property": "euler", "keys": [[0, 0, 0, 0]]})") ==
+          at + ".property: expected \"translate\", \"rotate\" or \"scale\", got \"euler\"");
+    CHECK(channel(R"({"node": "n", "property": "scale", "interpolation": "smooth", "keys": []})") ==
+          at + ".interpolation: expected \"linear\", \"step\" or \"cubic\", got \"smooth\"");
+    CHECK(channel(R"({"node": "n", "property": "scale", "keys": []})") ==
+          at + ".keys: an animation channel needs at least one key");
+    CHECK(channel(R"({"node": "n", "property": "scale"})") ==
+          at + ": a channel needs \"node\", \"property\" and \"keys\"");
+    CHECK(
+        contains(channel(R"({"node": "n", "property": "rotate", "keys": [[0, 0, 0, 1]]})"),
+                 at + ".keys[0]: expected a key [time, axis x, y, z, degrees], got an array of 4"));
+    CHECK(contains(channel(R"({"node": "n", "property": "translate", "keys": [5]})"),
+                   at + ".keys[0]: expected a key [time, x, y, z], got a number (5)"));
+    CHECK(channel(
+              R"({"node": "n", "property": "translate", "keys": [[2, 0, 0, 0], [1, 0, 0, 0]]})") ==
+          at + ".keys[1][0]: key times must increase: 1 is not after 2");
+    CHECK(channel(R"({"node": "n", "property": "translate", "keys": [[-1, 0, 0, 0]]})") ==
+          at + ".keys[0][0]: must be >= 0, got -1");
+    CHECK(channel(R"({"node": "n", "property": "translate", "keys": [[0, 0, "x", 0]]})") ==
+          at + ".keys[0][2]: expected a number, got a string (\"x\")");
+    CHECK(channel(R"({"node": "n", "property": "rotate", "keys": [[0, 0, 0, 0, 9]]})") ==
+          at + ".keys[0][1]: the axis must not be [0, 0, 0]");
+    CHECK(contains(channel(R"({"node": "n", "property": "scale", "keys": [[0, 1]], "loop": 1})"),
+                   at + ": unknown key \"loop\""));
+    CHECK(contains(channel(R"({"node": "n", "property": "scale", "keys": [[0, 1]]})",
+                           R"(, "matrix": [1,0,0,0, 0.5,1,0,0, 0,0,1,0, 0,0,0,1])"),
+                   at + ".node: node \"n\" has a matrix that is not translate * rotate * scale"));
+    CHECK(contains(error_in(R"("animations": [{"name": "a"}])"),
+                   "animations[0]: an animation needs \"channels\""));
+}
+
+TEST_CASE("robot_arm.json swings for 4 s from the built-in pose back to it, its joints moving") {
+    Scene arm = load_json_scene(kSource / "examples/scenes/robot_arm.json");
+    const Scene rest = arm;
+    REQUIRE(arm.animations.size() == 1);
+    CHECK(arm.animations[0].name == "swing");
+    CHECK(baryon::scene::animation_duration(arm, {}) == 4.0);
+    const auto hand_at = [&](double t) {
+        baryon::scene::animate(arm, {}, t);
+        return glm::vec3(world_of(arm, "hand")[3]);
+    };
+    const glm::vec3 start = glm::vec3(world_of(rest, "hand")[3]);
+    // At 0 and at 4 s every joint holds the very bits of its pose at rest (and keeps the axis
+    // and angle it was written with, for `info`).
+    for (const double t : {0.0, 4.0}) {
+        CHECK(hand_at(t) == start);
+        for (const char* joint : {"base", "lower_arm", "upper_arm"}) {
+            const auto& a = arm.nodes[*arm.find(joint)].local;
+            const auto& b = rest.nodes[*rest.find(joint)].local;
+            CHECK(a.rotation == b.rotation);
+            CHECK(a.authored_axis_angle == b.authored_axis_angle);
+        }
+    }
+    // At 2 s the base has turned to 75 degrees and the shoulder to -5: the hand moved far.
+    CHECK(glm::length(hand_at(2.0) - start) > 1.0f);
+    CHECK(same_rotation(arm.nodes[*arm.find("base")].local.rotation, about(75, {0, 1, 0})));
+    CHECK(same_rotation(arm.nodes[*arm.find("lower_arm")].local.rotation, about(-5, {0, 0, 1})));
+}
+
+TEST_CASE("a JSON scene that includes an animated file plays its animations on the copied nodes") {
+    const TempDir dir;
+    fs::copy_file(kSource / "examples/scenes/robot_arm.json", dir.path() / "arm.json");
+    const fs::path file =
+        dir.write("two.json", scene_text(R"("meshes": {"arm": {"file": "arm.json"}},)"
+                                         R"( "nodes": [{"name": "left", "mesh": "arm"}])"));
+    Scene s = load_json_scene(file);
+    REQUIRE(s.animations.size() == 1);
+    baryon::scene::animate(s, {}, 2.0);
+    const NodeId base = s.animations[0].channels[0].node;
+    CHECK(s.nodes[base].name == "base");
+    CHECK(same_rotation(s.nodes[base].local.rotation, about(75, {0, 1, 0})));
 }

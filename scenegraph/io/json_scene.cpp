@@ -22,6 +22,7 @@
 #include "scenegraph/io/checked_json.h"
 #include "scenegraph/io/input_file.h"
 #include "scenegraph/io/load.h"
+#include "scenegraph/pose.h"
 #include "scenegraph/primitives.h"
 #include "scenegraph/walk.h"
 
@@ -228,6 +229,11 @@ class Loader {
     void read_nodes(const Json& j, const Where& w);
     void read_node(std::uint32_t r);
     LocalTransform read_transform(const Json& j, const Where& w) const;
+    glm::quat axis_angle(const glm::vec3& axis, float degrees, const Where& axis_at) const;
+    void read_animations(const Json& j, const Where& w);
+    void read_channel(const Json& j, const Where& w, Animation& animation) const;
+    AnimationSampler read_keys(const Json& j, const Where& w, AnimationPath path,
+                               Interpolation interpolation) const;
     void reject_cycles() const;
     [[noreturn]] void fail_cycle(const WalkCycle<std::uint32_t>& cycle) const;
     void attach_meshes();
@@ -500,7 +506,9 @@ Scene Loader::load() {
         fail(top.key("baryon"), "unsupported format version " + version->dump() +
                                     " (this Baryon reads version " +
                                     std::to_string(kFormatVersion) + ")");
-    check_keys(root, top, {"baryon", "image", "camera", "lights", "materials", "meshes", "nodes"});
+    check_keys(
+        root, top,
+        {"baryon", "image", "camera", "lights", "materials", "meshes", "nodes", "animations"});
 
     if (const Json* j = member(root, "image")) read_image(*j, top.key("image"));
     if (const Json* j = member(root, "camera")) read_camera(*j, top.key("camera"));
@@ -508,6 +516,7 @@ Scene Loader::load() {
     if (const Json* j = member(root, "materials")) read_materials(*j, top.key("materials"));
     if (const Json* j = member(root, "meshes")) read_meshes(*j, top.key("meshes"));
     if (const Json* j = member(root, "nodes")) read_nodes(*j, top.key("nodes"));
+    if (const Json* j = member(root, "animations")) read_animations(*j, top.key("animations"));
     return std::move(scene_);
 }
 
@@ -996,13 +1005,8 @@ LocalTransform Loader::read_transform(const Json& j, const Where& w) const {
         const Json* degrees = member(*rotate, "degrees");
         if (!axis || !degrees) fail(rw, "a rotation needs both \"axis\" and \"degrees\"");
         const glm::vec3 a = vec3(*axis, rw.key("axis"));
-        // In double, so that a tiny axis normalises instead of underflowing; a unit axis stays
-        // exactly what it was.
-        const double length = std::sqrt(double(a.x) * a.x + double(a.y) * a.y + double(a.z) * a.z);
-        if (!(length > 0.0)) fail(rw.key("axis"), "the axis must not be [0, 0, 0]");
-        const glm::vec3 unit(float(a.x / length), float(a.y / length), float(a.z / length));
         const float angle = number(*degrees, rw.key("degrees"));
-        local.rotation = glm::angleAxis(glm::radians(angle), unit);
+        local.rotation = axis_angle(a, angle, rw.key("axis"));
         // Kept as written, so that `info` echoes "270 deg about 0, 1, 0" and not its equivalent.
         local.authored_axis_angle = glm::vec4(a, angle);
     }
@@ -1020,6 +1024,16 @@ LocalTransform Loader::read_transform(const Json& j, const Where& w) const {
                                          : vec3(*scale, w.key("scale"));
     }
     return local;
+}
+
+// A rotation by `degrees` about `axis` (three numbers, not all 0).
+glm::quat Loader::axis_angle(const glm::vec3& a, float degrees, const Where& axis_at) const {
+    // In double, so that a tiny axis normalises instead of underflowing; a unit axis stays
+    // exactly what it was.
+    const double length = std::sqrt(double(a.x) * a.x + double(a.y) * a.y + double(a.z) * a.z);
+    if (!(length > 0.0)) fail(axis_at, "the axis must not be [0, 0, 0]");
+    const glm::vec3 unit(float(a.x / length), float(a.y / length), float(a.z / length));
+    return glm::angleAxis(glm::radians(degrees), unit);
 }
 
 void Loader::read_nodes(const Json& j, const Where& w) {
@@ -1183,6 +1197,138 @@ void Loader::attach_meshes() {
             }
         }
     }
+}
+
+// ---- animations -------------------------------------------------------------------------------
+
+void Loader::read_animations(const Json& j, const Where& w) {
+    const Json& list = array(j, w, "an array of animations");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const Where aw = w.at(i);
+        check_object(list[i], aw, {"name", "channels"}, "an animation (an object)");
+        Animation animation;
+        if (const Json* v = member(list[i], "name")) animation.name = string(*v, aw.key("name"));
+        const Json* channels = member(list[i], "channels");
+        if (!channels) fail(aw, "an animation needs \"channels\"");
+        const Where cw = aw.key("channels");
+        const Json& cl = array(*channels, cw, "an array of channels");
+        for (std::size_t c = 0; c < cl.size(); ++c) read_channel(cl[c], cw.at(c), animation);
+        scene_.animations.push_back(std::move(animation));
+    }
+}
+
+void Loader::read_channel(const Json& j, const Where& w, Animation& animation) const {
+    check_object(j, w, {"node", "property", "interpolation", "keys"}, "a channel (an object)");
+    const Json* node = member(j, "node");
+    const Json* property = member(j, "property");
+    const Json* keys = member(j, "keys");
+    if (!node || !property || !keys) fail(w, "a channel needs \"node\", \"property\" and \"keys\"");
+
+    const std::string& name = string(*node, w.key("node"));
+    const auto found = names_.find(name);
+    if (found == names_.end()) fail(w.key("node"), "no node named " + quote(name));
+    const std::uint32_t target = found->second;
+
+    const std::string& p = string(*property, w.key("property"));
+    AnimationPath path = AnimationPath::translation;
+    if (p == "rotate")
+        path = AnimationPath::rotation;
+    else if (p == "scale")
+        path = AnimationPath::scale;
+    else if (p != "translate")
+        fail(w.key("property"), "expected \"translate\", \"rotate\" or \"scale\", got " + quote(p));
+
+    Interpolation interpolation = Interpolation::linear;
+    if (const Json* v = member(j, "interpolation")) {
+        const std::string& mode = string(*v, w.key("interpolation"));
+        if (mode == "step")
+            interpolation = Interpolation::step;
+        else if (mode == "cubic")
+            interpolation = Interpolation::cubic_spline;
+        else if (mode != "linear")
+            fail(w.key("interpolation"),
+                 "expected \"linear\", \"step\" or \"cubic\", got " + quote(mode));
+    }
+
+    if (const auto& m = scene_.nodes[target].local.matrix) {
+        glm::vec3 t, s;
+        glm::quat r;
+        if (!decompose_trs(*m, t, r, s))
+            fail(w.key("node"), "node " + quote(name) +
+                                    " has a matrix that is not translate * rotate * scale, so "
+                                    "its " +
+                                    p + " cannot be animated");
+    }
+    animation.channels.push_back(
+        AnimationChannel{target, path, static_cast<std::uint32_t>(animation.samplers.size())});
+    animation.samplers.push_back(read_keys(*keys, w.key("keys"), path, interpolation));
+}
+
+// Keys [time, value...] (cubic: [time, value..., in-tangent..., out-tangent...], tangents 0 when
+// left out) into glTF's layout: times, and per key the value (cubic: in-tangent, value,
+// out-tangent). A rotation's value is an axis and degrees, stored as a quaternion on the same
+// side as the key before it (q and -q are one rotation), so that a spline through the keys turns
+// the short way, as a slerp does; its tangents are quaternion x, y, z, w per second.
+AnimationSampler Loader::read_keys(const Json& j, const Where& w, AnimationPath path,
+                                   Interpolation interpolation) const {
+    const bool rotation = path == AnimationPath::rotation;
+    const bool cubic = interpolation == Interpolation::cubic_spline;
+    const std::size_t n = rotation ? 4 : 3;  // numbers of a value, and of a tangent
+    const std::string form = rotation ? "[time, axis x, y, z, degrees]" : "[time, x, y, z]";
+    const Json& keys = array(j, w, ("an array of keys " + form).c_str());
+    if (keys.empty()) fail(w, "an animation channel needs at least one key");
+    AnimationSampler out;
+    out.interpolation = interpolation;
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+        const Where kw = w.at(k);
+        const Json& key = keys[k];
+        const bool uniform = path == AnimationPath::scale && key.is_array() && key.size() == 2;
+        const bool tangents = cubic && key.is_array() && key.size() == 1 + 3 * n;
+        if (!key.is_array() || !(key.size() == 1 + n || uniform || tangents))
+            fail(kw, "expected a key " + form +
+                         (path == AnimationPath::scale ? " or [time, uniform scale]" : "") +
+                         (cubic ? " or with in- and out-tangents after the value (" +
+                                      std::to_string(1 + 3 * n) + " numbers)"
+                                : "") +
+                         ", got " +
+                         (key.is_array() ? "an array of " + std::to_string(key.size())
+                                         : describe(key)));
+        const float time = non_negative(key[0], kw.at(0));
+        if (k > 0 && !(time > out.times.back()))
+            fail(kw.at(0), "key times must increase: " + number_text(time) + " is not after " +
+                               number_text(out.times.back()));
+        out.times.push_back(time);
+
+        std::vector<float> numbers(key.size() - 1);
+        for (std::size_t i = 1; i < key.size(); ++i) numbers[i - 1] = number(key[i], kw.at(i));
+        std::vector<float> value(n);
+        if (uniform) {
+            value.assign(3, numbers[0]);
+        } else if (rotation) {
+            const glm::quat q =
+                axis_angle({numbers[0], numbers[1], numbers[2]}, numbers[3], kw.at(1));
+            value = {q.x, q.y, q.z, q.w};
+        } else {
+            value.assign(numbers.begin(), numbers.begin() + 3);
+        }
+        std::vector<float> in(n, 0.0f), out_tangent(n, 0.0f);
+        if (tangents) {
+            in.assign(numbers.begin() + n, numbers.begin() + 2 * n);
+            out_tangent.assign(numbers.begin() + 2 * n, numbers.end());
+        }
+        if (rotation && k > 0) {
+            const float* before = &out.values[out.values.size() - (cubic ? 2 * n : n)];
+            float d = 0.0f;
+            for (std::size_t i = 0; i < n; ++i) d += before[i] * value[i];
+            if (d < 0.0f)
+                for (std::vector<float>* v : {&value, &in, &out_tangent})
+                    for (float& f : *v) f = -f;
+        }
+        if (cubic) out.values.insert(out.values.end(), in.begin(), in.end());
+        out.values.insert(out.values.end(), value.begin(), value.end());
+        if (cubic) out.values.insert(out.values.end(), out_tangent.begin(), out_tangent.end());
+    }
+    return out;
 }
 
 }  // namespace
