@@ -18,11 +18,12 @@ namespace baryon::cli {
 namespace {
 
 const char* const kInfoHelp =
-    R"help(usage: baryon info [SCENE] [--scene N] [--set PATH.PROPERTY=VALUES]... [--world] [--json]
+    R"help(usage: baryon info [SCENE] [--scene N] [--animation N|NAME] [--time SECONDS]
+                  [--set PATH.PROPERTY=VALUES]... [--world] [--json]
 
 Prints SCENE's node tree (names, local transforms, material overrides, mesh instances with
-triangle counts), the meshes stored versus the instances drawn, the world bounds, the cameras
-and the lights. Without SCENE, describes the built-in robot arm scene. A node that appears under
+triangle counts), the meshes stored versus the instances drawn, the world bounds, the cameras,
+the lights and the animations. Without SCENE, describes the built-in robot arm scene. A node that appears under
 several parents is listed in full once and marked "(shared)" where it appears again. A rotation
 the scene file (or --set) wrote as axis and angle is shown as written.
 
@@ -31,6 +32,8 @@ the scene file (or --set) wrote as axis and angle is shown as written.
   --set PATH.PROPERTY=VALUES  pose a node first, as for render (see baryon render --help);
                 repeatable
   --arm YAW,SHOULDER,ELBOW  pose the built-in robot arm first, as for render
+  --animation N|NAME, --time SECONDS  pose the scene as its animations have it at that time
+                (default: all of them, at 0), as for render; the tree shows that pose
   --world       also print, for every node, the lecture's matrices: its local matrix, its world
                 matrix M (the product of the local matrices from the root), M^-1, the normal
                 matrix M_L^-T (the inverse transpose of M's linear part itself; M^-1 and M_L^-T
@@ -233,6 +236,11 @@ void add_cameras_and_lights(const PreparedScene& p, nlohmann::json& out) {
         {"near", p.camera.near},         {"far", p.camera.far}};
 }
 
+// The last key time of animation i (seconds).
+double animation_end(const scene::Scene& s, std::size_t i) {
+    return scene::animation_duration(s, scene::AnimationSelection{i, std::nullopt});
+}
+
 void print_json(const Summary& sum) {
     const PreparedScene& p = sum.prepared;
     const scene::Scene& s = p.scene;
@@ -259,6 +267,12 @@ void print_json(const Summary& sum) {
                           {"material", s.meshes[i].material}});
     out["meshes"] = std::move(meshes);
     add_cameras_and_lights(p, out);
+    nlohmann::json animations = nlohmann::json::array();
+    for (std::size_t i = 0; i < s.animations.size(); ++i)
+        animations.push_back({{"name", s.animations[i].name},
+                              {"channels", s.animations[i].channels.size()},
+                              {"duration", animation_end(s, i)}});
+    out["animations"] = std::move(animations);
     std::cout << json_text(std::move(out)) << '\n';
 }
 
@@ -284,6 +298,12 @@ void print_counts_cameras_and_lights(const Summary& sum) {
     for (const raster::DirectionalLight& l : p.lighting.lights)
         std::cout << "  directional towards " << vec(l.direction) << ", colour " << vec(l.color)
                   << '\n';
+    std::cout << "animations: " << s.animations.size() << '\n';
+    for (std::size_t i = 0; i < s.animations.size(); ++i) {
+        const scene::Animation& a = s.animations[i];
+        std::cout << "  [" << i << "] " << (a.name.empty() ? "(unnamed)" : "'" + a.name + "'")
+                  << ": " << a.channels.size() << " channels, " << animation_end(s, i) << " s\n";
+    }
 }
 
 std::string tree_line(const scene::Scene& s, const TreeEntry& e) {
@@ -334,7 +354,7 @@ int info_command(const std::vector<std::string>& argv) {
             args.no_value(flag);
             world = true;
         } else if (flag == "--scene" || flag == "--memory-limit" || flag == "--set" ||
-                   flag == "--arm") {
+                   flag == "--arm" || flag == "--animation" || flag == "--time") {
             parse_scene_flag(flag, args, flags);
         } else if (!flag.empty() && flag[0] == '-') {
             throw UsageError("info: unknown option '" + flag + "' (see baryon info --help)");

@@ -54,6 +54,11 @@ const char* const kSceneFlagsHelp =
                           PATH: a node name, or names joined by '/' as pick prints them
                           (robot/base/lower_arm; a leading '/' starts at a root; #ID an unnamed
                           node); the property is after the last '.', so names may hold dots
+  --animation N|NAME      play only the scene's animation N (0-based) or the one(s) called
+                          NAME (default: all of them, as glTF viewers do)
+  --time SECONDS          pose the scene as its animations have it at this time (default: 0;
+                          before an animation's first key its first pose holds, after its last
+                          key the last), before --arm and --set apply
   --normal-transform HOW  how rendering normals reach world space: inverse-transpose (default,
                           right: M_L^-T, as sign(det) cof(M_L)), direction (moved by M_L like
                           directions: the classic mistake, no longer perpendicular to a
@@ -152,6 +157,20 @@ bool parse_scene_flag(const std::string& flag, Args& args, SceneFlags& f) {
             throw UsageError("--arm: expected YAW,SHOULDER,ELBOW (degrees), got '" + text + "'");
         const glm::vec3 a = parse_vec3("--arm YAW,SHOULDER,ELBOW", text);
         f.pose = scene::RobotArmPose{a.x, a.y, a.z};
+    } else if (flag == "--animation") {
+        const std::string text = args.value(flag);
+        if (text.empty()) throw UsageError("--animation needs a number or a name");
+        f.animation = {};
+        if (text.find_first_not_of("0123456789") == std::string::npos)
+            // Beyond nine digits no scene has that many: the index is refused as out of range.
+            f.animation.index = std::stoul(text.size() > 9 ? std::string("999999999") : text);
+        else
+            f.animation.name = text;
+    } else if (flag == "--time") {
+        const float seconds = parse_float(flag, args.value(flag));
+        if (seconds < 0.0f)
+            throw UsageError("--time must not be negative (seconds from the start)");
+        f.time = seconds;
     } else if (flag == "--set") {
         const std::string text = args.value(flag);
         f.sets.push_back(parse_set(flag, text));
@@ -288,6 +307,30 @@ std::string scene_name(const SceneFlags& f) {
 
 }  // namespace
 
+void pose_scene(scene::Scene& s, const SceneFlags& f, double seconds) {
+    const std::string file = scene_name(f);
+    try {
+        scene::animate(s, f.animation, seconds);
+    } catch (const scene::PoseError& e) {
+        const std::string flag = f.animation.index
+                                     ? "--animation " + std::to_string(*f.animation.index)
+                                 : f.animation.name ? "--animation " + *f.animation.name
+                                                    : "--time " + std::to_string(seconds);
+        throw UsageError(flag + ": " + compose(in_file(e.place(), file), e.problem()));
+    } catch (const Error& e) {
+        throw Error(in_file(e.place(), file), e.problem());
+    }
+    if (f.pose && !f.scene_path) scene::pose_robot_arm(s, *f.pose);
+    for (std::size_t i = 0; i < f.sets.size(); ++i) {
+        try {
+            scene::apply_pose(s, f.sets[i]);
+        } catch (const scene::PoseError& e) {
+            throw UsageError("--set " + f.set_texts[i] + ": " +
+                             compose(in_file(e.place(), file), e.problem()));
+        }
+    }
+}
+
 PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions& base, int panels) {
     using Clock = std::chrono::steady_clock;
     const auto ms_since = [](Clock::time_point t) {
@@ -311,14 +354,7 @@ PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions&
     } else {
         p.scene = scene::make_default_scene(f.pose.value_or(scene::RobotArmPose{}));
     }
-    for (std::size_t i = 0; i < f.sets.size(); ++i) {
-        try {
-            scene::apply_pose(p.scene, f.sets[i]);
-        } catch (const scene::PoseError& e) {
-            throw UsageError("--set " + f.set_texts[i] + ": " +
-                             compose(in_file(e.place(), file), e.problem()));
-        }
-    }
+    pose_scene(p.scene, f, f.time.value_or(0.0));
     p.load_ms = ms_since(load_start);
 
     const scene::CameraNode* camera_node =

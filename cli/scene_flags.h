@@ -13,6 +13,7 @@
 #include "raster/lighting.h"
 #include "raster/material.h"
 #include "raster/render_options.h"
+#include "scenegraph/animation.h"
 #include "scenegraph/default_scene.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/pose.h"
@@ -29,6 +30,10 @@ struct SceneFlags {
     std::vector<raster::DirectionalLight> lights;
     std::optional<float> ambient;
     std::optional<scene::RobotArmPose> pose;
+    // --animation N|NAME (all of the scene's animations when not given) and --time SECONDS (0
+    // when not given): the pose the scene's animations give it before --arm and --set.
+    scene::AnimationSelection animation;
+    std::optional<double> time;
     // --set PATH.PROPERTY=VALUES, in the order given (a later one wins), with each flag's text
     // for messages.
     std::vector<scene::PoseOverride> sets;
@@ -74,13 +79,21 @@ struct PreparedScene {
 // so node names may hold '.' (and '/': see scene::find_nodes()).
 scene::PoseOverride parse_set(const std::string& flag, const std::string& text);
 
-// Loads (or builds) the scene, poses it (--arm when it builds the robot arm, then each --set in
-// order: a PoseError is a UsageError naming the flag), flattens it, applies the material and light
-// overrides, and chooses the camera: --camera's node, else the scene's camera, else one framing the
-// scene; then the camera flags. `base` carries the command's other render options (threads,
-// culling). Before flattening, the image (`panels` of them side by side) is checked against the
-// memory limit: a UsageError when --size asked for it, a baryon::Error naming the file when the
-// scene did; then flatten() gets what is left of the limit. `panels` 0: no image is made (info).
+// Poses a loaded scene for the time `seconds`: the selected animations at that time, then --arm
+// (the built-in scene), then each --set in order. A bad --animation, --arm or --set is a
+// UsageError naming the flag; animation data that does not fit the scene is a baryon::Error
+// naming the file. Called once per frame by sequences, on the same scene: every step writes
+// whole properties, so posing again for another time leaves nothing of the last pose behind
+// except what the new one rewrites.
+void pose_scene(scene::Scene& scene, const SceneFlags& flags, double seconds);
+
+// Loads (or builds) the scene, poses it (pose_scene() at --time, or 0), flattens it, applies the
+// material and light overrides, and chooses the camera: --camera's node, else the scene's camera,
+// else one framing the scene; then the camera flags. `base` carries the command's other render
+// options (threads, culling). Before flattening, the image (`panels` of them side by side) is
+// checked against the memory limit: a UsageError when --size asked for it, a baryon::Error naming
+// the file when the scene did; then flatten() gets what is left of the limit. `panels` 0: no image
+// is made (info).
 PreparedScene prepare(const SceneFlags& flags, const raster::RenderOptions& base, int panels = 1);
 
 // prepare() in its two halves, for views that share one loaded scene (`render --compare`):

@@ -3,6 +3,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "core/error.h"
 #include "scenegraph/primitives.h"
 
 namespace baryon::scene {
@@ -28,6 +29,19 @@ Mesh with_material(Mesh mesh, std::uint32_t m) {
 }
 
 }  // namespace
+
+void pose_robot_arm(Scene& scene, const RobotArmPose& pose) {
+    const glm::vec3 y(0, 1, 0), z(0, 0, 1);
+    for (const auto& [name, rotation] : {std::pair{"base", about(pose.base_yaw_degrees, y)},
+                                         std::pair{"lower_arm", about(-pose.shoulder_degrees, z)},
+                                         std::pair{"upper_arm", about(-pose.elbow_degrees, z)}}) {
+        const std::optional<NodeId> joint = scene.find(name);
+        if (!joint) throw Error(std::string("the robot arm has no joint '") + name + "'");
+        LocalTransform& local = scene.nodes[*joint].local;
+        local.rotation = rotation;
+        local.authored_axis_angle.reset();
+    }
+}
 
 Scene make_default_scene(const RobotArmPose& pose) {
     Scene s;

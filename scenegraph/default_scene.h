@@ -18,4 +18,10 @@ struct RobotArmPose {
 // they carry as children named "<joint>_shape"; "ground"; "torus_0".."torus_4".
 Scene make_default_scene(const RobotArmPose& pose = {});
 
+// Turns the joints of a scene that make_default_scene() built ("base", "lower_arm",
+// "upper_arm") to `pose`, exactly as make_default_scene(pose) would have built them, so that the
+// arm can be posed again after something else (an animation) has moved it. Throws baryon::Error
+// when a joint is missing.
+void pose_robot_arm(Scene& scene, const RobotArmPose& pose);
+
 }  // namespace baryon::scene

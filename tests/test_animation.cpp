@@ -1,17 +1,22 @@
 // Keyframed animation (scene::animate, sample, select_animations, animation_duration) against
 // poses computed by hand from glTF 2.0's interpolation formulas (Appendix C): slerp on the
 // shortest arc, Hermite splines whose tangents scale with the key interval, STEP's hold, the
-// clamping before the first and after the last key.
+// clamping before the first and after the last key; and --animation / --time on the command
+// line, where render, info and pick all see the posed scene.
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <functional>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <string>
 #include <vector>
 
+#include "cli_support.h"
 #include "core/error.h"
 #include "scenegraph/animation.h"
+#include "scenegraph/default_scene.h"
+#include "scenegraph/io/load.h"
 
 using namespace baryon::scene;
 
@@ -215,7 +220,8 @@ TEST_CASE("animate writes one property and keeps the others; a matrix node is de
                          doctest::Contains("not translation * rotation * scale"), baryon::Error);
 }
 
-TEST_CASE("a rotation channel writes the quaternion; the authored axis and angle stay if it is one") {
+TEST_CASE(
+    "a rotation channel writes the quaternion; the authored axis and angle stay if it is one") {
     std::vector<float> v = about_z(0);
     for (float f : about_z(90)) v.push_back(f);
     Scene s = animated({{AnimationPath::rotation, sampler({0, 1}, v)}});
@@ -288,4 +294,103 @@ TEST_CASE("animate refuses data that does not fit: node, sampler, sizes, times")
     Scene no_keys = s;
     no_keys.animations[0].samplers[0].times.clear();
     refuse(no_keys, "do not fit 0 keys");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The command line: --animation and --time.
+
+namespace {
+
+const std::string kArm = std::string(BARYON_SOURCE_DIR) + "/examples/scenes/robot_arm.json";
+
+}  // namespace
+
+TEST_CASE("--time poses render, info and pick alike; 0 and the loop's end are the rest pose") {
+    using baryon::test::read_text;
+    using baryon::test::run_baryon;
+    using baryon::test::scratch;
+    const auto png_at = [&](const std::string& flags) {
+        const auto out =
+            scratch("anim_" + std::to_string(std::hash<std::string>{}(flags)) + ".png");
+        REQUIRE(
+            run_baryon("render " + kArm + " --size 64x48 " + flags + " -o " + out.string()).code ==
+            0);
+        return read_text(out);
+    };
+    const std::string rest = png_at("");
+    CHECK(png_at("--time 0") == rest);
+    CHECK(png_at("--time 4") == rest);
+    CHECK(png_at("--time 100") == rest);
+    const std::string swung = png_at("--time 2");
+    CHECK(swung != rest);
+    CHECK(png_at("--animation swing --time 2") == swung);
+    CHECK(png_at("--animation 0 --time 2") == swung);
+    // --set applies after the animation: the base held at its rest angle at 2 s.
+    CHECK(png_at("--time 2 --set base.rotate=0,1,0,35") != swung);
+
+    const auto at0 = run_baryon("info " + kArm);
+    const auto at2 = run_baryon("info " + kArm + " --time 2");
+    REQUIRE(at2.code == 0);
+    CHECK(at0.out.find("base  R(35 deg about 0, 1, 0)") != std::string::npos);
+    CHECK(at2.out.find("base  R(75 deg about 0, 1, 0)") != std::string::npos);
+    CHECK(at2.out.find("[0] 'swing': 3 channels, 4 s") != std::string::npos);
+    const auto json = run_baryon("info " + kArm + " --json");
+    CHECK(json.out.find("\"animations\"") != std::string::npos);
+    CHECK(json.out.find("\"swing\"") != std::string::npos);
+
+    // A ray straight down onto the hand as it is at 2 s hits it then, and not at rest.
+    Scene posed = baryon::scene::load_scene(kArm);
+    animate(posed, {}, 2.0);
+    const auto path = find_path(posed, *posed.find("hand_shape"));
+    REQUIRE(path);
+    const glm::vec3 tip = glm::vec3(path->world_from_node[3]);
+    const std::string ray =
+        " --ray " + std::to_string(tip.x) + ",20," + std::to_string(tip.z) + ",0,-1,0";
+    const auto hit2 = run_baryon("pick " + kArm + " --time 2" + ray);
+    const auto hit0 = run_baryon("pick " + kArm + ray);
+    REQUIRE(hit2.code == 0);
+    CHECK(hit2.out.find("hit: robot/base/lower_arm/upper_arm/hand/hand_shape") !=
+          std::string::npos);
+    CHECK(hit0.out.find("hand_shape") == std::string::npos);
+}
+
+TEST_CASE("--animation and --time refuse bad values with exit 2 and say what is there") {
+    using baryon::test::run_baryon;
+    for (const char* bad : {"--time -1", "--time x", "--time nan", "--time inf", "--time 1e39",
+                            "--animation ''", "--animation 1", "--animation walk"}) {
+        CAPTURE(bad);
+        CHECK(run_baryon("info " + kArm + " " + bad).code == 2);
+    }
+    const auto index = run_baryon("info " + kArm + " --animation 1");
+    CHECK(index.err.find("--animation 1: " + kArm +
+                         ": animation 1: no such animation; the scene's animations: 0 'swing'") !=
+          std::string::npos);
+    CHECK(run_baryon("info " + kArm + " --animation walk").err.find("animation 'walk'") !=
+          std::string::npos);
+    CHECK(run_baryon("info " + kArm + " --time -1").err.find("--time must not be negative") !=
+          std::string::npos);
+    // The built-in scene has no animations to choose from; any time is its one pose.
+    CHECK(run_baryon("info --animation 0").err.find("the scene has no animations") !=
+          std::string::npos);
+    CHECK(run_baryon("info --time 3").code == 0);
+    for (const char* command : {"render", "info", "pick"}) {
+        const auto help = run_baryon(std::string(command) + " --help");
+        CHECK(help.out.find("--animation N|NAME") != std::string::npos);
+        CHECK(help.out.find("--time SECONDS") != std::string::npos);
+    }
+}
+
+TEST_CASE("pose_robot_arm turns the built-in arm's joints exactly as make_default_scene does") {
+    const baryon::scene::RobotArmPose pose{10, 20, 30};
+    Scene posed = baryon::scene::make_default_scene();
+    baryon::scene::pose_robot_arm(posed, pose);
+    const Scene built = baryon::scene::make_default_scene(pose);
+    REQUIRE(posed.nodes.size() == built.nodes.size());
+    for (std::size_t i = 0; i < built.nodes.size(); ++i) {
+        CAPTURE(built.nodes[i].name);
+        CHECK(posed.nodes[i].local.rotation == built.nodes[i].local.rotation);
+        CHECK(posed.nodes[i].local.translation == built.nodes[i].local.translation);
+    }
+    Scene empty;
+    CHECK_THROWS_AS(baryon::scene::pose_robot_arm(empty, pose), baryon::Error);
 }
