@@ -55,7 +55,7 @@ const char* const kSceneFlagsHelp =
                           (robot/base/lower_arm; a leading '/' starts at a root; #ID an unnamed
                           node); the property is after the last '.', so names may hold dots
   --animation N|NAME      play only the scene's animation N (0-based) or the one(s) called
-                          NAME (default: all of them, as glTF viewers do)
+                          NAME (default: all of them, together)
   --time SECONDS          pose the scene as its animations have it at this time (default: 0;
                           before an animation's first key its first pose holds, after its last
                           key the last), before --arm and --set apply

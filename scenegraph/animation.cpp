@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "core/error.h"
@@ -103,14 +104,27 @@ void ensure_trs(LocalTransform& local) {
     local = trs;
 }
 
-void write(Node& node, AnimationPath path, const std::vector<double>& v) {
+// The value as floats. A spline between finite keys can still leave a float's range (huge
+// tangents times a long interval), and converting such a double to float is undefined.
+std::vector<float> to_floats(const std::vector<double>& v) {
+    std::vector<float> out(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        if (!(std::abs(v[i]) <= double(std::numeric_limits<float>::max())))
+            throw Error("the value there (" + std::to_string(v[i]) +
+                        ") is beyond a 32-bit float's range");
+        out[i] = static_cast<float>(v[i]);
+    }
+    return out;
+}
+
+void write(Node& node, AnimationPath path, const std::vector<double>& value) {
+    const std::vector<float> v = to_floats(value);
     if (path == AnimationPath::weights) {
-        node.weights.assign(v.begin(), v.end());
+        node.weights = v;
         return;
     }
     ensure_trs(node.local);
-    const glm::vec3 xyz(static_cast<float>(v[0]), static_cast<float>(v[1]),
-                        static_cast<float>(v[2]));
+    const glm::vec3 xyz(v[0], v[1], v[2]);
     if (path == AnimationPath::translation) {
         node.local.translation = xyz;
     } else if (path == AnimationPath::scale) {
@@ -120,7 +134,7 @@ void write(Node& node, AnimationPath path, const std::vector<double>& v) {
         q.x = xyz.x;
         q.y = xyz.y;
         q.z = xyz.z;
-        q.w = static_cast<float>(v[3]);
+        q.w = v[3];
         // The axis and angle the file wrote stay only while they are still the rotation.
         if (q != node.local.rotation) node.local.authored_axis_angle.reset();
         node.local.rotation = q;

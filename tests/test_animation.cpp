@@ -394,3 +394,13 @@ TEST_CASE("pose_robot_arm turns the built-in arm's joints exactly as make_defaul
     Scene empty;
     CHECK_THROWS_AS(baryon::scene::pose_robot_arm(empty, pose), baryon::Error);
 }
+
+TEST_CASE("a spline that leaves a float's range between finite keys is refused, not cast") {
+    // Out-tangent 3e38 per second over 3e38 seconds: the Hermite term is about 1e76.
+    Scene s =
+        animated({{AnimationPath::translation,
+                   sampler({0, 3e38f}, {0, 0, 0, 0, 0, 0, 3e38f, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0},
+                           Interpolation::cubic_spline)}});
+    CHECK_THROWS_WITH_AS(animate(s, {}, 1e38), doctest::Contains("beyond a 32-bit float's range"),
+                         baryon::Error);
+}
