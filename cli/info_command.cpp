@@ -302,7 +302,9 @@ void print_counts_cameras_and_lights(const Summary& sum) {
     for (std::size_t i = 0; i < s.animations.size(); ++i) {
         const scene::Animation& a = s.animations[i];
         std::cout << "  [" << i << "] " << (a.name.empty() ? "(unnamed)" : "'" + a.name + "'")
-                  << ": " << a.channels.size() << " channels, " << animation_end(s, i) << " s\n";
+                  << ": " << a.channels.size()
+                  << (a.channels.size() == 1 ? " channel, " : " channels, ") << animation_end(s, i)
+                  << " s\n";
     }
 }
 
