@@ -1,7 +1,9 @@
 // glTF 2.0 (.gltf with its buffers, or binary .glb) through tinygltf. The node hierarchy is kept
 // as it is (matrix or TRS, column-major as the spec says); a mesh used by many nodes stays one
 // mesh. Each glTF primitive becomes one Mesh (one material); triangle strips and fans are
-// converted, points and lines are skipped with one warning. Cameras become CameraNodes.
+// converted, points and lines are skipped with one warning. Cameras become CameraNodes, and
+// animations Scene::animations (channels targeting what Baryon cannot move are skipped with a
+// warning).
 #pragma once
 
 #include <filesystem>

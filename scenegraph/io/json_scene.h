@@ -1,7 +1,8 @@
 // Baryon's own readable scene format (.json), documented in docs/scene-format.md: nodes with
 // names, transforms, children and mesh references; named meshes (built-in primitives or
 // external .obj / .gltf / .glb files, relative to the JSON file) and materials shared by many
-// nodes; camera, lights, default shading mode and image size.
+// nodes; camera, lights, default shading mode and image size; keyframed animations of node
+// properties (Scene::animations, glTF's semantics).
 #pragma once
 
 #include <filesystem>
