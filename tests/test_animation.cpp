@@ -193,7 +193,7 @@ TEST_CASE("a weights channel writes Node::weights, as many as the sampler's valu
     CHECK(c.nodes[0].weights[1] == doctest::Approx(0.0));
 }
 
-TEST_CASE("animate writes one property and keeps the others; a matrix node is decomposed") {
+TEST_CASE("animate writes one property and keeps the others, decomposing a matrix node") {
     Scene s = animated({{AnimationPath::translation, sampler({0, 2}, {0, 0, 0, 2, 4, 6})}});
     s.nodes[0].local =
         LocalTransform::from_trs({9, 9, 9}, glm::angleAxis(1.0f, glm::vec3(0, 1, 0)), glm::vec3(2));
@@ -221,7 +221,8 @@ TEST_CASE("animate writes one property and keeps the others; a matrix node is de
 }
 
 TEST_CASE(
-    "a rotation channel writes the quaternion; the authored axis and angle stay if it is one") {
+    "a rotation channel writes the quaternion, and the authored axis and angle stay while they "
+    "describe it") {
     std::vector<float> v = about_z(0);
     for (float f : about_z(90)) v.push_back(f);
     Scene s = animated({{AnimationPath::rotation, sampler({0, 1}, v)}});
@@ -237,7 +238,7 @@ TEST_CASE(
     CHECK(glm::all(glm::epsilonEqual(x, glm::vec3(0, 1, 0), 1e-6f)));
 }
 
-TEST_CASE("animations are selected by index or name, all by default; a bad choice names them") {
+TEST_CASE("animations are selected by index or name, all by default, and a bad choice names them") {
     Scene s = animated({{AnimationPath::translation, sampler({0, 1}, {0, 0, 0, 1, 0, 0})},
                         {AnimationPath::scale, sampler({0, 4}, {1, 1, 1, 3, 3, 3})}});
     CHECK(select_animations(s, {}) == std::vector<std::size_t>{0, 1});
@@ -305,7 +306,7 @@ const std::string kArm = std::string(BARYON_SOURCE_DIR) + "/examples/scenes/robo
 
 }  // namespace
 
-TEST_CASE("--time poses render, info and pick alike; 0 and the loop's end are the rest pose") {
+TEST_CASE("--time poses render, info and pick alike, and 0 and the loop's end are the rest pose") {
     using baryon::test::read_text;
     using baryon::test::run_baryon;
     using baryon::test::scratch;

@@ -1209,7 +1209,7 @@ TEST_CASE(
                    "animations[0].channels[1].target.node: node 7 does not exist"));
 }
 
-TEST_CASE("a glTF channel on a matrix node decomposes it; a shearing matrix is refused") {
+TEST_CASE("a glTF channel on a matrix node decomposes it, and a shearing matrix is refused") {
     AnimatedGltf g;
     const int times = g.floats({0, 1}, "SCALAR");
     const int move = g.floats({0, 0, 0, 1, 1, 1}, "VEC3");
