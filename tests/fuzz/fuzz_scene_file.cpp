@@ -1,8 +1,9 @@
 // One libFuzzer target per scene format, from this one file: BARYON_FUZZ_EXTENSION (".obj",
 // ".gltf", ".glb" or ".json") names the file the input is written to, and so the loader that
-// load_scene() picks, exactly as `baryon render FILE` does. A scene that loads has its skins and
-// morph targets applied and is flattened, as every render does next; either step may refuse the
-// input with a baryon::Error, nothing else may happen.
+// load_scene() picks, exactly as `baryon render FILE` does. A scene that loads is posed halfway
+// through its animations (all of them, as the CLI plays them), has its skins and morph targets
+// applied and is flattened, as every render does next; any step may refuse the input with a
+// baryon::Error, nothing else may happen.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -12,6 +13,7 @@
 #include "core/error.h"
 #include "fuzz_support.h"
 #include "fuzz_targets.h"
+#include "scenegraph/animation.h"
 #include "scenegraph/deform.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/io/load.h"
@@ -24,6 +26,7 @@ int baryon::fuzz::scene_file_input(const char* extension, const std::uint8_t* da
     std::vector<std::string> warnings;
     try {
         baryon::scene::Scene scene = baryon::scene::load_scene(file, {}, &warnings);
+        baryon::scene::animate(scene, {}, baryon::scene::animation_duration(scene, {}) / 2);
         baryon::scene::apply_skins_and_morphs(scene);
         const baryon::scene::Flattened flat = baryon::scene::flatten(scene);
         baryon::raster::validate(flat.soup);
