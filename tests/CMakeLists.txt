@@ -24,6 +24,10 @@ if(BARYON_BUILD_EXAMPLES)
   add_dependencies(baryon_tests example_robot_arm example_instancing example_shading)
 endif()
 doctest_discover_tests(baryon_tests)
+# CTest splits a discovered name at ';', and the half-name then selects no test case at all, so a
+# test case so named would never run: none may be.
+add_test(NAME "no test case name holds a semicolon"
+         COMMAND sh -c "! $<TARGET_FILE:baryon_tests> --list-test-cases --no-version | grep -n ';'")
 
 # Smoke tests: every example runs and writes its pictures.
 if(BARYON_BUILD_EXAMPLES)

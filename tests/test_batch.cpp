@@ -196,7 +196,7 @@ TEST_CASE("shards run as separate processes do every job exactly once, with whol
     }
 }
 
-TEST_CASE("Slurm array and Kubernetes index variables choose the shard; flags beat them") {
+TEST_CASE("Slurm array and Kubernetes index variables choose the shard, flags beat them") {
     const fs::path dir = folder("batch_env");
     const fs::path jobs = write_jobs(dir, 7);
     int runs = 0;

@@ -88,7 +88,7 @@ TEST_CASE("asking a perspective camera for perspective changes nothing") {
 }
 
 TEST_CASE(
-    "--perspective renders a scene's orthographic camera in perspective; with "
+    "--perspective renders a scene's orthographic camera in perspective, with "
     "--orthographic it is bad usage") {
     using namespace baryon::test;
     const std::filesystem::path scene = scratch("ortho.json");

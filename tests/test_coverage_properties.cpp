@@ -459,7 +459,7 @@ TEST_CASE("under random mirrors and rotations, faces point outward and agree wit
     }
 }
 
-TEST_CASE("singular transforms flatten to finite unit normals; what collapses draws nothing") {
+TEST_CASE("singular transforms flatten to finite unit normals, what collapses draws nothing") {
     const scene::Mesh cube = scene::make_cube(1.0f);
     raster::Camera camera;
     camera.eye = {0, 0, 4};

@@ -131,7 +131,7 @@ TEST_CASE("a depth range that is not 0 <= near < far, all finite, is refused") {
     }
 }
 
-TEST_CASE("--depth-range renders the depth view with that range; a bad range is exit 2") {
+TEST_CASE("--depth-range renders the depth view with that range, a bad range is exit 2") {
     using namespace baryon::test;
     const std::filesystem::path plain = scratch("depth.png"), ranged = scratch("ranged.png");
     REQUIRE(run_baryon("render --shading depth --size 64x48 -o " + plain.string()).code == 0);

@@ -570,7 +570,7 @@ TEST_CASE("interleaved attributes are read through byteOffset and byteStride") {
 }
 
 TEST_CASE(
-    "normalised UNSIGNED_BYTE and UNSIGNED_SHORT COLOR_0 read as value / 255 and / 65535; "
+    "normalised UNSIGNED_BYTE and UNSIGNED_SHORT COLOR_0 read as value / 255 and / 65535, "
     "unnormalised ones are refused") {
     TempDir dir;
     const std::vector<std::uint8_t> bytes3 = {255, 128, 0, 0, 51, 255, 10, 20, 30};
@@ -872,7 +872,7 @@ TEST_CASE("camera values are checked, naming cameras[i]") {
     CHECK(!scene.cameras[0].aspect);
 }
 
-TEST_CASE("materials keep their names and base colours; primitives without one share a default") {
+TEST_CASE("materials keep their names and base colours, primitives without one share a default") {
     Bytes bytes;
     bytes.add(kTriangle);
     // Three meshes: the first with material 0, the other two without one.

@@ -43,7 +43,7 @@ TEST_CASE("magnify refuses a factor below 1 and results beyond the image limit")
     CHECK_NOTHROW(raster::magnify(small, raster::kMaxImageDimension / 4));
 }
 
-TEST_CASE("render --zoom writes the render magnified; a bad zoom is exit 2 and writes nothing") {
+TEST_CASE("render --zoom writes the render magnified, a bad zoom is exit 2 and writes nothing") {
     using namespace baryon::test;
     const std::filesystem::path plain = scratch("plain.png"), big = scratch("zoomed.png");
     REQUIRE(run_baryon("render --size 24x16 --shading barycentric -o " + plain.string()).code == 0);

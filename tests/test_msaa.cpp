@@ -368,7 +368,7 @@ TEST_CASE("multisampled frames are byte-identical for 1, 2 and 3 threads at 4x a
     }
 }
 
-TEST_CASE("interior pixels at 4x keep the bytes of 1x; only edges change") {
+TEST_CASE("interior pixels at 4x keep the bytes of 1x, only edges change") {
     // A pixel whose samples all show one triangle is shaded at its centre exactly as without
     // multisampling, so 4x differs from 1x only on silhouettes and triangle edges.
     const test::GoldenScene g = test::sphere(64, 32);

@@ -215,7 +215,7 @@ TEST_CASE(
     CHECK(images[0].pixels != images[8].pixels);  // and so does none
 }
 
-TEST_CASE("--normal-transform changes render and pick; an unknown one exits 2 naming the three") {
+TEST_CASE("--normal-transform changes render and pick, an unknown one exits 2 naming the three") {
     const std::string ellipsoid =
         std::string(BARYON_SOURCE_DIR) + "/examples/scenes/ellipsoid.json";
     const auto out = scratch("nt.png");

@@ -92,7 +92,7 @@ TEST_CASE("a node is found by its name, by a '/' path from anywhere or from a ro
     CHECK(find_nodes(s, "arm//hand").empty());
 }
 
-TEST_CASE("an unknown node path names the closest nodes; an ambiguous one names every match") {
+TEST_CASE("an unknown node path names the closest nodes, an ambiguous one names every match") {
     const Scene s = little_arm();
     try {
         find_node(s, "hnad");
@@ -150,7 +150,7 @@ TEST_CASE("rotate, scale and translate are separate properties: each keeps the o
     CHECK(describe(s.nodes[1].local).find("R(270 deg about 0, 1, 0)") != std::string::npos);
 }
 
-TEST_CASE("matrix replaces the whole local transform; T, R or S on a matrix node decompose it") {
+TEST_CASE("matrix replaces the whole local transform, T, R or S on a matrix node decompose it") {
     Scene s = little_arm();
     PoseOverride m = pose("arm", PoseProperty::matrix);
     // T(0, 0, 4) * Rz(90) * S(2): columns are the images of the axes.

@@ -88,7 +88,7 @@ TEST_CASE("wrapping breaks at spaces into lines that fit, and long words between
     CHECK(font().wrap("", px, 50.0f).size() == 1);
 }
 
-TEST_CASE("a caption is a strip under the image; panels captioned together keep one height") {
+TEST_CASE("a caption is a strip under the image, panels captioned together keep one height") {
     const raster::Image image = grey(160, 90);
     raster::CaptionStyle style;
     style.text.pixel_height = 14.0f;

@@ -83,7 +83,7 @@ TEST_CASE("each texel of an RGBA PNG decodes to the sRGB-decoded bytes, alpha by
         }
 }
 
-TEST_CASE("grey, grey + alpha and RGB PNGs become RGBA: grey copied to r, g, b; alpha 1 if none") {
+TEST_CASE("grey, grey + alpha and RGB PNGs become RGBA: grey copied to r, g, b, alpha 1 if none") {
     for (const int channels : {1, 2, 3}) {
         CAPTURE(channels);
         const Bytes pixels = random_pixels(4, 4, channels, 2 + unsigned(channels));
@@ -378,7 +378,7 @@ TEST_CASE("a Texture made from an inconsistent level is refused") {
         !error_of([] { Texture("t", level_of(16385, 1, std::vector<glm::vec4>(16385))); }).empty());
 }
 
-TEST_CASE("KHR_texture_transform: scale, then rotate by [cos sin; -sin cos], then offset") {
+TEST_CASE("KHR_texture_transform: scale, then rotate by [cos sin, -sin cos], then offset") {
     UvTransform identity;
     CHECK(identity.is_identity());
     CHECK(identity.apply({0.3f, -2.5f}) == glm::vec2(0.3f, -2.5f));

@@ -84,7 +84,7 @@ TEST_CASE("NEAREST at a texel centre gives that texel exactly, in every wrap mod
     }
 }
 
-TEST_CASE("LINEAR at a texel centre gives the texel; half-way between two gives their mean") {
+TEST_CASE("LINEAR at a texel centre gives the texel, half-way between two gives their mean") {
     std::mt19937 rng(2);
     const TextureLevel l = random_level(8, 4, rng);
     const Sampler s = sampler_of(Wrap::repeat, Wrap::repeat, MagFilter::linear, MinFilter::linear);
@@ -210,7 +210,7 @@ TEST_CASE("the level of detail is 0 for a 1:1 mapping and k for a 2^k minificati
     CHECK(std::isnan(level_of_detail({0.0f, 0.0f}, {kNaN, 0.0f}, 64, 64)));
 }
 
-TEST_CASE("lambda <= 0 magnifies with the mag filter; lambda > 0 minifies with the min filter") {
+TEST_CASE("lambda <= 0 magnifies with the mag filter, lambda > 0 minifies with the min filter") {
     // Level 0 where NEAREST and LINEAR differ; level 1 of another colour.
     TextureLevel zero = uniform_level(2, 2, glm::vec4(0.0f));
     zero.texels[1] = glm::vec4(1.0f);

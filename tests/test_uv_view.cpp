@@ -105,7 +105,7 @@ TEST_CASE("the uv view shows (u, v) at each pixel centre under an orthographic c
     }
 }
 
-TEST_CASE("perspective-correct uv agrees with the ray caster; affine bends on a receding floor") {
+TEST_CASE("perspective-correct uv agrees with the ray caster, affine bends on a receding floor") {
     // A floor seen at a grazing angle: its far end is many times smaller on screen than its
     // near end, which is where screen-space interpolation goes wrong.
     const glm::vec3 corner[4] = {{-1, 0, 0.5f}, {1, 0, 0.5f}, {1, 0, -6}, {-1, 0, -6}};

@@ -99,7 +99,7 @@ TEST_CASE("a shared child is entered once per path, or once in all with Shared::
                                                                    "-0"});
 }
 
-TEST_CASE("roots are walked in turn; a root met again is reached again only with Shared::once") {
+TEST_CASE("roots are walked in turn, a root met again is reached again only with Shared::once") {
     const Graph g = {{1}, {}};
     CHECK(events(g, {0, 1, 0}, Shared::per_path) ==
           std::vector<std::string>{"+0", "+1", "-1", "-0", "+1", "-1", "+0", "+1", "-1", "-0"});
