@@ -23,6 +23,10 @@ find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# The moving outputs (raster/animated_image.h): GIF with a libimagequant palette, animated WebP.
+find_package(GIF REQUIRED)
+pkg_check_modules(IMAGEQUANT REQUIRED IMPORTED_TARGET imagequant)
+pkg_check_modules(WEBPMUX REQUIRED IMPORTED_TARGET libwebpmux)
 find_package(Threads REQUIRED)
 
 # Fuzzing (tests/fuzz, tools/fuzz): libFuzzer targets, with every library they use built with
@@ -62,6 +66,9 @@ target_compile_definitions(baryon_core PUBLIC GLM_FORCE_XYZW_ONLY)
 target_link_libraries(baryon_core PUBLIC Threads::Threads)
 
 add_library(baryon_raster STATIC
+  raster/animated_gif.cpp
+  raster/animated_image.cpp
+  raster/animated_webp.cpp
   raster/camera.cpp
   raster/caption.cpp
   raster/detail/clip.cpp
@@ -85,11 +92,12 @@ add_library(baryon_raster STATIC
   raster/texture.cpp
   raster/texture_sampling.cpp
   raster/triangle_soup.cpp
+  raster/video_pipe.cpp
 )
 add_library(baryon::raster ALIAS baryon_raster)
 add_library(Baryon::raster ALIAS baryon_raster)
 target_link_libraries(baryon_raster PUBLIC baryon_core glm::glm
-                      PRIVATE PkgConfig::STB)
+                      PRIVATE PkgConfig::STB GIF::GIF PkgConfig::IMAGEQUANT PkgConfig::WEBPMUX)
 
 add_library(baryon_scenegraph STATIC
   scenegraph/builtin_scenes.cpp
@@ -143,12 +151,15 @@ add_executable(baryon
   cli/compare_command.cpp
   cli/compare_flag.cpp
   cli/flatten_command.cpp
+  cli/frames.cpp
   cli/info_command.cpp
   cli/main.cpp
   cli/overlay_flags.cpp
   cli/pick_command.cpp
+  cli/progress.cpp
   cli/render_command.cpp
   cli/scene_flags.cpp
+  cli/sequence.cpp
 )
 target_link_libraries(baryon PRIVATE baryon_scenegraph nlohmann_json::nlohmann_json)
 target_compile_definitions(baryon PRIVATE BARYON_VERSION="${PROJECT_VERSION}")

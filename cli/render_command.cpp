@@ -9,6 +9,7 @@
 #include "cli/compare_flag.h"
 #include "cli/overlay_flags.h"
 #include "cli/scene_flags.h"
+#include "cli/sequence.h"
 #include "core/error.h"
 #include "core/memory.h"
 #include "raster/compare.h"
@@ -90,6 +91,7 @@ sRGB as a colour picker gives it (quote it in a shell, '#ff8000', or write --col
 )"
                                 "%SCENE_FLAGS%"
                                 "%OVERLAY_FLAGS%"
+                                "%SEQUENCE_FLAGS%"
                                 R"(
 Exit status: 0 on success, 1 on bad input (unreadable or invalid scene, unwritable output,
 an image that differs from --reference, no font for text), 2 on bad usage.
@@ -109,6 +111,7 @@ struct RenderRequest {
     // that are not view flags): command lines with the same key share one prepared scene.
     std::vector<std::string> scene_key;
     OverlayFlags decorations;  // overlays, labels, captions
+    SequenceFlags sequence;    // frames over time, moving pictures, the filmstrip
     std::optional<std::filesystem::path> reference;
     float reference_threshold = 2.0f / 255.0f;
     bool raycast = false;
@@ -206,12 +209,20 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
     if (r.zoom_panel && !r.zoom_view) throw UsageError("--zoom-panel needs --zoom X,Y,W,H");
     if (r.zoom_view && (r.compare || r.crosscheck))
         throw UsageError("--zoom X,Y,W,H writes its own image: not with --compare or --crosscheck");
+    if (is_sequence(r.sequence, r.output)) {
+        if (r.compare || r.crosscheck || r.reference)
+            throw UsageError(
+                "a sequence (--frames, --time-range, --filmstrip, a %d or moving -o) is not "
+                "rendered with --compare, --crosscheck or --reference");
+        check_sequence_flags(r.sequence, r.output);
+    }
     return r;
 }
 
 bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r) {
     if (parse_scene_flag(flag, args, r.scene)) return true;
     if (parse_overlay_flag(flag, args, r.decorations)) return false;
+    if (parse_sequence_flag(flag, args, r.sequence)) return false;
     if (flag == "-h" || flag == "--help") {
         r.help = true;
     } else if (flag == "-o" || flag == "--output") {
@@ -401,6 +412,7 @@ std::string render_help() {
     std::string help = kRenderHelp;
     help.replace(help.find("%SCENE_FLAGS%"), 13, kSceneFlagsHelp);
     help.replace(help.find("%OVERLAY_FLAGS%"), 15, kOverlayFlagsHelp);
+    help.replace(help.find("%SEQUENCE_FLAGS%"), 16, kSequenceFlagsHelp);
     return help;
 }
 
@@ -459,7 +471,9 @@ std::vector<std::string> comparable_flags() {
         "--reference-threshold", "--crosscheck", "--crosscheck-threshold", "--threads", "--stats",
         "--memory-limit", "--size", "--zoom", "--zoom-panel",
         // Text under the image is the whole command's.
-        "--caption", "--compare-captions", "--font", "--font-size"};
+        "--caption", "--compare-captions", "--font", "--font-size",
+        // A comparison is one image, never a sequence.
+        "--frames", "--time-range", "--fps", "--filmstrip", "--resume", "--progress", "--quiet"};
     std::vector<std::string> flags;
     for (const std::string& flag : flags_in_help(render_help()))
         if (flag.rfind("--", 0) == 0 &&
@@ -535,6 +549,25 @@ raster::Image render_panels(const std::vector<Panel>& panels, std::optional<Prep
     return raster::compose_panels(images, labels, count);
 }
 
+// A sequence of frames (cli/sequence.h): the render command's renderers and view, lent to the
+// sequence driver, which poses the scene at each frame's time.
+int render_sequence(const RenderRequest& r, const std::vector<std::string>& argv,
+                    const PanelDecorations& decorations) {
+    std::optional<Renderers> renderers;
+    SequenceHooks hooks;
+    hooks.pose = [](scene::Scene&, double) {};
+    hooks.duration = [](const scene::Scene&) { return 0.0; };
+    hooks.render = [&](const PreparedScene& p, raster::Image& image) {
+        if (!renderers) renderers.emplace(p.options.threads);
+        // The ray caster holds the world transforms of the pose it was built for.
+        renderers->rays.reset();
+        if (r.zoom_view) check_zoom_view(r, p.options, *decorations.font());
+        render_view(r, p, *renderers, decorations, image);
+    };
+    return run_sequence(SequenceRequest{r.sequence, r.output, r.scene, r.options, argv},
+                        decorations, hooks);
+}
+
 }  // namespace
 
 int render_command(const std::vector<std::string>& argv) {
@@ -554,10 +587,12 @@ int render_command(const std::vector<std::string>& argv) {
         refuse_overwrite(reference_diff_path(r.output), inputs, "the difference image");
     check_overlay_flags(r.decorations, std::max<std::size_t>(1, panels.size()), !panels.empty());
     // The font before anything is written: without one, text cannot be drawn (exit 1).
-    bool needs_font = r.decorations.needs_font() || r.zoom_view.has_value();
+    bool needs_font = r.decorations.needs_font() || r.zoom_view.has_value() ||
+                      r.sequence.filmstrip.has_value();  // the panels' times
     for (const Panel& panel : panels) needs_font |= panel.request.decorations.needs_font();
     const PanelDecorations decorations(r.decorations, std::max<std::size_t>(1, panels.size()),
                                        needs_font);
+    if (is_sequence(r.sequence, r.output)) return render_sequence(r, argv, decorations);
     // The output's temporary file is made now, so that an unwritable or missing folder is
     // reported before the render, and a render that is interrupted leaves nothing behind.
     raster::PngOutput output(r.output);

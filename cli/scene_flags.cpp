@@ -288,6 +288,30 @@ std::string scene_name(const SceneFlags& f) {
 
 }  // namespace
 
+void flatten_again(const SceneFlags& f, PreparedScene& p) {
+    using Clock = std::chrono::steady_clock;
+    const std::string file = scene_name(f);
+    const auto flatten_start = Clock::now();
+    try {
+        p.flat =
+            scene::flatten(p.scene, scene::FlattenOptions{p.flatten_memory, f.normal_transform});
+    } catch (const Error& e) {
+        // flatten() names the scene "scene"; the user knows it by its file.
+        Place place = e.place();
+        std::string problem = e.problem();
+        // The form that carries its place in the text: "scene: what".
+        if (place.empty() && problem.starts_with("scene: ")) {
+            place.file = "scene";
+            problem.erase(0, 7);
+        }
+        if (place.file == "scene") place.file.clear();
+        throw Error(in_file(place, file), problem);
+    }
+    p.flatten_ms = std::chrono::duration<double, std::milli>(Clock::now() - flatten_start).count();
+    p.normal_transform = f.normal_transform;
+    p.flattened_materials = p.flat.soup.materials;
+}
+
 PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions& base, int panels) {
     using Clock = std::chrono::steady_clock;
     const auto ms_since = [](Clock::time_point t) {
@@ -340,29 +364,13 @@ PreparedScene load_and_flatten(const SceneFlags& f, const raster::RenderOptions&
         if (f.width) throw UsageError("--size " + size + need);
         throw Error(file + ": the image size " + size + " it asks for" + need);
     }
-    const auto flatten_start = Clock::now();
-    try {
-        p.flat =
-            scene::flatten(p.scene, scene::FlattenOptions{limit - image_bytes, f.normal_transform});
-    } catch (const Error& e) {
-        // flatten() names the scene "scene"; the user knows it by its file.
-        Place place = e.place();
-        std::string problem = e.problem();
-        // The form that carries its place in the text: "scene: what".
-        if (place.empty() && problem.starts_with("scene: ")) {
-            place.file = "scene";
-            problem.erase(0, 7);
-        }
-        if (place.file == "scene") place.file.clear();
-        throw Error(in_file(place, file), problem);
-    }
-    p.flatten_ms = ms_since(flatten_start);
-    p.normal_transform = f.normal_transform;
-    p.flattened_materials = p.flat.soup.materials;
+    p.flatten_memory = limit - image_bytes;
+    flatten_again(f, p);
     return p;
 }
 
-void set_view(const SceneFlags& f, const raster::RenderOptions& base, PreparedScene& p) {
+void set_view(const SceneFlags& f, const raster::RenderOptions& base, PreparedScene& p,
+              const raster::Bounds* framing) {
     const std::string file = scene_name(f);
     const scene::CameraNode* camera_node =
         f.camera_node ? &find_camera(p.scene, *f.camera_node, file) : nullptr;
@@ -376,7 +384,7 @@ void set_view(const SceneFlags& f, const raster::RenderOptions& base, PreparedSc
     if (!f.lights.empty()) p.lighting.lights = f.lights;
     if (f.ambient) p.lighting.ambient = glm::vec3(*f.ambient);
 
-    const raster::Bounds box = raster::bounds(p.flat.soup);
+    const raster::Bounds box = framing ? *framing : raster::bounds(p.flat.soup);
     std::optional<raster::Camera> scene_camera = p.scene.camera;
     if (camera_node) scene_camera = scene::camera_from_node(p.scene, *camera_node, box.lo, box.hi);
     const float aspect = float(p.options.width) / float(p.options.height);

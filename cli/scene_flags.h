@@ -68,6 +68,8 @@ struct PreparedScene {
     scene::NormalTransform normal_transform = scene::NormalTransform::inverse_transpose;
     // The soup's materials before the --color/--specular/--shininess overrides.
     std::vector<raster::Material> flattened_materials;
+    // What flatten() may use: the memory limit less the image's share.
+    std::uint64_t flatten_memory = 0;
 };
 
 // --set's value, "PATH.PROPERTY=VALUES": the property after the last '.' before the last '=',
@@ -87,8 +89,15 @@ PreparedScene prepare(const SceneFlags& flags, const raster::RenderOptions& base
 // load_and_flatten() loads, checks the image memory and flattens (what the scene flags that are
 // not view flags decide); set_view() then sets the image options, the material and light
 // overrides and the camera from `flags`, and may be called again with other view flags.
+// `framing`, when given, is the box the camera frames (when the scene has none of its own) and
+// fits its near and far planes to, in place of the flattened scene's bounds: a sequence frames
+// every pose alike.
 PreparedScene load_and_flatten(const SceneFlags& flags, const raster::RenderOptions& base,
                                int panels = 1);
-void set_view(const SceneFlags& flags, const raster::RenderOptions& base, PreparedScene& p);
+void set_view(const SceneFlags& flags, const raster::RenderOptions& base, PreparedScene& p,
+              const raster::Bounds* framing = nullptr);
+// Flattens p.scene again, after it was posed anew (a frame of a sequence), within the memory
+// load_and_flatten() left for it.
+void flatten_again(const SceneFlags& flags, PreparedScene& p);
 
 }  // namespace baryon::cli

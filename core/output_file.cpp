@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -50,10 +51,22 @@ void release_slot(int slot) {
     if (slot >= 0) g_pending[slot].state.store(0);
 }
 
-// Only async-signal-safe calls: unlink, sigprocmask, raise, _exit.
+// The note of set_interrupt_note(), in the same claimed/ready protocol as a slot.
+struct InterruptNote {
+    std::atomic<int> state{0};
+    std::size_t size = 0;
+    char text[4096];
+};
+InterruptNote g_note;
+
+// Only async-signal-safe calls: unlink, write, sigprocmask, raise, _exit.
 extern "C" void remove_partial_outputs_and_reraise(int signal_number) {
     for (PendingFile& f : g_pending)
         if (f.state.load() == 2) ::unlink(f.path);
+    if (g_note.state.load() == 2) {
+        const ssize_t ignored = ::write(STDERR_FILENO, g_note.text, g_note.size);
+        (void)ignored;
+    }
     // SA_RESETHAND restored the default action; the signal is blocked while its handler runs, so
     // unblock it after raising it: the process then ends by it, as if no handler had been there.
     ::raise(signal_number);
@@ -183,6 +196,13 @@ void OutputFile::commit() {
     done_ = true;
     release_slot(slot_);
     slot_ = -1;
+}
+
+void set_interrupt_note(std::string_view note) {
+    g_note.state.store(1);
+    g_note.size = std::min(note.size(), sizeof g_note.text - 1);
+    std::memcpy(g_note.text, note.data(), g_note.size);
+    g_note.state.store(note.empty() ? 0 : 2);
 }
 
 void remove_partial_outputs_on_signals() {

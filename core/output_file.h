@@ -57,4 +57,9 @@ class OutputFile {
 // SIGTERM). For programs; the library never installs handlers by itself.
 void remove_partial_outputs_on_signals();
 
+// A note those handlers write to stderr before the process ends, such as how to resume the
+// interrupted work; an empty note (the default) writes nothing. Kept in a fixed buffer, cut at
+// 4095 bytes. Process-wide, as the handlers are.
+void set_interrupt_note(std::string_view note);
+
 }  // namespace baryon
