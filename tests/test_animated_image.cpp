@@ -1,0 +1,253 @@
+// The moving outputs decode back to what was written: GIF frames, size, delay and looping
+// (giflib's DGifSlurp), WebP frames pixel for pixel (libwebp's WebPAnimDecoder: lossless), a
+// video's frame count through ffmpeg when it is there, and the missing-ffmpeg error when not.
+#include <doctest/doctest.h>
+#include <gif_lib.h>
+#include <webp/demux.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "cli_support.h"
+#include "core/error.h"
+#include "raster/animated_image.h"
+
+namespace fs = std::filesystem;
+using baryon::raster::AnimationTiming;
+using baryon::raster::Image;
+using baryon::raster::open_animated_output;
+
+namespace {
+
+constexpr std::uint64_t kLimit = 1u << 30;
+
+Image solid(int w, int h, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    Image image(w, h);
+    for (std::size_t i = 0; i < image.pixels.size(); i += 3) {
+        image.pixels[i] = r;
+        image.pixels[i + 1] = g;
+        image.pixels[i + 2] = b;
+    }
+    return image;
+}
+
+Image noise(int w, int h, std::mt19937& random) {
+    Image image(w, h);
+    for (std::uint8_t& v : image.pixels) v = std::uint8_t(random() & 0xff);
+    return image;
+}
+
+void write_animation(const fs::path& path, const std::vector<Image>& frames, double fps) {
+    auto writer = open_animated_output(path, AnimationTiming{fps}, kLimit);
+    for (const Image& frame : frames) writer->add(frame);
+    writer->commit();
+}
+
+std::string bytes_of(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Files in `dir` (temporary ones included).
+std::size_t file_count(const fs::path& dir) {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
+    return n;
+}
+
+struct GifFile {
+    GifFileType* gif = nullptr;
+    explicit GifFile(const fs::path& path) {
+        int error = 0;
+        gif = DGifOpenFileName(path.c_str(), &error);
+        REQUIRE(gif != nullptr);
+        REQUIRE(DGifSlurp(gif) == GIF_OK);
+    }
+    ~GifFile() { DGifCloseFile(gif, nullptr); }
+
+    int delay(int frame) const {
+        GraphicsControlBlock control{};
+        REQUIRE(DGifSavedExtensionToGCB(gif, frame, &control) == GIF_OK);
+        return control.DelayTime;
+    }
+    GifColorType color(int frame, int x, int y) const {
+        const SavedImage& image = gif->SavedImages[frame];
+        const ColorMapObject* map =
+            image.ImageDesc.ColorMap ? image.ImageDesc.ColorMap : gif->SColorMap;
+        return map->Colors[image.RasterBits[y * image.ImageDesc.Width + x]];
+    }
+    // The NETSCAPE2.0 extension's loop count, when the first frame carries it.
+    std::optional<int> loop_count() const {
+        const SavedImage& first = gif->SavedImages[0];
+        for (int i = 0; i + 1 < first.ExtensionBlockCount; ++i) {
+            const ExtensionBlock& b = first.ExtensionBlocks[i];
+            if (b.Function == APPLICATION_EXT_FUNC_CODE && b.ByteCount == 11 &&
+                std::string(reinterpret_cast<char*>(b.Bytes), 11) == "NETSCAPE2.0") {
+                const ExtensionBlock& data = first.ExtensionBlocks[i + 1];
+                if (data.ByteCount == 3 && data.Bytes[0] == 1)
+                    return data.Bytes[1] | (data.Bytes[2] << 8);
+            }
+        }
+        return std::nullopt;
+    }
+};
+
+struct WebpFrames {
+    int width = 0, height = 0, loop_count = -1;
+    std::vector<std::vector<std::uint8_t>> rgba;
+    std::vector<int> timestamps;  // each frame's end, ms
+};
+
+WebpFrames decode_webp(const fs::path& path) {
+    const std::string bytes = bytes_of(path);
+    WebPData data{reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()};
+    WebPAnimDecoderOptions options;
+    REQUIRE(WebPAnimDecoderOptionsInit(&options));
+    options.color_mode = MODE_RGBA;
+    WebPAnimDecoder* decoder = WebPAnimDecoderNew(&data, &options);
+    REQUIRE(decoder != nullptr);
+    WebPAnimInfo info;
+    REQUIRE(WebPAnimDecoderGetInfo(decoder, &info));
+    WebpFrames out;
+    out.width = int(info.canvas_width);
+    out.height = int(info.canvas_height);
+    out.loop_count = int(info.loop_count);
+    while (WebPAnimDecoderHasMoreFrames(decoder)) {
+        std::uint8_t* pixels = nullptr;
+        int timestamp = 0;
+        REQUIRE(WebPAnimDecoderGetNext(decoder, &pixels, &timestamp));
+        out.rgba.emplace_back(pixels, pixels + std::size_t(out.width) * out.height * 4);
+        out.timestamps.push_back(timestamp);
+    }
+    WebPAnimDecoderDelete(decoder);
+    return out;
+}
+
+// Sets PATH for the life of the object.
+struct PathVariable {
+    std::string saved = std::getenv("PATH") ? std::getenv("PATH") : "";
+    explicit PathVariable(const char* value) { ::setenv("PATH", value, 1); }
+    ~PathVariable() { ::setenv("PATH", saved.c_str(), 1); }
+};
+
+}  // namespace
+
+TEST_CASE("the moving format is chosen by the extension, in any case") {
+    using baryon::raster::animated_format;
+    using baryon::raster::AnimatedFormat;
+    CHECK(animated_format("a/arm.gif") == AnimatedFormat::gif);
+    CHECK(animated_format("ARM.GIF") == AnimatedFormat::gif);
+    CHECK(animated_format("arm.webp") == AnimatedFormat::webp);
+    CHECK(animated_format("arm.mp4") == AnimatedFormat::video);
+    CHECK(animated_format("arm.webm") == AnimatedFormat::video);
+    CHECK(animated_format("arm.mkv") == AnimatedFormat::video);
+    CHECK_FALSE(animated_format("arm.png"));
+    CHECK_FALSE(animated_format("gif"));
+}
+
+TEST_CASE("the GIF delay is 100 / fps hundredths, rounded, and never below 2") {
+    using baryon::raster::gif_delay_centiseconds;
+    CHECK(gif_delay_centiseconds(25.0) == 4);
+    CHECK(gif_delay_centiseconds(24.0) == 4);  // 4.17
+    CHECK(gif_delay_centiseconds(30.0) == 3);  // 3.33
+    CHECK(gif_delay_centiseconds(0.5) == 200);
+    CHECK(gif_delay_centiseconds(100.0) == 2);  // 1 plays as 10 in browsers
+    CHECK(gif_delay_centiseconds(1000.0) == 2);
+}
+
+TEST_CASE("a GIF decodes back to its frames: count, size, delays, looping and colours") {
+    const fs::path path = baryon::test::scratch("solid.gif");
+    const std::vector<Image> frames = {solid(8, 6, 255, 0, 0), solid(8, 6, 0, 255, 0),
+                                       solid(8, 6, 0, 0, 255)};
+    write_animation(path, frames, 25.0);
+    const GifFile g(path);
+    CHECK(g.gif->ImageCount == 3);
+    CHECK(g.gif->SWidth == 8);
+    CHECK(g.gif->SHeight == 6);
+    CHECK(g.loop_count() == 0);  // forever
+    for (int i = 0; i < 3; ++i) {
+        CHECK(g.delay(i) == 4);
+        // Three colours fit any palette exactly.
+        const GifColorType c = g.color(i, 5, 3);
+        CHECK(c.Red == frames[std::size_t(i)].pixels[0]);
+        CHECK(c.Green == frames[std::size_t(i)].pixels[1]);
+        CHECK(c.Blue == frames[std::size_t(i)].pixels[2]);
+    }
+}
+
+TEST_CASE("an animated WebP decodes back pixel for pixel (lossless) with its timing") {
+    std::mt19937 random(15);
+    const std::vector<Image> frames = {noise(9, 7, random), noise(9, 7, random),
+                                       noise(9, 7, random), noise(9, 7, random)};
+    const fs::path path = baryon::test::scratch("noise.webp");
+    write_animation(path, frames, 8.0);
+    const WebpFrames w = decode_webp(path);
+    CHECK(w.width == 9);
+    CHECK(w.height == 7);
+    CHECK(w.loop_count == 0);
+    REQUIRE(w.rgba.size() == frames.size());
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        // The decoder gives each frame's end time: frame i lasts [i, i + 1) / fps.
+        CHECK(w.timestamps[i] == int(125 * (i + 1)));
+        bool same = true;
+        for (std::size_t p = 0; p < std::size_t(9 * 7); ++p)
+            for (int c = 0; c < 3; ++c) same &= w.rgba[i][p * 4 + c] == frames[i].pixels[p * 3 + c];
+        CHECK(same);
+    }
+}
+
+TEST_CASE("a frame of another size is refused, and the animation is not written") {
+    const fs::path dir = baryon::test::scratch("mixed-sizes");
+    fs::create_directories(dir);
+    for (const char* name : {"mixed.gif", "mixed.webp"}) {
+        auto writer = open_animated_output(dir / name, AnimationTiming{10.0}, kLimit);
+        writer->add(solid(4, 4, 1, 2, 3));
+        CHECK_THROWS_AS(writer->add(solid(5, 4, 1, 2, 3)), baryon::Error);
+    }
+    CHECK(file_count(dir) == 0);
+}
+
+TEST_CASE("a GIF that would keep more frames than the memory limit is refused") {
+    const fs::path path = baryon::test::scratch("big.gif");
+    auto writer = open_animated_output(path, AnimationTiming{10.0}, 100);
+    writer->add(solid(4, 4, 1, 2, 3));  // 48 bytes
+    writer->add(solid(4, 4, 1, 2, 3));  // 96
+    CHECK_THROWS_WITH_AS(writer->add(solid(4, 4, 1, 2, 3)), doctest::Contains("memory limit"),
+                         baryon::Error);
+}
+
+TEST_CASE("without ffmpeg on PATH a video is refused naming the package, and nothing is written") {
+    const fs::path dir = baryon::test::scratch("no-ffmpeg");
+    fs::create_directories(dir);
+    const PathVariable empty("");
+    CHECK_FALSE(baryon::raster::find_ffmpeg());
+    CHECK_THROWS_WITH_AS(open_animated_output(dir / "arm.mp4", AnimationTiming{24.0}, kLimit),
+                         doctest::Contains("apt-get install ffmpeg"), baryon::Error);
+    CHECK(file_count(dir) == 0);
+}
+
+TEST_CASE("a video holds every frame piped to ffmpeg (when ffmpeg is there)") {
+    const std::optional<fs::path> ffmpeg = baryon::raster::find_ffmpeg();
+    if (!ffmpeg) {
+        MESSAGE("ffmpeg is not on PATH: the video is not decoded");
+        return;
+    }
+    std::mt19937 random(4);
+    // An odd width: padded to an even one for 4:2:0.
+    std::vector<Image> frames;
+    for (int i = 0; i < 5; ++i) frames.push_back(noise(15, 12, random));
+    for (const char* name : {"v.mp4", "v.webm"}) {
+        const fs::path path = baryon::test::scratch(name);
+        write_animation(path, frames, 10.0);
+        const baryon::test::Run decoded = baryon::test::run_program(
+            ffmpeg->string(), "-v error -i " + path.string() + " -f rawvideo -pix_fmt rgb24 -");
+        CHECK(decoded.code == 0);
+        CHECK(decoded.out.size() == std::size_t(5 * 16 * 12 * 3));
+    }
+}
