@@ -214,6 +214,8 @@ RenderRequest parse_render_args(const std::vector<std::string>& argv) {
             throw UsageError(
                 "a sequence (--frames, --time-range, --filmstrip, a %d or moving -o) is not "
                 "rendered with --compare, --crosscheck or --reference");
+        if (r.scene.time)
+            throw UsageError("--time renders one moment: a sequence takes --frames or --time-range");
         check_sequence_flags(r.sequence, r.output);
     }
     return r;
@@ -555,8 +557,10 @@ int render_sequence(const RenderRequest& r, const std::vector<std::string>& argv
                     const PanelDecorations& decorations) {
     std::optional<Renderers> renderers;
     SequenceHooks hooks;
-    hooks.pose = [](scene::Scene&, double) {};
-    hooks.duration = [](const scene::Scene&) { return 0.0; };
+    hooks.pose = [&](scene::Scene& s, double seconds) { pose_scene(s, r.scene, seconds); };
+    hooks.duration = [&](const scene::Scene& s) {
+        return scene::animation_duration(s, r.scene.animation);
+    };
     hooks.render = [&](const PreparedScene& p, raster::Image& image) {
         if (!renderers) renderers.emplace(p.options.threads);
         // The ray caster holds the world transforms of the pose it was built for.
