@@ -2,8 +2,6 @@
 // (giflib's DGifSlurp), WebP frames pixel for pixel (libwebp's WebPAnimDecoder: lossless), a
 // video's frame count through ffmpeg when it is there, and the missing-ffmpeg error when not.
 #include <doctest/doctest.h>
-#include <gif_lib.h>
-#include <webp/demux.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -16,12 +14,16 @@
 
 #include "cli_support.h"
 #include "core/error.h"
+#include "decoded_animation.h"
 #include "raster/animated_image.h"
 
 namespace fs = std::filesystem;
 using baryon::raster::AnimationTiming;
 using baryon::raster::Image;
 using baryon::raster::open_animated_output;
+using baryon::test::decode_webp;
+using baryon::test::GifFile;
+using baryon::test::WebpFrames;
 
 namespace {
 
@@ -49,84 +51,11 @@ void write_animation(const fs::path& path, const std::vector<Image>& frames, dou
     writer->commit();
 }
 
-std::string bytes_of(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 // Files in `dir` (temporary ones included).
 std::size_t file_count(const fs::path& dir) {
     std::size_t n = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
     return n;
-}
-
-struct GifFile {
-    GifFileType* gif = nullptr;
-    explicit GifFile(const fs::path& path) {
-        int error = 0;
-        gif = DGifOpenFileName(path.c_str(), &error);
-        REQUIRE(gif != nullptr);
-        REQUIRE(DGifSlurp(gif) == GIF_OK);
-    }
-    ~GifFile() { DGifCloseFile(gif, nullptr); }
-
-    int delay(int frame) const {
-        GraphicsControlBlock control{};
-        REQUIRE(DGifSavedExtensionToGCB(gif, frame, &control) == GIF_OK);
-        return control.DelayTime;
-    }
-    GifColorType color(int frame, int x, int y) const {
-        const SavedImage& image = gif->SavedImages[frame];
-        const ColorMapObject* map =
-            image.ImageDesc.ColorMap ? image.ImageDesc.ColorMap : gif->SColorMap;
-        return map->Colors[image.RasterBits[y * image.ImageDesc.Width + x]];
-    }
-    // The NETSCAPE2.0 extension's loop count, when the first frame carries it.
-    std::optional<int> loop_count() const {
-        const SavedImage& first = gif->SavedImages[0];
-        for (int i = 0; i + 1 < first.ExtensionBlockCount; ++i) {
-            const ExtensionBlock& b = first.ExtensionBlocks[i];
-            if (b.Function == APPLICATION_EXT_FUNC_CODE && b.ByteCount == 11 &&
-                std::string(reinterpret_cast<char*>(b.Bytes), 11) == "NETSCAPE2.0") {
-                const ExtensionBlock& data = first.ExtensionBlocks[i + 1];
-                if (data.ByteCount == 3 && data.Bytes[0] == 1)
-                    return data.Bytes[1] | (data.Bytes[2] << 8);
-            }
-        }
-        return std::nullopt;
-    }
-};
-
-struct WebpFrames {
-    int width = 0, height = 0, loop_count = -1;
-    std::vector<std::vector<std::uint8_t>> rgba;
-    std::vector<int> timestamps;  // each frame's end, ms
-};
-
-WebpFrames decode_webp(const fs::path& path) {
-    const std::string bytes = bytes_of(path);
-    WebPData data{reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()};
-    WebPAnimDecoderOptions options;
-    REQUIRE(WebPAnimDecoderOptionsInit(&options));
-    options.color_mode = MODE_RGBA;
-    WebPAnimDecoder* decoder = WebPAnimDecoderNew(&data, &options);
-    REQUIRE(decoder != nullptr);
-    WebPAnimInfo info;
-    REQUIRE(WebPAnimDecoderGetInfo(decoder, &info));
-    WebpFrames out;
-    out.width = int(info.canvas_width);
-    out.height = int(info.canvas_height);
-    out.loop_count = int(info.loop_count);
-    while (WebPAnimDecoderHasMoreFrames(decoder)) {
-        std::uint8_t* pixels = nullptr;
-        int timestamp = 0;
-        REQUIRE(WebPAnimDecoderGetNext(decoder, &pixels, &timestamp));
-        out.rgba.emplace_back(pixels, pixels + std::size_t(out.width) * out.height * 4);
-        out.timestamps.push_back(timestamp);
-    }
-    WebPAnimDecoderDelete(decoder);
-    return out;
 }
 
 // Sets PATH for the life of the object.

@@ -2,7 +2,6 @@
 // n / fps, printf-style names, progress on stderr (lines when it is not a terminal, JSON, none),
 // --resume, Ctrl-C, the moving outputs and the filmstrip, all through the command line.
 #include <doctest/doctest.h>
-#include <gif_lib.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "cli_support.h"
+#include "decoded_animation.h"
 #include "raster/compare.h"
 #include "raster/image.h"
 #include "spawn.h"
@@ -259,17 +259,12 @@ TEST_CASE("-o NAME.gif writes one looping GIF of every frame at the --fps delay"
     REQUIRE(
         run_baryon("render " + kTiny + "--frames 0:5 --fps 10 --quiet -o " + path.string()).code ==
         0);
-    int error = 0;
-    GifFileType* gif = DGifOpenFileName(path.c_str(), &error);
-    REQUIRE(gif != nullptr);
-    REQUIRE(DGifSlurp(gif) == GIF_OK);
-    CHECK(gif->ImageCount == 6);
-    CHECK(gif->SWidth == 24);
-    CHECK(gif->SHeight == 18);
-    GraphicsControlBlock control{};
-    REQUIRE(DGifSavedExtensionToGCB(gif, 5, &control) == GIF_OK);
-    CHECK(control.DelayTime == 10);
-    DGifCloseFile(gif, nullptr);
+    const baryon::test::GifFile g(path);
+    CHECK(g.gif->ImageCount == 6);
+    CHECK(g.gif->SWidth == 24);
+    CHECK(g.gif->SHeight == 18);
+    CHECK(g.delay(5) == 10);
+    CHECK(g.loop_count() == 0);
 }
 
 TEST_CASE("without ffmpeg a video output exits 1 naming the package, before anything is written") {
@@ -302,4 +297,99 @@ TEST_CASE("--filmstrip N puts N poses side by side, each captioned with its time
                        seven.string())
                 .code == 0);
     CHECK(read_png(seven).width == 4 * 40 + 2 * 5);
+}
+
+namespace {
+
+// dir/fN.png, appended piece by piece: GCC 12 warns falsely (-Wrestrict) about "f" + s.
+fs::path frame_file(const fs::path& dir, int n) {
+    std::string name = "f";
+    name += std::to_string(n);
+    name += ".png";
+    return dir / name;
+}
+
+// A white box sliding along x from -1 to 1 over one second, seen from the front by a fixed
+// orthographic camera over a black background: its column is a clock.
+const char* const kSlidingBox = R"({
+  "baryon": 1,
+  "image": {"width": 40, "height": 20, "background": [0, 0, 0], "shading": "unlit"},
+  "camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "projection": "orthographic",
+             "height": 2, "near": 1, "far": 10},
+  "materials": {"white": {"color": [1, 1, 1], "unlit": true}},
+  "meshes": {"box": {"cube": {"size": 0.45}, "material": "white"}},
+  "nodes": [{"name": "box", "mesh": "box"}],
+  "animations": [{"name": "slide", "channels": [
+    {"node": "box", "property": "translate", "keys": [[0, -1, 0, 0], [1, 1, 0, 0]]}]}]
+})";
+
+// The mean column of the lit pixels of `image`.
+double lit_column(const Image& image) {
+    double sum = 0.0;
+    int count = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x)
+            if (image.at(x, y)[0] > 128) {
+                sum += x;
+                ++count;
+            }
+    REQUIRE(count > 0);
+    return sum / count;
+}
+
+}  // namespace
+
+TEST_CASE("an animated scene moves from frame to frame: frame n is the render at --time n / fps") {
+    const fs::path scene = baryon::test::write_file("sliding_box.json", kSlidingBox);
+    const fs::path dir = folder("sliding");
+    REQUIRE(run_baryon("render " + scene.string() + " --threads 1 --fps 4 --quiet -o " +
+                       (dir / "f%d.png").string())
+                .code == 0);
+    // The whole animation by default: frames 0 to 4 at 4 fps.
+    REQUIRE(names_in(dir).size() == 5);
+    // 40 pixels across 2 * aspect 2 = 4 units: 10 pixels a unit, and the box (0.45: no pixel
+    // centre on its edges) centred at column 20 + 10 x with x = -1 + 2 t, so frame n (t = n / 4)
+    // at c = 10 + 5 n covers the pixels c - 2 .. c + 1: their mean column is c - 0.5.
+    for (int n = 0; n <= 4; ++n) {
+        CAPTURE(n);
+        const Image frame = read_png(frame_file(dir, int(n)));
+        CHECK(lit_column(frame) == doctest::Approx(10.0 + 5.0 * n - 0.5).epsilon(0.01));
+    }
+    const fs::path single = scratch("sliding_t075.png");
+    REQUIRE(
+        run_baryon("render " + scene.string() + " --threads 1 --time 0.75 -o " + single.string())
+            .code == 0);
+    CHECK(same_image(read_png(dir / "f3.png"), read_png(single)));
+    CHECK_FALSE(same_image(read_png(dir / "f2.png"), read_png(single)));
+}
+
+TEST_CASE("an animated WebP holds the PNG sequence's frames exactly, and --time is refused") {
+    const fs::path scene = baryon::test::write_file("sliding_box_webp.json", kSlidingBox);
+    const fs::path dir = folder("sliding-webp");
+    REQUIRE(run_baryon("render " + scene.string() +
+                       " --threads 1 --frames 0:4 --fps 4 --quiet "
+                       "-o " +
+                       (dir / "f%d.png").string())
+                .code == 0);
+    const fs::path webp = scratch("sliding.webp");
+    REQUIRE(run_baryon("render " + scene.string() +
+                       " --threads 1 --frames 0:4 --fps 4 --quiet "
+                       "-o " +
+                       webp.string())
+                .code == 0);
+    const baryon::test::WebpFrames w = baryon::test::decode_webp(webp);
+    REQUIRE(w.rgba.size() == 5);
+    for (std::size_t n = 0; n < 5; ++n) {
+        CAPTURE(n);
+        const Image png = read_png(frame_file(dir, int(n)));
+        REQUIRE(w.width == png.width);
+        bool same = true;
+        for (std::size_t p = 0; p < png.pixels.size() / 3; ++p)
+            for (std::size_t c = 0; c < 3; ++c)
+                same &= w.rgba[n][p * 4 + c] == png.pixels[p * 3 + c];
+        CHECK(same);
+        CHECK(w.timestamps[n] == int(250 * (n + 1)));
+    }
+    CHECK(run_baryon("render " + scene.string() + " --time 1 --frames 0:4 -o " + webp.string())
+              .code == 2);
 }
