@@ -34,6 +34,8 @@ gallery: build
 	$(BUILD)/baryon render examples/scenes/lecture/shared_edge.obj --size 16x16 --orthographic --eye 8,8,5 --target 8,8,0 --shading unlit --samples 4 --zoom 4,4,8,8 -o docs/zoom-shared-edge-4x.png
 	$(BUILD)/baryon render /usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf --size 320x240 --eye 1.5,1.2,2.2 --target 0,0,0 --samples 4 -o docs/textured-box.png
 	$(BUILD)/baryon render examples/scenes/checker_floor.json --size 320x214 --compare texture-interpolation=affine,perspective -o docs/texture-interpolation.png
+	$(BUILD)/baryon render examples/scenes/robot_arm.json --size 320x240 --frames 0:47 --fps 12 --quiet -o docs/arm.gif
+	$(BUILD)/baryon render examples/scenes/robot_arm.json --size 240x180 --time-range 0:4 --filmstrip 5 --quiet -o docs/arm-filmstrip.png
 	$(BUILD)/baryon render examples/scenes/checker_floor.json --size 420x280 --shading mip-level --caption "Mip level sampled: 0 blue, 1 cyan, 2 green, 3 yellow, 4 red, 5+ magenta" -o docs/mip-level.png
 	@$(MAKE) --no-print-directory lecture-gallery
 
