@@ -159,4 +159,13 @@ bool looks_like_pattern(const std::string& text) {
     return false;
 }
 
+bool is_frame_pattern(const std::string& text) {
+    try {
+        FramePattern("-o", text);
+        return true;
+    } catch (const UsageError&) {
+        return false;
+    }
+}
+
 }  // namespace baryon::cli

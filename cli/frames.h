@@ -67,5 +67,8 @@ class FramePattern {
 
 // Whether `text` holds a '%' that is not part of "%%": a name meant as a pattern.
 bool looks_like_pattern(const std::string& text);
+// Whether `text` is a FramePattern (one %d): without a sequence flag, the name that asks for
+// frames; any other name, "100%.png" too, is one file as it always was.
+bool is_frame_pattern(const std::string& text);
 
 }  // namespace baryon::cli

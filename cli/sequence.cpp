@@ -67,7 +67,7 @@ bool parse_sequence_flag(const std::string& flag, Args& args, SequenceFlags& f) 
 
 bool is_sequence(const SequenceFlags& f, const std::filesystem::path& output) {
     return f.frames || f.time_range || f.filmstrip || f.resume || raster::animated_format(output) ||
-           looks_like_pattern(output.string());
+           is_frame_pattern(output.string());
 }
 
 namespace {
@@ -86,7 +86,7 @@ void check_sequence_flags(const SequenceFlags& f, const std::filesystem::path& o
     const std::string name = output.string();
     const bool moving = raster::animated_format(output).has_value();
     if (f.filmstrip) {
-        if (moving || looks_like_pattern(name) || !has_png_extension(output))
+        if (moving || is_frame_pattern(name) || !has_png_extension(output))
             throw UsageError("--filmstrip writes one PNG: -o NAME.png, got -o " + name);
         if (f.resume) throw UsageError("--resume applies to PNG sequences, not to --filmstrip");
         return;

@@ -37,7 +37,7 @@ extern const char* const kSequenceFlagsHelp;
 bool parse_sequence_flag(const std::string& flag, Args& args, SequenceFlags& flags);
 
 // Whether the command renders a sequence: a sequence flag, an output of a moving format, or an
-// output name with a %d in it.
+// output name that is a frame pattern (one %d).
 bool is_sequence(const SequenceFlags& flags, const std::filesystem::path& output);
 
 // The checks that need the output's name (a UsageError, exit 2): a PNG sequence's name has

@@ -94,6 +94,8 @@ TEST_CASE("STEP takes every STEP-th frame from START, END included when it falls
 }
 
 TEST_CASE("names follow printf: width, zero or space padding, %% for a percent sign") {
+    // A pattern alone asks for the whole animation; the built-in scene has none (exit 2).
+    CHECK(run_baryon("render " + kTiny + "-o f_%03d.png").code == 2);
     const fs::path dir = folder("names");
     REQUIRE(run_baryon("render " + kTiny + "--frames 7:7 --quiet -o '" +
                        (dir / "p%%_%03d.png").string() + "'")
@@ -145,6 +147,9 @@ TEST_CASE(
     CHECK(run_baryon("render " + kTiny + "--filmstrip 3 --time-range 0:1" + out).code == 2);
     CHECK(run_baryon("render " + kTiny + "--filmstrip 0 --time-range 0:1 -o x.png").code == 2);
     CHECK(names_in(dir).empty());
+    // Without a sequence flag, a name that is no pattern is one file, as it always was.
+    REQUIRE(run_baryon("render " + kTiny + "-o '" + (dir / "100%.png").string() + "'").code == 0);
+    CHECK(names_in(dir) == std::vector<std::string>{"100%.png"});
 }
 
 TEST_CASE("frame n shows time n / fps, and --time-range takes the frames inside it") {
