@@ -56,14 +56,38 @@ int append_to_vector(GifFileType* gif, const GifByteType* bytes, int n) {
     return n;
 }
 
-// A GIF colour table holds a power of two of entries, at least 2: the palette padded with black.
+// A GIF colour table holds a power of two of entries, at least 2: the palette padded with black,
+// with at least one entry to spare, index palette.count, for the transparent pixels.
 ColorMapObject* color_map(const liq_palette& palette) {
     int size = 2;
-    while (size < int(palette.count)) size *= 2;
+    while (size < int(palette.count) + 1) size *= 2;
     std::vector<GifColorType> colors(std::size_t(size), GifColorType{0, 0, 0});
     for (unsigned i = 0; i < palette.count; ++i)
         colors[i] = {palette.entries[i].r, palette.entries[i].g, palette.entries[i].b};
     return GifMakeMapObject(size, colors.data());
+}
+
+// The part of a frame that is written.
+struct Rect {
+    int x = 0, y = 0, width = 0, height = 0;
+};
+
+// The smallest rectangle holding every pixel whose index differs from the picture shown; one
+// pixel (left transparent) when none does, so that the frame still takes its time.
+Rect changed_rect(const std::vector<std::uint8_t>& now, const std::vector<std::uint8_t>& shown,
+                  int width, int height) {
+    int x0 = width, y0 = height, x1 = -1, y1 = -1;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
+            if (now[i] == shown[i]) continue;
+            x0 = std::min(x0, x);
+            x1 = std::max(x1, x);
+            y0 = std::min(y0, y);
+            y1 = std::max(y1, y);
+        }
+    if (x1 < 0) return Rect{0, 0, 1, 1};
+    return Rect{x0, y0, x1 - x0 + 1, y1 - y0 + 1};
 }
 
 bool same_palette(const liq_palette& a, const liq_palette& b) {
@@ -136,27 +160,40 @@ class GifWriter final : public AnimatedImageWriter {
             fail(GifErrorString(gif->Error));
     }
 
+    // One frame. With `shown` (the indices on screen, in the same palette), only the rectangle
+    // that changed is written and its unchanged pixels are transparent (index `transparent`),
+    // the frame drawn over the one before: a still background costs nothing after the first
+    // frame. Without, the whole frame.
     void put_frame(GifFileType* gif, const std::vector<std::uint8_t>& indices,
+                   const std::vector<std::uint8_t>* shown, int transparent,
                    ColorMapObject* local) const {
+        const Rect r =
+            shown ? changed_rect(indices, *shown, width_, height_) : Rect{0, 0, width_, height_};
         GraphicsControlBlock control{};
         control.DisposalMode = DISPOSE_DO_NOT;
         control.DelayTime = delay_;
-        control.TransparentColor = NO_TRANSPARENT_COLOR;
+        control.TransparentColor = shown ? transparent : NO_TRANSPARENT_COLOR;
         GifByteType extension[4];
         EGifGCBToExtension(&control, extension);
         if (EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, 4, extension) == GIF_ERROR ||
-            EGifPutImageDesc(gif, 0, 0, width_, height_, false, local) == GIF_ERROR)
+            EGifPutImageDesc(gif, r.x, r.y, r.width, r.height, false, local) == GIF_ERROR)
             fail(GifErrorString(gif->Error));
-        for (int y = 0; y < height_; ++y)
-            if (EGifPutLine(gif, const_cast<GifPixelType*>(&indices[std::size_t(y) * width_]),
-                            width_) == GIF_ERROR)
+        std::vector<GifPixelType> row(std::size_t(r.width));
+        for (int y = r.y; y < r.y + r.height; ++y) {
+            const std::size_t start = std::size_t(y) * std::size_t(width_) + std::size_t(r.x);
+            for (std::size_t x = 0; x < row.size(); ++x)
+                row[x] = shown && indices[start + x] == (*shown)[start + x]
+                             ? GifPixelType(transparent)
+                             : indices[start + x];
+            if (EGifPutLine(gif, row.data(), r.width) == GIF_ERROR)
                 fail(GifErrorString(gif->Error));
+        }
     }
 
     std::vector<std::uint8_t> encode() const {
         LiqAttr attr;
         if (!attr.p) fail("out of memory");
-        liq_set_max_colors(attr.p, 256);
+        liq_set_max_colors(attr.p, 255);  // one index left for the transparent pixels
         LiqResult result;
         quantize(attr, result);
         std::vector<std::uint8_t> bytes;
@@ -171,6 +208,7 @@ class GifWriter final : public AnimatedImageWriter {
         } closer{gif};
         EGifSetGifVersion(gif, true);
         std::vector<std::uint8_t> indices(std::size_t(width_) * std::size_t(height_));
+        std::vector<std::uint8_t> shown;  // on screen after the last frame, in `global`'s indices
         liq_palette global{};
         GifColorMap global_map{nullptr};
         for (std::size_t i = 0; i < frames_.size(); ++i) {
@@ -189,8 +227,15 @@ class GifWriter final : public AnimatedImageWriter {
                     fail(GifErrorString(gif->Error));
                 put_loop_forever(gif);
             }
-            GifColorMap local{same_palette(palette, global) ? nullptr : color_map(palette)};
-            put_frame(gif, indices, local.p);
+            const bool in_global = same_palette(palette, global);
+            GifColorMap local{in_global ? nullptr : color_map(palette)};
+            put_frame(gif, indices, in_global && !shown.empty() ? &shown : nullptr,
+                      int(global.count), local.p);
+            // A frame in a palette of its own leaves nothing to compare the next one with.
+            if (in_global)
+                shown = indices;
+            else
+                shown.clear();
         }
         closer.gif = nullptr;
         if (EGifCloseFile(gif, &error) == GIF_ERROR) fail(GifErrorString(error));

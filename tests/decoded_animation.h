@@ -36,12 +36,28 @@ struct GifFile {
         REQUIRE(DGifSavedExtensionToGCB(gif, frame, &control) == GIF_OK);
         return control.DelayTime;
     }
-    GifColorType color(int frame, int x, int y) const {
-        const SavedImage& image = gif->SavedImages[frame];
-        const ColorMapObject* map =
-            image.ImageDesc.ColorMap ? image.ImageDesc.ColorMap : gif->SColorMap;
-        return map->Colors[image.RasterBits[y * image.ImageDesc.Width + x]];
+    // The picture on screen after `frame`: every frame up to it drawn over the ones before at
+    // its place, its transparent pixels leaving what was there (all frames keep the last).
+    std::vector<GifColorType> composite(int frame) const {
+        std::vector<GifColorType> screen(std::size_t(gif->SWidth) * gif->SHeight);
+        for (int f = 0; f <= frame; ++f) {
+            const SavedImage& image = gif->SavedImages[f];
+            const GifImageDesc& d = image.ImageDesc;
+            const ColorMapObject* map = d.ColorMap ? d.ColorMap : gif->SColorMap;
+            GraphicsControlBlock control{};
+            REQUIRE(DGifSavedExtensionToGCB(gif, f, &control) == GIF_OK);
+            for (int y = 0; y < d.Height; ++y)
+                for (int x = 0; x < d.Width; ++x) {
+                    const int index = image.RasterBits[y * d.Width + x];
+                    if (index == control.TransparentColor) continue;
+                    REQUIRE(index < map->ColorCount);
+                    screen[std::size_t(d.Top + y) * gif->SWidth + std::size_t(d.Left + x)] =
+                        map->Colors[index];
+                }
+        }
+        return screen;
     }
+    const GifImageDesc& desc(int frame) const { return gif->SavedImages[frame].ImageDesc; }
     // The NETSCAPE2.0 extension's loop count, when the first frame carries it.
     std::optional<int> loop_count() const {
         const SavedImage& first = gif->SavedImages[0];

@@ -3,6 +3,8 @@
 // video's frame count through ffmpeg when it is there, and the missing-ffmpeg error when not.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -90,6 +92,19 @@ TEST_CASE("the GIF delay is 100 / fps hundredths, rounded, and never below 2") {
     CHECK(gif_delay_centiseconds(1000.0) == 2);
 }
 
+// Whether the GIF shows `frames` exactly after each of its frames.
+bool shows_exactly(const GifFile& g, const std::vector<Image>& frames) {
+    bool same = true;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        const std::vector<GifColorType> screen = g.composite(int(i));
+        for (std::size_t p = 0; p < screen.size(); ++p)
+            same &= screen[p].Red == frames[i].pixels[p * 3] &&
+                    screen[p].Green == frames[i].pixels[p * 3 + 1] &&
+                    screen[p].Blue == frames[i].pixels[p * 3 + 2];
+    }
+    return same;
+}
+
 TEST_CASE("a GIF decodes back to its frames: count, size, delays, looping and colours") {
     const fs::path path = baryon::test::scratch("solid.gif");
     const std::vector<Image> frames = {solid(8, 6, 255, 0, 0), solid(8, 6, 0, 255, 0),
@@ -100,14 +115,34 @@ TEST_CASE("a GIF decodes back to its frames: count, size, delays, looping and co
     CHECK(g.gif->SWidth == 8);
     CHECK(g.gif->SHeight == 6);
     CHECK(g.loop_count() == 0);  // forever
-    for (int i = 0; i < 3; ++i) {
-        CHECK(g.delay(i) == 4);
-        // Three colours fit any palette exactly.
-        const GifColorType c = g.color(i, 5, 3);
-        CHECK(c.Red == frames[std::size_t(i)].pixels[0]);
-        CHECK(c.Green == frames[std::size_t(i)].pixels[1]);
-        CHECK(c.Blue == frames[std::size_t(i)].pixels[2]);
-    }
+    for (int i = 0; i < 3; ++i) CHECK(g.delay(i) == 4);
+    // Three colours fit any palette exactly.
+    CHECK(shows_exactly(g, frames));
+}
+
+TEST_CASE("a GIF frame holds only the rectangle that changed, the rest left transparent") {
+    Image a = solid(8, 6, 200, 30, 30);
+    std::copy_n(std::array<std::uint8_t, 3>{30, 200, 30}.data(), 3, a.at(2, 3));
+    Image b = a;  // one pixel more, in a new colour, at (5, 1); and (6, 4) in a's colour
+    std::copy_n(std::array<std::uint8_t, 3>{30, 30, 200}.data(), 3, b.at(5, 1));
+    std::copy_n(std::array<std::uint8_t, 3>{30, 200, 30}.data(), 3, b.at(6, 4));
+    const std::vector<Image> frames = {a, a, b};
+    const fs::path path = baryon::test::scratch("changes.gif");
+    write_animation(path, frames, 10.0);
+    const GifFile g(path);
+    REQUIRE(g.gif->ImageCount == 3);
+    CHECK(g.desc(0).Width == 8);  // the first frame whole
+    CHECK(g.desc(0).Height == 6);
+    // Nothing changed: one transparent pixel keeps the frame's time.
+    CHECK(g.desc(1).Width == 1);
+    CHECK(g.desc(1).Height == 1);
+    CHECK(g.delay(1) == 10);
+    // (5, 1) to (6, 4).
+    CHECK(g.desc(2).Left == 5);
+    CHECK(g.desc(2).Top == 1);
+    CHECK(g.desc(2).Width == 2);
+    CHECK(g.desc(2).Height == 4);
+    CHECK(shows_exactly(g, frames));
 }
 
 TEST_CASE("an animated WebP decodes back pixel for pixel (lossless) with its timing") {
