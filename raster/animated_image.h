@@ -1,6 +1,7 @@
 // Moving pictures from rendered frames: an animated GIF (giflib, one palette for the whole
-// animation from libimagequant, each frame after the first only where it changed), an animated WebP (libwebp's WebPAnimEncoder, lossless), or a
-// video (.mp4, .webm, .mkv) made by the `ffmpeg` command from raw RGB frames piped to it.
+// animation from libimagequant, each frame after the first only where it changed), an animated
+// WebP (libwebp's WebPAnimEncoder, lossless), or a video (.mp4, .webm, .mkv) made by the
+// `ffmpeg` command from raw RGB frames piped to it.
 // Each writer takes raster::Image frames of one size in order and writes its file whole or not
 // at all: to a temporary file beside the target, renamed over it by commit().
 #pragma once
