@@ -186,15 +186,18 @@ Mesh skinned(const Mesh& mesh, std::span<const glm::mat4> joints, const std::str
     return out;
 }
 
-void apply_skins_and_morphs(Scene& scene, std::uint64_t memory_limit) {
-    // Most scenes have neither: they are left alone without computing a single world matrix.
-    bool any = false;
+bool has_skins_or_morphs(const Scene& scene) {
     for (const Node& node : scene.nodes)
         for (const MeshId id : node.meshes)
             if (id < scene.meshes.size() && (!scene.meshes[id].targets.empty() ||
                                              (node.skin && !scene.meshes[id].joint_sets.empty())))
-                any = true;
-    if (!any) return;
+                return true;
+    return false;
+}
+
+void apply_skins_and_morphs(Scene& scene, std::uint64_t memory_limit) {
+    // Most scenes have neither: they are left alone without computing a single world matrix.
+    if (!has_skins_or_morphs(scene)) return;
     const Worlds worlds = posed_worlds(scene);
 
     // Counted before anything is copied, so that a small file naming one large mesh from many

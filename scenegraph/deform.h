@@ -27,6 +27,10 @@ namespace baryon::scene {
 // weights that do not match the targets, or a deformed vertex that is not finite.
 void apply_skins_and_morphs(Scene& scene, std::uint64_t memory_limit = 0);
 
+// Whether apply_skins_and_morphs() would change anything: a node instances a mesh with morph
+// targets, or has a skin and instances a mesh with joint sets.
+bool has_skins_or_morphs(const Scene& scene);
+
 // The parts, for tests and for callers with their own matrices.
 
 // The mesh with p + sum_i w_i dp_i and n + sum_i w_i dn_i (normals renormalised); weights past
