@@ -9,13 +9,27 @@
 
 namespace baryon::raster {
 
-float level_of_detail(glm::vec2 duv_dx, glm::vec2 duv_dy, int width, int height) {
+namespace {
+
+// GL's scale factor rho.
+float footprint(glm::vec2 duv_dx, glm::vec2 duv_dy, int width, int height) {
     const float w = float(width), h = float(height);
     const float ux = duv_dx.x * w, vx = duv_dx.y * h, uy = duv_dy.x * w, vy = duv_dy.y * h;
     const float rho_x = std::sqrt(ux * ux + vx * vx), rho_y = std::sqrt(uy * uy + vy * vy);
     // std::max would drop a NaN in the second place; a NaN footprint stays NaN (magnification).
-    const float rho = rho_x != rho_x || rho_x > rho_y ? rho_x : rho_y;
-    return std::log2(rho);
+    return rho_x != rho_x || rho_x > rho_y ? rho_x : rho_y;
+}
+
+}  // namespace
+
+float level_of_detail(glm::vec2 duv_dx, glm::vec2 duv_dy, int width, int height) {
+    return std::log2(footprint(duv_dx, duv_dy, width, height));
+}
+
+float sampling_level_of_detail(glm::vec2 duv_dx, glm::vec2 duv_dy, int width, int height) {
+    // log2 is positive exactly above 1.
+    const float rho = footprint(duv_dx, duv_dy, width, height);
+    return rho > 1.0f ? std::log2(rho) : 0.0f;
 }
 
 namespace {

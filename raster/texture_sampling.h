@@ -22,6 +22,10 @@ namespace baryon::raster {
 // coordinates per pixel and the texture's size. A zero footprint gives -inf (magnification), a
 // NaN derivative NaN (also magnification: lambda > 0 is false).
 float level_of_detail(glm::vec2 duv_dx, glm::vec2 duv_dy, int width, int height);
+// What sample() needs of it: level_of_detail() where it is positive (minification), else 0.
+// Magnification depends on nothing but its sign, so the logarithm of a magnified footprint, most
+// of the cost of a magnified texel, is not taken; the texels are the same.
+float sampling_level_of_detail(glm::vec2 duv_dx, glm::vec2 duv_dy, int width, int height);
 
 // Whether a minification filter reads levels other than 0 (then the mip chain is needed).
 inline bool uses_mipmaps(MinFilter f) {

@@ -187,6 +187,37 @@ TEST_CASE("NaN samples as 0 in every mode, and so do infinities where the textur
         }
 }
 
+TEST_CASE("sampling's level of detail skips the logarithm of magnification and samples the same") {
+    // A random 16 x 16 chain, footprints from a quarter to four texels per pixel (so both sides
+    // of 1, and exactly 1), every filter: the texels are those of the exact lambda.
+    std::mt19937 rng(9);
+    std::vector<TextureLevel> chain;
+    for (int side = 16; side >= 1; side /= 2) chain.push_back(random_level(side, side, rng));
+    std::uniform_real_distribution<float> scale(0.25f, 4.0f), coordinate(-2.0f, 3.0f);
+    int magnified = 0, minified = 0;
+    for (int round = 0; round < 3000; ++round) {
+        const float texel = 1.0f / 16.0f;
+        const glm::vec2 dx(round % 7 == 0 ? texel : scale(rng) * texel, 0.0f);
+        const glm::vec2 dy(0.0f, scale(rng) * texel * (round % 5 == 0 ? 0.0f : 1.0f));
+        const float exact = level_of_detail(dx, dy, 16, 16);
+        const float lambda = sampling_level_of_detail(dx, dy, 16, 16);
+        CAPTURE(round);
+        CHECK(lambda == (exact > 0.0f ? exact : 0.0f));
+        (exact > 0.0f ? minified : magnified) += 1;
+        const glm::vec2 uv(coordinate(rng), coordinate(rng));
+        for (const MinFilter min : kMins)
+            for (const MagFilter mag : {MagFilter::nearest, MagFilter::linear}) {
+                const Sampler s = sampler_of(Wrap::repeat, Wrap::mirrored_repeat, mag, min);
+                const glm::vec4 a = sample(chain, s, uv, exact), b = sample(chain, s, uv, lambda);
+                CHECK(std::memcmp(&a, &b, sizeof a) == 0);
+            }
+    }
+    CHECK(magnified > 200);
+    CHECK(minified > 500);
+    CHECK(sampling_level_of_detail({kNaN, 0.0f}, {0.0f, 0.0f}, 64, 64) == 0.0f);
+    CHECK(sampling_level_of_detail({0.0f, 0.0f}, {0.0f, 0.0f}, 64, 64) == 0.0f);
+}
+
 TEST_CASE("the level of detail is 0 for a 1:1 mapping and k for a 2^k minification") {
     for (const int w : {1, 64, 1024, 16384}) {
         const float texel = 1.0f / float(w);

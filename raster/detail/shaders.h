@@ -221,7 +221,7 @@ BARYON_INLINE Vec3<float> texel(const ShadingInputs& in, const TextureBinding& b
     uvs.derivatives(in, q, dx, dy);
     const Texture& texture = *binding.texture;
     const float lambda =
-        level_of_detail({dx[0], dx[1]}, {dy[0], dy[1]}, texture.width(), texture.height());
+        sampling_level_of_detail({dx[0], dx[1]}, {dy[0], dy[1]}, texture.width(), texture.height());
     const glm::vec4 c = sample(texture, binding.sampler, {u, v}, lambda);
     return {c.x, c.y, c.z};
 }
@@ -237,8 +237,8 @@ BARYON_INLINE Vec3<Floats> texel(const ShadingInputs& in, const TextureBinding& 
     for (int i = 0; i < kShadeRun; ++i) {
         lanes_u[i] = u.v[i];
         lanes_v[i] = v.v[i];
-        lambda[i] = level_of_detail({dx[0].v[i], dx[1].v[i]}, {dy[0].v[i], dy[1].v[i]},
-                                    texture.width(), texture.height());
+        lambda[i] = sampling_level_of_detail({dx[0].v[i], dx[1].v[i]}, {dy[0].v[i], dy[1].v[i]},
+                                             texture.width(), texture.height());
     }
     glm::vec4 c[kShadeRun];
     const std::span<const TextureLevel> levels =
