@@ -23,6 +23,8 @@ find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# PNG output (raster/image.cpp): the filtered rows compressed by libdeflate.
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # The moving outputs (raster/animated_image.h): GIF with a libimagequant palette, animated WebP.
 find_package(GIF REQUIRED)
 pkg_check_modules(IMAGEQUANT REQUIRED IMPORTED_TARGET imagequant)
@@ -97,7 +99,8 @@ add_library(baryon_raster STATIC
 add_library(baryon::raster ALIAS baryon_raster)
 add_library(Baryon::raster ALIAS baryon_raster)
 target_link_libraries(baryon_raster PUBLIC baryon_core glm::glm
-                      PRIVATE PkgConfig::STB GIF::GIF PkgConfig::IMAGEQUANT PkgConfig::WEBPMUX)
+                      PRIVATE PkgConfig::STB PkgConfig::DEFLATE GIF::GIF PkgConfig::IMAGEQUANT
+                              PkgConfig::WEBPMUX)
 
 add_library(baryon_scenegraph STATIC
   scenegraph/animation.cpp

@@ -31,6 +31,8 @@ built-in robot arm scene. A colour is R,G,B, linear components in 0..1, or #rrgg
 sRGB as a colour picker gives it (quote it in a shell, '#ff8000', or write --color=#ff8000).
 
   -o, --output FILE       PNG to write (default: render.png); written whole or not at all
+  --png-level N           PNG compression, 0 (none) to 9 (smallest, slowest); default 1, the
+                          fastest that compresses
   --shading MODE          flat | gouraud | phong | unlit (default: phong, or the scene file's),
                           or a teaching view: barycentric (alpha, beta, gamma as R, G, B),
                           normal (world-space rendering normal as RGB), depth (linear depth as
@@ -102,6 +104,7 @@ namespace {
 struct RenderRequest {
     SceneFlags scene;
     std::filesystem::path output = "render.png";
+    int png_level = raster::kDefaultPngLevel;  // --png-level
     raster::RenderOptions options;       // threads, culling, wireframe; the rest comes from `scene`
     std::optional<std::string> compare;  // "FLAG=V1,V2,..." of --compare (or --compare-shading)
     bool compare_labels_values = false;  // --compare-shading: a panel is labelled "flat", not
@@ -231,6 +234,11 @@ bool parse_render_flag(const std::string& flag, Args& args, RenderRequest& r) {
     } else if (flag == "-o" || flag == "--output") {
         r.output = args.value(flag);
         if (r.output.empty()) throw UsageError(flag + " needs a file name");
+    } else if (flag == "--png-level") {
+        r.png_level = parse_int(flag, args.value(flag));
+        if (r.png_level < 0 || r.png_level > raster::kMaxPngLevel)
+            throw UsageError("--png-level must be a whole number from 0 to " +
+                             std::to_string(raster::kMaxPngLevel));
     } else if (flag == "--samples") {
         r.options.samples = parse_int(flag, args.value(flag));
         if (!raster::is_sample_count(r.options.samples))
@@ -464,7 +472,7 @@ std::vector<std::string> comparable_flags() {
     static const char* const kNot[] = {
         "-h", "--help", "-o", "--output", "--compare", "--compare-shading", "--reference",
         "--reference-threshold", "--crosscheck", "--crosscheck-threshold", "--threads", "--stats",
-        "--memory-limit", "--size", "--zoom", "--zoom-panel",
+        "--memory-limit", "--size", "--zoom", "--zoom-panel", "--png-level",
         // Text under the image is the whole command's.
         "--caption", "--compare-captions", "--font", "--font-size",
         // A comparison is one image, never a sequence.
@@ -561,8 +569,9 @@ int render_sequence(const RenderRequest& r, const std::vector<std::string>& argv
         if (r.zoom_view) check_zoom_view(r, p.options, *decorations.font());
         render_view(r, p, *renderers, decorations, image);
     };
-    return run_sequence(SequenceRequest{r.sequence, r.output, r.scene, r.options, argv},
-                        decorations, hooks);
+    return run_sequence(
+        SequenceRequest{r.sequence, r.output, r.scene, r.options, argv, r.png_level}, decorations,
+        hooks);
 }
 
 }  // namespace
@@ -600,7 +609,7 @@ int render_command(const std::vector<std::string>& argv) {
     if (is_sequence(r.sequence, r.output)) return render_sequence(r, argv, decorations);
     // The output's temporary file is made now, so that an unwritable or missing folder is
     // reported before the render, and a render that is interrupted leaves nothing behind.
-    raster::PngOutput output(r.output);
+    raster::PngOutput output(r.output, r.png_level);
     std::optional<PreparedScene> p;
     std::optional<Renderers> renderers;
     raster::Image image;

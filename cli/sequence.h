@@ -16,6 +16,7 @@
 #include "cli/overlay_flags.h"
 #include "cli/progress.h"
 #include "cli/scene_flags.h"
+#include "raster/image.h"
 
 namespace baryon::cli {
 
@@ -59,6 +60,7 @@ struct SequenceRequest {
     SceneFlags scene;
     raster::RenderOptions options;  // threads, culling, samples... as for one render
     std::vector<std::string> argv;  // the render command's arguments, for the resume hint
+    int png_level = raster::kDefaultPngLevel;  // PNG frames and the filmstrip
 };
 
 // Renders the sequence; the exit status (0), or throws UsageError / baryon::Error. Every file is

@@ -1,7 +1,7 @@
 #include "raster/image.h"
 
+#include <libdeflate.h>
 #include <stb_image.h>
-#include <stb_image_write.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <span>
 #include <string>
 #include <system_error>
 
@@ -20,20 +21,43 @@ namespace baryon::raster {
 
 namespace {
 
-// stb_image_write's defaults (zlib level 8, and each row tried with all five filters) took
-// 250-370 ms for a 1080p render here. One filter for every row, Sub (each byte minus the one
-// three to its left), and level 4 take 80-110 ms and make files within a few per cent of
-// the defaults' size: rendered images are runs of similar colours along a row.
-constexpr int kPngFilterSub = 1;
-constexpr int kPngCompressionLevel = 4;
+// A PNG is the filtered rows as one zlib stream. One filter for every row, Sub (each byte minus
+// the one three to its left), suits rendered images, runs of similar colours along a row, as well
+// as trying all five per row does, at a fraction of the time; libdeflate compresses the whole
+// buffer at once, several times faster than zlib or stb_image_write at a like size
+// (README, "PNG output").
+constexpr std::uint8_t kPngFilterSub = 1;
+constexpr std::uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 
-void choose_png_settings() {
-    static const bool chosen = [] {
-        stbi_write_force_png_filter = kPngFilterSub;
-        stbi_write_png_compression_level = kPngCompressionLevel;
-        return true;
-    }();
-    (void)chosen;
+void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
+    for (int shift = 24; shift >= 0; shift -= 8) out.push_back(std::uint8_t(v >> shift));
+}
+
+// Appends a chunk: length, type, data, and the CRC-32 of type and data.
+void put_chunk(std::vector<std::uint8_t>& out, const char (&type)[5],
+               std::span<const std::uint8_t> data) {
+    put_u32(out, std::uint32_t(data.size()));
+    const std::size_t start = out.size();
+    out.insert(out.end(), type, type + 4);
+    out.insert(out.end(), data.begin(), data.end());
+    put_u32(out, std::uint32_t(libdeflate_crc32(0, &out[start], data.size() + 4)));
+}
+
+// One compressor per level and thread, made once: making one costs more than encoding a
+// thumbnail.
+libdeflate_compressor* compressor_for(int level) {
+    struct Compressors {
+        libdeflate_compressor* at[kMaxPngLevel + 1] = {};
+        ~Compressors() {
+            for (libdeflate_compressor* c : at)
+                if (c) libdeflate_free_compressor(c);
+        }
+    };
+    thread_local Compressors compressors;
+    libdeflate_compressor*& c = compressors.at[level];
+    if (!c) c = libdeflate_alloc_compressor(level);
+    if (!c) throw Error("PNG encoding: cannot make a compressor (out of memory)");
+    return c;
 }
 
 }  // namespace
@@ -55,20 +79,36 @@ Image magnify(const Image& image, int factor) {
     return out;
 }
 
-std::vector<std::uint8_t> encode_png(const Image& image) {
-    choose_png_settings();
-    std::vector<std::uint8_t> bytes;
+std::vector<std::uint8_t> encode_png(const Image& image, int level) {
     if (image.width <= 0 || image.height <= 0) throw Error("cannot encode an empty image as PNG");
-    const auto append = [](void* context, void* data, int size) {
-        auto* out = static_cast<std::vector<std::uint8_t>*>(context);
-        const auto* p = static_cast<const std::uint8_t*>(data);
-        out->insert(out->end(), p, p + size);
-    };
-    // The encoded file is a fraction of the raw pixels; reserving that much spares the regrowth.
-    bytes.reserve(image.pixels.size() / 4);
-    if (!stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, image.pixels.data(),
-                                image.width * 3))
-        throw Error("PNG encoding failed");
+    if (level < 0 || level > kMaxPngLevel)
+        throw Error("PNG encoding: level " + std::to_string(level) + " is outside 0.." +
+                    std::to_string(kMaxPngLevel));
+    const std::size_t row = std::size_t(image.width) * 3;
+    std::vector<std::uint8_t> filtered((row + 1) * std::size_t(image.height));
+    for (int y = 0; y < image.height; ++y) {
+        const std::uint8_t* in = image.at(0, y);
+        std::uint8_t* out = &filtered[(row + 1) * std::size_t(y)];
+        out[0] = kPngFilterSub;
+        std::copy_n(in, 3, out + 1);
+        for (std::size_t i = 3; i < row; ++i) out[1 + i] = std::uint8_t(in[i] - in[i - 3]);
+    }
+    libdeflate_compressor* compressor = compressor_for(level);
+    std::vector<std::uint8_t> stream(libdeflate_zlib_compress_bound(compressor, filtered.size()));
+    const std::size_t compressed = libdeflate_zlib_compress(
+        compressor, filtered.data(), filtered.size(), stream.data(), stream.size());
+    if (compressed == 0) throw Error("PNG encoding failed");
+
+    std::vector<std::uint8_t> bytes(std::begin(kPngSignature), std::end(kPngSignature));
+    bytes.reserve(compressed + 64);
+    std::vector<std::uint8_t> header;
+    put_u32(header, std::uint32_t(image.width));
+    put_u32(header, std::uint32_t(image.height));
+    // 8 bits per channel, RGB, deflate, adaptive filtering, no interlacing.
+    for (const int b : {8, 2, 0, 0, 0}) header.push_back(std::uint8_t(b));
+    put_chunk(bytes, "IHDR", header);
+    put_chunk(bytes, "IDAT", std::span(stream.data(), compressed));
+    put_chunk(bytes, "IEND", {});
     return bytes;
 }
 
@@ -127,9 +167,8 @@ Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where) 
     // PNG only, although stb_image reads more: its other decoders accept files far shorter than
     // the image they claim (a 66-byte TGA header makes an 8224 x 8224 image of zeros), and
     // goldens and renders are PNGs.
-    static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    if (bytes.size() < sizeof kSignature ||
-        std::memcmp(bytes.data(), kSignature, sizeof kSignature) != 0)
+    if (bytes.size() < sizeof kPngSignature ||
+        std::memcmp(bytes.data(), kPngSignature, sizeof kPngSignature) != 0)
         throw Error(where + ": cannot read image: not a PNG file");
     const std::vector<std::uint8_t> cleaned = detail::checked_png_chunks(bytes, where);
     if (!cleaned.empty()) bytes = cleaned;
@@ -181,12 +220,13 @@ Image read_png(const std::filesystem::path& path) {
 
 // ---- writing -----------------------------------------------------------------------------------
 
-PngOutput::PngOutput(std::filesystem::path path) : file_(std::move(path)) {}
+PngOutput::PngOutput(std::filesystem::path path, int level)
+    : file_(std::move(path)), level_(level) {}
 
 void PngOutput::commit(const Image& image) {
     std::vector<std::uint8_t> bytes;
     try {
-        bytes = encode_png(image);
+        bytes = encode_png(image, level_);
     } catch (...) {
         file_.discard();
         throw;
@@ -195,8 +235,8 @@ void PngOutput::commit(const Image& image) {
     file_.commit();
 }
 
-void write_png(const Image& image, const std::filesystem::path& path) {
-    PngOutput(path).commit(image);
+void write_png(const Image& image, const std::filesystem::path& path, int level) {
+    PngOutput(path, level).commit(image);
 }
 
 }  // namespace baryon::raster

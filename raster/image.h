@@ -40,8 +40,14 @@ struct Image {
 // factor below 1 or a result larger than kMaxImageDimension.
 Image magnify(const Image& image, int factor);
 
-// Encodes the image as PNG into memory.
-std::vector<std::uint8_t> encode_png(const Image& image);
+// PNG compression levels, libdeflate's 0 (stored) to 9: 1 is the fastest that compresses, and
+// the default; higher levels make smaller files, slower (README, "PNG output").
+constexpr int kDefaultPngLevel = 1;
+constexpr int kMaxPngLevel = 9;
+
+// Encodes the image as PNG into memory (8-bit RGB, every row Sub-filtered). Throws baryon::Error
+// for an empty image or a level outside 0..kMaxPngLevel.
+std::vector<std::uint8_t> encode_png(const Image& image, int level = kDefaultPngLevel);
 
 // Reads a PNG (any bit depth, palette, grey or alpha, which is dropped) as 8-bit RGB. Throws
 // baryon::Error naming the path for anything else, also for other image formats and for images
@@ -65,8 +71,8 @@ std::vector<std::uint8_t> checked_png_chunks(std::span<const std::uint8_t> png,
 class PngOutput {
   public:
     // Throws baryon::Error naming the path when the folder is missing, the target is a folder,
-    // or the temporary file cannot be created.
-    explicit PngOutput(std::filesystem::path path);
+    // or the temporary file cannot be created. `level`: encode_png()'s.
+    explicit PngOutput(std::filesystem::path path, int level = kDefaultPngLevel);
 
     // Throws baryon::Error naming the path when writing fails (a full disk, a file size limit)
     // or the rename does; the temporary file is removed first. At most once.
@@ -77,10 +83,11 @@ class PngOutput {
 
   private:
     OutputFile file_;
+    int level_;
 };
 
 // PngOutput(path).commit(image): the PNG written to a temporary file beside `path` and renamed
 // into place, so a failure never leaves a partial or stale file behind.
-void write_png(const Image& image, const std::filesystem::path& path);
+void write_png(const Image& image, const std::filesystem::path& path, int level = kDefaultPngLevel);
 
 }  // namespace baryon::raster
