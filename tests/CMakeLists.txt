@@ -20,6 +20,10 @@ target_compile_definitions(baryon_tests PRIVATE
   BARYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BARYON_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(baryon_tests baryon)
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  # tests/test_batch.cpp: the batch's workers are started through the emulated program's script.
+  target_compile_definitions(baryon_tests PRIVATE BARYON_TEST_EMULATED=1)
+endif()
 # The examples' command lines are tested like the CLI's (tests/test_examples.cpp).
 if(BARYON_BUILD_EXAMPLES)
   target_compile_definitions(baryon_tests PRIVATE

@@ -3,11 +3,13 @@
 // a results line per job, bad lines and crashed workers failing alone, and a batch killed
 // halfway resumed without redoing what it finished.
 #include <doctest/doctest.h>
+
 #include <sched.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <cstdlib>
 
 #include <algorithm>
 #include <chrono>
@@ -26,6 +28,14 @@ namespace fs = std::filesystem;
 using namespace baryon::test;
 using nlohmann::json;
 using namespace std::string_literals;
+
+#ifdef BARYON_TEST_EMULATED
+// Under the cross build's emulator, baryon's /proc/self/exe is the emulator, not baryon, so every
+// batch these tests run starts its workers through the script that runs baryon under it
+// (BARYON_BATCH_WORKER, inherited by each baryon the tests start; a test may still set its own).
+[[maybe_unused]] const bool kWorkersThroughEmulator =
+    ::setenv("BARYON_BATCH_WORKER", BARYON_EXE, 0) == 0;
+#endif
 
 namespace {
 
