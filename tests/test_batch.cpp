@@ -396,7 +396,9 @@ TEST_CASE("--timeout kills a job that hangs, and only that job") {
                         << R"({"size": "24x16", "output": ")" << (dir / "b.png").string()
                         << "\"}\n";
     const fs::path results = dir / "r.jsonl";
-    const Run r = run_baryon(batch(jobs, "--jobs 2 --timeout 0.2 --results " + results.string()));
+    // Long enough for a tiny render under the sanitizers or an emulator, whose start-up alone
+    // can take a few tenths of a second: only the hang may time out.
+    const Run r = run_baryon(batch(jobs, "--jobs 2 --timeout 3 --results " + results.string()));
     CHECK(r.code == 1);
     const std::vector<json> records = read_results(results);
     const std::map<int, std::string> status = statuses(records);
@@ -407,9 +409,9 @@ TEST_CASE("--timeout kills a job that hangs, and only that job") {
     for (const json& rec : records)
         if (rec["job"] == 1) {
             CHECK(rec["signal"] == SIGKILL);
-            CHECK(rec["message"].get<std::string>().find("timed out after 0.2 s") !=
+            CHECK(rec["message"].get<std::string>().find("timed out after 3 s") !=
                   std::string::npos);
-            CHECK(rec["seconds"].get<double>() >= 0.2);
+            CHECK(rec["seconds"].get<double>() >= 3.0);
         }
     CHECK(whole_png(dir / "a.png", 24, 16));
     CHECK(whole_png(dir / "b.png", 24, 16));
