@@ -251,17 +251,6 @@ class Reporter {
     Tally tally_;
 };
 
-bool decodes(const std::filesystem::path& output) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(output, ec)) return false;
-    try {
-        raster::read_png(output);
-        return true;
-    } catch (const std::exception&) {
-        return false;
-    }
-}
-
 // Runs the queued jobs over the pool, each render with `threads` threads unless it says.
 void run_jobs(const std::vector<const BatchJob*>& queue, const BatchRequest& r, int workers,
               Reporter& reporter) {
@@ -314,7 +303,7 @@ int run_batch(const BatchRequest& r) {
             run.printed =
                 r.jobs_file.string() + ": line " + std::to_string(job->line) + ": " + *job->error;
             reporter.report(*job, "failed", run, utc_now());
-        } else if (r.resume && decodes(job->output)) {
+        } else if (r.resume && raster::is_whole_png(job->output)) {
             JobRun run;
             run.printed = "the output exists and decodes";
             reporter.report(*job, "skipped", run, utc_now());

@@ -193,18 +193,6 @@ std::vector<double> times_of(const std::vector<Frame>& frames) {
     return times;
 }
 
-// Whether `path` holds a PNG that decodes: a frame an earlier run finished.
-bool whole_png(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) return false;
-    try {
-        raster::read_png(path);
-        return true;
-    } catch (const Error&) {
-        return false;
-    }
-}
-
 // A PNG per frame. Each frame is encoded and written on a thread of its own while the next one
 // renders (the renderer's threads and the encoder's then share the cores); the image it reads
 // is one of two that take turns, so no frame waits for a buffer and none is allocated anew.
@@ -236,7 +224,7 @@ int run_png_sequence(const SequenceRequest& r, const std::vector<Frame>& frames,
     int turn = 0;
     for (const Frame& frame : frames) {
         const std::filesystem::path path = pattern.path(frame.number);
-        if (r.flags.resume && whole_png(path)) {
+        if (r.flags.resume && raster::is_whole_png(path)) {
             finish_pending();
             progress.frame_done(frame.number, frame.seconds, path.string(), true);
             continue;

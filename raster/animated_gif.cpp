@@ -19,35 +19,22 @@ namespace baryon::raster::detail {
 namespace {
 
 // Owners of the C libraries' objects, so that every exit frees them.
-struct LiqAttr {
-    liq_attr* p = liq_attr_create();
-    ~LiqAttr() {
-        if (p) liq_attr_destroy(p);
+template <class T, void (*Free)(T*)>
+struct Owned {
+    T* p = nullptr;
+    Owned(T* owned = nullptr) : p(owned) {}  // NOLINT: made from what a C function returns
+    Owned(const Owned&) = delete;
+    Owned& operator=(const Owned&) = delete;
+    ~Owned() {
+        if (p) Free(p);
     }
 };
-struct LiqHistogram {
-    liq_histogram* p;
-    ~LiqHistogram() {
-        if (p) liq_histogram_destroy(p);
-    }
-};
-struct LiqImage {
-    liq_image* p;
-    ~LiqImage() {
-        if (p) liq_image_destroy(p);
-    }
-};
-struct LiqResult {
-    liq_result* p = nullptr;
-    ~LiqResult() {
-        if (p) liq_result_destroy(p);
-    }
-};
-struct GifColorMap {
-    ColorMapObject* p;
-    ~GifColorMap() {
-        if (p) GifFreeMapObject(p);
-    }
+using LiqHistogram = Owned<liq_histogram, liq_histogram_destroy>;
+using LiqImage = Owned<liq_image, liq_image_destroy>;
+using LiqResult = Owned<liq_result, liq_result_destroy>;
+using GifColorMap = Owned<ColorMapObject, GifFreeMapObject>;
+struct LiqAttr : Owned<liq_attr, liq_attr_destroy> {
+    LiqAttr() : Owned(liq_attr_create()) {}
 };
 
 int append_to_vector(GifFileType* gif, const GifByteType* bytes, int n) {

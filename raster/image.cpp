@@ -160,6 +160,17 @@ std::vector<std::uint8_t> detail::checked_png_chunks(std::span<const std::uint8_
     return out;
 }
 
+bool is_whole_png(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return false;
+    try {
+        read_png(path);
+        return true;
+    } catch (const Error&) {
+        return false;
+    }
+}
+
 Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where) {
     // stb_image takes the length as an int.
     if (bytes.size() > std::size_t(std::numeric_limits<int>::max()))

@@ -53,6 +53,9 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level = kDefaultPng
 // baryon::Error naming the path for anything else, also for other image formats and for images
 // wider or taller than kMaxImageDimension (checked before decoding).
 Image read_png(const std::filesystem::path& path);
+// Whether `path` is a regular file that read_png() reads: the output an earlier run finished
+// (--resume of sequences and batches).
+bool is_whole_png(const std::filesystem::path& path);
 // The same for a file already in memory; `where` names it in messages.
 Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where);
 
