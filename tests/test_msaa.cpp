@@ -450,6 +450,51 @@ TEST_CASE("the shading point is the centroid of the covered samples, the centre 
     }
 }
 
+TEST_CASE("corner edges are the expanded edge functions moved to the box's corner") {
+    // corner_edges() against expand_edges() for triangles of every size and orientation: the
+    // same coefficients, and the same (biased) value at the corner pixel's centre; refused
+    // exactly when a vertex is kCornerEdgeReach or more from that centre.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> corner(-40.0f, 104.0f);
+    std::uniform_real_distribution<float> scale(0.0f, 1.0f);
+    int accepted = 0, refused = 0;
+    for (int round = 0; round < 20000; ++round) {
+        // Spans from a fraction of a pixel to far beyond the 64-pixel viewport.
+        const float reach = std::pow(2.0f, 12.0f * scale(rng)) / 8.0f;
+        std::uniform_real_distribution<float> offset(-reach, reach);
+        glm::vec3 screen[3];
+        screen[0] = glm::vec3(corner(rng), corner(rng), 0.5f);
+        for (int k = 1; k < 3; ++k)
+            screen[k] = screen[0] + glm::vec3(offset(rng), offset(rng), 0.0f);
+        SnappedTriangle snapped;
+        if (!snap_triangle(screen, kTileSize, kTileSize, false, snapped, sample_spread(4)))
+            continue;
+        ScreenTriangle t;
+        expand_edges(snapped, t);
+        const std::int64_t cx = pixel_centre(t.min_x), cy = pixel_centre(t.min_y);
+        bool near = true;
+        for (int i = 0; i < 3; ++i)
+            near = near && std::abs(snapped.x[i] - cx) < kCornerEdgeReach &&
+                   std::abs(snapped.y[i] - cy) < kCornerEdgeReach;
+        CornerEdges e;
+        CAPTURE(round);
+        REQUIRE(corner_edges(snapped, e) == near);
+        if (!near) {
+            ++refused;
+            continue;
+        }
+        ++accepted;
+        for (int k = 0; k < 3; ++k) {
+            CAPTURE(k);
+            REQUIRE(e.a[k] == t.edge[k].a);
+            REQUIRE(e.b[k] == t.edge[k].b);
+            REQUIRE(e.at_corner[k] == t.edge[k].at(cx, cy));
+        }
+    }
+    CHECK(accepted > 2000);
+    CHECK(refused > 1000);
+}
+
 TEST_CASE("a small triangle's samples decided in setup draw what the per-sample walk draws") {
     // resolve_sample_mask() and rasterize_sample_mask() against the reference, one plane per
     // sample; a triangle that setup drops covers no sample at all.

@@ -138,7 +138,7 @@ class FragmentQueue {
   private:
     // A power of two. Triangle t is kept in slot t % kSlots: neighbouring triangles of a mesh
     // mostly have neighbouring indices, so a row's triangles rarely share a slot.
-    static constexpr int kSlots = 64;
+    static constexpr int kSlots = 256;
     static constexpr std::size_t kMaxFragments = std::size_t(kTileSize) * kMaxSamples;
 
     // Left uninitialised (a tile's queue is made for every tile): add() writes what flush()

@@ -66,6 +66,31 @@ void expand_edges(const SnappedTriangle& t, ScreenTriangle& out) {
     }
 }
 
+bool corner_edges(const SnappedTriangle& t, CornerEdges& out) {
+    const std::int32_t cx =
+        t.min_x * std::int32_t(kSubpixelScale) + std::int32_t(kSubpixelScale / 2);
+    const std::int32_t cy =
+        t.min_y * std::int32_t(kSubpixelScale) + std::int32_t(kSubpixelScale / 2);
+    std::int32_t x[3], y[3];
+    for (int i = 0; i < 3; ++i) {
+        x[i] = t.x[i] - cx;
+        y[i] = t.y[i] - cy;
+        if (std::abs(x[i]) >= kCornerEdgeReach || std::abs(y[i]) >= kCornerEdgeReach) return false;
+    }
+    const std::int32_t signed_area2 = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    // Walking the edges against the caller's order negates each one: E(p) for the edge b -> a
+    // is minus that of a -> b, anchored at either end.
+    const std::int32_t sign = signed_area2 < 0 ? -1 : 1;
+    for (int k = 0; k < 3; ++k) {
+        const int a = (k + 1) % 3, b = (k + 2) % 3;
+        const std::int32_t dx = sign * (x[b] - x[a]), dy = sign * (y[b] - y[a]);
+        out.a[k] = -dy;
+        out.b[k] = dx;
+        out.at_corner[k] = dy * x[a] - dx * y[a] - (is_top_left(dx, dy) ? 0 : 1);
+    }
+    return true;
+}
+
 void expand_depth(const SnappedTriangle& t, ScreenTriangle& out) {
     // Depth is affine in screen space: z = sum_i z_i * E_i / area2 (unbiased E). Its plane is
     // evaluated in double and stored relative to the bounding box corner.

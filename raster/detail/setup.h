@@ -163,6 +163,22 @@ void expand_triangle(const SnappedTriangle& snapped, ScreenTriangle& out);
 void expand_edges(const SnappedTriangle& snapped, ScreenTriangle& out);
 void expand_depth(const SnappedTriangle& snapped, ScreenTriangle& out);
 
+// A small triangle's edge functions in 32 bits, relative to the centre of its box's corner pixel
+// (min_x, min_y): edge k weighs vertex k, with positive orientation as in expand_edges(), and
+// at_corner[k] is its value there with the fill-rule bias folded in. The integers are exactly
+// expand_edges()' (E is affine, so moving the origin changes no value), which is what lets setup
+// decide the sample coverage of a multisampled frame's small triangles without the 64-bit
+// expansion.
+struct CornerEdges {
+    std::int32_t a[3], b[3], at_corner[3];
+};
+// Coordinates this close to the corner keep every value of a box of up to 8 x 8 pixels (and its
+// samples) inside 32 bits: |a|, |b| < 2^14, corner values < 2^28, steps < 2^25.
+constexpr std::int32_t kCornerEdgeReach = std::int32_t{1} << 13;
+// False, leaving `out` unspecified, when a vertex lies kCornerEdgeReach or more from the corner
+// (a triangle much larger than its box, cut by the viewport's side): use expand_edges() then.
+bool corner_edges(const SnappedTriangle& t, CornerEdges& out);
+
 // For a triangle whose box is a single pixel (most triangles smaller than a pixel that are not
 // dropped outright): false when it does not cover that pixel's centre, so it need not be binned
 // at all; otherwise marks it single_pixel with its depth there, exactly as

@@ -227,48 +227,34 @@ std::uint32_t box_coverage(const ScreenTriangle& t, const SamplePattern& pattern
     return mask;
 }
 #if BARYON_SIMD
-// box_coverage<4>() with the four samples of a pixel in the lanes of one vector of 32-bit edge
-// values, stepped from pixel to pixel by adding a * 256: the same integer values, so the same
-// bits. It falls back to box_coverage<4>() where a value could leave 32 bits: edges whose
-// coefficients or corner values are large (a triangle much larger than its box, cut by the
-// viewport's side).
-BARYON_TARGET_CLONES std::uint32_t box_coverage_four(const ScreenTriangle& t,
-                                                     const SamplePattern& pattern) {
+// box_coverage<4>() from corner_edges()' values, the four samples of a pixel in the lanes of one
+// vector of edge values, stepped from pixel to pixel by adding a * 256: the same integers, so
+// the same bits.
+BARYON_TARGET_CLONES std::uint32_t corner_coverage_four(const CornerEdges& e,
+                                                        const SnappedTriangle& t,
+                                                        const SamplePattern& pattern) {
     using Ints = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
-    // |a|, |b| < 2^15 and a box of at most 8 pixels keep every step below 2^28 in size, and a
-    // corner value below 2^28 then keeps every sample's value inside 32 bits.
-    constexpr std::int64_t kCoefficientLimit = std::int64_t{1} << 15;
-    constexpr std::int64_t kCornerLimit = std::int64_t{1} << 28;
-    const std::int64_t cx = pixel_centre(t.min_x), cy = pixel_centre(t.min_y);
     Ints offset_x, offset_y;
     for (int s = 0; s < 4; ++s) {
         offset_x[s] = pattern.offset[s].dx;
         offset_y[s] = pattern.offset[s].dy;
     }
-    Ints at_corner[3], step_x[3], step_y[3];
+    Ints row[3], step_x[3], step_y[3];
     for (int k = 0; k < 3; ++k) {
-        const EdgeFunction& e = t.edge[k];
-        const std::int64_t corner = e.at(cx, cy);
-        if (std::abs(e.a) >= kCoefficientLimit || std::abs(e.b) >= kCoefficientLimit ||
-            std::abs(corner) >= kCornerLimit)
-            return box_coverage<4>(t, pattern);
-        // Each sample's offset is below 2^7 in size: the products fit in 32 bits.
-        at_corner[k] =
-            std::int32_t(corner) + std::int32_t(e.a) * offset_x + std::int32_t(e.b) * offset_y;
-        step_x[k] = Ints{} + std::int32_t(e.a * kSubpixelScale);
-        step_y[k] = Ints{} + std::int32_t(e.b * kSubpixelScale);
+        row[k] = e.at_corner[k] + e.a[k] * offset_x + e.b[k] * offset_y;
+        step_x[k] = Ints{} + e.a[k] * std::int32_t(kSubpixelScale);
+        step_y[k] = Ints{} + e.b[k] * std::int32_t(kSubpixelScale);
     }
     const Ints bit = {1, 2, 4, 8};
     std::uint32_t mask = 0;
     int shift = 0;
-    Ints row[3] = {at_corner[0], at_corner[1], at_corner[2]};
     for (int y = t.min_y; y <= t.max_y; ++y) {
-        Ints e[3] = {row[0], row[1], row[2]};
+        Ints v[3] = {row[0], row[1], row[2]};
         for (int x = t.min_x; x <= t.max_x; ++x, shift += 4) {
             // A lane is covered where no edge value is negative: the sign bit of their OR.
-            const Ints inside = ((e[0] | e[1] | e[2]) >= 0) & bit;
+            const Ints inside = ((v[0] | v[1] | v[2]) >= 0) & bit;
             mask |= std::uint32_t(inside[0] | inside[1] | inside[2] | inside[3]) << shift;
-            for (int k = 0; k < 3; ++k) e[k] += step_x[k];
+            for (int k = 0; k < 3; ++k) v[k] += step_x[k];
         }
         for (int k = 0; k < 3; ++k) row[k] += step_y[k];
     }
@@ -277,17 +263,19 @@ BARYON_TARGET_CLONES std::uint32_t box_coverage_four(const ScreenTriangle& t,
 #endif
 
 using BoxCoverage = std::uint32_t (*)(const ScreenTriangle&, const SamplePattern&);
-constexpr BoxCoverage kBoxCoverages[] = {box_coverage<1>, box_coverage<2>,
-#if BARYON_SIMD
-                                         box_coverage_four,
-#else
-                                         box_coverage<4>,
-#endif
+constexpr BoxCoverage kBoxCoverages[] = {box_coverage<1>, box_coverage<2>, box_coverage<4>,
                                          box_coverage<8>, box_coverage<16>};
 
 }  // namespace
 
 bool resolve_sample_mask(SnappedTriangle& snapped, const SamplePattern& pattern) {
+#if BARYON_SIMD
+    CornerEdges corner;
+    if (pattern.count == 4 && corner_edges(snapped, corner)) {
+        snapped.sample_mask = corner_coverage_four(corner, snapped, pattern);
+        return snapped.sample_mask != 0;
+    }
+#endif
     ScreenTriangle t;
     expand_edges(snapped, t);
     snapped.sample_mask = kBoxCoverages[std::countr_zero(unsigned(pattern.count))](t, pattern);
