@@ -52,13 +52,53 @@ constexpr unsigned kUnsnapped = 0x40;
 // A tile's bin is a chain of fixed-size blocks in one arena per chunk, so binning allocates
 // nothing once the arena has grown to a frame's size, and the arena's pages are advised to be
 // huge before the first frame writes them.
-struct BinBlock {
-    static constexpr std::uint32_t kCapacity = 30;
-    SnappedTriangle triangles[kCapacity];
-    std::uint32_t count = 0;
-    std::uint32_t next = 0;  // the following block of the same tile, or kNoBlock
-};
 constexpr std::uint32_t kNoBlock = 0xffffffffu;
+template <class Record, std::uint32_t capacity>
+struct Bins {
+    struct Block {
+        Record records[capacity];
+        std::uint32_t count = 0;
+        std::uint32_t next = 0;  // the following block of the same tile, or kNoBlock
+    };
+    std::vector<Block> blocks;
+    std::vector<std::uint32_t> first, last;  // per tile: its bin's first and last block
+
+    void clear(std::size_t tiles, std::size_t expected_records) {
+        first.assign(tiles, kNoBlock);
+        last.assign(tiles, kNoBlock);
+        blocks.clear();
+        // Most triangles land in one tile, and each touched tile starts a block.
+        reserve_for_writing(blocks, expected_records / capacity + tiles + 1);
+    }
+    bool empty(std::size_t tile) const { return first[tile] == kNoBlock; }
+    void push(std::size_t tile, const Record& r) {
+        std::uint32_t b = last[tile];
+        if (b == kNoBlock || blocks[b].count == capacity) {
+            const auto fresh = static_cast<std::uint32_t>(blocks.size());
+            blocks.emplace_back();
+            blocks.back().next = kNoBlock;
+            (b == kNoBlock ? first[tile] : blocks[b].next) = fresh;
+            last[tile] = b = fresh;
+        }
+        Block& block = blocks[b];
+        block.records[block.count++] = r;
+    }
+    // f(record) for the tile's records in the order they were binned.
+    template <class F>
+    void for_each(std::size_t tile, F&& f) const {
+        for (std::uint32_t b = first[tile]; b != kNoBlock; b = blocks[b].next)
+            for (std::uint32_t i = 0; i < blocks[b].count; ++i) f(blocks[b].records[i]);
+    }
+};
+
+// A triangle that covers one pixel centre and no other (resolve_single_pixel()), as the tiles
+// need it: 12 bytes instead of a SnappedTriangle's 56, which on a mesh of pixel-sized triangles
+// is most of what binning writes and the tiles read.
+struct PixelRecord {
+    std::uint32_t source;
+    std::int16_t x, y;
+    float z;
+};
 
 // A triangle whose box spans more tiles than this is kept once, in its chunk's list of large
 // triangles, which every tile reads, instead of once per tile: binning memory then stays within
@@ -68,38 +108,19 @@ constexpr int kMaxBinnedTiles = 16;
 // Each chunk is written by its own thread, a triangle at a time: aligned so that no two share a
 // cache line (falsely shared, they made two threads no faster than one).
 struct alignas(128) Chunk {
-    std::vector<BinBlock> blocks;
-    std::vector<std::uint32_t> first, last;  // per tile: its bin's first and last block
-    std::vector<SnappedTriangle> large;      // in triangle order
-    std::size_t triangles = 0;               // binned (a clipped triangle counts once per piece)
+    Bins<SnappedTriangle, 30> triangles;
+    Bins<PixelRecord, 140> pixels;
+    std::vector<SnappedTriangle> large;  // in triangle order
+    std::size_t binned = 0;              // binned (a clipped triangle counts once per piece)
 
     void clear(std::size_t tiles, std::size_t expected_triangles) {
-        first.assign(tiles, kNoBlock);
-        last.assign(tiles, kNoBlock);
-        blocks.clear();
+        triangles.clear(tiles, expected_triangles);
+        pixels.clear(tiles, expected_triangles);
         large.clear();
-        // Most triangles land in one tile, and each touched tile starts a block.
-        reserve_for_writing(blocks, expected_triangles / BinBlock::kCapacity + tiles + 1);
-        triangles = 0;
+        binned = 0;
     }
-    bool empty(std::size_t tile) const { return first[tile] == kNoBlock && large.empty(); }
-    void push(std::size_t tile, const SnappedTriangle& s) {
-        std::uint32_t b = last[tile];
-        if (b == kNoBlock || blocks[b].count == BinBlock::kCapacity) {
-            const auto fresh = static_cast<std::uint32_t>(blocks.size());
-            blocks.emplace_back();
-            blocks.back().next = kNoBlock;
-            (b == kNoBlock ? first[tile] : blocks[b].next) = fresh;
-            last[tile] = b = fresh;
-        }
-        BinBlock& block = blocks[b];
-        block.triangles[block.count++] = s;
-    }
-    // f(triangle) for the tile's triangles in the order they were binned.
-    template <class F>
-    void for_each(std::size_t tile, F&& f) const {
-        for (std::uint32_t b = first[tile]; b != kNoBlock; b = blocks[b].next)
-            for (std::uint32_t i = 0; i < blocks[b].count; ++i) f(blocks[b].triangles[i]);
+    bool empty(std::size_t tile) const {
+        return triangles.empty(tile) && pixels.empty(tile) && large.empty();
     }
 };
 
@@ -174,12 +195,16 @@ void bin_triangle(Chunk& chunk, SnappedTriangle s, const Frame& frame) {
     const int tiles_x = frame.tiles_x, width = frame.width, height = frame.height;
     const int tx0 = s.min_x / kTileSize, tx1 = s.max_x / kTileSize;
     const int ty0 = s.min_y / kTileSize, ty1 = s.max_y / kTileSize;
-    if (frame.samples == 1 && s.min_x == s.max_x && s.min_y == s.max_y && !resolve_single_pixel(s))
+    if (frame.samples == 1 && s.min_x == s.max_x && s.min_y == s.max_y) {
+        if (!resolve_single_pixel(s)) return;
+        ++chunk.binned;
+        chunk.pixels.push(std::size_t(ty0) * tiles_x + tx0, {s.source, s.min_x, s.min_y, s.z[0]});
         return;
+    }
     if (has_sample_mask(s, frame.samples) && !resolve_sample_mask(s, frame.pattern)) return;
-    ++chunk.triangles;
+    ++chunk.binned;
     if (tx0 == tx1 && ty0 == ty1) {
-        chunk.push(std::size_t(ty0) * tiles_x + tx0, s);
+        chunk.triangles.push(std::size_t(ty0) * tiles_x + tx0, s);
         return;
     }
     const int box_tiles = (tx1 - tx0 + 1) * (ty1 - ty0 + 1);
@@ -199,7 +224,7 @@ void bin_triangle(Chunk& chunk, SnappedTriangle s, const Frame& frame) {
                                   std::min(width, (tx + 1) * kTileSize),
                                   std::min(height, (ty + 1) * kTileSize), frame.spread))
                 continue;
-            chunk.push(std::size_t(ty) * tiles_x + tx, s);
+            chunk.triangles.push(std::size_t(ty) * tiles_x + tx, s);
         }
 }
 
@@ -635,20 +660,24 @@ void Renderer::Impl::rasterize_tile(std::size_t tile, const Frame& frame, const 
             for (; next_large < large.size() && large[next_large].source < source; ++next_large)
                 draw_samples(large[next_large], rect, planes, frame, true);
         };
-        chunks[c].for_each(tile, [&](const SnappedTriangle& snapped) {
+        chunks[c].triangles.for_each(tile, [&](const SnappedTriangle& snapped) {
             draw_large_before(snapped.source);
-            if (snapped.single_pixel) {
-                const int p = (snapped.min_y - rect.y) * kTileSize + (snapped.min_x - rect.x);
-                if (snapped.z[0] < planes[0].depth[p]) {
-                    planes[0].depth[p] = snapped.z[0];
-                    planes[0].triangle[p] = snapped.source;
-                }
-                return;
-            }
             draw_samples(snapped, rect, planes, frame, false);
         });
         draw_large_before(kNoTriangle);
     }
+    // Then the one-pixel triangles, out of submission order but with the order's outcome: the
+    // nearest wins and, of equal depths, the earliest triangle, which is the one with the lower
+    // index. So each pixel ends with what drawing everything in order gives it.
+    TileBuffer& plane = planes[0];
+    for (std::size_t c = 0; c < frame.chunk_count; ++c)
+        chunks[c].pixels.for_each(tile, [&](const PixelRecord& r) {
+            const int p = (r.y - rect.y) * kTileSize + (r.x - rect.x);
+            if (r.z < plane.depth[p] || (r.z == plane.depth[p] && r.source < plane.triangle[p])) {
+                plane.depth[p] = r.z;
+                plane.triangle[p] = r.source;
+            }
+        });
 }
 
 void Renderer::Impl::store_visibility(const TileBuffer* planes, int samples,
@@ -707,8 +736,7 @@ void Renderer::Impl::setup_stage(const ShadingInputs& in, const Frame& frame) {
     stats.setup_ms = ms_since(setup_start);
     stats.input_triangles = frame.triangles;
     stats.raster_triangles = 0;
-    for (std::size_t c = 0; c < frame.chunk_count; ++c)
-        stats.raster_triangles += chunks[c].triangles;
+    for (std::size_t c = 0; c < frame.chunk_count; ++c) stats.raster_triangles += chunks[c].binned;
 }
 
 bool Renderer::Impl::tile_is_empty(std::size_t tile, const Frame& frame) const {

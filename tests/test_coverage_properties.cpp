@@ -311,6 +311,61 @@ TEST_CASE("the renderer's visibility buffer covers a random mesh's rectangle exa
     }
 }
 
+TEST_CASE("at equal depth the earlier triangle keeps the pixel, one-pixel triangles included") {
+    // One-pixel triangles are drawn after the tile's other triangles, with ties going to the
+    // lower index: the outcome must be that of drawing in submission order, where the earlier
+    // of two equal depths stays.
+    const int size = 64;
+    raster::Camera camera;
+    camera.projection = raster::Projection::orthographic;
+    camera.eye = {0, 0, 1};
+    camera.target = {0, 0, 0};
+    camera.ortho_height = float(size);
+    camera.near = 0.5f;
+    camera.far = 2.0f;
+    using Corners = std::array<glm::vec2, 3>;  // screen pixels, x right and y down
+    const Corners large = {glm::vec2(5, 5), glm::vec2(20, 6), glm::vec2(6, 20)};
+    const Corners tiny = {glm::vec2(10.3f, 10.3f), glm::vec2(10.8f, 10.4f),
+                          glm::vec2(10.4f, 10.8f)};  // its box is pixel (10, 10)
+    const Corners other_tiny = {glm::vec2(10.2f, 10.6f), glm::vec2(10.7f, 10.2f),
+                                glm::vec2(10.6f, 10.7f)};
+    // What pixel (10, 10) shows of `triangles`, drawn in that order: (triangle, depth).
+    const auto seen = [&](const std::vector<Corners>& triangles) {
+        raster::TriangleSoup soup;
+        for (const Corners& t : triangles) {
+            const auto first = std::uint32_t(soup.positions.size());
+            for (const glm::vec2& c : t)
+                soup.positions.push_back(
+                    glm::vec3(c.x - float(size / 2), float(size / 2) - c.y, 0.0f));
+            soup.triangles.push_back(glm::uvec3(first, first + 1, first + 2));
+            soup.object_ids.push_back(0);
+            soup.material_ids.push_back(0);
+        }
+        raster::Renderer renderer(2);
+        raster::Image image;
+        raster::RenderOptions options;
+        options.width = options.height = size;
+        renderer.render(soup, camera, raster::Lighting::default_lighting(), options, image);
+        return std::pair(renderer.visibility().triangle_at(10, 10),
+                         renderer.visibility().depth_at(10, 10));
+    };
+    // The premise: each covers the pixel alone, all at one depth.
+    const auto [large_id, large_depth] = seen({large});
+    const auto [tiny_id, tiny_depth] = seen({tiny});
+    const auto [other_id, other_depth] = seen({other_tiny});
+    REQUIRE(large_id == 0);
+    REQUIRE(tiny_id == 0);
+    REQUIRE(other_id == 0);
+    REQUIRE(tiny_depth == large_depth);
+    REQUIRE(other_depth == large_depth);
+    CHECK(seen({large, tiny}).first == 0);
+    CHECK(seen({tiny, large}).first == 0);
+    CHECK(seen({tiny, other_tiny}).first == 0);
+    CHECK(seen({other_tiny, tiny}).first == 0);
+    CHECK(seen({large, tiny, other_tiny}).first == 0);
+    CHECK(seen({tiny, large, other_tiny}).first == 0);
+}
+
 TEST_CASE("degenerate, sliver and huge triangles cover exactly what the exact test says") {
     std::mt19937 rng(5);
     const int width = 64, height = 48;

@@ -165,7 +165,6 @@ TEST_CASE("a triangle with a one-pixel box is resolved in setup exactly as the l
         REQUIRE(resolved == (covered == 1));
         if (resolved) {
             ++kept;
-            REQUIRE(s.single_pixel);
             REQUIRE(std::memcmp(&s.z[0], &z_loop, sizeof z_loop) == 0);
         }
     }

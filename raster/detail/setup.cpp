@@ -132,7 +132,6 @@ bool resolve_single_pixel(SnappedTriangle& snapped) {
     // The same arithmetic as for_each_covered_pixel() at the box's corner.
     const float z_row = t.z_origin + t.z_dy * 0.0f;
     snapped.z[0] = z_row + t.z_dx * 0.0f;
-    snapped.single_pixel = true;
     return true;
 }
 

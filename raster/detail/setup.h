@@ -42,9 +42,6 @@ struct SnappedTriangle {
     std::int16_t min_x, min_y, max_x, max_y;  // inclusive, inside the viewport
     std::uint32_t source;                     // the soup triangle it came from
     bool back_facing;
-    // Set by resolve_single_pixel(): the box is one pixel, which the triangle covers, at the
-    // depth z[0]; the tile then needs one depth test and no edges.
-    bool single_pixel;
     // Set by resolve_sample_mask() (tile_raster.h) for a small triangle at several samples: which
     // samples of its box it covers, so that the tiles need no edges for coverage; 0 otherwise.
     std::uint32_t sample_mask;
@@ -140,7 +137,6 @@ SampleSpread sample_spread(int samples);
     out.max_x = box[2];
     out.max_y = box[3];
     out.back_facing = back_facing;
-    out.single_pixel = false;
     out.sample_mask = 0;
     return true;
 }
@@ -181,8 +177,8 @@ bool corner_edges(const SnappedTriangle& t, CornerEdges& out);
 
 // For a triangle whose box is a single pixel (most triangles smaller than a pixel that are not
 // dropped outright): false when it does not cover that pixel's centre, so it need not be binned
-// at all; otherwise marks it single_pixel with its depth there, exactly as
-// for_each_covered_pixel() would give it.
+// at all; otherwise sets z[0] to its depth there, exactly as for_each_covered_pixel() would give
+// it, and the tile then needs one depth test and no edges.
 bool resolve_single_pixel(SnappedTriangle& snapped);
 
 // `out` = `t` moved by minus `offset`, a sample's offset from the pixel
