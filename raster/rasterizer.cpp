@@ -422,7 +422,7 @@ bool Renderer::Impl::setup_clipped(Chunk& chunk, std::uint32_t t, const glm::uve
             continue;
         s.source = t;
         bin_triangle(chunk, s, frame);
-        back_facing[t] = s.back_facing;
+        back_facing[t] = is_back_facing(s);
         any = true;
     }
     return any;
@@ -452,7 +452,7 @@ void Renderer::Impl::setup_chunk(Chunk& chunk, std::size_t first, std::size_t la
                                frame.spread)) {
                 s.source = source;
                 bin_triangle(chunk, s, frame);
-                back_facing[t] = s.back_facing;
+                back_facing[t] = is_back_facing(s);
                 any = true;
             }
         } else {

@@ -39,8 +39,8 @@ SampleSpread sample_spread(int samples) {
 
 void expand_edges(const SnappedTriangle& t, ScreenTriangle& out) {
     const std::int64_t x[3] = {t.x[0], t.x[1], t.x[2]}, y[3] = {t.y[0], t.y[1], t.y[2]};
-    const std::int64_t signed_area2 = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
-    out.back_facing = t.back_facing;
+    const std::int64_t area2 = signed_area2(t.x, t.y);
+    out.back_facing = area2 > 0;
     out.min_x = t.min_x;
     out.min_y = t.min_y;
     out.max_x = t.max_x;
@@ -48,8 +48,8 @@ void expand_edges(const SnappedTriangle& t, ScreenTriangle& out) {
 
     // order[] walks the vertices with positive orientation.
     int order[3] = {0, 1, 2};
-    if (signed_area2 < 0) std::swap(order[1], order[2]);
-    out.area2 = signed_area2 < 0 ? -signed_area2 : signed_area2;
+    if (area2 < 0) std::swap(order[1], order[2]);
+    out.area2 = area2 < 0 ? -area2 : area2;
 
     for (int k = 0; k < 3; ++k) {
         // The edge from order[k+1] to order[k+2] is opposite vertex order[k].

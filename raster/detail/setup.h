@@ -41,11 +41,23 @@ struct SnappedTriangle {
     float z[3];
     std::int16_t min_x, min_y, max_x, max_y;  // inclusive, inside the viewport
     std::uint32_t source;                     // the soup triangle it came from
-    bool back_facing;
     // Set by resolve_sample_mask() (tile_raster.h) for a small triangle at several samples: which
     // samples of its box it covers, so that the tiles need no edges for coverage; 0 otherwise.
-    std::uint32_t sample_mask;
+    std::uint64_t sample_mask;
 };
+
+static_assert(sizeof(SnappedTriangle) == 56, "binning writes and reads every byte of it");
+
+// Twice the signed area of the snapped corners; with y down, a triangle that is
+// counter-clockwise in OpenGL's y-up window (front-facing) comes out negative here.
+inline std::int64_t signed_area2(const std::int32_t x[3], const std::int32_t y[3]) {
+    return std::int64_t(x[1] - x[0]) * (y[2] - y[0]) - std::int64_t(y[1] - y[0]) * (x[2] - x[0]);
+}
+// Clockwise on screen, i.e. seen from behind its geometric normal. Not kept in the triangle:
+// the bytes are worth more to the sample mask, and the corners give it again.
+inline bool is_back_facing(const SnappedTriangle& t) {
+    return signed_area2(t.x, t.y) > 0;
+}
 
 // The fixed-point coordinate of the centre of pixel `i`.
 inline std::int64_t pixel_centre(int i) {
@@ -113,13 +125,9 @@ SampleSpread sample_spread(int samples);
                                                   const float z[3], int width, int height,
                                                   bool cull_backfaces, SnappedTriangle& out,
                                                   const SampleSpread& spread = {}) {
-    // Twice the signed area; with y down, a triangle that is counter-clockwise in OpenGL's
-    // y-up window (front-facing) comes out negative here.
-    const std::int64_t signed_area2 =
-        std::int64_t(x[1] - x[0]) * (y[2] - y[0]) - std::int64_t(y[1] - y[0]) * (x[2] - x[0]);
-    if (signed_area2 == 0) return false;
-    const bool back_facing = signed_area2 > 0;
-    if (cull_backfaces && back_facing) return false;
+    const std::int64_t area2 = signed_area2(x, y);
+    if (area2 == 0) return false;
+    if (cull_backfaces && area2 > 0) return false;
 
     const std::int32_t lo_x = std::min(x[0], std::min(x[1], x[2]));
     const std::int32_t hi_x = std::max(x[0], std::max(x[1], x[2]));
@@ -136,7 +144,6 @@ SampleSpread sample_spread(int samples);
     out.min_y = box[1];
     out.max_x = box[2];
     out.max_y = box[3];
-    out.back_facing = back_facing;
     out.sample_mask = 0;
     return true;
 }
@@ -168,8 +175,8 @@ void expand_depth(const SnappedTriangle& snapped, ScreenTriangle& out);
 struct CornerEdges {
     std::int32_t a[3], b[3], at_corner[3];
 };
-// Coordinates this close to the corner keep every value of a box of up to 8 x 8 pixels (and its
-// samples) inside 32 bits: |a|, |b| < 2^14, corner values < 2^28, steps < 2^25.
+// Coordinates this close to the corner keep every value of a box of up to 16 x 16 pixels (and
+// its samples) inside 32 bits: |a|, |b| < 2^14, corner values < 2^28, steps < 2^26.
 constexpr std::int32_t kCornerEdgeReach = std::int32_t{1} << 13;
 // False, leaving `out` unspecified, when a vertex lies kCornerEdgeReach or more from the corner
 // (a triangle much larger than its box, cut by the viewport's side): use expand_edges() then.

@@ -216,21 +216,21 @@ constexpr SmallSampleWalk kSmallSampleWalks[] = {
 
 // The coverage of t's whole box for n samples, as SnappedTriangle::sample_mask holds it.
 template <int n>
-std::uint32_t box_coverage(const ScreenTriangle& t, const SamplePattern& pattern) {
+std::uint64_t box_coverage(const ScreenTriangle& t, const SamplePattern& pattern) {
     std::int64_t step[kMaxSamples][3];
     sample_steps<n>(t, pattern, step);
-    std::uint32_t mask = 0;
+    std::uint64_t mask = 0;
     int shift = 0;
     for (int y = t.min_y; y <= t.max_y; ++y)
         for (int x = t.min_x; x <= t.max_x; ++x, shift += n)
-            mask |= pixel_coverage<n>(t, step, x, y) << shift;
+            mask |= std::uint64_t{pixel_coverage<n>(t, step, x, y)} << shift;
     return mask;
 }
 #if BARYON_SIMD
 // box_coverage<4>() from corner_edges()' values, the four samples of a pixel in the lanes of one
 // vector of edge values, stepped from pixel to pixel by adding a * 256: the same integers, so
 // the same bits.
-BARYON_TARGET_CLONES std::uint32_t corner_coverage_four(const CornerEdges& e,
+BARYON_TARGET_CLONES std::uint64_t corner_coverage_four(const CornerEdges& e,
                                                         const SnappedTriangle& t,
                                                         const SamplePattern& pattern) {
     using Ints = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
@@ -246,14 +246,15 @@ BARYON_TARGET_CLONES std::uint32_t corner_coverage_four(const CornerEdges& e,
         step_y[k] = Ints{} + e.b[k] * std::int32_t(kSubpixelScale);
     }
     const Ints bit = {1, 2, 4, 8};
-    std::uint32_t mask = 0;
+    std::uint64_t mask = 0;
     int shift = 0;
     for (int y = t.min_y; y <= t.max_y; ++y) {
         Ints v[3] = {row[0], row[1], row[2]};
         for (int x = t.min_x; x <= t.max_x; ++x, shift += 4) {
             // A lane is covered where no edge value is negative: the sign bit of their OR.
             const Ints inside = ((v[0] | v[1] | v[2]) >= 0) & bit;
-            mask |= std::uint32_t(inside[0] | inside[1] | inside[2] | inside[3]) << shift;
+            mask |= std::uint64_t(std::uint32_t(inside[0] | inside[1] | inside[2] | inside[3]))
+                    << shift;
             for (int k = 0; k < 3; ++k) v[k] += step_x[k];
         }
         for (int k = 0; k < 3; ++k) row[k] += step_y[k];
@@ -262,7 +263,7 @@ BARYON_TARGET_CLONES std::uint32_t corner_coverage_four(const CornerEdges& e,
 }
 #endif
 
-using BoxCoverage = std::uint32_t (*)(const ScreenTriangle&, const SamplePattern&);
+using BoxCoverage = std::uint64_t (*)(const ScreenTriangle&, const SamplePattern&);
 constexpr BoxCoverage kBoxCoverages[] = {box_coverage<1>, box_coverage<2>, box_coverage<4>,
                                          box_coverage<8>, box_coverage<16>};
 
@@ -283,7 +284,7 @@ bool resolve_sample_mask(SnappedTriangle& snapped, const SamplePattern& pattern)
 }
 
 void rasterize_sample_mask(const ScreenTriangle& t, const SamplePattern& pattern,
-                           std::uint32_t sample_mask, std::uint32_t id, int x0, int y0, int x1,
+                           std::uint64_t sample_mask, std::uint32_t id, int x0, int y0, int x1,
                            int y1, TileBuffer* planes) {
     const int n = pattern.count;
     const std::uint32_t all = (1u << n) - 1u;
@@ -291,13 +292,14 @@ void rasterize_sample_mask(const ScreenTriangle& t, const SamplePattern& pattern
     const int bx0 = std::max(x0, t.min_x), by0 = std::max(y0, t.min_y);
     const int bx1 = std::min(x1 - 1, t.max_x), by1 = std::min(y1 - 1, t.max_y);
     std::uint32_t any = 0;
-    for (std::uint32_t m = sample_mask; m != 0; m >>= n) any |= m & all;
+    for (std::uint64_t m = sample_mask; m != 0; m >>= n) any |= std::uint32_t(m & all);
     float z_origin[kMaxSamples];
     depth_origins(t, pattern, any, z_origin);
     for (int y = by0; y <= by1; ++y)
         for (int x = bx0; x <= bx1; ++x) {
             const int shift = ((y - t.min_y) * box_width + (x - t.min_x)) * n;
-            test_samples(t, z_origin, (sample_mask >> shift) & all, id, x, y, x0, y0, planes);
+            test_samples(t, z_origin, std::uint32_t(sample_mask >> shift) & all, id, x, y, x0, y0,
+                         planes);
         }
 }
 

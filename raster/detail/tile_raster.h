@@ -56,12 +56,12 @@ void rasterize_samples_in_tile(const ScreenTriangle& t, const SamplePattern& pat
                                std::uint32_t id, int x0, int y0, int x1, int y1,
                                TileBuffer* planes);
 
-// A triangle whose box has at most 32 / n pixels at n > 1 samples has its coverage of every
+// A triangle whose box has at most 64 / n pixels at n > 1 samples has its coverage of every
 // sample decided once, in setup (SnappedTriangle::sample_mask); one that covers none is dropped
 // there, as one sample drops a one-pixel triangle that misses the centre.
 inline bool has_sample_mask(const SnappedTriangle& s, int samples) {
     const int pixels = (s.max_x - s.min_x + 1) * (s.max_y - s.min_y + 1);
-    return samples > 1 && pixels * samples <= 32;
+    return samples > 1 && pixels * samples <= 64;
 }
 // Sets snapped.sample_mask to the triangle's coverage of the samples of its box (bit p * n + s
 // for sample s of the box's pixel p, counted row by row); false when it covers none.
@@ -69,7 +69,7 @@ bool resolve_sample_mask(SnappedTriangle& snapped, const SamplePattern& pattern)
 // rasterize_samples_in_tile() of a triangle whose coverage is `sample_mask`: the depth test
 // alone, with the same depths.
 void rasterize_sample_mask(const ScreenTriangle& t, const SamplePattern& pattern,
-                           std::uint32_t sample_mask, std::uint32_t id, int x0, int y0, int x1,
+                           std::uint64_t sample_mask, std::uint32_t id, int x0, int y0, int x1,
                            int y1, TileBuffer* planes);
 
 // The same, each sample through rasterize_in_tile_reference(): the reference in tests.
