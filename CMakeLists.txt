@@ -116,6 +116,7 @@ add_library(baryon_scenegraph STATIC
   scenegraph/io/json_scene.cpp
   scenegraph/io/load.cpp
   scenegraph/io/obj.cpp
+  scenegraph/io/obj_parse.cpp
   scenegraph/io/obj_writer.cpp
   scenegraph/mesh.cpp
   scenegraph/outline.cpp

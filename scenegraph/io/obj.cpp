@@ -19,11 +19,16 @@
 #include <set>
 #include <string_view>
 #include <system_error>
+#include <tuple>
+#include <type_traits>
 #include <unordered_map>
 #include <utility>
 
 #include "core/error.h"
+#include "core/memory.h"
+#include "core/platform.h"
 #include "scenegraph/io/input_file.h"
+#include "scenegraph/io/obj_parse.h"
 
 namespace baryon::scene {
 namespace {
@@ -104,37 +109,13 @@ bool spells_non_finite(std::string_view word) {
     return hash != std::string_view::npos && hash > 0;
 }
 
-// Whether `word` begins as tinyobjloader's number parser reads one (sign, digits, point,
-// digits) and goes on to an exponent of ten or more significant digits. That parser multiplies
-// such an exponent past INT_MAX (signed overflow: undefined behaviour) before its own check can
-// notice; no float needs an exponent anywhere near that long.
-bool has_overflowing_exponent(std::string_view word) {
-    const auto digit = [&](std::size_t i) {
-        return i < word.size() && word[i] >= '0' && word[i] <= '9';
-    };
-    const auto sign = [&](std::size_t i) {
-        return i < word.size() && (word[i] == '+' || word[i] == '-');
-    };
-    std::size_t i = sign(0) ? 1 : 0;
-    const std::size_t start = i;
-    while (digit(i)) ++i;
-    if (i < word.size() && word[i] == '.')
-        for (++i; digit(i);) ++i;
-    if (i == start || i >= word.size() || (word[i] != 'e' && word[i] != 'E')) return false;
-    i = sign(i + 1) ? i + 2 : i + 1;
-    while (i < word.size() && word[i] == '0') ++i;
-    std::size_t significant = 0;
-    for (; digit(i); ++i) ++significant;
-    return significant >= 10;
-}
-
 // Throws naming the line when a word of `line` is a number whose exponent tinyobjloader cannot
 // read safely (has_overflowing_exponent). Lines without an 'e' are passed over at once.
 void check_exponents(std::string_view line, std::size_t line_number, const std::string& where) {
     if (line.find_first_of("eE") == std::string_view::npos) return;
     for_each_word(line, [&](std::string_view word) {
         if (word.front() == '#') return false;  // a comment
-        if (has_overflowing_exponent(word))
+        if (obj::has_overflowing_exponent(word))
             throw Error(Place{where, {}, line_number},
                         "'" + std::string(word) + "' has an exponent out of range");
         return true;
@@ -534,17 +515,8 @@ class MaterialFiles : public tinyobj::MaterialReader {
     std::vector<fs::path> source_;
 };
 
-struct Corner {
-    int position;
-    int normal;    // -1: none
-    int texcoord;  // -1: none
-};
-
-// The triangles of one material, gathered from every shape.
-struct Group {
-    int material_id;  // into tinyobjloader's materials, -1 for faces without one
-    std::vector<std::array<Corner, 3>> triangles;
-};
+using obj::Corner;
+using obj::Group;
 
 // What tinyobjloader made of the text.
 struct ParsedObj {
@@ -757,6 +729,73 @@ std::optional<std::string> skipped_warning(std::size_t degenerate_faces, std::si
     return "skipped " + list + ": only faces are drawn";
 }
 
+// The vertex of each (position, normal, texture coordinate) key seen so far, in order of first
+// sight. Each position heads a short list of its vertices (most positions have one or two, split
+// at seams), all in flat arrays. A list that grows long (one position with many normals, as a
+// hostile file could make) sends every key to a hash map, so no file makes this quadratic; the
+// vertices are the same either way.
+class VertexIndex {
+  public:
+    VertexIndex(std::size_t positions, std::size_t expected_vertices) {
+        resize_for_writing(first_, positions);
+        std::fill(first_.begin(), first_.end(), kNone);
+        reserve_for_writing(next_, expected_vertices);
+        reserve_for_writing(keys_, expected_vertices);
+    }
+
+    // The vertex of `key`, and whether it is `next`, new.
+    std::pair<std::uint32_t, bool> find_or_add(const Corner& key, std::uint32_t next) {
+        if (!hashed_.empty() || spill_) return find_or_add_hashed(key, next);
+        std::uint32_t* link = &first_[static_cast<std::size_t>(key.position)];
+        for (int length = 0; *link != kNone; link = &next_[*link], ++length) {
+            const Corner& k = keys_[*link];
+            if (k.normal == key.normal && k.texcoord == key.texcoord) return {*link, false};
+            if (length == kLongest) {
+                spill();
+                return find_or_add_hashed(key, next);
+            }
+        }
+        *link = next;
+        keys_.push_back(key);
+        next_.push_back(kNone);
+        return {next, true};
+    }
+
+  private:
+    static constexpr std::uint32_t kNone = UINT32_MAX;
+    static constexpr int kLongest = 32;
+
+    struct KeyHash {
+        std::size_t operator()(const std::tuple<int, int, int>& k) const {
+            const std::uint64_t a =
+                (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::get<0>(k))) << 32) |
+                static_cast<std::uint32_t>(std::get<1>(k));
+            return std::hash<std::uint64_t>{}(a * 0x9E3779B97F4A7C15ull ^
+                                              static_cast<std::uint32_t>(std::get<2>(k)));
+        }
+    };
+
+    void spill() {
+        spill_ = true;
+        hashed_.reserve(keys_.size() * 2);
+        for (std::size_t v = 0; v < keys_.size(); ++v)
+            hashed_.emplace(std::tuple(keys_[v].position, keys_[v].normal, keys_[v].texcoord),
+                            static_cast<std::uint32_t>(v));
+    }
+
+    std::pair<std::uint32_t, bool> find_or_add_hashed(const Corner& key, std::uint32_t next) {
+        const auto [it, added] =
+            hashed_.try_emplace(std::tuple(key.position, key.normal, key.texcoord), next);
+        return {it->second, added};
+    }
+
+    std::vector<std::uint32_t> first_;  // per position: its first vertex
+    std::vector<std::uint32_t> next_;   // per vertex: the next vertex of its position
+    std::vector<Corner> keys_;          // per vertex
+    bool spill_ = false;
+    std::unordered_map<std::tuple<int, int, int>, std::uint32_t, KeyHash> hashed_;
+};
+
 // The mesh of one material group. A mesh uses the file's normals only when every corner has a
 // usable one; otherwise all of its normals are computed, so that a mesh is never half given,
 // half computed.
@@ -792,38 +831,29 @@ Mesh build_mesh(const Group& group, const tinyobj::attrib_t& attrib, const Check
     // normal or another vt in another face is split, as at a texture seam. With computed normals
     // the normal index is left out of the key, so corners sharing a position share one smooth
     // normal.
-    struct Key {
-        int position, normal, texcoord;
-        bool operator==(const Key&) const = default;
+    const std::size_t corners_upper = 3 * group.triangles.size();
+    reserve_for_writing(mesh.positions, std::min(corners_upper, attrib.vertices.size() / 3 * 4));
+    if (given_normals) reserve_for_writing(mesh.normals, mesh.positions.capacity());
+    if (numbers.keep_colors) reserve_for_writing(mesh.colors, mesh.positions.capacity());
+    if (uvs) reserve_for_writing(mesh.uvs, mesh.positions.capacity());
+    reserve_for_writing(mesh.triangles, group.triangles.size());
+    const auto add_vertex = [&](const Corner& c) {
+        const auto p = static_cast<std::size_t>(c.position);
+        mesh.positions.push_back(vec3_at(attrib.vertices, p));
+        if (given_normals) mesh.normals.push_back(numbers.unit_normals[c.normal]);
+        if (numbers.keep_colors) mesh.colors.push_back(clamp_unit(vec3_at(attrib.colors, p)));
+        if (uvs) mesh.uvs.push_back(texcoord_at(attrib.texcoords, c.texcoord));
     };
-    struct KeyHash {
-        std::size_t operator()(const Key& k) const {
-            const std::uint64_t a =
-                (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.position)) << 32) |
-                static_cast<std::uint32_t>(k.normal);
-            return std::hash<std::uint64_t>{}(a * 0x9E3779B97F4A7C15ull ^
-                                              static_cast<std::uint32_t>(k.texcoord));
-        }
-    };
-    std::unordered_map<Key, std::uint32_t, KeyHash> vertex_of;
-    vertex_of.reserve(group.triangles.size() * 2);
-    mesh.triangles.reserve(group.triangles.size());
+    VertexIndex index(attrib.vertices.size() / 3, mesh.positions.capacity());
     for (const auto& triangle : group.triangles) {
         glm::uvec3 t;
         for (int k = 0; k < 3; ++k) {
             const Corner& c = triangle[k];
-            const Key key{c.position, given_normals ? c.normal : -1, uvs ? c.texcoord : -1};
+            const Corner key{c.position, given_normals ? c.normal : -1, uvs ? c.texcoord : -1};
             const auto next = static_cast<std::uint32_t>(mesh.positions.size());
-            auto [it, added] = vertex_of.try_emplace(key, next);
-            if (added) {
-                const auto p = static_cast<std::size_t>(c.position);
-                mesh.positions.push_back(vec3_at(attrib.vertices, p));
-                if (given_normals) mesh.normals.push_back(numbers.unit_normals[c.normal]);
-                if (numbers.keep_colors)
-                    mesh.colors.push_back(clamp_unit(vec3_at(attrib.colors, p)));
-                if (uvs) mesh.uvs.push_back(texcoord_at(attrib.texcoords, c.texcoord));
-            }
-            t[k] = it->second;
+            const auto [vertex, added] = index.find_or_add(key, next);
+            if (added) add_vertex(c);
+            t[k] = vertex;
         }
         mesh.triangles.push_back(t);
     }
@@ -831,20 +861,153 @@ Mesh build_mesh(const Group& group, const tinyobj::attrib_t& attrib, const Check
     return mesh;
 }
 
+// What a parser made of the file, checked.
+struct LoadedObj {
+    ParsedObj parsed;
+    CheckedNumbers numbers;
+    Faces faces;
+};
+
+// tinyobjloader alone, every check in the order that decides which message a broken file gets.
+LoadedObj load_reference(std::string_view text, const fs::path& path, const std::string& where) {
+    const TextFacts facts = scan_text(text, where);
+    LoadedObj loaded;
+    loaded.parsed = parse_obj(text, path.parent_path(), where);
+    loaded.numbers = check_numbers(loaded.parsed.attrib, facts.has_vertex_colors, text, where);
+    loaded.faces = FaceGatherer(loaded.parsed, text, where).gather();
+    return loaded;
+}
+
+// What tinyobjloader does with usemtl and mtllib lines, for the fast parser: the same material
+// reader, the same map from names to materials, the same warnings in the same order.
+class MaterialStatementReader {
+  public:
+    explicit MaterialStatementReader(fs::path folder) : files_(std::move(folder)) {}
+
+    int operator()(const obj::MaterialStatement& statement) {
+        if (statement.kind == obj::MaterialStatement::Kind::usemtl)
+            use(statement.rest);
+        else
+            load_libraries(statement.rest);
+        return material_;
+    }
+
+    // Moves what was read into `parsed`.
+    void finish(ParsedObj& parsed) {
+        parsed.materials = std::move(materials_);
+        parsed.unlit_materials = files_.unlit();
+        parsed.material_sources = files_.sources();
+        parsed.material_sources.resize(parsed.materials.size());
+        parsed.notes = sort_notes(warnings_ + "\n" + errors_);
+    }
+
+  private:
+    // The name is the first word, as tinyobjloader's parseString takes it.
+    void use(std::string_view rest) {
+        rest = trim_leading_blanks(rest);
+        const std::string name(rest.substr(0, std::min(rest.find_first_of(" \t\r"), rest.size())));
+        const auto it = names_.find(name);
+        if (it == names_.end()) warnings_ += "material [ '" + name + "' ] not found in .mtl\n";
+        material_ = it == names_.end() ? -1 : it->second;
+    }
+
+    // "mtllib a.mtl b\ c.mtl": names split at blanks, '\\' escaping the next character (an
+    // empty last name included, as tinyobjloader splits them); the first that loads is used.
+    void load_libraries(std::string_view rest) {
+        std::vector<std::string> names;
+        std::string name;
+        bool escaping = false;
+        for (const char c : rest) {
+            if (escaping) {
+                escaping = false;
+            } else if (c == '\\') {
+                escaping = true;
+                continue;
+            } else if (c == ' ') {
+                if (!name.empty()) names.push_back(std::move(name));
+                name.clear();
+                continue;
+            }
+            name += c;
+        }
+        names.push_back(std::move(name));
+        bool found = false;
+        for (const std::string& file : names) {
+            if (loaded_.count(file)) {
+                found = true;
+                continue;
+            }
+            std::string warn, err;
+            const bool ok = files_(file, &materials_, &names_, &warn, &err);
+            warnings_ += warn;
+            errors_ += err;
+            if (ok) {
+                found = true;
+                loaded_.insert(file);
+                break;
+            }
+        }
+        if (!found) warnings_ += "Failed to load material file(s). Use default material.\n";
+    }
+
+    MaterialFiles files_;
+    std::vector<tinyobj::material_t> materials_;
+    std::map<std::string, int> names_;
+    std::set<std::string> loaded_;
+    std::string warnings_, errors_;
+    int material_ = -1;
+};
+
+// The parallel parser, or nothing where the file needs load_reference (which then gives the
+// reference's result or message). A material library that fails to load throws there, so here
+// it only sends the file the reference way.
+std::optional<LoadedObj> load_fast(std::string_view text, const fs::path& folder,
+                                   const std::string& where, const ObjParseOptions& options) {
+    static_assert(std::is_same_v<tinyobj::real_t, float>);
+    MaterialStatementReader materials(folder);
+    std::optional<obj::Geometry> geometry;
+    const obj::FastParseOptions fast{
+        options.threads > 0 ? options.threads : static_cast<int>(available_cpus()),
+        options.chunk_bytes};
+    try {
+        geometry = obj::parse_geometry(
+            text, [&](const obj::MaterialStatement& s) { return materials(s); }, fast);
+    } catch (const Error&) {
+        return std::nullopt;
+    }
+    if (!geometry) return std::nullopt;
+    LoadedObj loaded;
+    materials.finish(loaded.parsed);
+    tinyobj::attrib_t& attrib = loaded.parsed.attrib;
+    attrib.vertices = std::move(geometry->positions);
+    attrib.colors = std::move(geometry->colors);
+    attrib.normals = std::move(geometry->normals);
+    attrib.texcoords = std::move(geometry->texcoords);
+    loaded.numbers = check_numbers(attrib, !attrib.colors.empty(), text, where);
+    loaded.faces.groups = std::move(geometry->groups);
+    return loaded;
+}
+
 }  // namespace
 
 Scene load_obj(const std::filesystem::path& path, std::vector<std::string>* warnings,
-               raster::TextureCache* textures) {
+               raster::TextureCache* textures, const ObjParseOptions& options) {
     raster::TextureCache own_textures;
     if (!textures) textures = &own_textures;
     const std::string where = path.string();
-    // The one read of the file: the scans below and tinyobjloader all parse these bytes.
-    const std::string text = read_input_file(path, where);
-    const TextFacts facts = scan_text(text, where);
-    const ParsedObj parsed = parse_obj(text, path.parent_path(), where);
-    const CheckedNumbers numbers =
-        check_numbers(parsed.attrib, facts.has_vertex_colors, text, where);
-    const Faces faces = FaceGatherer(parsed, text, where).gather();
+    // The one read of the file: both parsers and the scans read these bytes. Big files are first
+    // touched in huge pages (core/memory.h).
+    InputFile file(path, where);
+    std::vector<char> bytes;
+    resize_for_writing(bytes, static_cast<std::size_t>(file.size()));
+    file.read_into(bytes);
+    const std::string_view text(bytes.data(), bytes.size());
+    std::optional<LoadedObj> fast;
+    if (!options.reference_only) fast = load_fast(text, path.parent_path(), where, options);
+    const LoadedObj loaded = fast ? std::move(*fast) : load_reference(text, path, where);
+    const ParsedObj& parsed = loaded.parsed;
+    const CheckedNumbers& numbers = loaded.numbers;
+    const Faces& faces = loaded.faces;
 
     std::vector<std::string> found;  // warnings, without the file name yet
     for (const auto& [message, times] : parsed.notes.warnings)
