@@ -8,10 +8,10 @@
 #include "scenegraph/io/obj_parse.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <map>
 
@@ -158,10 +158,12 @@ struct Statement {
 struct Chunk {
     std::string_view text;
     bool ok = true;
+    std::exception_ptr
+        failure;  // what a pass threw (std::bad_alloc), rethrown on the caller's thread
     std::vector<float> positions, colors, normals, texcoords;
     bool has_colors = false;
-    std::vector<Corner> corners;          // 3 per triangle face, 4 per quad
-    std::vector<std::uint8_t> quad;       // per face: 1 for a quad
+    std::vector<Corner> corners;            // 3 per triangle face, 4 per quad
+    std::vector<std::uint8_t> quad;         // per face: 1 for a quad
     std::vector<std::uint32_t> quad_limit;  // per quad: the chunk's positions above it
     std::vector<Fixup> fixups;
     std::vector<Statement> statements;
@@ -173,7 +175,8 @@ class ChunkParser {
     explicit ChunkParser(Chunk& chunk)
         : chunk_(chunk), p_(chunk.text.data()), end_(p_ + chunk.text.size()) {}
 
-    void parse() {
+    // False when the reference parser must read the file.
+    bool parse() {
         reserve();
         while (p_ < end_ && chunk_.ok) {
             while (p_ < end_ && is_line_end(*p_)) ++p_;
@@ -181,6 +184,7 @@ class ChunkParser {
             if (p_ == end_) break;
             chunk_.ok = statement();
         }
+        return chunk_.ok;
     }
 
   private:
@@ -450,7 +454,6 @@ class ChunkStitcher {
             copy(chunk_.colors, out_.colors, 3 * before_.positions);
     }
 
-    // After every chunk's copy_numbers(): a quad may use positions of another chunk.
     bool stitch(const std::vector<Run>& runs) {
         if (!resolve_relative() || !in_range()) return false;
         std::size_t face = 0, corner = 0, quad = 0, triangle = 0;
@@ -496,7 +499,8 @@ class ChunkStitcher {
             const std::size_t shift = f.attribute == kPosition ? before_.positions
                                       : f.attribute == kNormal ? before_.normals
                                                                : before_.texcoords;
-            const long long resolved = static_cast<long long>(index) + static_cast<long long>(shift);
+            const long long resolved =
+                static_cast<long long>(index) + static_cast<long long>(shift);
             if (resolved < 0 || resolved > INT32_MAX) return false;
             index = static_cast<int>(resolved);
         }
@@ -566,10 +570,26 @@ bool has_overflowing_exponent(std::string_view word) {
 std::optional<Geometry> parse_geometry(std::string_view text, const MaterialStatements& materials,
                                        const FastParseOptions& options) {
     std::vector<Chunk> chunks = cut(text, chunk_size(text.size(), options));
-    ThreadPool pool(static_cast<int>(std::min<std::size_t>(
-        static_cast<std::size_t>(std::max(1, options.threads)), std::max<std::size_t>(1, chunks.size()))));
-    pool.parallel_for(chunks.size(), [&](std::size_t c) { ChunkParser(chunks[c]).parse(); });
-    if (std::any_of(chunks.begin(), chunks.end(), [](const Chunk& c) { return !c.ok; }))
+    const std::size_t threads =
+        std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)),
+                              std::max<std::size_t>(1, chunks.size()));
+    ThreadPool pool(static_cast<int>(threads));
+    // Runs `pass` on every chunk; false when one gave up. The pool's tasks must not throw, so
+    // what one throws is carried over to this thread.
+    const auto each_chunk = [&](const auto& pass) {
+        pool.parallel_for(chunks.size(), [&](std::size_t c) {
+            try {
+                if (!pass(c)) chunks[c].ok = false;
+            } catch (...) {
+                chunks[c].failure = std::current_exception();
+                chunks[c].ok = false;
+            }
+        });
+        for (const Chunk& chunk : chunks)
+            if (chunk.failure) std::rethrow_exception(chunk.failure);
+        return std::all_of(chunks.begin(), chunks.end(), [](const Chunk& c) { return c.ok; });
+    };
+    if (!each_chunk([&](std::size_t c) { return ChunkParser(chunks[c]).parse(); }))
         return std::nullopt;
 
     const Layout layout = lay_out(chunks, materials);
@@ -604,12 +624,10 @@ std::optional<Geometry> parse_geometry(std::string_view text, const MaterialStat
     const auto stitcher = [&](std::size_t c) {
         return ChunkStitcher(chunks[c], before[c], total, out);
     };
-    pool.parallel_for(chunks.size(), [&](std::size_t c) { stitcher(c).copy_numbers(); });
-    std::atomic<bool> ok = true;
-    pool.parallel_for(chunks.size(), [&](std::size_t c) {
-        if (!stitcher(c).stitch(layout.runs[c])) ok = false;
-    });
-    if (!ok) return std::nullopt;
+    each_chunk([&](std::size_t c) { return stitcher(c).copy_numbers(), true; });
+    // After every chunk's numbers: a quad may use positions of another chunk.
+    if (!each_chunk([&](std::size_t c) { return stitcher(c).stitch(layout.runs[c]); }))
+        return std::nullopt;
     return out;
 }
 
