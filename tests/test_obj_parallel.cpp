@@ -343,3 +343,53 @@ TEST_CASE("every assimp OBJ test model loads as with tinyobjloader alone, or fai
         check_like_reference(entry.path(), {{.threads = 2, .chunk_bytes = 512}});
     }
 }
+
+TEST_CASE("every OBJ fuzz seed and finding loads as with tinyobjloader alone, or fails alike") {
+    const fs::path fuzz = fs::path(BARYON_SOURCE_DIR) / "tests" / "fuzz";
+    int files = 0;
+    for (const char* kind : {"corpus", "regressions"}) {
+        const fs::path folder = fuzz / kind / "obj";
+        if (!fs::is_directory(folder)) continue;
+        for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+            if (!entry.is_regular_file() || entry.path().extension() == ".md") continue;
+            ++files;
+            CAPTURE(entry.path().string());
+            const std::string reference = error_of(
+                [&] { load_obj(entry.path(), nullptr, nullptr, {.reference_only = true}); });
+            if (!reference.empty()) {
+                CHECK(error_of([&] {
+                          load_obj(entry.path(), nullptr, nullptr, {.chunk_bytes = 16});
+                      }) == reference);
+                continue;
+            }
+            check_like_reference(entry.path(), {{.threads = 2, .chunk_bytes = 16}});
+        }
+    }
+    CHECK(files > 10);
+}
+
+TEST_CASE(
+    "a position with many texture coordinates gets one vertex per key, in order of first use") {
+    // Position 1 with 40 different vt: past the 32 its short list holds, the keys go to a hash
+    // map, and the vertices must still be numbered in the order the corners first use them.
+    std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    for (int k = 1; k <= 40; ++k) text += "vt 0." + std::to_string(k) + " 0\n";
+    for (int k = 1; k <= 40; ++k) {
+        const std::string t = std::string(1, '/') + std::to_string(k);
+        text += "f 1" + t + " 2" + t + " 3" + t + "\n";
+    }
+    text += "f 1/1 2/1 3/1\nf 1/40 2/40 3/40\n";  // seen before: no new vertices
+    TempDir dir;
+    const Scene scene = load_obj(dir.write("seams.obj", text));
+    REQUIRE(scene.meshes.size() == 1);
+    const Mesh& mesh = scene.meshes[0];
+    REQUIRE(mesh.positions.size() == 120);
+    REQUIRE(mesh.triangles.size() == 42);
+    for (unsigned k = 0; k < 40; ++k) {
+        CAPTURE(k);
+        CHECK(mesh.triangles[k] == glm::uvec3(3 * k, 3 * k + 1, 3 * k + 2));
+        CHECK(mesh.uvs[3 * k].x == std::stof("0." + std::to_string(k + 1)));
+    }
+    CHECK(mesh.triangles[40] == glm::uvec3(0, 1, 2));
+    CHECK(mesh.triangles[41] == glm::uvec3(117, 118, 119));
+}

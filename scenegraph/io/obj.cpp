@@ -745,7 +745,7 @@ class VertexIndex {
 
     // The vertex of `key`, and whether it is `next`, new.
     std::pair<std::uint32_t, bool> find_or_add(const Corner& key, std::uint32_t next) {
-        if (!hashed_.empty() || spill_) return find_or_add_hashed(key, next);
+        if (spilled_) return find_or_add_hashed(key, next);
         std::uint32_t* link = &first_[static_cast<std::size_t>(key.position)];
         for (int length = 0; *link != kNone; link = &next_[*link], ++length) {
             const Corner& k = keys_[*link];
@@ -776,7 +776,7 @@ class VertexIndex {
     };
 
     void spill() {
-        spill_ = true;
+        spilled_ = true;
         hashed_.reserve(keys_.size() * 2);
         for (std::size_t v = 0; v < keys_.size(); ++v)
             hashed_.emplace(std::tuple(keys_[v].position, keys_[v].normal, keys_[v].texcoord),
@@ -792,7 +792,7 @@ class VertexIndex {
     std::vector<std::uint32_t> first_;  // per position: its first vertex
     std::vector<std::uint32_t> next_;   // per vertex: the next vertex of its position
     std::vector<Corner> keys_;          // per vertex
-    bool spill_ = false;
+    bool spilled_ = false;
     std::unordered_map<std::tuple<int, int, int>, std::uint32_t, KeyHash> hashed_;
 };
 

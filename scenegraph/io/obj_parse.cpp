@@ -452,6 +452,10 @@ class ChunkStitcher {
         copy(chunk_.texcoords, out_.texcoords, 2 * before_.texcoords);
         if (!out_.colors.empty() && chunk_.has_colors)
             copy(chunk_.colors, out_.colors, 3 * before_.positions);
+        // Freed at once, which lowers the peak for big files by their size.
+        for (std::vector<float>* v :
+             {&chunk_.positions, &chunk_.normals, &chunk_.texcoords, &chunk_.colors})
+            std::vector<float>().swap(*v);
     }
 
     bool stitch(const std::vector<Run>& runs) {
