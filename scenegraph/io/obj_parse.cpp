@@ -539,12 +539,14 @@ class ChunkStitcher {
 };
 
 std::size_t chunk_size(std::size_t text_bytes, const FastParseOptions& options) {
-    if (options.chunk_bytes > 0) return options.chunk_bytes;
     // Below a few MiB threads cost more than they save; above, a few chunks per thread even out
-    // the threads' loads.
+    // the threads' loads. At most 256 MiB, so that a chunk's counts and corners (a line has at
+    // least two bytes, a corner takes two) always fit the 32-bit numbers Chunk keeps them in.
     constexpr std::size_t kMinimum = std::size_t(4) << 20;
+    constexpr std::size_t kMaximum = std::size_t(256) << 20;
+    if (options.chunk_bytes > 0) return std::min(options.chunk_bytes, kMaximum);
     const std::size_t pieces = static_cast<std::size_t>(std::max(1, options.threads)) * 4;
-    return std::max(kMinimum, text_bytes / pieces + 1);
+    return std::clamp(text_bytes / pieces + 1, kMinimum, kMaximum);
 }
 
 Counts counts_of(const Chunk& chunk) {
