@@ -393,3 +393,48 @@ TEST_CASE(
     CHECK(mesh.triangles[40] == glm::uvec3(0, 1, 2));
     CHECK(mesh.triangles[41] == glm::uvec3(117, 118, 119));
 }
+
+TEST_CASE("a file of several chunks by default loads the same with 1, 2 and 3 threads") {
+    // A 200 x 200 grid with normals, uvs, quads and triangles and two materials: over 4 MiB, so
+    // that the default cut gives several chunks.
+    const int n = 200;
+    std::string text = "mtllib g.mtl\n";
+    text.reserve(std::size_t(6) << 20);
+    char line[128];
+    for (int y = 0; y <= n; ++y)
+        for (int x = 0; x <= n; ++x) {
+            const float h = 0.001f * static_cast<float>((x * 7919 + y * 104729) % 1000);
+            std::snprintf(line, sizeof line, "v %.6f %.6f %.7g\nvn 0 %.4f 1\nvt %.5f %.5f\n",
+                          x / double(n), y / double(n), h, h, x / double(n), y / double(n));
+            text += line;
+        }
+    for (int y = 0; y < n; ++y) {
+        text += y % 50 == 0 ? "usemtl a\n" : y % 50 == 25 ? "usemtl b\n" : "";
+        for (int x = 0; x < n; ++x) {
+            const int a = y * (n + 1) + x + 1, b = a + 1, c = a + n + 2, d = a + n + 1;
+            if ((x + y) % 3 == 0)
+                std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a,
+                              b, b, b, c, c, c, d, d, d);
+            else
+                std::snprintf(line, sizeof line, "f %d//%d %d//%d %d//%d\nf %d/%d %d/%d %d/%d\n", a,
+                              a, b, b, c, c, a, a, c, c, d, d);
+            text += line;
+        }
+    }
+    REQUIRE(text.size() > (std::size_t(4) << 20));  // two chunks at least
+    CHECK(fast_parser_takes(text));
+    TempDir dir;
+    dir.write("g.mtl", "newmtl a\nKd 1 0 0\nnewmtl b\nKd 0 1 0\n");
+    const fs::path file = dir.write("grid.obj", text);
+    // (The random files above are checked against tinyobjloader; here one thread is the
+    // reference, which keeps this test fast.)
+    std::vector<std::string> one_thread_warnings;
+    const Scene one_thread = load(file, one_thread_warnings, {.threads = 1});
+    for (int threads : {2, 3}) {
+        CAPTURE(threads);
+        std::vector<std::string> warnings;
+        check_same_scene(load(file, warnings, {.threads = threads}), one_thread);
+        CHECK(warnings == one_thread_warnings);
+    }
+    CHECK(one_thread.meshes.size() == 2);
+}
