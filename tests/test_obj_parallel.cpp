@@ -99,10 +99,12 @@ std::vector<ObjParseOptions> every_cut(std::size_t bytes) {
     return ways;
 }
 
-// Whether the fast parser takes `text` (rather than handing it to tinyobjloader).
-bool fast_parser_takes(const std::string& text) {
+// Whether the fast parser takes `text` (rather than handing it to tinyobjloader), cut into
+// chunks of `chunk_bytes` (0: the default).
+bool fast_parser_takes(const std::string& text, std::size_t chunk_bytes = 7) {
     const auto no_materials = [](const baryon::scene::obj::MaterialStatement&) { return -1; };
-    return baryon::scene::obj::parse_geometry(text, no_materials, {.threads = 2, .chunk_bytes = 7})
+    return baryon::scene::obj::parse_geometry(text, no_materials,
+                                              {.threads = 2, .chunk_bytes = chunk_bytes})
         .has_value();
 }
 
@@ -422,7 +424,7 @@ TEST_CASE("a file of several chunks by default loads the same with 1, 2 and 3 th
         }
     }
     REQUIRE(text.size() > (std::size_t(4) << 20));  // two chunks at least
-    CHECK(fast_parser_takes(text));
+    CHECK(fast_parser_takes(text, 0));
     TempDir dir;
     dir.write("g.mtl", "newmtl a\nKd 1 0 0\nnewmtl b\nKd 0 1 0\n");
     const fs::path file = dir.write("grid.obj", text);
