@@ -36,14 +36,22 @@ bool is_digit(char c) {
 // ---------------------------------------------------------------------------------------------
 // tinyobjloader's arithmetic, operation for operation. Its number parser is not correctly
 // rounded (digits are summed times powers of ten in doubles), so a correctly rounding parser
-// (std::from_chars) would give other floats in the last bit. Debian's aarch64 build of it
-// contracts the multiply-adds into fused ones, its x86-64 build does not; this file is built
-// with -ffp-contract=off, so the fused ones are written out where that build has them.
+// (std::from_chars) gives other floats in the last bit: for a fifth of the words that lie
+// halfway between two floats, measured. Debian's aarch64 build of it contracts the multiply-adds
+// into fused ones (seen in its disassembly), its x86-64 build does not; this file is built with
+// -ffp-contract=off, so the fused ones are written out where that build has them. Elsewhere
+// (i386's x87 registers, other compilers' contractions) the match is not known, and every file
+// goes to tinyobjloader.
 
 #if defined(__aarch64__)
 constexpr bool kFusedLikeTinyobj = true;
+constexpr bool kKnownToMatch = true;
+#elif defined(__x86_64__)
+constexpr bool kFusedLikeTinyobj = false;
+constexpr bool kKnownToMatch = true;
 #else
 constexpr bool kFusedLikeTinyobj = false;
+constexpr bool kKnownToMatch = false;
 #endif
 
 double multiply_add(double a, double b, double c) {
@@ -575,6 +583,7 @@ bool has_overflowing_exponent(std::string_view word) {
 
 std::optional<Geometry> parse_geometry(std::string_view text, const MaterialStatements& materials,
                                        const FastParseOptions& options) {
+    if (!kKnownToMatch) return std::nullopt;
     std::vector<Chunk> chunks = cut(text, chunk_size(text.size(), options));
     const std::size_t threads =
         std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)),

@@ -4,7 +4,9 @@
 // big files are made of: v (with or without colour), vn, vt, f with 3 or 4 corners, usemtl,
 // mtllib, g, o, s, comments. Anything else, and anything tinyobjloader or the loader's checks
 // would reject or warn about (a bad index or number, a long polygon, points and lines), makes it
-// give up, and the loader reads the file the reference way, with the reference messages.
+// give up, and the loader reads the file the reference way, with the reference messages. So it
+// does on platforms where its arithmetic is not known to match tinyobjloader's build (only
+// x86-64 and aarch64 are).
 #pragma once
 
 #include <array>
