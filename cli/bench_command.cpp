@@ -27,8 +27,9 @@ const char* const kBenchHelp =
 
 Loads and flattens SCENE once, renders --frames frames (default 20) at --size (default
 1920x1080) with every stage of the renderer, and prints the median, fastest and slowest frame,
-million triangles per second, the median time of each stage, the load and flatten times, and
-the peak resident memory. SCENE is a scene file, or builtin:default, builtin:sphere:N (a sphere
+million triangles per second, the median time of each stage and its cost per triangle or pixel
+(setup_ns_per_triangle, raster_ns_per_triangle, shade_ns_per_pixel), the load and flatten
+times, and the peak resident memory, also per triangle over the soup's own arrays. SCENE is a scene file, or builtin:default, builtin:sphere:N (a sphere
 of about N triangles) or builtin:grid:N (N tiny triangles filling the view).
 
   --frames N              frames to render (1..10000)
@@ -47,6 +48,38 @@ double median(std::vector<double> v) {
     const std::size_t n = v.size();
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
+
+// Each frame's stage times, and the per-stage costs derived from them (README, "baryon bench").
+struct StageSeries {
+    std::vector<double> vertex, setup, raster_shade, raster_cpu, shade_cpu;
+    std::vector<double> setup_ns_per_triangle, raster_ns_per_triangle, shade_ns_per_pixel;
+    std::size_t raster_triangles = 0;
+
+    void add(const raster::FrameStats& s, int threads, const raster::RenderOptions& o) {
+        vertex.push_back(s.vertex_ms);
+        setup.push_back(s.setup_ms);
+        raster_shade.push_back(s.raster_shade_ms);
+        raster_cpu.push_back(s.raster_cpu_ms);
+        shade_cpu.push_back(s.shade_cpu_ms);
+        raster_triangles = s.raster_triangles;
+        const auto per = [](double ms, double count) { return count > 0 ? ms * 1e6 / count : 0.0; };
+        setup_ns_per_triangle.push_back(
+            per((s.setup_ms - s.vertex_lighting_ms) * threads, double(s.input_triangles)));
+        raster_ns_per_triangle.push_back(per(s.raster_cpu_ms, double(s.raster_triangles)));
+        shade_ns_per_pixel.push_back(per(s.shade_cpu_ms, double(o.width) * double(o.height)));
+    }
+    void report(nlohmann::json& out) const {
+        out["vertex_ms_median"] = median(vertex);
+        out["setup_ms_median"] = median(setup);
+        out["raster_shade_ms_median"] = median(raster_shade);
+        out["raster_cpu_ms_median"] = median(raster_cpu);
+        out["shade_cpu_ms_median"] = median(shade_cpu);
+        out["raster_triangles"] = raster_triangles;
+        out["setup_ns_per_triangle"] = median(setup_ns_per_triangle);
+        out["raster_ns_per_triangle"] = median(raster_ns_per_triangle);
+        out["shade_ns_per_pixel"] = median(shade_ns_per_pixel);
+    }
+};
 
 }  // namespace
 
@@ -117,7 +150,8 @@ int bench_command(const std::vector<std::string>& argv) {
         bvh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                      .count();
     }
-    std::vector<double> total, vertex, setup, raster_shade;
+    std::vector<double> total;
+    StageSeries stages;
     for (int i = 0; i < frames; ++i) {
         const auto start = std::chrono::steady_clock::now();
         if (raycast)
@@ -128,10 +162,7 @@ int bench_command(const std::vector<std::string>& argv) {
         total.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count());
-        const raster::FrameStats& s = renderer.stats();
-        vertex.push_back(s.vertex_ms);
-        setup.push_back(s.setup_ms);
-        raster_shade.push_back(s.raster_shade_ms);
+        if (!raycast) stages.add(renderer.stats(), renderer.threads(), p.options);
     }
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
@@ -159,11 +190,16 @@ int bench_command(const std::vector<std::string>& argv) {
         out["bvh_build_ms"] = bvh_ms;
         out["mrays_per_s"] = double(p.options.width) * p.options.height / (ms * 1000.0);
     } else {
-        out["vertex_ms_median"] = median(vertex);
-        out["setup_ms_median"] = median(setup);
-        out["raster_shade_ms_median"] = median(raster_shade);
+        stages.report(out);
     }
-    out["peak_rss_mb"] = double(usage.ru_maxrss) / 1024.0;
+    // ru_maxrss is in KiB. Over the soup's own arrays: the scene as loaded, the renderer's
+    // working arrays and bins, the image, and the program itself.
+    const double peak_rss = double(usage.ru_maxrss) * 1024.0;
+    const double soup_bytes = double(raster::array_bytes(p.flat.soup));
+    out["peak_rss_mb"] = peak_rss / double(1 << 20);
+    out["soup_mb"] = soup_bytes / double(1 << 20);
+    out["peak_bytes_per_triangle"] =
+        triangles > 0 ? (peak_rss - soup_bytes) / double(triangles) : 0.0;
     if (json) {
         std::cout << json_text(out, -1) << '\n';
     } else {

@@ -66,7 +66,7 @@ const char* const kSceneFlagsHelp =
                           non-uniformly scaled surface), none (model-space normals untouched);
                           the geometric normal (flat shading, facing) is never changed
   --memory-limit SIZE     memory the image and the flattened scene may need, e.g. 2G or 512M
-                          (default: half of the physical memory); larger ones are refused
+                          (default: 3/4 of the physical memory); larger ones are refused
 )";
 
 namespace {

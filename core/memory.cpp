@@ -22,7 +22,7 @@ std::uint64_t find_default_memory_limit() {
     std::uint64_t memory = physical_memory_bytes();
     const std::uint64_t cgroup = cgroup_memory_limit_bytes();
     if (cgroup > 0 && (memory == 0 || cgroup < memory)) memory = cgroup;
-    return memory > 0 ? memory / 2 : std::uint64_t{4} << 30;
+    return memory > 0 ? memory / 4 * 3 : std::uint64_t{4} << 30;
 }
 
 }  // namespace

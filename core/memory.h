@@ -32,8 +32,11 @@ void resize_for_writing(std::vector<T>& v, std::size_t n) {
     v.resize(n);
 }
 
-// The memory a render may use when RenderOptions::memory_limit is 0: half of the physical
-// memory, or of the control group's limit when that is lower (4 GiB when neither can be read).
+// The memory a render may use when RenderOptions::memory_limit is 0: three quarters of the
+// physical memory, or of the control group's limit when that is lower (4 GiB when neither can be
+// read). The checks estimate the worst case of every shading mode (flat's lit corners, every
+// triangle binned), about twice what an unlit render of 100 M tiny triangles uses; three
+// quarters lets that render run on a 24 GiB machine and still leaves the system a quarter.
 std::uint64_t default_memory_limit();
 // `limit`, or default_memory_limit() when it is 0.
 std::uint64_t resolve_memory_limit(std::uint64_t limit);

@@ -254,6 +254,12 @@ struct Renderer::Impl {
     std::vector<glm::vec3> vertex_lit;      // gouraud, when the soup allows: front, back per vertex
     std::vector<std::uint8_t> back_facing;  // per soup triangle, from its screen orientation
     std::vector<float> column_ndc;          // per pixel column, its centre's x in NDC
+    // Per worker, the time its tiles spent rasterizing and shading (FrameStats): a cache line
+    // each, written by its own thread only, summed after the tile stage.
+    struct alignas(64) TileClock {
+        Clock::duration raster{}, shade{};
+    };
+    std::vector<TileClock> tile_clocks;
 
     // f(begin, end) for blocks of vertex indices covering [0, n), spread over the pool.
     template <class F>
@@ -691,10 +697,13 @@ void Renderer::Impl::setup_stage(const ShadingInputs& in, const Frame& frame) {
     // Gouraud lights each vertex once, from the front and from behind, when every vertex has
     // one material (and a normal of its own); otherwise each corner is lit in setup.
     vertex_lit.clear();
+    stats.vertex_lighting_ms = 0;
     if constexpr (Shader::kCorners) {
-        if (lights_vertices<Shader>() && !soup.vertex_materials.empty() && !soup.normals.empty())
+        if (lights_vertices<Shader>() && !soup.vertex_materials.empty() && !soup.normals.empty()) {
+            const auto lighting_start = Clock::now();
             light_vertices(in);
-        else
+            stats.vertex_lighting_ms = ms_since(lighting_start);
+        } else
             resize_for_writing(lit, frame.triangles * 3);
     }
     column_ndc.resize(std::size_t(frame.width));
@@ -738,6 +747,7 @@ template <class Shader>
 void Renderer::Impl::tile_stage(ShadingInputs& in, const RenderOptions& options,
                                 const Camera& camera, const Frame& frame, Image& out) {
     const auto raster_start = Clock::now();
+    tile_clocks.assign(std::size_t(pool.size()), TileClock{});
     // A tile no triangle touches is only background: one row of it is made once, then copied.
     std::uint8_t background_row[kTileSize * 3];
     write_color(background_row, options.background, frame.encoding);
@@ -758,30 +768,58 @@ void Renderer::Impl::tile_stage(ShadingInputs& in, const RenderOptions& options,
         else
             shade_tile<Shader, false, false>(in, options, planes, stride, rect, out);
     };
+    // The time since `start` added to `into`; returns now, the start of what follows.
+    const auto lap = [](Clock::time_point start, Clock::duration& into) {
+        const auto now = Clock::now();
+        into += now - start;
+        return now;
+    };
     if (frame.depth_view) {
         pool.parallel_for_workers(frame.tiles, [&](std::size_t tile, int worker) {
+            const auto start = Clock::now();
             rasterize(tile, frame.tile_rect(tile), tile_buffers[std::size_t(worker)].data(), frame);
+            lap(start, tile_clocks[std::size_t(worker)].raster);
         });
         visible_depth_range(visibility, camera, in.depth_near, in.depth_far);
-        pool.parallel_for(frame.tiles, [&](std::size_t tile) {
+        pool.parallel_for_workers(frame.tiles, [&](std::size_t tile, int worker) {
+            const auto start = Clock::now();
             const glm::ivec4 rect = frame.tile_rect(tile);
-            if (tile_is_empty(tile, frame)) return fill_background(rect);
-            const std::uint32_t* planes[kMaxSamples];
-            for (int s = 0; s < frame.samples; ++s)
-                planes[s] = &visibility.triangle[visibility.index(rect.x, rect.y, s)];
-            shade(planes, std::size_t(frame.width), rect);
+            if (tile_is_empty(tile, frame)) {
+                fill_background(rect);
+            } else {
+                const std::uint32_t* planes[kMaxSamples];
+                for (int s = 0; s < frame.samples; ++s)
+                    planes[s] = &visibility.triangle[visibility.index(rect.x, rect.y, s)];
+                shade(planes, std::size_t(frame.width), rect);
+            }
+            lap(start, tile_clocks[std::size_t(worker)].shade);
         });
     } else {
         pool.parallel_for_workers(frame.tiles, [&](std::size_t tile, int worker) {
+            TileClock& clock = tile_clocks[std::size_t(worker)];
+            const auto start = Clock::now();
             const glm::ivec4 rect = frame.tile_rect(tile);
             TileBuffer* buffers = tile_buffers[std::size_t(worker)].data();
-            if (!rasterize(tile, rect, buffers, frame)) return fill_background(rect);
-            const std::uint32_t* planes[kMaxSamples];
-            for (int s = 0; s < frame.samples; ++s) planes[s] = buffers[s].triangle;
-            shade(planes, kTileSize, rect);
+            const bool drawn = rasterize(tile, rect, buffers, frame);
+            const auto shade_start = lap(start, clock.raster);
+            if (!drawn) {
+                fill_background(rect);
+            } else {
+                const std::uint32_t* planes[kMaxSamples];
+                for (int s = 0; s < frame.samples; ++s) planes[s] = buffers[s].triangle;
+                shade(planes, kTileSize, rect);
+            }
+            lap(shade_start, clock.shade);
         });
     }
     stats.raster_shade_ms = ms_since(raster_start);
+    Clock::duration raster{}, shading{};
+    for (const TileClock& c : tile_clocks) {
+        raster += c.raster;
+        shading += c.shade;
+    }
+    stats.raster_cpu_ms = std::chrono::duration<double, std::milli>(raster).count();
+    stats.shade_cpu_ms = std::chrono::duration<double, std::milli>(shading).count();
 }
 
 Renderer::Renderer(int threads) : impl_(std::make_unique<Impl>(threads)) {}

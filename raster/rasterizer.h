@@ -42,8 +42,15 @@ struct VisibilityBuffer {
     float depth_at(int x, int y, int s = 0) const { return depth[index(x, y, s)]; }
 };
 
+// What one frame took. The *_ms stages are wall times; raster_cpu_ms and shade_cpu_ms split the
+// tile stage (raster_shade_ms) by the thread time of each tile's two halves, measured per tile
+// with steady_clock and summed over the worker threads, so that their sum is about
+// raster_shade_ms times the threads when every thread is busy (and the machine is not shared).
 struct FrameStats {
     double vertex_ms = 0, setup_ms = 0, raster_shade_ms = 0, total_ms = 0;
+    double vertex_lighting_ms = 0;  // within setup_ms: Gouraud's lighting of every vertex
+    double raster_cpu_ms = 0;       // coverage and depth tests into the tiles' buffers
+    double shade_cpu_ms = 0;        // shading the visible pixels, background of empty tiles
     std::size_t input_triangles = 0;
     std::size_t raster_triangles = 0;  // binned: after clipping, culling and dropping triangles
                                        // that miss every pixel centre

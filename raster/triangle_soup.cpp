@@ -70,6 +70,13 @@ void validate(const TriangleSoup& soup) {
     validate_triangles(soup, 0, soup.triangles.size());
 }
 
+std::size_t array_bytes(const TriangleSoup& soup) {
+    const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return bytes(soup.positions) + bytes(soup.normals) + bytes(soup.colors) + bytes(soup.uvs) +
+           bytes(soup.triangles) + bytes(soup.object_ids) + bytes(soup.material_ids) +
+           bytes(soup.vertex_materials);
+}
+
 Bounds bounds(const TriangleSoup& soup) {
     if (soup.positions.empty()) return {};
     Bounds b{soup.positions[0], soup.positions[0]};

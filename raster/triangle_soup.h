@@ -39,6 +39,10 @@ struct TriangleSoup {
     std::size_t triangle_count() const { return triangles.size(); }
 };
 
+// The bytes the soup's per-vertex and per-triangle arrays hold (their capacity), without the
+// materials: what a render's memory is measured against (`baryon bench`).
+std::size_t array_bytes(const TriangleSoup& soup);
+
 // Throws baryon::Error when the soup is not self-consistent (array sizes, indices out of range,
 // material ids without a material, non-finite positions). The rasterizer trusts a checked soup.
 void validate(const TriangleSoup& soup);

@@ -12,7 +12,8 @@ namespace baryon::scene {
 namespace {
 
 constexpr const char* kPrefix = "builtin:";
-constexpr long long kMaxTriangles = 1 << 24;
+// As many as the primitives allow (primitives.cpp): 100 M-triangle grids are benchmarks.
+constexpr long long kMaxTriangles = 1 << 28;
 
 long long parse_count(const std::string& name, const std::string& text) {
     long long n = 0;

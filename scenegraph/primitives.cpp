@@ -1,5 +1,6 @@
 #include "scenegraph/primitives.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <glm/geometric.hpp>
@@ -10,14 +11,24 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/memory.h"
 
 namespace baryon::scene {
 
 namespace {
 
-// Far beyond any useful tessellation, yet small enough that a typo or an untrusted number in a
-// scene file fails with a message instead of allocating gigabytes.
-constexpr std::int64_t kMaxTriangles = std::int64_t{1} << 24;
+// Far beyond any useful tessellation (a benchmark's 100 M-triangle grid fits), yet small enough
+// that a typo or an untrusted number in a scene file fails with a message instead of allocating
+// more than the machine has: the mesh, about 28 bytes per triangle (12 of indices, half a vertex
+// of position, normal and uv), must also fit the default memory limit.
+constexpr std::int64_t kMaxTriangles = std::int64_t{1} << 28;
+constexpr std::int64_t kMeshBytesPerTriangle = 28;
+
+std::int64_t triangle_budget() {
+    static const std::int64_t budget = std::min<std::int64_t>(
+        kMaxTriangles, std::int64_t(baryon::default_memory_limit()) / kMeshBytesPerTriangle);
+    return budget;
+}
 
 template <typename T>
 std::string text(const T& value) {
@@ -39,9 +50,9 @@ void require_count(const char* function, const char* argument, int value, int mi
 }
 
 void require_triangle_budget(const char* function, std::int64_t triangles) {
-    if (triangles > kMaxTriangles)
+    if (triangles > triangle_budget())
         throw Error(std::string(function) + ": " + text(triangles) +
-                    " triangles requested, more than the limit of " + text(kMaxTriangles));
+                    " triangles requested, more than the limit of " + text(triangle_budget()));
 }
 
 Mesh begin(const char* name, std::size_t vertices, std::size_t triangles) {

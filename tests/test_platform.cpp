@@ -118,11 +118,11 @@ TEST_CASE("transparent huge pages are advised as madvise advises them, contents 
 }
 #endif
 
-TEST_CASE("the default memory limit is half the physical memory or of a lower cgroup limit") {
+TEST_CASE("the default memory limit is 3/4 of the physical memory or of a lower cgroup limit") {
     const std::uint64_t memory = physical_memory_bytes(), cgroup = cgroup_memory_limit_bytes();
     std::uint64_t expected = std::uint64_t{4} << 30;  // neither known
     if (memory > 0 || cgroup > 0)
-        expected = (memory > 0 && cgroup > 0 ? std::min(memory, cgroup) : memory + cgroup) / 2;
+        expected = (memory > 0 && cgroup > 0 ? std::min(memory, cgroup) : memory + cgroup) / 4 * 3;
     CHECK(default_memory_limit() == expected);
     CHECK(resolve_memory_limit(0) == expected);
     CHECK(resolve_memory_limit(12345) == 12345);

@@ -417,7 +417,7 @@ TEST_CASE("huge tessellation counts are refused before anything is allocated") {
     using namespace baryon::scene;
     const int huge = std::numeric_limits<int>::max();
     check_refused([&] { return make_uv_sphere(1.0f, huge, huge); }, "make_uv_sphere", "triangles");
-    check_refused([&] { return make_uv_sphere(1.0f, 1 << 13, 1 << 12); }, "make_uv_sphere",
+    check_refused([&] { return make_uv_sphere(1.0f, 1 << 15, 1 << 14); }, "make_uv_sphere",
                   "triangles");
     check_refused([&] { return make_cylinder(1.0f, 2.0f, huge); }, "make_cylinder", "triangles");
     check_refused([&] { return make_cone(1.0f, 2.0f, huge); }, "make_cone", "triangles");
