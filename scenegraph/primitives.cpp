@@ -58,10 +58,12 @@ void require_triangle_budget(const char* function, std::int64_t triangles) {
 Mesh begin(const char* name, std::size_t vertices, std::size_t triangles) {
     Mesh mesh;
     mesh.name = name;
-    mesh.positions.reserve(vertices);
-    mesh.normals.reserve(vertices);
-    mesh.uvs.reserve(vertices);
-    mesh.triangles.reserve(triangles);
+    // Advised to be huge pages before they are written: a 100 M-triangle grid's 2.8 GB would
+    // otherwise fault in 4 KiB at a time (core/memory.h).
+    baryon::reserve_for_writing(mesh.positions, vertices);
+    baryon::reserve_for_writing(mesh.normals, vertices);
+    baryon::reserve_for_writing(mesh.uvs, vertices);
+    baryon::reserve_for_writing(mesh.triangles, triangles);
     return mesh;
 }
 
