@@ -29,8 +29,10 @@ Loads and flattens SCENE once, renders --frames frames (default 20) at --size (d
 1920x1080) with every stage of the renderer, and prints the median, fastest and slowest frame,
 million triangles per second, the median time of each stage and its cost per triangle or pixel
 (setup_ns_per_triangle, raster_ns_per_triangle, shade_ns_per_pixel), the load and flatten
-times, and the peak resident memory, also per triangle over the soup's own arrays. SCENE is a scene file, or builtin:default, builtin:sphere:N (a sphere
-of about N triangles) or builtin:grid:N (N tiny triangles filling the view).
+times, and the peak resident memory, also per triangle over the soup's own arrays
+(README.md, "Benchmark", defines each). SCENE is a scene file, or builtin:default,
+builtin:sphere:N (a sphere of about N triangles) or builtin:grid:N (N tiny triangles filling
+the view).
 
   --frames N              frames to render (1..10000)
   --renderer NAME         raster (default) or raycast (one ray per pixel centre; the report
