@@ -29,12 +29,36 @@ constexpr long double decode(long double e) {
     return (x * x) * fifth_root(x * x);
 }
 
+// The bits of step_up[b] (b <= 256).
+constexpr std::uint32_t step_up_bits(const detail::SrgbTables& t, int b) {
+    return std::bit_cast<std::uint32_t>(t.step_up[std::size_t(b)]);
+}
+
 // The smallest float not below t, for t in (0, 1].
 constexpr float float_at_or_above(long double t) {
     float f = static_cast<float>(t);
     if (static_cast<long double>(f) < t)
         f = std::bit_cast<float>(std::bit_cast<std::uint32_t>(f) + 1u);  // the next float up
     return f;
+}
+
+// SrgbTables::encode from step_up: each entry's byte at its first float, and where in the entry
+// the next step is, if it has one. A throw stops the compilation.
+constexpr void fill_encode_table(detail::SrgbTables& t) {
+    using T = detail::SrgbTables;
+    constexpr std::uint32_t kSpan = 1u << T::kEncodeShift;
+    if (!(t.step_up[1] > std::bit_cast<float>(T::kEncodeFirst << T::kEncodeShift)))
+        throw std::logic_error("a float below the sRGB encode table is not byte 0");
+    int b = 0;
+    for (std::uint32_t i = 0; i < T::kEncodeEnd - T::kEncodeFirst; ++i) {
+        const std::uint32_t first = (T::kEncodeFirst + i) << T::kEncodeShift;
+        while (std::bit_cast<float>(first) >= t.step_up[std::size_t(b + 1)]) ++b;
+        const std::uint32_t step = std::bit_cast<std::uint32_t>(t.step_up[std::size_t(b + 1)]);
+        const std::uint32_t offset = step - first < kSpan ? step - first : kSpan;
+        if (offset < kSpan && step_up_bits(t, b + 2) - first < kSpan)
+            throw std::logic_error("an sRGB encode entry holds two steps");
+        t.encode[i] = std::uint32_t(b) | offset << 8;
+    }
 }
 
 constexpr detail::SrgbTables make_srgb_tables() {
@@ -57,6 +81,7 @@ constexpr detail::SrgbTables make_srgb_tables() {
             throw std::logic_error("an sRGB bucket holds two steps");
     }
     for (int k = 0; k < 256; ++k) t.decoded[std::size_t(k)] = float(decode(k / 255.0L));
+    fill_encode_table(t);
     return t;
 }
 

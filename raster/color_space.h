@@ -52,6 +52,18 @@ struct SrgbTables {
     std::array<float, 257> step_up;
     std::array<std::uint8_t, kBuckets> bucket_byte;
     std::array<float, 256> decoded;  // the linear value of each byte
+
+    // The same bytes looked up by a float's bits in one load, for eight lanes at once
+    // (srgb_byte_from_bits()): entry i covers the floats whose bits >> kEncodeShift are
+    // kEncodeFirst + i, 2^16 consecutive floats (7 mantissa bits: 128 entries per octave, from
+    // 2^-14 up to 1). No entry holds more than one step of the byte (checked as the table is
+    // made), so an entry is the byte b at the entry's first float in its low 8 bits and, above
+    // them, how far into the entry (in the float's low 16 bits) the byte becomes b + 1
+    // (0x10000: not in this entry). Every float below 2^-14 lies below step_up[1] (byte 0).
+    static constexpr int kEncodeShift = 16;
+    static constexpr std::uint32_t kEncodeFirst = (127u - 14u) << (23 - kEncodeShift);
+    static constexpr std::uint32_t kEncodeEnd = 127u << (23 - kEncodeShift);  // 1.0f
+    std::array<std::uint32_t, kEncodeEnd - kEncodeFirst> encode;
 };
 extern const SrgbTables kSrgbTables;
 
@@ -68,6 +80,20 @@ inline std::uint8_t srgb_byte(float v) {
     // v * kBuckets is exact (a power of two) and below kBuckets, so the bucket is floor of it.
     const std::uint8_t b = t.bucket_byte[static_cast<unsigned>(v * float(t.kBuckets))];
     return static_cast<std::uint8_t>(b + (v >= t.step_up[b + 1u] ? 1 : 0));
+}
+
+// srgb_byte(v) from the bits of v by one load of SrgbTables::encode, without a branch: the
+// form that eight lanes compute at once (shade_run.h), defined here beside its reference so
+// that both read one table. Equal to srgb_byte() for every float (tested for all of [2^-14, 1]).
+inline std::uint8_t srgb_byte_from_bits(std::uint32_t bits) {
+    using T = detail::SrgbTables;
+    // Sign set (negative, -0, negative NaN): 0; at or above 1.0f (and +inf, +NaN): 255 or 0.
+    if (bits >> 31) return 0;
+    if (bits >= 0x3f800000u) return bits > 0x7f800000u ? 0 : 255;
+    const std::uint32_t index = bits >> T::kEncodeShift;
+    if (index < T::kEncodeFirst) return 0;
+    const std::uint32_t entry = detail::kSrgbTables.encode[index - T::kEncodeFirst];
+    return static_cast<std::uint8_t>((entry & 0xffu) + ((bits & 0xffffu) >= (entry >> 8) ? 1 : 0));
 }
 
 // The linear value of an sRGB byte: linear_from_srgb(byte / 255) rounded to the nearest float.

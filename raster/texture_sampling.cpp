@@ -3,9 +3,14 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "core/simd.h"
 #include "raster/detail/lanes.h"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace baryon::raster {
 
@@ -99,6 +104,15 @@ BARYON_INLINE Floats side_of(const float* sides, const Floats& d) {
     return r;
 }
 BARYON_INLINE Floats modulo(const Floats& t, const Floats& p) {
+    // Where every lane's t is below 2^23 (so an int holds it exactly) and every period a power
+    // of two (a texture's usual size), t mod p is the two's complement t & (p - 1): the one
+    // value in [0, p) that the division below also arrives at, found without dividing.
+    if (all(abs_of(t) < kExactRange)) {
+        const VectorInts ti = __builtin_convertvector(t.v, VectorInts);
+        const VectorInts pi = __builtin_convertvector(p.v, VectorInts);
+        if (all(FloatMask{(pi & (pi - 1)) == 0}))
+            return {__builtin_convertvector(ti & (pi - 1), VectorFloats)};
+    }
     Floats r = t - floor_of(t / p) * p;
     r = select(r < 0.0f, r + p, r);
     r = select(r >= p, r - p, r);
@@ -232,6 +246,10 @@ struct PlanOf {
 template <class T>
 BARYON_INLINE void plan(const float* widths, const float* heights, float q, const Sampler& sampler,
                         T u, T v, T lambda, PlanOf<T>& p) {
+    // One level (q = 0): every lane's d is 0 whatever lambda, so the sides are level 0's.
+    const auto side = [q](const float* sides, const T& d) {
+        return q == 0.0f ? T(sides[0]) : side_of(sides, d);
+    };
     T d[2];
     choose_levels(lambda, sampler, q, d[0], d[1], p.f, p.linear, p.two);
     p.g = 1.0f - p.f;
@@ -242,10 +260,10 @@ BARYON_INLINE void plan(const float* widths, const float* heights, float q, cons
             p.w10[1] = p.w10[0], p.w01[1] = p.w01[0], p.w11[1] = p.w11[0];
             break;
         }
-        const T w = side_of(widths, d[k]);
+        const T w = side(widths, d[k]);
         T x0, x1, ax, y0, y1, ay;
         axis_taps(u, w, sampler.wrap_s, p.linear, x0, x1, ax);
-        axis_taps(v, side_of(heights, d[k]), sampler.wrap_t, p.linear, y0, y1, ay);
+        axis_taps(v, side(heights, d[k]), sampler.wrap_t, p.linear, y0, y1, ay);
         // Offsets in integers: a row times the width reaches 2^28, past a float's exact range.
         const IntsOf<T> row0 = to_int(y0) * to_int(w), row1 = to_int(y1) * to_int(w);
         const IntsOf<T> column0 = to_int(x0), column1 = to_int(x1);
@@ -351,12 +369,203 @@ BARYON_TARGET_CLONES void sample8(std::span<const TextureLevel> levels, const Sa
     for (int i = 0; i < kSampleLanes; ++i) out[i] = read(chain, p, i);
 }
 
+namespace {
+
+// Lane i's texel at offset o: in the one level of every lane, or in lane i's own level.
+BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* base, int, int o) {
+    return base + o;
+}
+BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* const* bases, int i, int o) {
+    return bases[i] + o;
+}
+
+// Where the texels are read with AVX2 intrinsics: GCC on x86-64 (as core/simd.h's clones), in a
+// function of its own picked when the CPU has AVX2. The compiler, left to itself, splits the
+// transposition below into loads of single channels, three times as many loads.
+#if BARYON_SIMD && defined(__x86_64__) && defined(__GLIBC__) && defined(__GNUC__) && \
+    !defined(__clang__)
+#define BARYON_AVX2_TEXELS 1
+
+// texels_lanes() by AVX2: each texel one 16-byte load, lanes i and i + 4 into the halves of one
+// register, then a 4 x 4 transposition within the halves. Moves bits only.
+// Lane i's texel is at[i](o.v[i]) (texel_at() of its base).
+template <class At>
+__attribute__((target("avx2"))) inline void texels_avx2(const At& at, const Ints& o,
+                                                        Vec3<Floats>& out) {
+    __m256 q[4];
+    for (int i = 0; i < 4; ++i)
+        q[i] = _mm256_insertf128_ps(
+            _mm256_castps128_ps256(_mm_loadu_ps(reinterpret_cast<const float*>(at(i, o.v[i])))),
+            _mm_loadu_ps(reinterpret_cast<const float*>(at(i + 4, o.v[i + 4]))), 1);
+    // q[i] = (r_i g_i b_i a_i | r_i+4 g_i+4 b_i+4 a_i+4).
+    const __m256d rg01 = _mm256_castps_pd(_mm256_unpacklo_ps(q[0], q[1]));  // r0 r1 g0 g1 | ..
+    const __m256d ba01 = _mm256_castps_pd(_mm256_unpackhi_ps(q[0], q[1]));  // b0 b1 a0 a1 | ..
+    const __m256d rg23 = _mm256_castps_pd(_mm256_unpacklo_ps(q[2], q[3]));
+    const __m256d ba23 = _mm256_castps_pd(_mm256_unpackhi_ps(q[2], q[3]));
+    out.x.v = VectorFloats(_mm256_castpd_ps(_mm256_unpacklo_pd(rg01, rg23)));
+    out.y.v = VectorFloats(_mm256_castpd_ps(_mm256_unpackhi_pd(rg01, rg23)));
+    out.z.v = VectorFloats(_mm256_castpd_ps(_mm256_unpacklo_pd(ba01, ba23)));
+}
+#else
+#define BARYON_AVX2_TEXELS 0
+#endif
+
+// The red, green and blue of each lane's texel at offset o (lane i: o.v[i]).
+template <bool kAvx2, class Base>
+BARYON_INLINE Vec3<Floats> texels_lanes(const Base& base, const Ints& o) {
+    // Each lane's address from its int offset, lane by lane (a vector of pointers costs more).
+    const auto at = [&](int i, int offset) { return texel_at(base, i, offset); };
+    Vec3<Floats> out;
+#if BARYON_AVX2_TEXELS
+    if constexpr (kAvx2) {
+        texels_avx2(at, o, out);
+        return out;
+    }
+#endif
+    for (int i = 0; i < kSampleLanes; ++i) set_lane(out, i, glm::vec3(*at(i, o.v[i])));
+    return out;
+}
+
+// read_level() in lanes: the texel at o00, or GL's bilinear blend of four, per channel in
+// glm's order ((t00 w00 + t10 w10) + t01 w01) + t11 w11.
+template <bool kAvx2, class Base>
+BARYON_INLINE Vec3<Floats> read_level_lanes(const Base& base, const PlanOf<Floats>& p, int k) {
+    const Vec3<Floats> t00 = texels_lanes<kAvx2>(base, p.o00[k]);
+    if (!any(p.linear)) return t00;
+    const Vec3<Floats> t10 = texels_lanes<kAvx2>(base, p.o10[k]),
+                       t01 = texels_lanes<kAvx2>(base, p.o01[k]),
+                       t11 = texels_lanes<kAvx2>(base, p.o11[k]);
+    const auto blend = [&](const Floats& a, const Floats& b, const Floats& c, const Floats& d) {
+        return ((a * p.w00[k] + b * p.w10[k]) + c * p.w01[k]) + d * p.w11[k];
+    };
+    return select(p.linear,
+                  Vec3<Floats>{blend(t00.x, t10.x, t01.x, t11.x), blend(t00.y, t10.y, t01.y, t11.y),
+                               blend(t00.z, t10.z, t01.z, t11.z)},
+                  t00);
+}
+
+template <bool kAvx2>
+BARYON_INLINE Vec3<Floats> read_level_lanes(const Chain& chain, bool one_level,
+                                            const PlanOf<Floats>& p, int k) {
+    if (one_level) return read_level_lanes<kAvx2>(chain.texels[0], p, k);
+    const glm::vec4* bases[kSampleLanes];
+    for (int i = 0; i < kSampleLanes; ++i) bases[i] = chain.texels[p.level[k].v[i]];
+    return read_level_lanes<kAvx2>(bases, p, k);
+}
+
+// The plan of the commonest case, a magnified (or unmipmapped) bilinear REPEAT sample of a
+// texture whose sides are powers of two, made with fewer steps: every lane reads level 0
+// linearly, and every texel position |u W|, |v H| is below 2^22, so that floor_of() is exact in
+// its fast range and the wrap is t & (n - 1). The same numbers as plan() (each step is one of
+// axis_taps() with its selects decided); false, and nothing planned, where a lane is outside.
+// Level 0 is `base`, and q the chain's last level (no Chain is made: it costs more than this).
+BARYON_INLINE bool plan_bilinear_repeat(const TextureLevel& base, float q, const Sampler& sampler,
+                                        const Floats& u, const Floats& v, const Floats& lambda,
+                                        PlanOf<Floats>& p) {
+    const int width = base.width, height = base.height;
+    if (sampler.wrap_s != Wrap::repeat || sampler.wrap_t != Wrap::repeat ||
+        (width & (width - 1)) != 0 || (height & (height - 1)) != 0)
+        return false;
+    Floats d1, d2, f;
+    FloatMask linear, two;
+    choose_levels(lambda, sampler, q, d1, d2, f, linear, two);
+    if (any(two) || !all(linear) || any(d1 != 0.0f)) return false;
+    const Floats x = u * float(width), y = v * float(height);
+    constexpr float kFast = 0x1p22f;
+    if (!all((abs_of(x) < kFast) & (abs_of(y) < kFast))) return false;
+    const auto taps = [](const Floats& position, int n, Ints& i0, Ints& i1, Floats& a) {
+        const Floats shifted = position - 0.5f;
+        const Floats t = floor_of(shifted);
+        a = shifted - t;
+        i0 = {to_int(t).v & (n - 1)};
+        i1 = {(i0.v + 1) & (n - 1)};
+    };
+    Ints x0, x1, y0, y1;
+    Floats ax, ay;
+    taps(x, width, x0, x1, ax);
+    taps(y, height, y0, y1, ay);
+    const Ints row0{y0.v * width}, row1{y1.v * width};
+    p.o00[0] = row0 + x0, p.o10[0] = row0 + x1, p.o01[0] = row1 + x0, p.o11[0] = row1 + x1;
+    const Floats bx = 1.0f - ax, by = 1.0f - ay;
+    p.w00[0] = bx * by, p.w10[0] = ax * by, p.w01[0] = bx * ay, p.w11[0] = ax * ay;
+    p.linear = linear;
+    return true;
+}
+
+// The three channels to rgb's planes.
+BARYON_INLINE void store_planes(const Vec3<Floats>& c, float* rgb) {
+    std::memcpy(rgb, &c.x.v, sizeof c.x.v);
+    std::memcpy(rgb + kSampleLanes, &c.y.v, sizeof c.y.v);
+    std::memcpy(rgb + 2 * kSampleLanes, &c.z.v, sizeof c.z.v);
+}
+
+// sample8_rgb() for one target: AVX2 intrinsics for the texels or none.
+template <bool kAvx2>
+BARYON_INLINE void sample8_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler,
+                                     const float* u, const float* v, const float* lambda,
+                                     float* rgb) {
+    if (levels.empty()) {
+        for (int i = 0; i < 3 * kSampleLanes; ++i) rgb[i] = 0.0f;
+        return;
+    }
+    PlanOf<Floats> p;
+    // A chain holds at most 16 levels (Chain).
+    const float q = float((levels.size() < 16 ? levels.size() : 16) - 1);
+    if (plan_bilinear_repeat(levels[0], q, sampler, Floats::load(u), Floats::load(v),
+                             Floats::load(lambda), p))
+        return store_planes(read_level_lanes<kAvx2>(levels[0].texels.data(), p, 0), rgb);
+    const Chain chain(levels);
+    plan<Floats>(chain.widths, chain.heights, chain.q, sampler, Floats::load(u), Floats::load(v),
+                 Floats::load(lambda), p);
+    const bool one_level = levels.size() == 1;
+    Vec3<Floats> c = read_level_lanes<kAvx2>(chain, one_level, p, 0);
+    // read(): (first g + second f) per channel where two levels blend, else the first.
+    if (any(p.two)) {
+        const Vec3<Floats> second = read_level_lanes<kAvx2>(chain, one_level, p, 1);
+        c = select(p.two,
+                   Vec3<Floats>{c.x * p.g + second.x * p.f, c.y * p.g + second.y * p.f,
+                                c.z * p.g + second.z * p.f},
+                   c);
+    }
+    store_planes(c, rgb);
+}
+
+#if BARYON_AVX2_TEXELS
+// Flattened: every helper inlined into this AVX2 function (texels_avx2() too, which a caller
+// compiled for the baseline could not inline).
+__attribute__((target("avx2"), flatten)) void sample8_rgb_avx2(std::span<const TextureLevel> levels,
+                                                               const Sampler& sampler,
+                                                               const float* u, const float* v,
+                                                               const float* lambda, float* rgb) {
+    sample8_rgb_lanes<true>(levels, sampler, u, v, lambda, rgb);
+}
+#endif
+
+}  // namespace
+
+void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                 const float* v, const float* lambda, float* rgb) {
+#if BARYON_AVX2_TEXELS
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2) return sample8_rgb_avx2(levels, sampler, u, v, lambda, rgb);
+#endif
+    sample8_rgb_lanes<false>(levels, sampler, u, v, lambda, rgb);
+}
+
 #else
 
 void sample8(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
              const float* v, const float* lambda, glm::vec4* out) {
     for (int i = 0; i < kSampleLanes; ++i)
         out[i] = sample(levels, sampler, {u[i], v[i]}, lambda[i]);
+}
+
+void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                 const float* v, const float* lambda, float* rgb) {
+    for (int i = 0; i < kSampleLanes; ++i) {
+        const glm::vec4 c = sample(levels, sampler, {u[i], v[i]}, lambda[i]);
+        for (int k = 0; k < 3; ++k) rgb[k * kSampleLanes + i] = c[k];
+    }
 }
 
 #endif  // BARYON_SIMD

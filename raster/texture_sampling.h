@@ -53,5 +53,19 @@ glm::vec4 sample(const Texture& texture, const Sampler& sampler, glm::vec2 uv, f
 inline constexpr int kSampleLanes = 8;
 void sample8(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
              const float* v, const float* lambda, glm::vec4* out);
+// The colour channels of sample8() as planes: rgb[8 c + i] is channel c (red, green, blue) of
+// lane i's sample, bit for bit. The texels are read, filtered and blended in vector lanes, the
+// shaders' path; alpha is not computed.
+void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                 const float* v, const float* lambda, float* rgb);
+
+// Whether `sampler`'s texels depend on the level of detail at all. Without mipmaps lambda only
+// chooses between the mag and the min filter by its sign (both read level 0), so when the two
+// filter alike (LINEAR and LINEAR, NEAREST and NEAREST) every lambda gives the same texels and
+// the derivatives need not be taken.
+inline bool level_of_detail_matters(const Sampler& sampler) {
+    return uses_mipmaps(sampler.min) ||
+           (sampler.mag == MagFilter::linear) != (sampler.min == MinFilter::linear);
+}
 
 }  // namespace baryon::raster

@@ -187,3 +187,32 @@ TEST_CASE("display_byte writes a user-interface colour as the same byte in eithe
     CHECK(display_byte(0.0f) == 0);
     CHECK(display_byte(1.0f) == 255);
 }
+
+TEST_CASE("srgb_byte_from_bits equals srgb_byte at every edge of its table and every step") {
+    // The byte never decreases (tested above), so agreeing at each entry's first and last
+    // float and around every step of the byte is agreeing everywhere in [2^-14, 1); the vector
+    // encode is held to srgb_byte for every float of that range (test_tile_raster.cpp). Then
+    // every 4099th bit pattern of all 2^32 and the special values.
+    using T = detail::SrgbTables;
+    long different = 0, compared = 0;
+    const auto check = [&](std::uint32_t bits) {
+        ++compared;
+        different += srgb_byte_from_bits(bits) != srgb_byte(std::bit_cast<float>(bits));
+    };
+    for (std::uint32_t i = T::kEncodeFirst; i < T::kEncodeEnd; ++i) {
+        check(i << T::kEncodeShift);
+        check(((i + 1) << T::kEncodeShift) - 1);
+    }
+    for (int b = 1; b < 256; ++b) {
+        const std::uint32_t step = std::bit_cast<std::uint32_t>(detail::kSrgbTables.step_up[b]);
+        for (std::uint32_t d = 0; d < 5; ++d) check(step - 2 + d);
+    }
+    for (std::uint64_t bits = 0; bits < (1ull << 32); bits += 4099) check(std::uint32_t(bits));
+    for (const float v :
+         {0.0f, -0.0f, 1.0f, 2.0f, std::numeric_limits<float>::infinity(),
+          -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
+          0x1p-14f, next_down(0x1p-14f), std::numeric_limits<float>::denorm_min()})
+        check(std::bit_cast<std::uint32_t>(v));
+    CHECK(compared > 1000000);
+    CHECK(different == 0);
+}

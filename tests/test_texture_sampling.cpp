@@ -388,3 +388,94 @@ TEST_CASE("sample8 gives the scalar sample's bits in every lane, on seeded rando
     CHECK(compared == 60L * 108 * 8);
     CHECK(different == 0);
 }
+
+TEST_CASE("sample8_rgb gives the scalar sample's colour bits in every lane, fast path or not") {
+    // Sides that are powers of two (where a bilinear REPEAT sample of level 0 takes the short
+    // plan) and others; magnified lanes mostly, and positions on both sides of 2^22 texels,
+    // where the short plan gives way to the general one.
+    std::mt19937 rng(20261223);
+    std::uniform_real_distribution<float> near(-3.0f, 3.0f), lambdas(-4.0f, 6.0f);
+    const int sides[] = {1, 2, 4, 16, 64, 256, 3, 5, 12, 40};
+    long compared = 0, different = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        const int w = sides[rng() % std::size(sides)], h = sides[rng() % std::size(sides)];
+        const Texture texture("t", random_level(w, h, rng));
+        const auto coordinate = [&](int n) {
+            switch (rng() % 6) {
+                case 0:
+                    return (float(int(rng() % 200) - 100) + 0.5f) / float(n);  // a texel centre
+                case 1:
+                    return float(int(rng() % 200) - 100) / float(n);  // a texel edge
+                case 2:
+                    return 0x1p22f / float(n) * (rng() % 2 ? 1.0f : -1.0f) *
+                           (1.0f + near(rng) * 1e-6f);  // about 2^22 texels either way
+                case 3:
+                    return near(rng) * 1000.0f;
+                default:
+                    return near(rng);
+            }
+        };
+        for (const Wrap ws : kWraps)
+            for (const Wrap wt : kWraps)
+                for (const MagFilter mag : {MagFilter::nearest, MagFilter::linear})
+                    for (const MinFilter min : kMins) {
+                        const Sampler s = sampler_of(ws, wt, mag, min);
+                        const std::span<const TextureLevel> levels =
+                            uses_mipmaps(min) ? std::span<const TextureLevel>(texture.levels())
+                                              : std::span<const TextureLevel>(&texture.base(), 1);
+                        for (int round = 0; round < 4; ++round) {
+                            float u[8], v[8], lambda[8], rgb[24];
+                            for (int i = 0; i < 8; ++i) {
+                                u[i] = coordinate(w), v[i] = coordinate(h);
+                                lambda[i] = round == 0 ? lambdas(rng) : -1.0f;
+                            }
+                            sample8_rgb(levels, s, u, v, lambda, rgb);
+                            for (int i = 0; i < 8; ++i) {
+                                const glm::vec4 one = sample(levels, s, {u[i], v[i]}, lambda[i]);
+                                for (int c = 0; c < 3; ++c) {
+                                    ++compared;
+                                    if (std::memcmp(&one[c], &rgb[8 * c + i], sizeof(float)) != 0) {
+                                        ++different;
+                                        CAPTURE(w);
+                                        CAPTURE(h);
+                                        CAPTURE(u[i]);
+                                        CAPTURE(v[i]);
+                                        CAPTURE(lambda[i]);
+                                        CHECK(rgb[8 * c + i] == one[c]);
+                                    }
+                                }
+                            }
+                        }
+                    }
+    }
+    CHECK(compared == 40L * 108 * 4 * 8 * 3);
+    CHECK(different == 0);
+}
+
+TEST_CASE("where the level of detail does not matter, every lambda samples the same bits") {
+    // level_of_detail_matters() is false for LINEAR/LINEAR and NEAREST/NEAREST without mipmaps:
+    // the shaders then leave lambda 0 and take no derivatives.
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> near(-3.0f, 3.0f), lambdas(-20.0f, 20.0f);
+    const TextureLevel level = random_level(13, 8, rng);
+    int unaffected = 0;
+    for (const MagFilter mag : {MagFilter::nearest, MagFilter::linear})
+        for (const MinFilter min : kMins) {
+            const Sampler s = sampler_of(Wrap::repeat, Wrap::mirrored_repeat, mag, min);
+            if (level_of_detail_matters(s)) {
+                CHECK((uses_mipmaps(min) ||
+                       (mag == MagFilter::linear) != (min == MinFilter::linear)));
+                continue;
+            }
+            ++unaffected;
+            for (int k = 0; k < 2000; ++k) {
+                const glm::vec2 uv(near(rng), near(rng));
+                const glm::vec4 at_zero = at(level, uv, s, 0.0f);
+                for (const float lambda : {lambdas(rng), kInf, -kInf, kNaN}) {
+                    const glm::vec4 other = at(level, uv, s, lambda);
+                    REQUIRE(std::memcmp(&at_zero, &other, sizeof other) == 0);
+                }
+            }
+        }
+    CHECK(unaffected == 2);
+}

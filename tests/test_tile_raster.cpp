@@ -3,10 +3,15 @@
 // drawn without keeping the visibility buffer against one that keeps it.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <random>
 #include <set>
+#include <vector>
 
 #include "core/error.h"
 #include "core/simd.h"
@@ -537,5 +542,43 @@ TEST_CASE("textured shaders' eight-wide shade gives the bytes of their one-pixel
         });
     }
     CHECK(shaded > 4000);
+}
+#endif
+
+#if BARYON_SIMD
+TEST_CASE("eight colours encoded together give the bytes of write_color, for every float") {
+    // sRGB for every float of [2^-14, 1] (the encode table's range; below it every byte is 0),
+    // then both encodings for every 4099th bit pattern of all 2^32 and the special values.
+    long different = 0;
+    float rgb[3 * kShadeRun];
+    std::uint8_t together[3 * kShadeRun];
+    const auto check = [&](ColorSpace space) {
+        write_planes(rgb, space, together);
+        for (int i = 0; i < kShadeRun; ++i)
+            for (int c = 0; c < 3; ++c)
+                different += together[3 * i + c] != encode_byte(rgb[kShadeRun * c + i], space);
+    };
+    const std::uint32_t first = std::bit_cast<std::uint32_t>(0x1p-14f);
+    const std::uint32_t end = std::bit_cast<std::uint32_t>(1.0f) + 1;
+    for (std::uint32_t bits = first; bits < end; bits += 3 * kShadeRun) {
+        for (int k = 0; k < 3 * kShadeRun; ++k)
+            rgb[k] = std::bit_cast<float>(std::min(bits + std::uint32_t(k), end - 1));
+        check(ColorSpace::srgb);
+    }
+    std::vector<float> others;
+    for (std::uint64_t bits = 0; bits < (1ull << 32); bits += 4099)
+        others.push_back(std::bit_cast<float>(std::uint32_t(bits)));
+    for (const float v :
+         {0.0f, -0.0f, 1.0f, 0.5f, 2.0f, std::numeric_limits<float>::infinity(),
+          -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
+          0x1p-14f, std::numeric_limits<float>::denorm_min()})
+        others.push_back(v);
+    for (const ColorSpace space : {ColorSpace::srgb, ColorSpace::linear})
+        for (std::size_t k = 0; k < others.size(); k += 3 * kShadeRun) {
+            for (std::size_t j = 0; j < 3 * kShadeRun; ++j)
+                rgb[j] = others[std::min(k + j, others.size() - 1)];
+            check(space);
+        }
+    CHECK(different == 0);
 }
 #endif

@@ -42,6 +42,12 @@ BARYON_TARGET_CLONES void PhongShader::shade_fragments(const ShadingInputs& in,
     out = shade<Floats>(in, tri, barycentric_lanes(fragments), {fragments.x, fragments.y});
 }
 
+BARYON_TARGET_CLONES void write_planes(const float* rgb, ColorSpace space, std::uint8_t* out) {
+    write_lanes(
+        {Floats::load(rgb), Floats::load(rgb + kShadeRun), Floats::load(rgb + 2 * kShadeRun)},
+        space, out);
+}
+
 namespace {
 
 // Component c of the eight vectors v[0..8) in one lane each.

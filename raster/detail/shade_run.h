@@ -8,8 +8,10 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 
 #include "raster/barycentric.h"
+#include "raster/color_space.h"
 #include "raster/detail/lanes.h"
 #include "raster/detail/shaders.h"
 
@@ -64,27 +66,60 @@ BARYON_INLINE void byte_lanes(const Floats& f, VectorInts& out) {
     out = v > 0.0f ? (v >= 1.0f ? VectorInts{} + 255 : truncated) : VectorInts{};
 }
 
-// write_color() of eight pixels, encoded in `space`. sRGB is looked up lane by lane with
-// srgb_byte() as the scalar path does, so both give the same bytes by construction.
-BARYON_INLINE void write_lanes(const Vec3<Floats>& color, ColorSpace space, std::uint8_t* out) {
-    if (space == ColorSpace::srgb) {
-        for (int i = 0; i < kShadeRun; ++i) {
-            out[3 * i + 0] = srgb_byte(color.x.v[i]);
-            out[3 * i + 1] = srgb_byte(color.y.v[i]);
-            out[3 * i + 2] = srgb_byte(color.z.v[i]);
-        }
-        return;
-    }
-    VectorInts r, g, b;
-    byte_lanes(color.x, r);
-    byte_lanes(color.y, g);
-    byte_lanes(color.z, b);
-    for (int i = 0; i < kShadeRun; ++i) {
-        out[3 * i + 0] = std::uint8_t(r[i]);
-        out[3 * i + 1] = std::uint8_t(g[i]);
-        out[3 * i + 2] = std::uint8_t(b[i]);
+// srgb_byte() per lane, as srgb_byte_from_bits() computes it: one load of the encode table per
+// lane and no branch. Signed comparisons suffice: a float with its sign set is a negative int.
+BARYON_INLINE void srgb_lanes(const Floats& f, VectorInts& out) {
+    using T = detail::SrgbTables;
+    const VectorInts bits = (VectorInts)f.v;  // the same 32 bytes, as ints
+    constexpr std::int32_t kFirst = std::int32_t(T::kEncodeFirst << T::kEncodeShift);
+    constexpr std::int32_t kOne = 0x3f800000, kInfinity = 0x7f800000;
+    const VectorInts in_table = (bits >= kFirst) & (bits < kOne);
+    const VectorInts index =
+        in_table ? (bits >> T::kEncodeShift) - std::int32_t(T::kEncodeFirst) : VectorInts{};
+    VectorInts entry;
+    for (int i = 0; i < kShadeRun; ++i)
+        entry[i] = std::int32_t(detail::kSrgbTables.encode[index[i]]);
+    // A true comparison is -1: subtracting it adds the step.
+    const VectorInts byte = (entry & 0xff) - ((bits & 0xffff) >= (entry >> 8));
+    const VectorInts top = (bits >= kOne) & (bits <= kInfinity);
+    out = in_table ? byte : (top ? VectorInts{} + 255 : VectorInts{});
+}
+
+// Eight pixels' bytes r, g, b (each 0..255 in its lane) to 24 bytes RGBRGB...: each pixel as
+// one int r | g << 8 | b << 16, then each half of four pixels shuffled to 12 bytes.
+BARYON_INLINE void store_rgb_lanes(const VectorInts& r, const VectorInts& g, const VectorInts& b,
+                                   std::uint8_t* out) {
+    using Bytes16 = std::uint8_t __attribute__((vector_size(16)));
+    const VectorInts pixels = r | (g << 8) | (b << 16);
+    Bytes16 half[2];
+    std::memcpy(half, &pixels, sizeof half);
+    for (int h = 0; h < 2; ++h) {
+        const Bytes16 packed = __builtin_shufflevector(half[h], half[h], 0, 1, 2, 4, 5, 6, 8, 9, 10,
+                                                       12, 13, 14, 3, 7, 11, 15);
+        std::memcpy(out + 12 * h, &packed, 12);
     }
 }
+
+// write_color() of eight pixels, encoded in `space`: the same bytes as the scalar path (sRGB by
+// srgb_lanes(), equal to srgb_byte() for every float).
+BARYON_INLINE void write_lanes(const Vec3<Floats>& color, ColorSpace space, std::uint8_t* out) {
+    VectorInts r, g, b;
+    if (space == ColorSpace::srgb) {
+        srgb_lanes(color.x, r);
+        srgb_lanes(color.y, g);
+        srgb_lanes(color.z, b);
+    } else {
+        byte_lanes(color.x, r);
+        byte_lanes(color.y, g);
+        byte_lanes(color.z, b);
+    }
+    store_rgb_lanes(r, g, b, out);
+}
+
+// write_lanes() of eight colours given as planes (rgb[8 c + i]: channel c of pixel i), compiled
+// for AVX2 and the baseline as the runs are: how the tests hold the vector encode to the scalar
+// one for every float.
+void write_planes(const float* rgb, ColorSpace space, std::uint8_t* out);
 
 // Shader's colours of the eight pixel centres (ndc_x[i], ndc_y) of triangle `tri`, whose
 // homogeneous edges are `edges`, as 8 RGB pixels to `out`, encoded in in.encoding.

@@ -19,7 +19,9 @@
 // it in shade_run.cpp as one line, so that the run is compiled for AVX2 as well.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <iterator>
@@ -226,28 +228,45 @@ BARYON_INLINE Vec3<float> texel(const ShadingInputs& in, const TextureBinding& b
     return {c.x, c.y, c.z};
 }
 #if BARYON_SIMD
+// sampling_level_of_detail() per lane: the footprint in vector lanes, the logarithm only in the
+// lanes that minify (none, where a texture is magnified).
+BARYON_INLINE Floats sampling_level_lanes(const Floats dx[2], const Floats dy[2], int width,
+                                          int height) {
+    const float w = float(width), h = float(height);
+    const Floats ux = dx[0] * w, vx = dx[1] * h, uy = dy[0] * w, vy = dy[1] * h;
+    const Floats rho_x = sqrt_of(ux * ux + vx * vx), rho_y = sqrt_of(uy * uy + vy * vy);
+    // As footprint(): a NaN rho_x stays NaN.
+    const Floats rho = select((rho_x != rho_x) | (rho_x > rho_y), rho_x, rho_y);
+    const FloatMask minify = rho > 1.0f;
+    Floats lambda(0.0f);
+    if (any(minify))
+        for (int i = 0; i < kShadeRun; ++i)
+            if (minify.v[i]) lambda.v[i] = std::log2(rho.v[i]);
+    return lambda;
+}
+
 BARYON_INLINE Vec3<Floats> texel(const ShadingInputs& in, const TextureBinding& binding,
                                  const Uvs& uvs, const Vec3<Floats>& b,
                                  const ScreenPoint<Floats>& q) {
-    Floats u, v, dx[2], dy[2];
+    Floats u, v;
     uvs.at(b, u, v);
-    uvs.derivatives(in, q, dx, dy);
     const Texture& texture = *binding.texture;
-    float lanes_u[kShadeRun], lanes_v[kShadeRun], lambda[kShadeRun];
-    for (int i = 0; i < kShadeRun; ++i) {
-        lanes_u[i] = u.v[i];
-        lanes_v[i] = v.v[i];
-        lambda[i] = sampling_level_of_detail({dx[0].v[i], dx[1].v[i]}, {dy[0].v[i], dy[1].v[i]},
-                                             texture.width(), texture.height());
+    // Where the texels do not depend on it, lambda is left 0 (texture_sampling.h).
+    Floats lambda(0.0f);
+    if (level_of_detail_matters(binding.sampler)) {
+        Floats dx[2], dy[2];
+        uvs.derivatives(in, q, dx, dy);
+        lambda = sampling_level_lanes(dx, dy, texture.width(), texture.height());
     }
-    glm::vec4 c[kShadeRun];
     const std::span<const TextureLevel> levels =
         uses_mipmaps(binding.sampler.min) ? std::span<const TextureLevel>(texture.levels())
                                           : std::span<const TextureLevel>(&texture.base(), 1);
-    sample8(levels, binding.sampler, lanes_u, lanes_v, lambda, c);
-    Vec3<Floats> out;
-    for (int i = 0; i < kShadeRun; ++i) set_lane(out, i, glm::vec3(c[i].x, c[i].y, c[i].z));
-    return out;
+    float lanes_u[kShadeRun], lanes_v[kShadeRun], lanes_lambda[kShadeRun], rgb[3 * kShadeRun];
+    std::memcpy(lanes_u, &u.v, sizeof lanes_u);
+    std::memcpy(lanes_v, &v.v, sizeof lanes_v);
+    std::memcpy(lanes_lambda, &lambda.v, sizeof lanes_lambda);
+    sample8_rgb(levels, binding.sampler, lanes_u, lanes_v, lanes_lambda, rgb);
+    return {Floats::load(rgb), Floats::load(rgb + kShadeRun), Floats::load(rgb + 2 * kShadeRun)};
 }
 #endif
 
