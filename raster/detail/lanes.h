@@ -78,15 +78,16 @@ BARYON_INLINE FloatMask operator&(const FloatMask& a, const FloatMask& b) {
 BARYON_INLINE FloatMask operator|(const FloatMask& a, const FloatMask& b) {
     return {a.v | b.v};
 }
+// Whether any lane is non-zero: the lanes OR-ed as four 64-bit words, a few instructions where
+// a test of each lane is a chain of extracts.
 BARYON_INLINE bool any(const FloatMask& m) {
-    bool r = false;
-    for (int i = 0; i < kShadeRun; ++i) r |= m.v[i] != 0;
-    return r;
+    std::uint64_t w[4];
+    std::memcpy(w, &m.v, sizeof w);
+    return ((w[0] | w[1]) | (w[2] | w[3])) != 0;
 }
+// Whether every lane is non-zero: no lane is zero.
 BARYON_INLINE bool all(const FloatMask& m) {
-    bool r = true;
-    for (int i = 0; i < kShadeRun; ++i) r &= m.v[i] != 0;
-    return r;
+    return !any(FloatMask{m.v == 0});
 }
 
 struct Floats {
