@@ -546,6 +546,49 @@ TEST_CASE("textured shaders' eight-wide shade gives the bytes of their one-pixel
 #endif
 
 #if BARYON_SIMD
+TEST_CASE("unlit runs give the bytes of pixels shaded alone, with and without vertex colours") {
+    // Without colours (and untextured) the run writes the material's colour without taking b.
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<float> u(-1.5f, 1.5f), w(0.3f, 4.0f), colour(-0.2f, 1.3f);
+    TriangleSoup soup;
+    soup.positions = {glm::vec3(0.0f), glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f)};
+    soup.triangles = {glm::uvec3(0, 1, 2)};
+    soup.object_ids = {0};
+    soup.material_ids = {0};
+    soup.materials = {Material{}};
+    int runs = 0;
+    for (int round = 0; round < 2000; ++round) {
+        soup.colors.clear();
+        if (round % 2 == 1)
+            for (int k = 0; k < 3; ++k)
+                soup.colors.push_back({colour(rng), colour(rng), colour(rng)});
+        soup.materials[0].base_color = {colour(rng), colour(rng), colour(rng)};
+        ShadingInputs in(soup, Camera{}, Lighting::default_lighting());
+        in.encoding = round % 3 == 0 ? ColorSpace::linear : ColorSpace::srgb;
+        const glm::vec4 c[3] = {{u(rng), u(rng), u(rng), w(rng)},
+                                {u(rng), u(rng), u(rng), w(rng)},
+                                {u(rng), u(rng), u(rng), w(rng)}};
+        const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
+        float ndc_x[kShadeRun];
+        const float start = u(rng), step = 0.01f * w(rng);
+        for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
+        const float ndc_y = u(rng);
+        std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
+        UnlitShader::shade_run(in, triangle_of<UnlitShader>(in, 0, false, nullptr), edges, ndc_x,
+                               ndc_y, together);
+        for (int i = 0; i < kShadeRun; ++i) {
+            const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
+            write_color(alone + 3 * i,
+                        shade_point<UnlitShader>(in, 0, b, {ndc_x[i], ndc_y}, false, nullptr),
+                        in.encoding);
+        }
+        CAPTURE(round);
+        REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
+        ++runs;
+    }
+    CHECK(runs == 2000);
+}
+
 TEST_CASE("eight colours encoded together give the bytes of write_color, for every float") {
     // sRGB for every float of [2^-14, 1] (the encode table's range; below it every byte is 0),
     // then both encodings for every 4099th bit pattern of all 2^32 and the special values.

@@ -1,7 +1,10 @@
 #include "raster/detail/shade_run.h"
 
+#include <cstring>
+
 #include "core/simd.h"
 #include "raster/detail/blinn_phong.h"
+#include "raster/detail/shading.h"
 
 namespace baryon::raster {
 
@@ -19,6 +22,14 @@ BARYON_TARGET_CLONES void GouraudShader::shade_run(const ShadingInputs& in, cons
 BARYON_TARGET_CLONES void UnlitShader::shade_run(const ShadingInputs& in, const Triangle& tri,
                                                  const HomogeneousEdges& edges, const float* ndc_x,
                                                  float ndc_y, std::uint8_t* out) {
+    // Without vertex colours or a texture, shade() is the material's colour whatever b: its
+    // bytes are encoded once and the barycentric coordinates are not computed.
+    if (!tri.corners.has_colors && !tri.texturing.binding) {
+        std::uint8_t pixel[3];
+        write_color(pixel, tri.base_color, in.encoding);
+        for (int i = 0; i < kShadeRun; ++i) std::memcpy(out + 3 * i, pixel, sizeof pixel);
+        return;
+    }
     shade_lanes<UnlitShader>(in, tri, edges, ndc_x, ndc_y, out);
 }
 
