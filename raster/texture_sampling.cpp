@@ -406,9 +406,26 @@ __attribute__((target("avx2"))) inline void texels_avx2(const At& at, const Ints
     out.y.v = VectorFloats(_mm256_castpd_ps(_mm256_unpackhi_pd(rg01, rg23)));
     out.z.v = VectorFloats(_mm256_castpd_ps(_mm256_unpacklo_pd(ba01, ba23)));
 }
+// floor_of() by one instruction (vroundps rounds toward -inf exactly, -0 and all).
+__attribute__((target("avx2"))) inline void floor_avx2(const Floats& a, Floats& out) {
+    out.v = VectorFloats(_mm256_floor_ps(__m256(a.v)));
+}
 #else
 #define BARYON_AVX2_TEXELS 0
 #endif
+
+// floor_of(), or the same by AVX2.
+template <bool kAvx2>
+BARYON_INLINE Floats floor_lanes(const Floats& a) {
+#if BARYON_AVX2_TEXELS
+    if constexpr (kAvx2) {
+        Floats out;
+        floor_avx2(a, out);
+        return out;
+    }
+#endif
+    return floor_of(a);
+}
 
 // The red, green and blue of each lane's texel at offset o (lane i: o.v[i]).
 template <bool kAvx2, class Base>
@@ -459,6 +476,7 @@ BARYON_INLINE Vec3<Floats> read_level_lanes(const Chain& chain, bool one_level,
 // its fast range and the wrap is t & (n - 1). The same numbers as plan() (each step is one of
 // axis_taps() with its selects decided); false, and nothing planned, where a lane is outside.
 // Level 0 is `base`, and q the chain's last level (no Chain is made: it costs more than this).
+template <bool kAvx2>
 BARYON_INLINE bool plan_bilinear_repeat(const TextureLevel& base, float q, const Sampler& sampler,
                                         const Floats& u, const Floats& v, const Floats& lambda,
                                         PlanOf<Floats>& p) {
@@ -475,7 +493,7 @@ BARYON_INLINE bool plan_bilinear_repeat(const TextureLevel& base, float q, const
     if (!all((abs_of(x) < kFast) & (abs_of(y) < kFast))) return false;
     const auto taps = [](const Floats& position, int n, Ints& i0, Ints& i1, Floats& a) {
         const Floats shifted = position - 0.5f;
-        const Floats t = floor_of(shifted);
+        const Floats t = floor_lanes<kAvx2>(shifted);
         a = shifted - t;
         i0 = {to_int(t).v & (n - 1)};
         i1 = {(i0.v + 1) & (n - 1)};
@@ -511,8 +529,8 @@ BARYON_INLINE void sample8_rgb_lanes(std::span<const TextureLevel> levels, const
     PlanOf<Floats> p;
     // A chain holds at most 16 levels (Chain).
     const float q = float((levels.size() < 16 ? levels.size() : 16) - 1);
-    if (plan_bilinear_repeat(levels[0], q, sampler, Floats::load(u), Floats::load(v),
-                             Floats::load(lambda), p))
+    if (plan_bilinear_repeat<kAvx2>(levels[0], q, sampler, Floats::load(u), Floats::load(v),
+                                    Floats::load(lambda), p))
         return store_planes(read_level_lanes<kAvx2>(levels[0].texels.data(), p, 0), rgb);
     const Chain chain(levels);
     plan<Floats>(chain.widths, chain.heights, chain.q, sampler, Floats::load(u), Floats::load(v),
