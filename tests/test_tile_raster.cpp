@@ -3,10 +3,15 @@
 // drawn without keeping the visibility buffer against one that keeps it.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <random>
 #include <set>
+#include <vector>
 
 #include "core/error.h"
 #include "core/simd.h"
@@ -536,5 +541,86 @@ TEST_CASE("textured shaders' eight-wide shade gives the bytes of their one-pixel
         });
     }
     CHECK(shaded > 4000);
+}
+#endif
+
+#if BARYON_SIMD
+TEST_CASE("unlit runs give the bytes of pixels shaded alone, with and without vertex colours") {
+    // Without colours (and untextured) the run writes the material's colour without taking b.
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<float> u(-1.5f, 1.5f), w(0.3f, 4.0f), colour(-0.2f, 1.3f);
+    TriangleSoup soup;
+    soup.positions = {glm::vec3(0.0f), glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f)};
+    soup.triangles = {glm::uvec3(0, 1, 2)};
+    soup.object_ids = {0};
+    soup.material_ids = {0};
+    soup.materials = {Material{}};
+    int runs = 0;
+    for (int round = 0; round < 2000; ++round) {
+        soup.colors.clear();
+        if (round % 2 == 1)
+            for (int k = 0; k < 3; ++k)
+                soup.colors.push_back({colour(rng), colour(rng), colour(rng)});
+        soup.materials[0].base_color = {colour(rng), colour(rng), colour(rng)};
+        ShadingInputs in(soup, Camera{}, Lighting::default_lighting());
+        in.encoding = round % 3 == 0 ? ColorSpace::linear : ColorSpace::srgb;
+        const glm::vec4 c[3] = {{u(rng), u(rng), u(rng), w(rng)},
+                                {u(rng), u(rng), u(rng), w(rng)},
+                                {u(rng), u(rng), u(rng), w(rng)}};
+        const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
+        float ndc_x[kShadeRun];
+        const float start = u(rng), step = 0.01f * w(rng);
+        for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
+        const float ndc_y = u(rng);
+        std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
+        UnlitShader::shade_run(in, triangle_of<UnlitShader>(in, 0, false, nullptr), edges, ndc_x,
+                               ndc_y, together);
+        for (int i = 0; i < kShadeRun; ++i) {
+            const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
+            write_color(alone + 3 * i,
+                        shade_point<UnlitShader>(in, 0, b, {ndc_x[i], ndc_y}, false, nullptr),
+                        in.encoding);
+        }
+        CAPTURE(round);
+        REQUIRE(std::memcmp(together, alone, sizeof alone) == 0);
+        ++runs;
+    }
+    CHECK(runs == 2000);
+}
+
+TEST_CASE("eight colours encoded together give the bytes of write_color, for every float") {
+    // sRGB for every float of [2^-14, 1] (the encode table's range; below it every byte is 0),
+    // then both encodings for every 4099th bit pattern of all 2^32 and the special values.
+    long different = 0;
+    float rgb[3 * kShadeRun];
+    std::uint8_t together[3 * kShadeRun];
+    const auto check = [&](ColorSpace space) {
+        write_planes(rgb, space, together);
+        for (int i = 0; i < kShadeRun; ++i)
+            for (int c = 0; c < 3; ++c)
+                different += together[3 * i + c] != encode_byte(rgb[kShadeRun * c + i], space);
+    };
+    const std::uint32_t first = std::bit_cast<std::uint32_t>(0x1p-14f);
+    const std::uint32_t end = std::bit_cast<std::uint32_t>(1.0f) + 1;
+    for (std::uint32_t bits = first; bits < end; bits += 3 * kShadeRun) {
+        for (int k = 0; k < 3 * kShadeRun; ++k)
+            rgb[k] = std::bit_cast<float>(std::min(bits + std::uint32_t(k), end - 1));
+        check(ColorSpace::srgb);
+    }
+    std::vector<float> others;
+    for (std::uint64_t bits = 0; bits < (1ull << 32); bits += 4099)
+        others.push_back(std::bit_cast<float>(std::uint32_t(bits)));
+    for (const float v :
+         {0.0f, -0.0f, 1.0f, 0.5f, 2.0f, std::numeric_limits<float>::infinity(),
+          -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
+          0x1p-14f, std::numeric_limits<float>::denorm_min()})
+        others.push_back(v);
+    for (const ColorSpace space : {ColorSpace::srgb, ColorSpace::linear})
+        for (std::size_t k = 0; k < others.size(); k += 3 * kShadeRun) {
+            for (std::size_t j = 0; j < 3 * kShadeRun; ++j)
+                rgb[j] = others[std::min(k + j, others.size() - 1)];
+            check(space);
+        }
+    CHECK(different == 0);
 }
 #endif
