@@ -258,10 +258,11 @@ TEST_CASE("random closed fans cover every pixel at most once, as the exact test 
     }
 }
 
-TEST_CASE("the renderer's visibility buffer covers a random mesh's rectangle exactly") {
-    // Orthographic, with power-of-two sizes, so world coordinates on the 1/256 grid land on the
-    // screen exactly: the rasterizer sees the very vertices the reference does.
-    const int size = 64;
+namespace {
+
+// Orthographic onto a size x size image, one world unit per pixel: world (x, y, 0) lands on
+// screen (x + size / 2, size / 2 - y).
+raster::Camera pixel_camera(int size) {
     raster::Camera camera;
     camera.projection = raster::Projection::orthographic;
     camera.eye = {0, 0, 1};
@@ -269,6 +270,16 @@ TEST_CASE("the renderer's visibility buffer covers a random mesh's rectangle exa
     camera.ortho_height = float(size);
     camera.near = 0.5f;
     camera.far = 2.0f;
+    return camera;
+}
+
+}  // namespace
+
+TEST_CASE("the renderer's visibility buffer covers a random mesh's rectangle exactly") {
+    // Orthographic, with power-of-two sizes, so world coordinates on the 1/256 grid land on the
+    // screen exactly: the rasterizer sees the very vertices the reference does.
+    const int size = 64;
+    const raster::Camera camera = pixel_camera(size);
     std::mt19937 rng(3);
     for (int trial = 0; trial < 12; ++trial) {
         CAPTURE(trial);
@@ -316,13 +327,7 @@ TEST_CASE("at equal depth the earlier triangle keeps the pixel, one-pixel triang
     // lower index: the outcome must be that of drawing in submission order, where the earlier
     // of two equal depths stays.
     const int size = 64;
-    raster::Camera camera;
-    camera.projection = raster::Projection::orthographic;
-    camera.eye = {0, 0, 1};
-    camera.target = {0, 0, 0};
-    camera.ortho_height = float(size);
-    camera.near = 0.5f;
-    camera.far = 2.0f;
+    const raster::Camera camera = pixel_camera(size);
     using Corners = std::array<glm::vec2, 3>;  // screen pixels, x right and y down
     const Corners large = {glm::vec2(5, 5), glm::vec2(20, 6), glm::vec2(6, 20)};
     const Corners tiny = {glm::vec2(10.3f, 10.3f), glm::vec2(10.8f, 10.4f),

@@ -178,15 +178,25 @@ TEST_CASE("a triangle with a one-pixel box is resolved in setup exactly as the l
     CHECK(kept < single);  // both outcomes were seen
 }
 
+namespace {
+
 #if BARYON_SIMD
-TEST_CASE("eight pixels shaded together give the bytes of eight pixels shaded alone") {
-    std::mt19937 rng(5);
-    std::uniform_real_distribution<float> u(-1.5f, 1.5f), w(0.3f, 4.0f), colour(-0.2f, 1.3f);
+// One triangle, whose corners the shading tests then move and colour.
+TriangleSoup one_triangle_soup() {
     TriangleSoup soup;
     soup.positions = {glm::vec3(0.0f), glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f)};
     soup.triangles = {glm::uvec3(0, 1, 2)};
     soup.object_ids = {0};
     soup.material_ids = {0};
+    return soup;
+}
+
+}  // namespace
+
+TEST_CASE("eight pixels shaded together give the bytes of eight pixels shaded alone") {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-1.5f, 1.5f), w(0.3f, 4.0f), colour(-0.2f, 1.3f);
+    TriangleSoup soup = one_triangle_soup();
     const ShadingInputs in(soup, Camera{}, Lighting::default_lighting());
     int lit_pixels = 0;
     for (int run = 0; run < 3000; ++run) {
@@ -549,11 +559,7 @@ TEST_CASE("unlit runs give the bytes of pixels shaded alone, with and without ve
     // Without colours (and untextured) the run writes the material's colour without taking b.
     std::mt19937 rng(23);
     std::uniform_real_distribution<float> u(-1.5f, 1.5f), w(0.3f, 4.0f), colour(-0.2f, 1.3f);
-    TriangleSoup soup;
-    soup.positions = {glm::vec3(0.0f), glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f)};
-    soup.triangles = {glm::uvec3(0, 1, 2)};
-    soup.object_ids = {0};
-    soup.material_ids = {0};
+    TriangleSoup soup = one_triangle_soup();
     soup.materials = {Material{}};
     int runs = 0;
     for (int round = 0; round < 2000; ++round) {
