@@ -31,8 +31,8 @@ built-in robot arm scene. A colour is R,G,B, linear components in 0..1, or #rrgg
 sRGB as a colour picker gives it (quote it in a shell, '#ff8000', or write --color=#ff8000).
 
   -o, --output FILE       PNG to write (default: render.png); written whole or not at all
-  --png-level N           PNG compression, 0 (none) to 9 (smallest, slowest); default 1, the
-                          fastest that compresses
+  --png-level N           PNG compression, 0 (none) to 9 (smallest, slowest); default 2, the
+                          fastest on rendered images
   --shading MODE          flat | gouraud | phong | unlit (default: phong, or the scene file's),
                           or a teaching view: barycentric (alpha, beta, gamma as R, G, B),
                           normal (world-space rendering normal as RGB), depth (linear depth as

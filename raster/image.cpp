@@ -10,11 +10,13 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string>
 #include <system_error>
 
 #include "core/error.h"
+#include "core/memory.h"
 #include "raster/render_options.h"
 
 namespace baryon::raster {
@@ -41,6 +43,15 @@ void put_chunk(std::vector<std::uint8_t>& out, const char (&type)[5],
     out.insert(out.end(), type, type + 4);
     out.insert(out.end(), data.begin(), data.end());
     put_u32(out, std::uint32_t(libdeflate_crc32(0, &out[start], data.size() + 4)));
+}
+
+// One image row of `row` bytes as its filter type and the Sub-filtered bytes, row + 1 bytes. The
+// buffers never overlap, which lets the loop be vectorised.
+void sub_filter_row(const std::uint8_t* __restrict in, std::uint8_t* __restrict out,
+                    std::size_t row) {
+    out[0] = kPngFilterSub;
+    std::copy_n(in, 3, out + 1);
+    for (std::size_t i = 3; i < row; ++i) out[1 + i] = std::uint8_t(in[i] - in[i - 3]);
 }
 
 // One compressor per level and thread, made once: making one costs more than encoding a
@@ -84,19 +95,21 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level) {
     if (level < 0 || level > kMaxPngLevel)
         throw Error("PNG encoding: level " + std::to_string(level) + " is outside 0.." +
                     std::to_string(kMaxPngLevel));
+    // The two frame-sized buffers are fresh memory on every call, each written before it is
+    // read: left uninitialised, and in huge pages, so that their first writes fault a few times
+    // instead of once per 4 KiB (which on a thumbnail took as long as the compression).
     const std::size_t row = std::size_t(image.width) * 3;
-    std::vector<std::uint8_t> filtered((row + 1) * std::size_t(image.height));
-    for (int y = 0; y < image.height; ++y) {
-        const std::uint8_t* in = image.at(0, y);
-        std::uint8_t* out = &filtered[(row + 1) * std::size_t(y)];
-        out[0] = kPngFilterSub;
-        std::copy_n(in, 3, out + 1);
-        for (std::size_t i = 3; i < row; ++i) out[1 + i] = std::uint8_t(in[i] - in[i - 3]);
-    }
+    const std::size_t filtered_size = (row + 1) * std::size_t(image.height);
+    const auto filtered = std::make_unique_for_overwrite<std::uint8_t[]>(filtered_size);
+    advise_huge_pages(filtered.get(), filtered_size);
+    for (int y = 0; y < image.height; ++y)
+        sub_filter_row(image.at(0, y), &filtered[(row + 1) * std::size_t(y)], row);
     libdeflate_compressor* compressor = compressor_for(level);
-    std::vector<std::uint8_t> stream(libdeflate_zlib_compress_bound(compressor, filtered.size()));
-    const std::size_t compressed = libdeflate_zlib_compress(
-        compressor, filtered.data(), filtered.size(), stream.data(), stream.size());
+    const std::size_t bound = libdeflate_zlib_compress_bound(compressor, filtered_size);
+    const auto stream = std::make_unique_for_overwrite<std::uint8_t[]>(bound);
+    advise_huge_pages(stream.get(), bound);
+    const std::size_t compressed =
+        libdeflate_zlib_compress(compressor, filtered.get(), filtered_size, stream.get(), bound);
     if (compressed == 0) throw Error("PNG encoding failed");
 
     std::vector<std::uint8_t> bytes(std::begin(kPngSignature), std::end(kPngSignature));
@@ -107,7 +120,7 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level) {
     // 8 bits per channel, RGB, deflate, adaptive filtering, no interlacing.
     for (const int b : {8, 2, 0, 0, 0}) header.push_back(std::uint8_t(b));
     put_chunk(bytes, "IHDR", header);
-    put_chunk(bytes, "IDAT", std::span(stream.data(), compressed));
+    put_chunk(bytes, "IDAT", std::span(stream.get(), compressed));
     put_chunk(bytes, "IEND", {});
     return bytes;
 }

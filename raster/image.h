@@ -40,9 +40,10 @@ struct Image {
 // factor below 1 or a result larger than kMaxImageDimension.
 Image magnify(const Image& image, int factor);
 
-// PNG compression levels, libdeflate's 0 (stored) to 9: 1 is the fastest that compresses, and
-// the default; higher levels make smaller files, slower (README, "PNG output").
-constexpr int kDefaultPngLevel = 1;
+// PNG compression levels, libdeflate's 0 (stored) to 9. The default is 2: on rendered images it
+// is both faster and smaller than 1, whose different match finder pays off only on other data;
+// higher levels make smaller files, slower (README, "PNG output").
+constexpr int kDefaultPngLevel = 2;
 constexpr int kMaxPngLevel = 9;
 
 // Encodes the image as PNG into memory (8-bit RGB, every row Sub-filtered). Throws baryon::Error
