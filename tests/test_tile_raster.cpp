@@ -178,9 +178,9 @@ TEST_CASE("a triangle with a one-pixel box is resolved in setup exactly as the l
     CHECK(kept < single);  // both outcomes were seen
 }
 
+#if BARYON_SIMD
 namespace {
 
-#if BARYON_SIMD
 // One triangle, whose corners the shading tests then move and colour.
 TriangleSoup one_triangle_soup() {
     TriangleSoup soup;
