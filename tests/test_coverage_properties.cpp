@@ -273,13 +273,22 @@ raster::Camera pixel_camera(int size) {
     return camera;
 }
 
+// The visibility buffer of `soup` rendered by pixel_camera(size) at size x size, two threads.
+raster::VisibilityBuffer pixel_visibility(const raster::TriangleSoup& soup, int size) {
+    raster::Renderer renderer(2);
+    raster::Image image;
+    raster::RenderOptions options;
+    options.width = options.height = size;
+    renderer.render(soup, pixel_camera(size), raster::Lighting::default_lighting(), options, image);
+    return renderer.visibility();
+}
+
 }  // namespace
 
 TEST_CASE("the renderer's visibility buffer covers a random mesh's rectangle exactly") {
     // Orthographic, with power-of-two sizes, so world coordinates on the 1/256 grid land on the
     // screen exactly: the rasterizer sees the very vertices the reference does.
     const int size = 64;
-    const raster::Camera camera = pixel_camera(size);
     std::mt19937 rng(3);
     for (int trial = 0; trial < 12; ++trial) {
         CAPTURE(trial);
@@ -297,12 +306,7 @@ TEST_CASE("the renderer's visibility buffer covers a random mesh's rectangle exa
             soup.object_ids.push_back(0);
             soup.material_ids.push_back(0);
         }
-        raster::Renderer renderer(2);
-        raster::Image image;
-        raster::RenderOptions options;
-        options.width = options.height = size;
-        renderer.render(soup, camera, raster::Lighting::default_lighting(), options, image);
-        const raster::VisibilityBuffer& vis = renderer.visibility();
+        const raster::VisibilityBuffer vis = pixel_visibility(soup, size);
         for (int y = 0; y < size; ++y)
             for (int x = 0; x < size; ++x) {
                 const std::uint32_t seen = vis.triangle_at(x, y);
@@ -327,7 +331,6 @@ TEST_CASE("at equal depth the earlier triangle keeps the pixel, one-pixel triang
     // lower index: the outcome must be that of drawing in submission order, where the earlier
     // of two equal depths stays.
     const int size = 64;
-    const raster::Camera camera = pixel_camera(size);
     using Corners = std::array<glm::vec2, 3>;  // screen pixels, x right and y down
     const Corners large = {glm::vec2(5, 5), glm::vec2(20, 6), glm::vec2(6, 20)};
     const Corners tiny = {glm::vec2(10.3f, 10.3f), glm::vec2(10.8f, 10.4f),
@@ -346,13 +349,8 @@ TEST_CASE("at equal depth the earlier triangle keeps the pixel, one-pixel triang
             soup.object_ids.push_back(0);
             soup.material_ids.push_back(0);
         }
-        raster::Renderer renderer(2);
-        raster::Image image;
-        raster::RenderOptions options;
-        options.width = options.height = size;
-        renderer.render(soup, camera, raster::Lighting::default_lighting(), options, image);
-        return std::pair(renderer.visibility().triangle_at(10, 10),
-                         renderer.visibility().depth_at(10, 10));
+        const raster::VisibilityBuffer vis = pixel_visibility(soup, size);
+        return std::pair(vis.triangle_at(10, 10), vis.depth_at(10, 10));
     };
     // The premise: each covers the pixel alone, all at one depth.
     const auto [large_id, large_depth] = seen({large});
