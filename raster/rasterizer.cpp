@@ -233,14 +233,14 @@ void bin_triangle(Chunk& chunk, SnappedTriangle s, const Frame& frame) {
 // (`test_overlap`).
 void draw_samples(const SnappedTriangle& t, const glm::ivec4& rect, TileBuffer* planes,
                   const Frame& frame, bool test_overlap) {
+    // Only a triangle of a few pixels has a sample mask, so never one that needs test_overlap.
+    if (t.sample_mask != 0)
+        return rasterize_sample_mask(t, frame.pattern, rect.x, rect.y, rect.z, rect.w, planes);
     ScreenTriangle s;
     expand_edges(t, s);
     if (test_overlap && !tile_may_overlap(s, rect.x, rect.y, rect.z, rect.w, frame.spread)) return;
     expand_depth(t, s);
-    if (t.sample_mask != 0)
-        rasterize_sample_mask(s, frame.pattern, t.sample_mask, t.source, rect.x, rect.y, rect.z,
-                              rect.w, planes);
-    else if (frame.pattern.count == 1)
+    if (frame.pattern.count == 1)
         rasterize_in_tile(s, t.source, rect.x, rect.y, rect.z, rect.w, planes[0]);
     else
         rasterize_samples_in_tile(s, frame.pattern, t.source, rect.x, rect.y, rect.z, rect.w,

@@ -495,13 +495,40 @@ TEST_CASE("corner edges are the expanded edge functions moved to the box's corne
     CHECK(refused > 1000);
 }
 
+TEST_CASE("depth_plane() is expand_depth()'s plane, bit for bit") {
+    // From the corners alone, for triangles of every size and orientation, near the viewport and
+    // far out along its sides.
+    std::mt19937 rng(47);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    int checked = 0;
+    for (int round = 0; round < 20000; ++round) {
+        const float reach = round % 4 == 0 ? 3000.0f : round % 4 == 1 ? 60.0f : 3.0f;
+        const glm::vec3 base(unit(rng) * 200.0f - 20.0f, unit(rng) * 200.0f - 20.0f, unit(rng));
+        glm::vec3 screen[3];
+        for (glm::vec3& v : screen)
+            v = base + glm::vec3((unit(rng) - 0.5f) * reach, (unit(rng) - 0.5f) * reach,
+                                 (unit(rng) - 0.5f) * 0.2f);
+        SnappedTriangle snapped;
+        if (!snap_triangle(screen, 160, 160, false, snapped)) continue;
+        ScreenTriangle t;
+        expand_triangle(snapped, t);
+        const DepthPlane plane = depth_plane(snapped);
+        CAPTURE(round);
+        REQUIRE(std::memcmp(&plane, &t.exact, sizeof plane) == 0);
+        ++checked;
+    }
+    CHECK(checked > 10000);
+}
+
 TEST_CASE("a small triangle's samples decided in setup draw what the per-sample walk draws") {
     // resolve_sample_mask() and rasterize_sample_mask() against the reference, one plane per
-    // sample; a triangle that setup drops covers no sample at all.
+    // sample, over planes that already hold depths near the triangle's, so that the depth test
+    // decides some samples either way; a triangle that setup drops covers no sample at all.
     std::mt19937 rng(31);
-    std::uniform_real_distribution<float> corner(-2.0f, 66.0f), near(-1.6f, 1.6f);
-    std::vector<TileBuffer> masked(kMaxSamples), reference(kMaxSamples);
-    int drawn = 0, dropped = 0;
+    std::uniform_real_distribution<float> corner(-2.0f, 66.0f), near(-1.6f, 1.6f),
+        depth(0.2f, 0.5f);
+    std::vector<TileBuffer> masked(kMaxSamples), reference(kMaxSamples), alone(kMaxSamples);
+    int drawn = 0, dropped = 0, lost = 0, won = 0;
     for (int round = 0; round < 4000; ++round) {
         const int n = kCounts[1 + round % 4];
         const SamplePattern pattern(n);
@@ -513,18 +540,26 @@ TEST_CASE("a small triangle's samples decided in setup draw what the per-sample 
         if (!snap_triangle(screen, kTileSize, kTileSize, false, snapped, sample_spread(n)) ||
             !has_sample_mask(snapped, n))
             continue;
+        snapped.source = 5;
         ScreenTriangle t;
         expand_triangle(snapped, t);
         for (int s = 0; s < n; ++s) {
-            masked[std::size_t(s)].clear(kNoTriangle);
-            reference[std::size_t(s)].clear(kNoTriangle);
+            TileBuffer& m = masked[std::size_t(s)];
+            m.clear(kNoTriangle);
+            for (int p = 0; p < kTileSize * kTileSize; p += 1 + p % 3) {
+                m.depth[p] = depth(rng);
+                m.triangle[p] = 9;
+            }
+            reference[std::size_t(s)] = m;
+            alone[std::size_t(s)].clear(kNoTriangle);
         }
         rasterize_samples_in_tile_reference(t, pattern, 5, 0, 0, kTileSize, kTileSize,
                                             reference.data());
+        rasterize_samples_in_tile_reference(t, pattern, 5, 0, 0, kTileSize, kTileSize,
+                                            alone.data());
         CAPTURE(round);
         if (resolve_sample_mask(snapped, pattern)) {
-            rasterize_sample_mask(t, pattern, snapped.sample_mask, 5, 0, 0, kTileSize, kTileSize,
-                                  masked.data());
+            rasterize_sample_mask(snapped, pattern, 0, 0, kTileSize, kTileSize, masked.data());
             ++drawn;
         } else {
             ++dropped;
@@ -535,8 +570,16 @@ TEST_CASE("a small triangle's samples decided in setup draw what the per-sample 
             const TileBuffer& r = reference[std::size_t(s)];
             REQUIRE(std::memcmp(m.depth, r.depth, sizeof m.depth) == 0);
             REQUIRE(std::memcmp(m.triangle, r.triangle, sizeof m.triangle) == 0);
+            // Where the triangle covers the sample, the depth test went either way.
+            for (int p = 0; p < kTileSize * kTileSize; ++p) {
+                if (alone[std::size_t(s)].triangle[p] != 5) continue;
+                lost += m.triangle[p] == 9;
+                won += m.triangle[p] == 5 && (p % 3 == 0 || p % 3 == 1);
+            }
         }
     }
+    CHECK(lost > 500);
+    CHECK(won > 500);
     CHECK(drawn > 500);
     CHECK(dropped > 100);
 }

@@ -14,6 +14,21 @@ bool is_top_left(std::int64_t dx, std::int64_t dy) {
     return (dy == 0 && dx > 0) || dy < 0;
 }
 
+// Depth is affine in screen space: z = sum_i z_i * E_i / area2 (unbiased E_i, here given by its
+// coefficients and its value at the box's corner pixel centre), evaluated in double.
+DepthPlane plane_through(const float z[3], const std::int64_t a[3], const std::int64_t b[3],
+                         const std::int64_t at_corner[3], std::int64_t area2) {
+    const double inv_area = 1.0 / double(area2);
+    DepthPlane plane;
+    for (int i = 0; i < 3; ++i) {
+        const double zi = z[i] * inv_area;
+        plane.dzdx += zi * double(a[i] * kSubpixelScale);
+        plane.dzdy += zi * double(b[i] * kSubpixelScale);
+        plane.z0 += zi * double(at_corner[i]);
+    }
+    return plane;
+}
+
 }  // namespace
 
 bool snap_triangle(const glm::vec3 screen[3], int width, int height, bool cull_backfaces,
@@ -92,24 +107,40 @@ bool corner_edges(const SnappedTriangle& t, CornerEdges& out) {
 }
 
 void expand_depth(const SnappedTriangle& t, ScreenTriangle& out) {
-    // Depth is affine in screen space: z = sum_i z_i * E_i / area2 (unbiased E). Its plane is
-    // evaluated in double and stored relative to the bounding box corner.
-    const double inv_area = 1.0 / double(out.area2);
-    double dzdx = 0.0, dzdy = 0.0, z0 = 0.0;
     const std::int64_t cx = pixel_centre(out.min_x), cy = pixel_centre(out.min_y);
+    std::int64_t a[3], b[3], at_corner[3];
     for (int i = 0; i < 3; ++i) {
         const EdgeFunction& e = out.edge[i];
-        const double zi = t.z[i] * inv_area;
-        dzdx += zi * double(e.a * kSubpixelScale);
-        dzdy += zi * double(e.b * kSubpixelScale);
-        z0 += zi * double(e.at(cx, cy) + out.bias[i]);
+        a[i] = e.a;
+        b[i] = e.b;
+        at_corner[i] = e.at(cx, cy) + out.bias[i];
     }
-    out.z_origin = float(z0);
-    out.z_dx = float(dzdx);
-    out.z_dy = float(dzdy);
-    out.z_origin_exact = z0;
-    out.z_dx_exact = dzdx;
-    out.z_dy_exact = dzdy;
+    const DepthPlane plane = plane_through(t.z, a, b, at_corner, out.area2);
+    out.z_origin = float(plane.z0);
+    out.z_dx = float(plane.dzdx);
+    out.z_dy = float(plane.dzdy);
+    out.exact = plane;
+}
+
+DepthPlane depth_plane(const SnappedTriangle& t) {
+    // The edges relative to the corner, as in corner_edges() but in 64 bits and unbiased.
+    const std::int64_t cx = pixel_centre(t.min_x), cy = pixel_centre(t.min_y);
+    std::int64_t x[3], y[3];
+    for (int i = 0; i < 3; ++i) {
+        x[i] = t.x[i] - cx;
+        y[i] = t.y[i] - cy;
+    }
+    const std::int64_t area2 = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    const std::int64_t sign = area2 < 0 ? -1 : 1;
+    std::int64_t a[3], b[3], at_corner[3];
+    for (int k = 0; k < 3; ++k) {
+        const int from = (k + 1) % 3, to = (k + 2) % 3;
+        const std::int64_t dx = sign * (x[to] - x[from]), dy = sign * (y[to] - y[from]);
+        a[k] = -dy;
+        b[k] = dx;
+        at_corner[k] = dy * x[from] - dx * y[from];
+    }
+    return plane_through(t.z, a, b, at_corner, sign * area2);
 }
 
 void shift_to_sample(const ScreenTriangle& t, SampleOffset offset, ScreenTriangle& out) {

@@ -21,6 +21,12 @@ struct EdgeFunction {
     std::int64_t at(std::int64_t px, std::int64_t py) const { return a * px + b * py + c; }
 };
 
+// A triangle's window depth as a plane in double: z0 at the centre of its box's corner pixel
+// (min_x, min_y), changing by dzdx and dzdy per pixel step.
+struct DepthPlane {
+    double z0 = 0.0, dzdx = 0.0, dzdy = 0.0;
+};
+
 struct ScreenTriangle {
     EdgeFunction edge[3];    // edge[i] is the edge opposite vertex i (it weighs vertex i)
     std::int64_t bias[3];    // 1 where the edge is not top-left: E + bias is the true value
@@ -28,8 +34,7 @@ struct ScreenTriangle {
     int min_x = 0, min_y = 0, max_x = -1, max_y = -1;  // covered pixels, inclusive, in viewport
     float z_origin = 0.0f;           // window depth at the centre of pixel (min_x, min_y)
     float z_dx = 0.0f, z_dy = 0.0f;  // depth change per pixel step
-    // The same plane in double, from which the samples' depth origins are taken.
-    double z_origin_exact = 0.0, z_dx_exact = 0.0, z_dy_exact = 0.0;
+    DepthPlane exact;  // the same plane in double, from which the samples' depth origins are taken
     bool back_facing = false;  // clockwise on screen, i.e. seen from behind its geometric normal
 };
 
@@ -165,6 +170,9 @@ void expand_triangle(const SnappedTriangle& snapped, ScreenTriangle& out);
 // functions (with area, box and facing), then the depth plane, which needs them.
 void expand_edges(const SnappedTriangle& snapped, ScreenTriangle& out);
 void expand_depth(const SnappedTriangle& snapped, ScreenTriangle& out);
+// expand_depth()'s plane (ScreenTriangle::exact) from the corners alone, without the edge
+// functions: what the tiles need of a triangle whose coverage setup has decided (sample_mask).
+DepthPlane depth_plane(const SnappedTriangle& snapped);
 
 // A small triangle's edge functions in 32 bits, relative to the centre of its box's corner pixel
 // (min_x, min_y): edge k weighs vertex k, with positive orientation as in expand_edges(), and
@@ -197,10 +205,13 @@ bool resolve_single_pixel(SnappedTriangle& snapped);
 void shift_to_sample(const ScreenTriangle& t, SampleOffset offset, ScreenTriangle& out);
 // The depth origin of shift_to_sample()'s triangle: t's depth plane (in double) at the centre of
 // its box corner moved by `offset`, rounded to float; t's own z_origin for no offset.
-inline float sample_depth_origin(const ScreenTriangle& t, SampleOffset offset) {
+inline float sample_depth_origin(const DepthPlane& plane, SampleOffset offset) {
     constexpr double kPerSubpixel = 1.0 / double(kSubpixelScale);
-    return float(t.z_origin_exact + t.z_dx_exact * (double(offset.dx) * kPerSubpixel) +
-                 t.z_dy_exact * (double(offset.dy) * kPerSubpixel));
+    return float(plane.z0 + plane.dzdx * (double(offset.dx) * kPerSubpixel) +
+                 plane.dzdy * (double(offset.dy) * kPerSubpixel));
+}
+inline float sample_depth_origin(const ScreenTriangle& t, SampleOffset offset) {
+    return sample_depth_origin(t.exact, offset);
 }
 
 // Calls visit(x, y, depth) for every pixel of the rectangle [x0, x1) x [y0, y1) whose centre the

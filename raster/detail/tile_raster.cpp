@@ -8,6 +8,10 @@
 
 #include "core/simd.h"
 
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 namespace baryon::raster {
 
 namespace {
@@ -154,17 +158,28 @@ inline std::uint32_t pixel_coverage(const ScreenTriangle& t, const std::int64_t 
     return mask;
 }
 
-// The depth test of t at the samples in `covered` of pixel (x, y), into the planes of the tile
-// whose pixel (0, 0) is (x0, y0), each sample's depth as for_each_covered_pixel() gives it for
-// the triangle moved to the sample (z_origin[s], sample_depth_origin()).
-inline void test_samples(const ScreenTriangle& t, const float* z_origin, std::uint32_t covered,
+// What the depth test of a pixel's samples needs of a triangle: the depth steps per pixel and the
+// box corner they are taken from.
+struct DepthSteps {
+    float dx, dy;
+    int min_x, min_y;
+    explicit DepthSteps(const ScreenTriangle& t)
+        : dx(t.z_dx), dy(t.z_dy), min_x(t.min_x), min_y(t.min_y) {}
+    DepthSteps(const SnappedTriangle& t, const DepthPlane& plane)
+        : dx(float(plane.dzdx)), dy(float(plane.dzdy)), min_x(t.min_x), min_y(t.min_y) {}
+};
+
+// The depth test of a triangle at the samples in `covered` of pixel (x, y), into the planes of
+// the tile whose pixel (0, 0) is (x0, y0), each sample's depth as for_each_covered_pixel() gives
+// it for the triangle moved to the sample (z_origin[s], sample_depth_origin()).
+inline void test_samples(const DepthSteps& t, const float* z_origin, std::uint32_t covered,
                          std::uint32_t id, int x, int y, int x0, int y0, TileBuffer* planes) {
     const float fy = float(y - t.min_y), fx = float(x - t.min_x);
     const int p = (y - y0) * kTileSize + (x - x0);
     for (std::uint32_t mask = covered; mask != 0; mask &= mask - 1) {
         const int s = std::countr_zero(mask);
-        const float z_row = z_origin[s] + t.z_dy * fy;
-        const float z = z_row + t.z_dx * fx;
+        const float z_row = z_origin[s] + t.dy * fy;
+        const float z = z_row + t.dx * fx;
         if (z < planes[s].depth[p]) {
             planes[s].depth[p] = z;
             planes[s].triangle[p] = id;
@@ -173,11 +188,11 @@ inline void test_samples(const ScreenTriangle& t, const float* z_origin, std::ui
 }
 
 // sample_depth_origin() of each sample in `samples`.
-inline void depth_origins(const ScreenTriangle& t, const SamplePattern& pattern,
+inline void depth_origins(const DepthPlane& plane, const SamplePattern& pattern,
                           std::uint32_t samples, float* z_origin) {
     for (std::uint32_t mask = samples; mask != 0; mask &= mask - 1) {
         const int s = std::countr_zero(mask);
-        z_origin[s] = sample_depth_origin(t, pattern.offset[s]);
+        z_origin[s] = sample_depth_origin(plane, pattern.offset[s]);
     }
 }
 
@@ -200,11 +215,12 @@ void rasterize_small_samples(const ScreenTriangle& t, const SamplePattern& patte
         }
     if (any == 0) return;
     float z_origin[kMaxSamples];
-    depth_origins(t, pattern, any, z_origin);
+    depth_origins(t.exact, pattern, any, z_origin);
+    const DepthSteps steps(t);
     i = 0;
     for (int y = by0; y <= by1; ++y)
         for (int x = bx0; x <= bx1; ++x, ++i)
-            test_samples(t, z_origin, covered[i], id, x, y, x0, y0, planes);
+            test_samples(steps, z_origin, covered[i], id, x, y, x0, y0, planes);
 }
 
 // rasterize_small_samples() for 1, 2, 4, 8 and 16 samples, by log2 of the count.
@@ -245,21 +261,72 @@ BARYON_TARGET_CLONES std::uint64_t corner_coverage_four(const CornerEdges& e,
         step_x[k] = Ints{} + e.a[k] * std::int32_t(kSubpixelScale);
         step_y[k] = Ints{} + e.b[k] * std::int32_t(kSubpixelScale);
     }
-    const Ints bit = {1, 2, 4, 8};
+    [[maybe_unused]] const Ints bit = {1, 2, 4, 8};
     std::uint64_t mask = 0;
     int shift = 0;
     for (int y = t.min_y; y <= t.max_y; ++y) {
         Ints v[3] = {row[0], row[1], row[2]};
         for (int x = t.min_x; x <= t.max_x; ++x, shift += 4) {
             // A lane is covered where no edge value is negative: the sign bit of their OR.
-            const Ints inside = ((v[0] | v[1] | v[2]) >= 0) & bit;
-            mask |= std::uint64_t(std::uint32_t(inside[0] | inside[1] | inside[2] | inside[3]))
-                    << shift;
+            const Ints any_negative = v[0] | v[1] | v[2];
+#if defined(__SSE2__)
+            const auto inside = std::uint32_t(~_mm_movemask_ps(__m128(any_negative)) & 15);
+#else
+            const Ints lanes = (any_negative >= 0) & bit;
+            const auto inside = std::uint32_t(lanes[0] | lanes[1] | lanes[2] | lanes[3]);
+#endif
+            mask |= std::uint64_t(inside) << shift;
             for (int k = 0; k < 3; ++k) v[k] += step_x[k];
         }
         for (int k = 0; k < 3; ++k) row[k] += step_y[k];
     }
     return mask;
+}
+#endif
+
+#if BARYON_SIMD
+// rasterize_sample_mask() at four samples, a pixel's samples in the lanes of one vector: the same
+// operations lane by lane as depth_origins() and test_samples(), so the same depths, and every
+// sample of a covered pixel written back, with its old value where the triangle loses.
+void test_four_samples(const SnappedTriangle& t, const DepthPlane& plane, const DepthSteps& steps,
+                       const SamplePattern& pattern, int x0, int y0, int bx0, int by0, int bx1,
+                       int by1, TileBuffer* planes) {
+    using Doubles = double __attribute__((vector_size(4 * sizeof(double))));
+    using Floats = float __attribute__((vector_size(4 * sizeof(float))));
+    using Ints = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
+    constexpr double kPerSubpixel = 1.0 / double(kSubpixelScale);
+    Doubles offset_x, offset_y;
+    for (int s = 0; s < 4; ++s) {
+        offset_x[s] = double(pattern.offset[s].dx) * kPerSubpixel;
+        offset_y[s] = double(pattern.offset[s].dy) * kPerSubpixel;
+    }
+    const Floats z_origin =
+        __builtin_convertvector(plane.z0 + plane.dzdx * offset_x + plane.dzdy * offset_y, Floats);
+    const Ints bit = {1, 2, 4, 8};
+    const Ints id = Ints{} + std::int32_t(t.source);
+    const int box_width = t.max_x - t.min_x + 1;
+    for (int y = by0; y <= by1; ++y) {
+        const Floats z_row = z_origin + steps.dy * float(y - t.min_y);
+        for (int x = bx0; x <= bx1; ++x) {
+            const int shift = ((y - t.min_y) * box_width + (x - t.min_x)) * 4;
+            const auto covered = std::int32_t(t.sample_mask >> shift) & 15;
+            if (covered == 0) continue;
+            const int p = (y - y0) * kTileSize + (x - x0);
+            const Floats z = z_row + steps.dx * float(x - t.min_x);
+            const Floats old_depth = {planes[0].depth[p], planes[1].depth[p], planes[2].depth[p],
+                                      planes[3].depth[p]};
+            const Ints old_id = {
+                std::int32_t(planes[0].triangle[p]), std::int32_t(planes[1].triangle[p]),
+                std::int32_t(planes[2].triangle[p]), std::int32_t(planes[3].triangle[p])};
+            const Ints take = ((covered & bit) != 0) & (z < old_depth);
+            const Floats depth = take ? z : old_depth;
+            const Ints ids = take ? id : old_id;
+            for (int s = 0; s < 4; ++s) {
+                planes[s].depth[p] = depth[s];
+                planes[s].triangle[p] = std::uint32_t(ids[s]);
+            }
+        }
+    }
 }
 #endif
 
@@ -283,23 +350,28 @@ bool resolve_sample_mask(SnappedTriangle& snapped, const SamplePattern& pattern)
     return snapped.sample_mask != 0;
 }
 
-void rasterize_sample_mask(const ScreenTriangle& t, const SamplePattern& pattern,
-                           std::uint64_t sample_mask, std::uint32_t id, int x0, int y0, int x1,
-                           int y1, TileBuffer* planes) {
+void rasterize_sample_mask(const SnappedTriangle& t, const SamplePattern& pattern, int x0, int y0,
+                           int x1, int y1, TileBuffer* planes) {
+    const DepthPlane plane = depth_plane(t);
+    const DepthSteps steps(t, plane);
+    const int bx0 = std::max(x0, int(t.min_x)), by0 = std::max(y0, int(t.min_y));
+    const int bx1 = std::min(x1 - 1, int(t.max_x)), by1 = std::min(y1 - 1, int(t.max_y));
+#if BARYON_SIMD
+    if (pattern.count == 4)
+        return test_four_samples(t, plane, steps, pattern, x0, y0, bx0, by0, bx1, by1, planes);
+#endif
     const int n = pattern.count;
     const std::uint32_t all = (1u << n) - 1u;
     const int box_width = t.max_x - t.min_x + 1;
-    const int bx0 = std::max(x0, t.min_x), by0 = std::max(y0, t.min_y);
-    const int bx1 = std::min(x1 - 1, t.max_x), by1 = std::min(y1 - 1, t.max_y);
     std::uint32_t any = 0;
-    for (std::uint64_t m = sample_mask; m != 0; m >>= n) any |= std::uint32_t(m & all);
+    for (std::uint64_t m = t.sample_mask; m != 0; m >>= n) any |= std::uint32_t(m & all);
     float z_origin[kMaxSamples];
-    depth_origins(t, pattern, any, z_origin);
+    depth_origins(plane, pattern, any, z_origin);
     for (int y = by0; y <= by1; ++y)
         for (int x = bx0; x <= bx1; ++x) {
             const int shift = ((y - t.min_y) * box_width + (x - t.min_x)) * n;
-            test_samples(t, z_origin, std::uint32_t(sample_mask >> shift) & all, id, x, y, x0, y0,
-                         planes);
+            test_samples(steps, z_origin, std::uint32_t(t.sample_mask >> shift) & all, t.source, x,
+                         y, x0, y0, planes);
         }
 }
 

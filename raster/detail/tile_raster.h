@@ -66,11 +66,11 @@ inline bool has_sample_mask(const SnappedTriangle& s, int samples) {
 // Sets snapped.sample_mask to the triangle's coverage of the samples of its box (bit p * n + s
 // for sample s of the box's pixel p, counted row by row); false when it covers none.
 bool resolve_sample_mask(SnappedTriangle& snapped, const SamplePattern& pattern);
-// rasterize_samples_in_tile() of a triangle whose coverage is `sample_mask`: the depth test
-// alone, with the same depths.
-void rasterize_sample_mask(const ScreenTriangle& t, const SamplePattern& pattern,
-                           std::uint64_t sample_mask, std::uint32_t id, int x0, int y0, int x1,
-                           int y1, TileBuffer* planes);
+// rasterize_samples_in_tile() of a triangle whose coverage setup has decided (t.sample_mask,
+// non-zero), drawn as t.source: the depth test alone, with the same depths, from depth_plane()
+// since it needs no edge functions.
+void rasterize_sample_mask(const SnappedTriangle& t, const SamplePattern& pattern, int x0, int y0,
+                           int x1, int y1, TileBuffer* planes);
 
 // The same, each sample through rasterize_in_tile_reference(): the reference in tests.
 void rasterize_samples_in_tile_reference(const ScreenTriangle& t, const SamplePattern& pattern,
