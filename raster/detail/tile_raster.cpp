@@ -251,10 +251,8 @@ BARYON_TARGET_CLONES std::uint64_t corner_coverage_four(const CornerEdges& e,
                                                         const SamplePattern& pattern) {
     using Ints = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
     Ints offset_x, offset_y;
-    for (int s = 0; s < 4; ++s) {
-        offset_x[s] = pattern.offset[s].dx;
-        offset_y[s] = pattern.offset[s].dy;
-    }
+    std::memcpy(&offset_x, pattern.dx, sizeof offset_x);
+    std::memcpy(&offset_y, pattern.dy, sizeof offset_y);
     Ints row[3], step_x[3], step_y[3];
     for (int k = 0; k < 3; ++k) {
         row[k] = e.at_corner[k] + e.a[k] * offset_x + e.b[k] * offset_y;
@@ -294,12 +292,9 @@ void test_four_samples(const SnappedTriangle& t, const DepthPlane& plane, const 
     using Doubles = double __attribute__((vector_size(4 * sizeof(double))));
     using Floats = float __attribute__((vector_size(4 * sizeof(float))));
     using Ints = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
-    constexpr double kPerSubpixel = 1.0 / double(kSubpixelScale);
     Doubles offset_x, offset_y;
-    for (int s = 0; s < 4; ++s) {
-        offset_x[s] = double(pattern.offset[s].dx) * kPerSubpixel;
-        offset_y[s] = double(pattern.offset[s].dy) * kPerSubpixel;
-    }
+    std::memcpy(&offset_x, pattern.dx_pixels, sizeof offset_x);
+    std::memcpy(&offset_y, pattern.dy_pixels, sizeof offset_y);
     const Floats z_origin =
         __builtin_convertvector(plane.z0 + plane.dzdx * offset_x + plane.dzdy * offset_y, Floats);
     const Ints bit = {1, 2, 4, 8};
