@@ -25,12 +25,14 @@ namespace {
 // a fixed slot: state 0 is free, 1 claimed (its path being written or cleared), 2 ready.
 // Process-wide by necessity (a signal belongs to the process); nothing else is kept here.
 constexpr int kPendingSlots = 64;
+// Constant-initialised (zeros in .bss, written by no constructor at start-up): initialising the
+// slots at run time touched 64 pages before main(), in every run of every command.
 struct PendingFile {
     std::atomic<int> state{0};
-    char path[PATH_MAX];
+    char path[PATH_MAX]{};
 };
 static_assert(std::atomic<int>::is_always_lock_free);
-PendingFile g_pending[kPendingSlots];
+constinit PendingFile g_pending[kPendingSlots];
 
 // -1 when every slot is taken (more than kPendingSlots outputs open at once) or the path is too
 // long: that output is then still whole-or-nothing, only not removed on a signal.
@@ -55,9 +57,9 @@ void release_slot(int slot) {
 struct InterruptNote {
     std::atomic<int> state{0};
     std::size_t size = 0;
-    char text[4096];
+    char text[4096]{};
 };
-InterruptNote g_note;
+constinit InterruptNote g_note;
 
 // Only async-signal-safe calls: unlink, write, sigprocmask, raise, _exit.
 extern "C" void remove_partial_outputs_and_reraise(int signal_number) {
