@@ -74,6 +74,7 @@ add_library(baryon_raster STATIC
   raster/camera.cpp
   raster/caption.cpp
   raster/detail/clip.cpp
+  raster/detail/deflate_join.cpp
   raster/color_space.cpp
   raster/compare.cpp
   raster/crosscheck.cpp

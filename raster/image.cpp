@@ -14,9 +14,11 @@
 #include <span>
 #include <string>
 #include <system_error>
+#include <thread>
 
 #include "core/error.h"
 #include "core/memory.h"
+#include "raster/detail/deflate_join.h"
 #include "raster/render_options.h"
 
 namespace baryon::raster {
@@ -71,7 +73,110 @@ libdeflate_compressor* compressor_for(int level) {
     return c;
 }
 
+// Fresh memory for `size` bytes written before they are read: uninitialised, in huge pages.
+std::unique_ptr<std::uint8_t[]> buffer_for_writing(std::size_t size) {
+    auto buffer = std::make_unique_for_overwrite<std::uint8_t[]>(size);
+    advise_huge_pages(buffer.get(), size);
+    return buffer;
+}
+
+// One zlib stream of `size` bytes, compressed whole.
+std::vector<std::uint8_t> whole_zlib_stream(const std::uint8_t* data, std::size_t size, int level) {
+    libdeflate_compressor* compressor = compressor_for(level);
+    const std::size_t bound = libdeflate_zlib_compress_bound(compressor, size);
+    const auto stream = buffer_for_writing(bound);
+    const std::size_t compressed =
+        libdeflate_zlib_compress(compressor, data, size, stream.get(), bound);
+    if (compressed == 0) throw Error("PNG encoding failed");
+    return std::vector<std::uint8_t>(stream.get(), stream.get() + compressed);
+}
+
+// A band of the filtered rows compressed as raw DEFLATE into its part of a shared buffer, and
+// where its final block lies.
+struct CompressedBand {
+    std::uint8_t* bytes = nullptr;
+    std::size_t bound = 0, size = 0;
+    detail::FinalBlock final;
+    bool joinable = false;
+};
+
+void compress_band(const std::uint8_t* data, std::size_t size, int level, bool last,
+                   CompressedBand& band) {
+    band.size =
+        libdeflate_deflate_compress(compressor_for(level), data, size, band.bytes, band.bound);
+    // The last band ends the stream as it is; every other one is joined to the next.
+    band.joinable = band.size != 0 && (last || detail::find_final_block(
+                                                   std::span(band.bytes, band.size), band.final));
+}
+
+int png_threads() {
+    return std::max(1, int(std::thread::hardware_concurrency()));
+}
+
 }  // namespace
+
+std::vector<std::uint8_t> detail::zlib_stream(const std::uint8_t* data, std::size_t size,
+                                              std::size_t row, int level, int threads) {
+    // Bands of whole rows, at least kMinPngBand bytes each: their number depends on the size
+    // alone, so the file is the same whatever the thread count.
+    const std::size_t rows = size / row;
+    const std::size_t bands = std::clamp<std::size_t>(size / kMinPngBand, 1, kMaxPngBands);
+    if (bands == 1) return whole_zlib_stream(data, size, level);
+    std::vector<CompressedBand> compressed(bands);
+    const auto band_rows = [&](std::size_t b) { return rows * b / bands; };
+    const auto band_size = [&](std::size_t b) { return (band_rows(b + 1) - band_rows(b)) * row; };
+    // One buffer for every band's output, so that its pages are few and huge.
+    libdeflate_compressor* sizing = compressor_for(level);
+    std::size_t bounds = 0;
+    for (std::size_t b = 0; b < bands; ++b) {
+        compressed[b].bound = libdeflate_deflate_compress_bound(sizing, band_size(b));
+        bounds += compressed[b].bound;
+    }
+    const auto output = buffer_for_writing(bounds);
+    for (std::size_t b = 0, at = 0; b < bands; at += compressed[b++].bound)
+        compressed[b].bytes = output.get() + at;
+    const auto run = [&](std::size_t first, std::size_t step) {
+        for (std::size_t b = first; b < bands; b += step)
+            compress_band(data + band_rows(b) * row, band_size(b), level, b + 1 == bands,
+                          compressed[b]);
+    };
+    const std::size_t workers = std::min<std::size_t>(std::max(threads, 1), bands) - 1;
+    {
+        // A compressor failing to allocate throws; the workers' bands then stay unjoinable.
+        std::vector<std::jthread> pool;
+        for (std::size_t w = 1; w <= workers; ++w)
+            pool.emplace_back([&, w] {
+                try {
+                    run(w, workers + 1);
+                } catch (const Error&) {
+                }
+            });
+        run(0, workers + 1);
+    }
+    std::size_t total = 0;
+    for (const CompressedBand& band : compressed) {
+        if (!band.joinable) return whole_zlib_stream(data, size, level);
+        total += band.size + 5;
+    }
+    // The zlib header libdeflate writes for this level (RFC 1950: deflate with a 32 KiB window,
+    // the level's class, the check bits), the joined bands, and the Adler-32 of all the data.
+    std::vector<std::uint8_t> stream;
+    reserve_for_writing(stream, total + 6);
+    const int level_class = level < 2 ? 0 : level < 6 ? 1 : level == 6 ? 2 : 3;
+    const unsigned header = 0x78u << 8 | unsigned(level_class) << 6;
+    stream.push_back(0x78);
+    stream.push_back(std::uint8_t((header | ((31 - header % 31) % 31)) & 0xff));
+    for (std::size_t b = 0; b < bands; ++b) {
+        const CompressedBand& band = compressed[b];
+        const std::span<const std::uint8_t> bytes(band.bytes, band.size);
+        if (b + 1 < bands)
+            detail::append_continued(stream, bytes, band.final);
+        else
+            stream.insert(stream.end(), bytes.begin(), bytes.end());
+    }
+    put_u32(stream, libdeflate_adler32(1, data, size));
+    return stream;
+}
 
 Image magnify(const Image& image, int factor) {
     if (factor < 1 || std::int64_t(image.width) * factor > kMaxImageDimension ||
@@ -95,32 +200,26 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level) {
     if (level < 0 || level > kMaxPngLevel)
         throw Error("PNG encoding: level " + std::to_string(level) + " is outside 0.." +
                     std::to_string(kMaxPngLevel));
-    // The two frame-sized buffers are fresh memory on every call, each written before it is
-    // read: left uninitialised, and in huge pages, so that their first writes fault a few times
-    // instead of once per 4 KiB (which on a thumbnail took as long as the compression).
+    // The frame-sized buffers are fresh memory on every call, each written before it is read:
+    // left uninitialised, and in huge pages, so that their first writes fault a few times instead
+    // of once per 4 KiB (which on a thumbnail took as long as the compression).
     const std::size_t row = std::size_t(image.width) * 3;
     const std::size_t filtered_size = (row + 1) * std::size_t(image.height);
     const auto filtered = std::make_unique_for_overwrite<std::uint8_t[]>(filtered_size);
     advise_huge_pages(filtered.get(), filtered_size);
     for (int y = 0; y < image.height; ++y)
         sub_filter_row(image.at(0, y), &filtered[(row + 1) * std::size_t(y)], row);
-    libdeflate_compressor* compressor = compressor_for(level);
-    const std::size_t bound = libdeflate_zlib_compress_bound(compressor, filtered_size);
-    const auto stream = std::make_unique_for_overwrite<std::uint8_t[]>(bound);
-    advise_huge_pages(stream.get(), bound);
-    const std::size_t compressed =
-        libdeflate_zlib_compress(compressor, filtered.get(), filtered_size, stream.get(), bound);
-    if (compressed == 0) throw Error("PNG encoding failed");
-
+    const std::vector<std::uint8_t> stream =
+        detail::zlib_stream(filtered.get(), filtered_size, row + 1, level, png_threads());
     std::vector<std::uint8_t> bytes(std::begin(kPngSignature), std::end(kPngSignature));
-    bytes.reserve(compressed + 64);
+    bytes.reserve(stream.size() + 64);
     std::vector<std::uint8_t> header;
     put_u32(header, std::uint32_t(image.width));
     put_u32(header, std::uint32_t(image.height));
     // 8 bits per channel, RGB, deflate, adaptive filtering, no interlacing.
     for (const int b : {8, 2, 0, 0, 0}) header.push_back(std::uint8_t(b));
     put_chunk(bytes, "IHDR", header);
-    put_chunk(bytes, "IDAT", std::span(stream.get(), compressed));
+    put_chunk(bytes, "IDAT", stream);
     put_chunk(bytes, "IEND", {});
     return bytes;
 }

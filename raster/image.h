@@ -61,6 +61,15 @@ bool is_whole_png(const std::filesystem::path& path);
 Image decode_png(std::span<const std::uint8_t> bytes, const std::string& where);
 
 namespace detail {
+// The zlib stream of a PNG's filtered rows, `size` bytes in rows of `row`: compressed whole, or,
+// from two bands up, in bands of whole rows (kMinPngBand bytes or more, kMaxPngBands at most)
+// compressed on up to `threads` threads and joined into one stream (raster/detail/deflate_join.h).
+// The bytes depend on the data and the level alone, not on the threads.
+constexpr std::size_t kMinPngBand = std::size_t{1} << 20;
+constexpr std::size_t kMaxPngBands = 16;
+std::vector<std::uint8_t> zlib_stream(const std::uint8_t* data, std::size_t size, std::size_t row,
+                                      int level, int threads);
+
 // The checks decode_png() makes of a PNG's chunks before stb_image sees them, for other readers
 // of PNGs (textures): a chunk running past the end of the file is refused (Error naming
 // `where`), since stb_image would first allocate the length it claims. Returns the file without

@@ -6,6 +6,8 @@ add_executable(baryon_tests test_main.cpp ${BARYON_TEST_SOURCES})
 target_link_libraries(baryon_tests PRIVATE baryon_scenegraph baryon_testing doctest::doctest)
 # The texture tests write their PNG and JPEG inputs with stb_image_write (tests/texture_images.h).
 target_link_libraries(baryon_tests PRIVATE PkgConfig::STB)
+# The banded PNG streams are inflated by libdeflate's decompressor too (tests/test_png_bands.cpp).
+target_link_libraries(baryon_tests PRIVATE PkgConfig::DEFLATE)
 # The moving-output tests decode what was written with giflib and libwebp's demuxer.
 pkg_check_modules(WEBPDEMUX REQUIRED IMPORTED_TARGET libwebpdemux)
 target_link_libraries(baryon_tests PRIVATE GIF::GIF PkgConfig::WEBPDEMUX)
