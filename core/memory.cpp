@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <new>
 
 #include "core/platform.h"
 
@@ -14,6 +16,20 @@ void advise_huge_pages(const void* data, std::size_t bytes) {
     const std::uintptr_t last = (begin + bytes) & ~(kHugePage - 1);
     if (last <= first) return;
     advise_transparent_huge_pages(reinterpret_cast<void*>(first), last - first);
+}
+
+void* allocate_for_writing(std::size_t bytes) {
+    constexpr std::size_t kHugePage = std::size_t{2} << 20;
+    void* p = nullptr;
+    if (bytes < kHugePage) {
+        p = std::malloc(bytes > 0 ? bytes : 1);
+    } else {
+        const std::size_t whole = (bytes + kHugePage - 1) & ~(kHugePage - 1);
+        if (whole >= bytes) p = std::aligned_alloc(kHugePage, whole);
+        if (p) advise_transparent_huge_pages(p, whole);
+    }
+    if (!p) throw std::bad_alloc();
+    return p;
 }
 
 namespace {

@@ -9,13 +9,52 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace baryon {
 
 // Asks for transparent huge pages on the whole 2 MiB pages inside [data, data + bytes).
 void advise_huge_pages(const void* data, std::size_t bytes);
+
+// Fresh memory of `bytes` for a buffer that is written before it is read, left uninitialised:
+// from 2 MiB up it starts on a 2 MiB boundary and is advised into huge pages whole. A block
+// that malloc places anywhere keeps up to 2 MiB at each end in 4 KiB pages, which on the
+// machine of the README's measurements took 4-5 ms of faults for a 1080p image's 6 MB against
+// 0.5 ms aligned. Throws std::bad_alloc; release with std::free().
+void* allocate_for_writing(std::size_t bytes);
+
+struct FreeMemory {
+    void operator()(void* p) const { std::free(p); }
+};
+template <class T>
+using WritingBuffer = std::unique_ptr<T[], FreeMemory>;
+// n elements from allocate_for_writing(), uninitialised.
+template <class T>
+WritingBuffer<T> buffer_for_writing(std::size_t n) {
+    static_assert(std::is_trivially_default_constructible_v<T> &&
+                  std::is_trivially_destructible_v<T>);
+    return WritingBuffer<T>(static_cast<T*>(allocate_for_writing(n * sizeof(T))));
+}
+
+// std::allocator's interface over allocate_for_writing(): a vector of this allocator keeps its
+// elements in whole huge pages once it is 2 MiB or more.
+template <class T>
+struct PageAllocator {
+    using value_type = T;
+    PageAllocator() = default;
+    template <class U>
+    PageAllocator(const PageAllocator<U>&) {}
+    T* allocate(std::size_t n) { return static_cast<T*>(allocate_for_writing(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t) { std::free(p); }
+    template <class U>
+    bool operator==(const PageAllocator<U>&) const {
+        return true;
+    }
+};
 
 // v.reserve(n), the new block advised as above before any element is written to it.
 template <class T>

@@ -101,7 +101,7 @@ class GifWriter final : public AnimatedImageWriter {
                         " until the GIF's one palette is chosen, more than the memory limit of " +
                         format_bytes(memory_limit_) +
                         " (--memory-limit; or write .webp or a PNG sequence, which keep none)");
-        frames_.push_back(frame.pixels);
+        frames_.emplace_back(frame.pixels.begin(), frame.pixels.end());
     }
 
     void commit() override {

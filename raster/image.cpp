@@ -73,18 +73,11 @@ libdeflate_compressor* compressor_for(int level) {
     return c;
 }
 
-// Fresh memory for `size` bytes written before they are read: uninitialised, in huge pages.
-std::unique_ptr<std::uint8_t[]> buffer_for_writing(std::size_t size) {
-    auto buffer = std::make_unique_for_overwrite<std::uint8_t[]>(size);
-    advise_huge_pages(buffer.get(), size);
-    return buffer;
-}
-
 // One zlib stream of `size` bytes, compressed whole.
 std::vector<std::uint8_t> whole_zlib_stream(const std::uint8_t* data, std::size_t size, int level) {
     libdeflate_compressor* compressor = compressor_for(level);
     const std::size_t bound = libdeflate_zlib_compress_bound(compressor, size);
-    const auto stream = buffer_for_writing(bound);
+    const auto stream = buffer_for_writing<std::uint8_t>(bound);
     const std::size_t compressed =
         libdeflate_zlib_compress(compressor, data, size, stream.get(), bound);
     if (compressed == 0) throw Error("PNG encoding failed");
@@ -132,7 +125,7 @@ std::vector<std::uint8_t> detail::zlib_stream(const std::uint8_t* data, std::siz
         compressed[b].bound = libdeflate_deflate_compress_bound(sizing, band_size(b));
         bounds += compressed[b].bound;
     }
-    const auto output = buffer_for_writing(bounds);
+    const auto output = buffer_for_writing<std::uint8_t>(bounds);
     for (std::size_t b = 0, at = 0; b < bands; at += compressed[b++].bound)
         compressed[b].bytes = output.get() + at;
     const auto run = [&](std::size_t first, std::size_t step) {
@@ -201,12 +194,12 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level) {
         throw Error("PNG encoding: level " + std::to_string(level) + " is outside 0.." +
                     std::to_string(kMaxPngLevel));
     // The frame-sized buffers are fresh memory on every call, each written before it is read:
-    // left uninitialised, and in huge pages, so that their first writes fault a few times instead
-    // of once per 4 KiB (which on a thumbnail took as long as the compression).
+    // left uninitialised, and in whole huge pages (allocate_for_writing()), so that their first
+    // writes fault a few times instead of once per 4 KiB (which on a thumbnail took as long as
+    // the compression).
     const std::size_t row = std::size_t(image.width) * 3;
     const std::size_t filtered_size = (row + 1) * std::size_t(image.height);
-    const auto filtered = std::make_unique_for_overwrite<std::uint8_t[]>(filtered_size);
-    advise_huge_pages(filtered.get(), filtered_size);
+    const auto filtered = buffer_for_writing<std::uint8_t>(filtered_size);
     for (int y = 0; y < image.height; ++y)
         sub_filter_row(image.at(0, y), &filtered[(row + 1) * std::size_t(y)], row);
     const std::vector<std::uint8_t> stream =

@@ -17,14 +17,17 @@ namespace baryon::raster {
 struct Image {
     int width = 0;
     int height = 0;
-    std::vector<std::uint8_t> pixels;  // width * height * 3, row-major from the top
+    // The bytes' container: a std::vector whose block, from 2 MiB up, lies in whole huge pages
+    // (PageAllocator), which makes a fresh frame's first writes several times cheaper.
+    using Pixels = std::vector<std::uint8_t, PageAllocator<std::uint8_t>>;
+    Pixels pixels;  // width * height * 3, row-major from the top
     // How the bytes encode linear colour: what draws over the image (overlays) decodes, blends
     // in linear light and encodes again. compare() and PNG files see the bytes only.
     ColorSpace encoding = ColorSpace::linear;
 
     Image() = default;
     Image(int w, int h) : width(w), height(h) {
-        resize_for_writing(pixels, std::size_t(w) * std::size_t(h) * 3);
+        pixels.resize(std::size_t(w) * std::size_t(h) * 3);
     }
 
     std::uint8_t* at(int x, int y) { return &pixels[(std::size_t(y) * width + x) * 3]; }

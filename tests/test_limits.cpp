@@ -5,6 +5,7 @@
 // nodes deep.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,8 @@
 
 #include "cli_support.h"
 #include "core/error.h"
+#include "core/memory.h"
+#include "raster/image.h"
 #include "raster/rasterizer.h"
 #include "scenegraph/flatten.h"
 #include "scenegraph/outline.h"
@@ -337,4 +340,25 @@ TEST_CASE("a scene file whose shared subtrees multiply into 2^60 instances exits
                    "dag.json: it has 1152921504606846976 (about 2^60.0) instances, one per path"));
     CHECK_FALSE(std::filesystem::exists(out));
     CHECK(baryon::test::run_baryon(std::string("info ") + scene.string()).code == 1);
+}
+
+TEST_CASE("large fresh buffers and images start on a huge page boundary, small ones work too") {
+    constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+    for (const std::size_t bytes : {std::size_t{0}, std::size_t{1}, std::size_t{4096},
+                                    kHugePage - 1, kHugePage, 3 * kHugePage + 17}) {
+        CAPTURE(bytes);
+        const baryon::WritingBuffer<std::uint8_t> buffer =
+            baryon::buffer_for_writing<std::uint8_t>(bytes);
+        REQUIRE(buffer != nullptr);
+        if (bytes >= kHugePage)
+            CHECK(reinterpret_cast<std::uintptr_t>(buffer.get()) % kHugePage == 0);
+        for (std::size_t i = 0; i < bytes; i += 4096) buffer[i] = std::uint8_t(i);
+    }
+    const raster::Image image(1920, 1080);
+    CHECK(reinterpret_cast<std::uintptr_t>(image.pixels.data()) % kHugePage == 0);
+    // A fresh image is black, as it always was.
+    CHECK(std::all_of(image.pixels.begin(), image.pixels.end(),
+                      [](std::uint8_t b) { return b == 0; }));
+    raster::Image copy = image;
+    CHECK(copy.pixels == image.pixels);
 }

@@ -219,7 +219,7 @@ TEST_CASE("--normal-transform changes render and pick, an unknown one exits 2 na
     const std::string ellipsoid =
         std::string(BARYON_SOURCE_DIR) + "/examples/scenes/ellipsoid.json";
     const auto out = scratch("nt.png");
-    std::vector<std::vector<std::uint8_t>> images;
+    std::vector<raster::Image::Pixels> images;
     for (const char* how : {"inverse-transpose", "direction", "none"}) {
         for (const char* renderer : {"raster", "raycast"}) {
             REQUIRE(run_baryon("render " + ellipsoid + " --size 80x60 --renderer " + renderer +
