@@ -88,7 +88,8 @@ sRGB as a colour picker gives it (quote it in a shell, '#ff8000', or write --col
                           something, red: other object); exit 1 below the threshold
   --crosscheck-threshold F  the fraction of covered samples that must agree (default: 0.999)
   --cull-backfaces        skip triangles seen from behind (off by default)
-  --threads N             worker threads (default: all cores); the image is the same for any N
+  --threads N             threads rendering and encoding PNG (default: all cores); the
+                          image and the file are the same for any N
   --stats                 print triangle counts and the time of each stage to stderr
 )"
                                 "%SCENE_FLAGS%"
@@ -609,7 +610,7 @@ int render_command(const std::vector<std::string>& argv) {
     if (is_sequence(r.sequence, r.output)) return render_sequence(r, argv, decorations);
     // The output's temporary file is made now, so that an unwritable or missing folder is
     // reported before the render, and a render that is interrupted leaves nothing behind.
-    raster::PngOutput output(r.output, r.png_level);
+    raster::PngOutput output(r.output, r.png_level, r.options.threads);
     std::optional<PreparedScene> p;
     std::optional<Renderers> renderers;
     raster::Image image;

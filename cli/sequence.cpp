@@ -230,7 +230,7 @@ int run_png_sequence(const SequenceRequest& r, const std::vector<Frame>& frames,
             continue;
         }
         // Made before the render, so that a missing folder stops the run before the work.
-        auto output = std::make_unique<raster::PngOutput>(path, r.png_level);
+        auto output = std::make_unique<raster::PngOutput>(path, r.png_level, r.options.threads);
         raster::Image& image = images[turn];
         turn ^= 1;
         poser.render(frame.seconds, image, &decorations);
@@ -276,7 +276,7 @@ int run_filmstrip(const SequenceRequest& r, const std::vector<double>& times, Po
         throw UsageError("--filmstrip: " + std::to_string(columns) + " panels of width " +
                          std::to_string(o.width) + " a row exceed the image limit of " +
                          std::to_string(raster::kMaxImageDimension) + " pixels; give --size");
-    raster::PngOutput output(r.output, r.png_level);
+    raster::PngOutput output(r.output, r.png_level, r.options.threads);
     std::vector<raster::Image> panels(times.size());
     std::vector<std::string> captions;
     for (std::size_t i = 0; i < times.size(); ++i) {

@@ -188,7 +188,7 @@ Image magnify(const Image& image, int factor) {
     return out;
 }
 
-std::vector<std::uint8_t> encode_png(const Image& image, int level) {
+std::vector<std::uint8_t> encode_png(const Image& image, int level, int threads) {
     if (image.width <= 0 || image.height <= 0) throw Error("cannot encode an empty image as PNG");
     if (level < 0 || level > kMaxPngLevel)
         throw Error("PNG encoding: level " + std::to_string(level) + " is outside 0.." +
@@ -202,8 +202,8 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level) {
     const auto filtered = buffer_for_writing<std::uint8_t>(filtered_size);
     for (int y = 0; y < image.height; ++y)
         sub_filter_row(image.at(0, y), &filtered[(row + 1) * std::size_t(y)], row);
-    const std::vector<std::uint8_t> stream =
-        detail::zlib_stream(filtered.get(), filtered_size, row + 1, level, png_threads());
+    const std::vector<std::uint8_t> stream = detail::zlib_stream(
+        filtered.get(), filtered_size, row + 1, level, threads > 0 ? threads : png_threads());
     std::vector<std::uint8_t> bytes(std::begin(kPngSignature), std::end(kPngSignature));
     bytes.reserve(stream.size() + 64);
     std::vector<std::uint8_t> header;
@@ -336,13 +336,13 @@ Image read_png(const std::filesystem::path& path) {
 
 // ---- writing -----------------------------------------------------------------------------------
 
-PngOutput::PngOutput(std::filesystem::path path, int level)
-    : file_(std::move(path)), level_(level) {}
+PngOutput::PngOutput(std::filesystem::path path, int level, int threads)
+    : file_(std::move(path)), level_(level), threads_(threads) {}
 
 void PngOutput::commit(const Image& image) {
     std::vector<std::uint8_t> bytes;
     try {
-        bytes = encode_png(image, level_);
+        bytes = encode_png(image, level_, threads_);
     } catch (...) {
         file_.discard();
         throw;

@@ -49,9 +49,12 @@ Image magnify(const Image& image, int factor);
 constexpr int kDefaultPngLevel = 2;
 constexpr int kMaxPngLevel = 9;
 
-// Encodes the image as PNG into memory (8-bit RGB, every row Sub-filtered). Throws baryon::Error
-// for an empty image or a level outside 0..kMaxPngLevel.
-std::vector<std::uint8_t> encode_png(const Image& image, int level = kDefaultPngLevel);
+// Encodes the image as PNG into memory (8-bit RGB, every row Sub-filtered), an image of 2 MiB
+// and more in bands on up to `threads` threads (0: one per hardware thread; the file is the
+// same for any number). Throws baryon::Error for an empty image or a level outside
+// 0..kMaxPngLevel.
+std::vector<std::uint8_t> encode_png(const Image& image, int level = kDefaultPngLevel,
+                                     int threads = 0);
 
 // Reads a PNG (any bit depth, palette, grey or alpha, which is dropped) as 8-bit RGB. Throws
 // baryon::Error naming the path for anything else, also for other image formats and for images
@@ -87,8 +90,8 @@ std::vector<std::uint8_t> checked_png_chunks(std::span<const std::uint8_t> png,
 class PngOutput {
   public:
     // Throws baryon::Error naming the path when the folder is missing, the target is a folder,
-    // or the temporary file cannot be created. `level`: encode_png()'s.
-    explicit PngOutput(std::filesystem::path path, int level = kDefaultPngLevel);
+    // or the temporary file cannot be created. `level`, `threads`: encode_png()'s.
+    explicit PngOutput(std::filesystem::path path, int level = kDefaultPngLevel, int threads = 0);
 
     // Throws baryon::Error naming the path when writing fails (a full disk, a file size limit)
     // or the rename does; the temporary file is removed first. At most once.
@@ -100,6 +103,7 @@ class PngOutput {
   private:
     OutputFile file_;
     int level_;
+    int threads_;
 };
 
 // PngOutput(path).commit(image): the PNG written to a temporary file beside `path` and renamed

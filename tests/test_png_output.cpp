@@ -104,3 +104,17 @@ TEST_CASE("--png-level chooses the compression, and one outside 0..9 is bad usag
     CHECK(r.err.find("--png-level") != std::string::npos);
     CHECK_FALSE(fs::exists(bad));
 }
+
+TEST_CASE("a render large enough to be encoded in bands writes the same file on any thread count") {
+    // 1280 x 720 is 2.7 MB of filtered rows: two bands.
+    const fs::path one = scratch("bands1.png"), two = scratch("bands2.png");
+    REQUIRE(run_baryon("render --size 1280x720 --threads 1 -o " + one.string()).code == 0);
+    REQUIRE(run_baryon("render --size 1280x720 --threads 2 -o " + two.string()).code == 0);
+    const std::string text = read_text(one);
+    const std::vector<std::uint8_t> a(text.begin(), text.end());
+    CHECK(text == read_text(two));
+    CHECK(checked_chunks(a) == std::vector<std::string>{"IHDR", "IDAT", "IEND"});
+    const Image image = baryon::raster::decode_png(a, one.string());
+    CHECK(image.width == 1280);
+    CHECK(image.height == 720);
+}
