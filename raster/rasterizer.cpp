@@ -59,10 +59,6 @@ struct Bins {
         Record records[capacity];
         std::uint32_t count = 0;
         std::uint32_t next = 0;  // the following block of the same tile, or kNoBlock
-        // Provided, so that emplace_back() does not zero the records before push() writes them
-        // (value-initialisation zeroes a class whose default constructor is implicit): that was
-        // as many bytes again as binning writes.
-        Block() {}
     };
     std::vector<Block> blocks;
     std::vector<std::uint32_t> first, last;  // per tile: its bin's first and last block
