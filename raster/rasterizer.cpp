@@ -75,6 +75,9 @@ struct Bins {
         std::uint32_t b = last[tile];
         if (b == kNoBlock || blocks[b].count == capacity) {
             const auto fresh = static_cast<std::uint32_t>(blocks.size());
+            // Value-initialised, so zeroed: that writes the block's lines whole, and the records
+            // then land in cache instead of each line being read in first (skipping it made the
+            // 1 M sphere's setup 15 % slower).
             blocks.emplace_back();
             blocks.back().next = kNoBlock;
             (b == kNoBlock ? first[tile] : blocks[b].next) = fresh;
