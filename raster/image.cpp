@@ -77,7 +77,8 @@ libdeflate_compressor* compressor_for(int level) {
 std::vector<std::uint8_t> whole_zlib_stream(const std::uint8_t* data, std::size_t size, int level) {
     libdeflate_compressor* compressor = compressor_for(level);
     const std::size_t bound = libdeflate_zlib_compress_bound(compressor, size);
-    const auto stream = buffer_for_writing<std::uint8_t>(bound);
+    // Written only as far as the compressed size: plain pages, faulted as they are reached.
+    const auto stream = std::make_unique_for_overwrite<std::uint8_t[]>(bound);
     const std::size_t compressed =
         libdeflate_zlib_compress(compressor, data, size, stream.get(), bound);
     if (compressed == 0) throw Error("PNG encoding failed");
@@ -118,14 +119,15 @@ std::vector<std::uint8_t> detail::zlib_stream(const std::uint8_t* data, std::siz
     std::vector<CompressedBand> compressed(bands);
     const auto band_rows = [&](std::size_t b) { return rows * b / bands; };
     const auto band_size = [&](std::size_t b) { return (band_rows(b + 1) - band_rows(b)) * row; };
-    // One buffer for every band's output, so that its pages are few and huge.
+    // One buffer for every band's output, each written only as far as its compressed size: plain
+    // pages, faulted as they are reached (huge ones would each be cleared and kept whole).
     libdeflate_compressor* sizing = compressor_for(level);
     std::size_t bounds = 0;
     for (std::size_t b = 0; b < bands; ++b) {
         compressed[b].bound = libdeflate_deflate_compress_bound(sizing, band_size(b));
         bounds += compressed[b].bound;
     }
-    const auto output = buffer_for_writing<std::uint8_t>(bounds);
+    const auto output = std::make_unique_for_overwrite<std::uint8_t[]>(bounds);
     for (std::size_t b = 0, at = 0; b < bands; at += compressed[b++].bound)
         compressed[b].bytes = output.get() + at;
     const auto run = [&](std::size_t first, std::size_t step) {
