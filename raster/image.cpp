@@ -195,10 +195,10 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level, int threads)
     if (level < 0 || level > kMaxPngLevel)
         throw Error("PNG encoding: level " + std::to_string(level) + " is outside 0.." +
                     std::to_string(kMaxPngLevel));
-    // The frame-sized buffers are fresh memory on every call, each written before it is read:
-    // left uninitialised, and in whole huge pages (allocate_for_writing()), so that their first
-    // writes fault a few times instead of once per 4 KiB (which on a thumbnail took as long as
-    // the compression).
+    // The filtered rows are fresh memory on every call, written before they are read: left
+    // uninitialised, and in whole huge pages (allocate_for_writing()), so that their first writes
+    // fault a few times instead of once per 4 KiB (which on a thumbnail took as long as the
+    // compression).
     const std::size_t row = std::size_t(image.width) * 3;
     const std::size_t filtered_size = (row + 1) * std::size_t(image.height);
     const auto filtered = buffer_for_writing<std::uint8_t>(filtered_size);

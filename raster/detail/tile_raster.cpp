@@ -250,16 +250,19 @@ BARYON_TARGET_CLONES std::uint64_t corner_coverage_four(const CornerEdges& e,
                                                         const SnappedTriangle& t,
                                                         const SamplePattern& pattern) {
     using Ints = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
-    Ints offset_x, offset_y;
-    std::memcpy(&offset_x, pattern.dx, sizeof offset_x);
-    std::memcpy(&offset_y, pattern.dy, sizeof offset_y);
+    using Pairs = std::int32_t __attribute__((vector_size(8 * sizeof(std::int32_t))));
+    static_assert(sizeof(SampleOffset) == 2 * sizeof(std::int32_t));
+    // The four (dx, dy) pairs in one load, split by axis.
+    Pairs pairs;
+    std::memcpy(&pairs, pattern.offset, sizeof pairs);
+    const Ints offset_x = __builtin_shufflevector(pairs, pairs, 0, 2, 4, 6);
+    const Ints offset_y = __builtin_shufflevector(pairs, pairs, 1, 3, 5, 7);
     Ints row[3], step_x[3], step_y[3];
     for (int k = 0; k < 3; ++k) {
         row[k] = e.at_corner[k] + e.a[k] * offset_x + e.b[k] * offset_y;
         step_x[k] = Ints{} + e.a[k] * std::int32_t(kSubpixelScale);
         step_y[k] = Ints{} + e.b[k] * std::int32_t(kSubpixelScale);
     }
-    [[maybe_unused]] const Ints bit = {1, 2, 4, 8};
     std::uint64_t mask = 0;
     int shift = 0;
     for (int y = t.min_y; y <= t.max_y; ++y) {
@@ -270,7 +273,7 @@ BARYON_TARGET_CLONES std::uint64_t corner_coverage_four(const CornerEdges& e,
 #if defined(__SSE2__)
             const auto inside = std::uint32_t(~_mm_movemask_ps(__m128(any_negative)) & 15);
 #else
-            const Ints lanes = (any_negative >= 0) & bit;
+            const Ints lanes = (any_negative >= 0) & Ints{1, 2, 4, 8};
             const auto inside = std::uint32_t(lanes[0] | lanes[1] | lanes[2] | lanes[3]);
 #endif
             mask |= std::uint64_t(inside) << shift;

@@ -43,15 +43,12 @@ void rasterize_in_tile_reference(const ScreenTriangle& t, std::uint32_t id, int 
 struct SamplePattern {
     int count = 1;
     SampleOffset offset[kMaxSamples]{};
-    // The same offsets split by axis, in fixed point and in pixels (offset / kSubpixelScale,
-    // exact), as the vector paths load them.
-    alignas(16) std::int32_t dx[kMaxSamples]{}, dy[kMaxSamples]{};
+    // The same offsets in pixels (offset / kSubpixelScale, exact), split by axis, as the
+    // four-sample depth test loads them.
     alignas(32) double dx_pixels[kMaxSamples]{}, dy_pixels[kMaxSamples]{};
     explicit SamplePattern(int samples) : count(samples) {
         for (int s = 0; s < samples; ++s) {
             offset[s] = sample_offset(samples, s);
-            dx[s] = offset[s].dx;
-            dy[s] = offset[s].dy;
             dx_pixels[s] = double(offset[s].dx) * (1.0 / double(kSubpixelScale));
             dy_pixels[s] = double(offset[s].dy) * (1.0 / double(kSubpixelScale));
         }
