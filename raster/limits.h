@@ -28,7 +28,7 @@ constexpr float kMaxScreenCoordinate = 32768.0f;
 constexpr int kTileSize = 64;
 constexpr int kRasterBlock = 8;
 // Edges steeper than this (|a| + |b| of the edge function, in sub-pixel units: about 4096
-// pixels of edge) are tested by the scalar loop, so that the vector lanes stay in 32 bits.
+// pixels of edge) are tested in 64-bit vector lanes; the others in 32-bit lanes.
 constexpr std::int64_t kMaxVectorSlope = std::int64_t{1} << 20;
 
 namespace limits_detail {

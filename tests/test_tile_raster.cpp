@@ -94,9 +94,9 @@ TEST_CASE("the block rasterizer matches the reference pixel for pixel, depth for
     CHECK(total_covered > 1000);  // the comparison saw real coverage
 }
 
-TEST_CASE("steep edges beyond the vector range fall back to the reference and still match") {
+TEST_CASE("steep edges beyond the 32-bit lanes take 64-bit lanes and still match") {
     TilePair pair(0, 0, 64, 64);
-    // Edges spanning thousands of pixels (the guard band allows them) take the 64-bit loop.
+    // Edges spanning thousands of pixels (the guard band allows them) take the 64-bit lanes.
     const glm::vec3 a[3] = {
         {-8000.0f, -7000.5f, 0.5f}, {9000.25f, 30.0f, 0.25f}, {10.0f, 9000.0f, 0.75f}};
     const glm::vec3 b[3] = {{32.3f, -9000.0f, 0.1f}, {33.1f, 9000.0f, 0.1f}, {40.0f, 10.0f, 0.1f}};

@@ -21,9 +21,9 @@ constexpr int kBlock = kRasterBlock;  // block edge in pixels, and the lanes of 
 
 using Lanes = std::int32_t __attribute__((vector_size(kBlock * sizeof(std::int32_t))));
 using Floats = float __attribute__((vector_size(kBlock * sizeof(float))));
+using WideLanes = std::int64_t __attribute__((vector_size(kBlock * sizeof(std::int64_t))));
 
-// A box of at most this many pixels is walked by the reference loop, as is a triangle with an
-// edge steeper than kMaxVectorSlope (limits.h).
+// A box of at most this many pixels is walked by the reference loop.
 constexpr int kSmallBox = 6;
 
 // The triangle's pixel box in tile coordinates, [lx0, lx1] x [ly0, ly1] inclusive, walked in
@@ -33,9 +33,15 @@ BARYON_TARGET_CLONES void rasterize_blocks(const ScreenTriangle& t, std::uint32_
                                            TileBuffer& tile) {
     const Lanes lane = {0, 1, 2, 3, 4, 5, 6, 7};
     std::int64_t step_x[3], step_y[3];
+    // An edge steeper than kMaxVectorSlope (limits.h) can exceed 32 bits inside a block it
+    // crosses: its lanes are 64-bit, stepped by wide_step.
+    bool wide[3];
+    WideLanes wide_step[3];
     for (int k = 0; k < 3; ++k) {
         step_x[k] = t.edge[k].a * kSubpixelScale;
         step_y[k] = t.edge[k].b * kSubpixelScale;
+        wide[k] = std::abs(t.edge[k].a) + std::abs(t.edge[k].b) >= kMaxVectorSlope;
+        wide_step[k] = WideLanes{0, 1, 2, 3, 4, 5, 6, 7} * step_x[k];
     }
     for (int by = ly0; by <= ly1; by += kBlock) {
         const int row_end = std::min(by + kBlock - 1, ly1);
@@ -66,8 +72,11 @@ BARYON_TARGET_CLONES void rasterize_blocks(const ScreenTriangle& t, std::uint32_
                 Lanes covered = in_box;
                 for (int k = 0; k < 3; ++k) {
                     if (!partial[k]) continue;
-                    const auto row = std::int32_t(origin[k] + step_y[k] * (y - by));
-                    covered &= (row + std::int32_t(step_x[k]) * lane) >= 0;
+                    const std::int64_t row = origin[k] + step_y[k] * (y - by);
+                    if (wide[k])
+                        covered &= __builtin_convertvector((row + wide_step[k]) >= 0, Lanes);
+                    else
+                        covered &= (std::int32_t(row) + std::int32_t(step_x[k]) * lane) >= 0;
                 }
                 const int image_y = y0 + y;
                 const float z_row = t.z_origin + t.z_dy * float(image_y - t.min_y);
@@ -120,12 +129,6 @@ void rasterize_in_tile(const ScreenTriangle& t, std::uint32_t id, int x0, int y0
     if ((bx1 - bx0 + 1) * (by1 - by0 + 1) <= kSmallBox) {
         rasterize_in_tile_reference(t, id, x0, y0, x1, y1, tile);
         return;
-    }
-    for (const EdgeFunction& e : t.edge) {
-        if (std::abs(e.a) + std::abs(e.b) >= kMaxVectorSlope) {
-            rasterize_in_tile_reference(t, id, x0, y0, x1, y1, tile);
-            return;
-        }
     }
     rasterize_blocks(t, id, x0, y0, bx0 - x0, by0 - y0, bx1 - x0, by1 - y0, tile);
 #endif
