@@ -14,6 +14,10 @@
 #if BARYON_SIMD && defined(__x86_64__) && defined(__GLIBC__) && defined(__GNUC__) && \
     !defined(__clang__)
 #define BARYON_TARGET_CLONES __attribute__((target_clones("avx2", "default")))
+// Functions of their own compiled for AVX2 (target("avx2")), holding intrinsics that the
+// baseline clone cannot: each caller checks __builtin_cpu_supports("avx2") before it calls one.
+#define BARYON_AVX2_FUNCTIONS 1
 #else
 #define BARYON_TARGET_CLONES
+#define BARYON_AVX2_FUNCTIONS 0
 #endif

@@ -382,8 +382,7 @@ BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* const* bases, int i, in
 // Where the texels are read with AVX2 intrinsics: GCC on x86-64 (as core/simd.h's clones), in a
 // function of its own picked when the CPU has AVX2. The compiler, left to itself, splits the
 // transposition below into loads of single channels, three times as many loads.
-#if BARYON_SIMD && defined(__x86_64__) && defined(__GLIBC__) && defined(__GNUC__) && \
-    !defined(__clang__)
+#if BARYON_AVX2_FUNCTIONS
 #define BARYON_AVX2_TEXELS 1
 
 // texels_lanes() by AVX2: each texel one 16-byte load, lanes i and i + 4 into the halves of one
