@@ -630,19 +630,20 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
             select(t);
 #if BARYON_SIMD
             if constexpr (Shader::kRuns && !wireframe) {
-                // Eight pixels of one triangle in a row are shaded together.
-                const int i = x - x0;
-                if (x + kShadeRun <= x1 && !(any_unlit && current_unlit) &&
-                    std::all_of(row + i + 1, row + i + kShadeRun,
-                                [t](std::uint32_t u) { return u == t; }) &&
-                    (!multisample || [&] {
-                        for (int k = 1; k < kShadeRun; ++k)
-                            if (!uniform(i + k, t)) return false;
-                        return true;
-                    }())) {
-                    Shader::shade_run(in, triangle, edges, &column_ndc[std::size_t(x)], ndc_y, px);
-                    x += kShadeRun;
-                    continue;
+                // The pixels of one triangle that follow in the row (every sample of each showing
+                // it) are shaded together, in whole groups of eight; the rest one by one.
+                const int i = x - x0, limit = x1 - x;
+                if (limit >= kShadeRun && !(any_unlit && current_unlit)) {
+                    int run = 1;
+                    while (run < limit && row[i + run] == t && (!multisample || uniform(i + run, t)))
+                        ++run;
+                    run -= run % kShadeRun;
+                    if (run > 0) {
+                        Shader::shade_run(in, triangle, edges, &column_ndc[std::size_t(x)], ndc_y,
+                                          run, px);
+                        x += run;
+                        continue;
+                    }
                 }
             }
 #endif

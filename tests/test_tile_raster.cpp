@@ -213,7 +213,7 @@ TEST_CASE("eight pixels shaded together give the bytes of eight pixels shaded al
         const float ndc_y = u(rng);
         std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
         GouraudShader::shade_run(in, triangle_of<GouraudShader>(in, 0, false, corners), edges,
-                                 ndc_x, ndc_y, together);
+                                 ndc_x, ndc_y, kShadeRun, together);
         for (int i = 0; i < kShadeRun; ++i) {
             const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
             write_color(alone + 3 * i,
@@ -404,7 +404,7 @@ TEST_CASE("eight pixels shaded together in phong give the bytes of eight pixels 
         for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
         const float ndc_y = u(rng);
         std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
-        PhongShader::shade_run(in, t, edges, ndc_x, ndc_y, together);
+        PhongShader::shade_run(in, t, edges, ndc_x, ndc_y, kShadeRun, together);
         for (int i = 0; i < kShadeRun; ++i) {
             const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
             write_color(alone + 3 * i, shade_point<PhongShader>(in, 0, b, {ndc_x[i], ndc_y},
@@ -432,14 +432,19 @@ int check_eight_wide(const ShadingInputs& in, const glm::vec4 c[3], bool back_fa
     if constexpr (Shader::kCorners) Shader::light_corners(in, 0, back_facing, corners);
     const auto tri = triangle_of<Shader>(in, 0, back_facing, corners);
     const HomogeneousEdges edges = homogeneous_edges(c[0], c[1], c[2]);
-    float ndc_x[kShadeRun];
+    // A run of three groups: through the tile loop's shade_run() where the shader has runs.
+    constexpr int n = 3 * kShadeRun;
+    float ndc_x[n];
     const float start = u(rng), step = 0.02f * w(rng);
-    for (int i = 0; i < kShadeRun; ++i) ndc_x[i] = start + step * float(i);
+    for (int i = 0; i < n; ++i) ndc_x[i] = start + step * float(i);
     const float ndc_y = u(rng);
-    std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
-    shade_lanes<Shader>(in, tri, edges, ndc_x, ndc_y, together);
+    std::uint8_t together[3 * n], alone[3 * n];
+    if constexpr (Shader::kRuns)
+        Shader::shade_run(in, tri, edges, ndc_x, ndc_y, n, together);
+    else
+        shade_groups<Shader>(in, tri, edges, ndc_x, ndc_y, n, together);
     int shaded = 0;
-    for (int i = 0; i < kShadeRun; ++i) {
+    for (int i = 0; i < n; ++i) {
         const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
         write_color(alone + 3 * i,
                     shade_point<Shader>(in, 0, b, {ndc_x[i], ndc_y}, back_facing, corners),
@@ -580,7 +585,7 @@ TEST_CASE("unlit runs give the bytes of pixels shaded alone, with and without ve
         const float ndc_y = u(rng);
         std::uint8_t together[3 * kShadeRun], alone[3 * kShadeRun];
         UnlitShader::shade_run(in, triangle_of<UnlitShader>(in, 0, false, nullptr), edges, ndc_x,
-                               ndc_y, together);
+                               ndc_y, kShadeRun, together);
         for (int i = 0; i < kShadeRun; ++i) {
             const glm::vec3 b = perspective_barycentric(edges, glm::vec3(ndc_x[i], ndc_y, 1.0f));
             write_color(alone + 3 * i,

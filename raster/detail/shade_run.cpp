@@ -10,33 +10,33 @@ namespace baryon::raster {
 
 #if BARYON_SIMD
 
-// The runs of the shaders with kRuns: each the shader's own shade<Floats>(), inlined into both
-// clones.
+// The runs of the shaders with kRuns: each the shader's own shade<Floats>() on each group of
+// eight, inlined into both clones.
 BARYON_TARGET_CLONES void GouraudShader::shade_run(const ShadingInputs& in, const Triangle& tri,
                                                    const HomogeneousEdges& edges,
-                                                   const float* ndc_x, float ndc_y,
+                                                   const float* ndc_x, float ndc_y, int count,
                                                    std::uint8_t* out) {
-    shade_lanes<GouraudShader>(in, tri, edges, ndc_x, ndc_y, out);
+    shade_groups<GouraudShader>(in, tri, edges, ndc_x, ndc_y, count, out);
 }
 
 BARYON_TARGET_CLONES void UnlitShader::shade_run(const ShadingInputs& in, const Triangle& tri,
                                                  const HomogeneousEdges& edges, const float* ndc_x,
-                                                 float ndc_y, std::uint8_t* out) {
+                                                 float ndc_y, int count, std::uint8_t* out) {
     // Without vertex colours or a texture, shade() is the material's colour whatever b: its
     // bytes are encoded once and the barycentric coordinates are not computed.
     if (!tri.corners.has_colors && !tri.texturing.binding) {
         std::uint8_t pixel[3];
         write_color(pixel, tri.base_color, in.encoding);
-        for (int i = 0; i < kShadeRun; ++i) std::memcpy(out + 3 * i, pixel, sizeof pixel);
+        for (int i = 0; i < count; ++i) std::memcpy(out + 3 * i, pixel, sizeof pixel);
         return;
     }
-    shade_lanes<UnlitShader>(in, tri, edges, ndc_x, ndc_y, out);
+    shade_groups<UnlitShader>(in, tri, edges, ndc_x, ndc_y, count, out);
 }
 
 BARYON_TARGET_CLONES void PhongShader::shade_run(const ShadingInputs& in, const Triangle& tri,
                                                  const HomogeneousEdges& edges, const float* ndc_x,
-                                                 float ndc_y, std::uint8_t* out) {
-    shade_lanes<PhongShader>(in, tri, edges, ndc_x, ndc_y, out);
+                                                 float ndc_y, int count, std::uint8_t* out) {
+    shade_groups<PhongShader>(in, tri, edges, ndc_x, ndc_y, count, out);
 }
 
 BARYON_TARGET_CLONES void GouraudShader::shade_fragments(const ShadingInputs& in,

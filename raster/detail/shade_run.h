@@ -1,4 +1,4 @@
-// Eight neighbouring pixels of one row that show the same triangle, shaded together: the
+// Neighbouring pixels of one row that show the same triangle, shaded together eight at a time: the
 // perspective-correct barycentric coordinates, the shader's shade<Floats>() and the write of the
 // bytes, each the same operations in the same order as perspective_barycentric(),
 // shade<float>() and write_color() on each pixel, so the bytes are identical to the one-pixel
@@ -153,6 +153,16 @@ BARYON_INLINE void shade_lanes(const ShadingInputs& in, const typename Shader::T
     const ScreenPoint<Floats> q{Floats::load(ndc_x), Floats(ndc_y)};
     write_lanes(Shader::template shade<Floats>(in, tri, barycentric_lanes(edges, ndc_x, ndc_y), q),
                 in.encoding, out);
+}
+
+// shade_lanes() of each group of eight pixels of a run of `count` (a multiple of kShadeRun),
+// ndc_x[i] the centre of pixel i, its bytes at out + 3 i.
+template <class Shader>
+BARYON_INLINE void shade_groups(const ShadingInputs& in, const typename Shader::Triangle& tri,
+                                const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
+                                int count, std::uint8_t* out) {
+    for (int i = 0; i < count; i += kShadeRun)
+        shade_lanes<Shader>(in, tri, edges, ndc_x + i, ndc_y, out + 3 * i);
 }
 
 #endif  // BARYON_SIMD

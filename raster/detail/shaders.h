@@ -9,7 +9,8 @@
 //   kLit          it lights; an unlit material's triangles are drawn by UnlitShader instead
 //   kCorners      it lights the triangle's corners before shading (light_corners(), at setup)
 //   kBarycentric  shade() reads b (false: the colour is the triangle's alone)
-//   kRuns         the tile loop shades eight pixels of one triangle in a row with shade_run()
+//   kRuns         the tile loop shades a run of pixels of one triangle in a row, a multiple of
+//                 eight long, with shade_run()
 //   Triangle      what it reads of one triangle, made once per mesh as Triangle(in) (what every
 //                 triangle shares, such as whether there are normals) and then filled in place
 //                 by gather(in, t, back_facing, corners, tri) for each triangle it shades
@@ -343,7 +344,7 @@ struct UnlitShader {
 #if BARYON_SIMD
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
                           const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
-                          std::uint8_t* out);
+                          int count, std::uint8_t* out);
 #endif
 };
 
@@ -400,7 +401,7 @@ struct GouraudShader {
 #if BARYON_SIMD
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
                           const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
-                          std::uint8_t* out);
+                          int count, std::uint8_t* out);
     // A triangle per lane (FragmentQueue).
     // Untextured triangles only: FragmentQueue shades a textured one alone.
     struct TriangleLanes {
@@ -453,7 +454,7 @@ struct PhongShader {
 #if BARYON_SIMD
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
                           const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
-                          std::uint8_t* out);
+                          int count, std::uint8_t* out);
     // A triangle per lane (FragmentQueue); the lanes share one material, which Blinn-Phong
     // reads as a whole.
     // Untextured triangles only: FragmentQueue shades a textured one alone.
