@@ -635,7 +635,8 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                 const int i = x - x0, limit = x1 - x;
                 if (limit >= kShadeRun && !(any_unlit && current_unlit)) {
                     int run = 1;
-                    while (run < limit && row[i + run] == t && (!multisample || uniform(i + run, t)))
+                    while (run < limit && row[i + run] == t &&
+                           (!multisample || uniform(i + run, t)))
                         ++run;
                     run -= run % kShadeRun;
                     if (run > 0) {

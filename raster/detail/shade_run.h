@@ -7,6 +7,7 @@
 // when BARYON_SIMD is 0.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 
@@ -19,6 +20,8 @@
 #include "raster/color_space.h"
 #include "raster/detail/lanes.h"
 #include "raster/detail/shaders.h"
+#include "raster/limits.h"
+#include "raster/texture_sampling.h"
 
 namespace baryon::raster {
 
@@ -155,12 +158,58 @@ BARYON_INLINE void shade_lanes(const ShadingInputs& in, const typename Shader::T
                 in.encoding, out);
 }
 
+// The most pixels a textured run samples at once (a run lies within one row of a tile).
+inline constexpr int kSampledRun = kTileSize;
+
+// shade_groups() of a textured triangle, up to kSampledRun pixels: the barycentric coordinates
+// and texture coordinates of every group first, then the texels of all of them, then each group
+// shaded with its own (Texturing::sampled). The same operations on the same values as
+// shade_lanes() of each group, so the same bytes.
+template <class Shader>
+BARYON_INLINE void shade_sampled_groups(const ShadingInputs& in,
+                                        const typename Shader::Triangle& tri,
+                                        const HomogeneousEdges& edges, const float* ndc_x,
+                                        float ndc_y, int count, std::uint8_t* out) {
+    const shader_parts::Texturing& texturing = tri.texturing;
+    const TextureBinding& binding = *texturing.binding;
+    alignas(32) float b[3][kSampledRun], u[kSampledRun], v[kSampledRun], lambda[kSampledRun];
+    alignas(32) float rgb[3 * kSampledRun];
+    for (int i = 0; i < count; i += kShadeRun) {
+        const Vec3<Floats> bi = barycentric_lanes(edges, ndc_x + i, ndc_y);
+        std::memcpy(b[0] + i, &bi.x.v, sizeof bi.x.v);
+        std::memcpy(b[1] + i, &bi.y.v, sizeof bi.y.v);
+        std::memcpy(b[2] + i, &bi.z.v, sizeof bi.z.v);
+        shader_parts::texel_coordinates(in, binding, texturing.uvs, bi,
+                                        {Floats::load(ndc_x + i), Floats(ndc_y)}, u + i, v + i,
+                                        lambda + i);
+    }
+    const std::span<const TextureLevel> levels = shader_parts::sampled_levels(binding);
+    for (int i = 0; i < count; i += kShadeRun)
+        sample8_rgb(levels, binding.sampler, u + i, v + i, lambda + i, rgb + 3 * i);
+    typename Shader::Triangle sampled = tri;
+    for (int i = 0; i < count; i += kShadeRun) {
+        sampled.texturing.sampled = rgb + 3 * i;
+        const Vec3<Floats> bi{Floats::load(b[0] + i), Floats::load(b[1] + i),
+                              Floats::load(b[2] + i)};
+        const ScreenPoint<Floats> q{Floats::load(ndc_x + i), Floats(ndc_y)};
+        write_lanes(Shader::template shade<Floats>(in, sampled, bi, q), in.encoding, out + 3 * i);
+    }
+}
+
 // shade_lanes() of each group of eight pixels of a run of `count` (a multiple of kShadeRun),
 // ndc_x[i] the centre of pixel i, its bytes at out + 3 i.
 template <class Shader>
 BARYON_INLINE void shade_groups(const ShadingInputs& in, const typename Shader::Triangle& tri,
                                 const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
                                 int count, std::uint8_t* out) {
+    if constexpr (requires { tri.texturing.sampled; }) {
+        if (tri.texturing.binding) {
+            for (int i = 0; i < count; i += kSampledRun)
+                shade_sampled_groups<Shader>(in, tri, edges, ndc_x + i, ndc_y,
+                                             std::min(count - i, kSampledRun), out + 3 * i);
+            return;
+        }
+    }
     for (int i = 0; i < count; i += kShadeRun)
         shade_lanes<Shader>(in, tri, edges, ndc_x + i, ndc_y, out + 3 * i);
 }

@@ -246,28 +246,46 @@ BARYON_INLINE Floats sampling_level_lanes(const Floats dx[2], const Floats dy[2]
     return lambda;
 }
 
-BARYON_INLINE Vec3<Floats> texel(const ShadingInputs& in, const TextureBinding& binding,
-                                 const Uvs& uvs, const Vec3<Floats>& b,
-                                 const ScreenPoint<Floats>& q) {
-    Floats u, v;
-    uvs.at(b, u, v);
+// What sample8_rgb() is given for the eight lanes at b (points q): the texture coordinates and
+// the level of detail, to u, v and lambda (eight floats each).
+BARYON_INLINE void texel_coordinates(const ShadingInputs& in, const TextureBinding& binding,
+                                     const Uvs& uvs, const Vec3<Floats>& b,
+                                     const ScreenPoint<Floats>& q, float* u, float* v,
+                                     float* lambda) {
+    Floats lanes_u, lanes_v;
+    uvs.at(b, lanes_u, lanes_v);
     const Texture& texture = *binding.texture;
     // Where the texels do not depend on it, lambda is left 0 (texture_sampling.h).
-    Floats lambda(0.0f);
+    Floats lanes_lambda(0.0f);
     if (level_of_detail_matters(binding.sampler)) {
         Floats dx[2], dy[2];
         uvs.derivatives(in, q, dx, dy);
-        lambda = sampling_level_lanes(dx, dy, texture.width(), texture.height());
+        lanes_lambda = sampling_level_lanes(dx, dy, texture.width(), texture.height());
     }
-    const std::span<const TextureLevel> levels =
-        uses_mipmaps(binding.sampler.min) ? std::span<const TextureLevel>(texture.levels())
-                                          : std::span<const TextureLevel>(&texture.base(), 1);
-    float lanes_u[kShadeRun], lanes_v[kShadeRun], lanes_lambda[kShadeRun], rgb[3 * kShadeRun];
-    std::memcpy(lanes_u, &u.v, sizeof lanes_u);
-    std::memcpy(lanes_v, &v.v, sizeof lanes_v);
-    std::memcpy(lanes_lambda, &lambda.v, sizeof lanes_lambda);
-    sample8_rgb(levels, binding.sampler, lanes_u, lanes_v, lanes_lambda, rgb);
+    std::memcpy(u, &lanes_u.v, sizeof lanes_u.v);
+    std::memcpy(v, &lanes_v.v, sizeof lanes_v.v);
+    std::memcpy(lambda, &lanes_lambda.v, sizeof lanes_lambda.v);
+}
+
+// The levels a binding samples: the mip chain where its sampler mipmaps, else the base alone.
+inline std::span<const TextureLevel> sampled_levels(const TextureBinding& binding) {
+    const Texture& texture = *binding.texture;
+    return uses_mipmaps(binding.sampler.min) ? std::span<const TextureLevel>(texture.levels())
+                                             : std::span<const TextureLevel>(&texture.base(), 1);
+}
+
+// Three planes of eight floats (red, green, blue) as lanes.
+BARYON_INLINE Vec3<Floats> load_planes(const float* rgb) {
     return {Floats::load(rgb), Floats::load(rgb + kShadeRun), Floats::load(rgb + 2 * kShadeRun)};
+}
+
+BARYON_INLINE Vec3<Floats> texel(const ShadingInputs& in, const TextureBinding& binding,
+                                 const Uvs& uvs, const Vec3<Floats>& b,
+                                 const ScreenPoint<Floats>& q) {
+    float u[kShadeRun], v[kShadeRun], lambda[kShadeRun], rgb[3 * kShadeRun];
+    texel_coordinates(in, binding, uvs, b, q, u, v, lambda);
+    sample8_rgb(sampled_levels(binding), binding.sampler, u, v, lambda, rgb);
+    return load_planes(rgb);
 }
 #endif
 
@@ -299,6 +317,9 @@ BARYON_INLINE Vec3<T> mip_ramp(const T& lambda, float last) {
 struct Texturing {
     const TextureBinding* binding = nullptr;
     Uvs uvs;
+    // In a run (shade_run.h): the texels of the eight lanes being shaded, sampled ahead for the
+    // whole run, as three planes of eight (red, green, blue); null elsewhere.
+    const float* sampled = nullptr;
     explicit Texturing(const ShadingInputs& in) : uvs(in) {}
     void gather(const ShadingInputs& in, std::uint32_t t, const Material& m) {
         binding = m.base_color_texture && uvs.has_uvs ? &m.base_color_texture : nullptr;
@@ -310,9 +331,21 @@ struct Texturing {
     BARYON_INLINE Vec3<T> modulate(const ShadingInputs& in, const Vec3<T>& color, const Vec3<T>& b,
                                    const ScreenPoint<T>& q) const {
         if (!binding) return color;
-        const Vec3<T> t = texel(in, *binding, uvs, b, q);
+        const Vec3<T> t = texel_at(in, b, q);
         return {color.x * t.x, color.y * t.y, color.z * t.z};
     }
+
+  private:
+    BARYON_INLINE Vec3<float> texel_at(const ShadingInputs& in, const Vec3<float>& b,
+                                       const ScreenPoint<float>& q) const {
+        return texel(in, *binding, uvs, b, q);
+    }
+#if BARYON_SIMD
+    BARYON_INLINE Vec3<Floats> texel_at(const ShadingInputs& in, const Vec3<Floats>& b,
+                                        const ScreenPoint<Floats>& q) const {
+        return sampled ? load_planes(sampled) : texel(in, *binding, uvs, b, q);
+    }
+#endif
 };
 
 }  // namespace shader_parts
@@ -343,8 +376,8 @@ struct UnlitShader {
     }
 #if BARYON_SIMD
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
-                          const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
-                          int count, std::uint8_t* out);
+                          const HomogeneousEdges& edges, const float* ndc_x, float ndc_y, int count,
+                          std::uint8_t* out);
 #endif
 };
 
@@ -400,8 +433,8 @@ struct GouraudShader {
     }
 #if BARYON_SIMD
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
-                          const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
-                          int count, std::uint8_t* out);
+                          const HomogeneousEdges& edges, const float* ndc_x, float ndc_y, int count,
+                          std::uint8_t* out);
     // A triangle per lane (FragmentQueue).
     // Untextured triangles only: FragmentQueue shades a textured one alone.
     struct TriangleLanes {
@@ -453,8 +486,8 @@ struct PhongShader {
     }
 #if BARYON_SIMD
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
-                          const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
-                          int count, std::uint8_t* out);
+                          const HomogeneousEdges& edges, const float* ndc_x, float ndc_y, int count,
+                          std::uint8_t* out);
     // A triangle per lane (FragmentQueue); the lanes share one material, which Blinn-Phong
     // reads as a whole.
     // Untextured triangles only: FragmentQueue shades a textured one alone.
