@@ -630,21 +630,25 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
             select(t);
 #if BARYON_SIMD
             if constexpr (Shader::kRuns && !wireframe) {
-                // The pixels of one triangle that follow in the row (every sample of each showing
-                // it) are shaded together, in whole groups of eight; the rest one by one.
-                const int i = x - x0, limit = x1 - x;
-                if (limit >= kShadeRun && !(any_unlit && current_unlit)) {
-                    int run = 1;
-                    while (run < limit && row[i + run] == t &&
-                           (!multisample || uniform(i + run, t)))
-                        ++run;
-                    run -= run % kShadeRun;
-                    if (run > 0) {
-                        Shader::shade_run(in, triangle, edges, &column_ndc[std::size_t(x)], ndc_y,
-                                          run, px);
-                        x += run;
-                        continue;
-                    }
+                // Eight pixels of one triangle in a row (every sample of each showing it) are
+                // shaded together; so are the whole groups of eight that follow them, where the
+                // shader shares work across a longer run.
+                const int i = x - x0;
+                const auto shows = [&](int from, int to) {
+                    for (int k = from; k < to; ++k)
+                        if (row[k] != t || (multisample && !uniform(k, t))) return false;
+                    return true;
+                };
+                if (x + kShadeRun <= x1 && !(any_unlit && current_unlit) &&
+                    shows(i + 1, i + kShadeRun)) {
+                    int run = kShadeRun;
+                    if (Shader::long_runs(triangle))
+                        while (x + run + kShadeRun <= x1 && shows(i + run, i + run + kShadeRun))
+                            run += kShadeRun;
+                    Shader::shade_run(in, triangle, edges, &column_ndc[std::size_t(x)], ndc_y, run,
+                                      px);
+                    x += run;
+                    continue;
                 }
             }
 #endif

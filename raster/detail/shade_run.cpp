@@ -10,12 +10,31 @@ namespace baryon::raster {
 
 #if BARYON_SIMD
 
+namespace {
+
+// A textured triangle's runs, apart from the untextured ones so that these stay as lean as
+// they were: compiled for AVX2 and the baseline like the runs.
+#define BARYON_TEXTURED_RUN(name, Shader)                                                          \
+    BARYON_TARGET_CLONES void name(const ShadingInputs& in, const Shader::Triangle& tri,           \
+                                   const HomogeneousEdges& edges, const float* ndc_x, float ndc_y, \
+                                   int count, std::uint8_t* out) {                                 \
+        shade_textured_groups<Shader>(in, tri, edges, ndc_x, ndc_y, count, out);                   \
+    }
+BARYON_TEXTURED_RUN(unlit_textured_run, UnlitShader)
+BARYON_TEXTURED_RUN(gouraud_textured_run, GouraudShader)
+BARYON_TEXTURED_RUN(phong_textured_run, PhongShader)
+#undef BARYON_TEXTURED_RUN
+
+}  // namespace
+
 // The runs of the shaders with kRuns: each the shader's own shade<Floats>() on each group of
 // eight, inlined into both clones.
 BARYON_TARGET_CLONES void GouraudShader::shade_run(const ShadingInputs& in, const Triangle& tri,
                                                    const HomogeneousEdges& edges,
                                                    const float* ndc_x, float ndc_y, int count,
                                                    std::uint8_t* out) {
+    if (tri.texturing.binding)
+        return gouraud_textured_run(in, tri, edges, ndc_x, ndc_y, count, out);
     shade_groups<GouraudShader>(in, tri, edges, ndc_x, ndc_y, count, out);
 }
 
@@ -30,12 +49,14 @@ BARYON_TARGET_CLONES void UnlitShader::shade_run(const ShadingInputs& in, const 
         for (int i = 0; i < count; ++i) std::memcpy(out + 3 * i, pixel, sizeof pixel);
         return;
     }
+    if (tri.texturing.binding) return unlit_textured_run(in, tri, edges, ndc_x, ndc_y, count, out);
     shade_groups<UnlitShader>(in, tri, edges, ndc_x, ndc_y, count, out);
 }
 
 BARYON_TARGET_CLONES void PhongShader::shade_run(const ShadingInputs& in, const Triangle& tri,
                                                  const HomogeneousEdges& edges, const float* ndc_x,
                                                  float ndc_y, int count, std::uint8_t* out) {
+    if (tri.texturing.binding) return phong_textured_run(in, tri, edges, ndc_x, ndc_y, count, out);
     shade_groups<PhongShader>(in, tri, edges, ndc_x, ndc_y, count, out);
 }
 

@@ -11,11 +11,6 @@
 #include <cstdint>
 #include <cstring>
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
-
-#include "core/simd.h"
 #include "raster/barycentric.h"
 #include "raster/color_space.h"
 #include "raster/detail/lanes.h"
@@ -74,25 +69,6 @@ BARYON_INLINE void byte_lanes(const Floats& f, VectorInts& out) {
     out = v > 0.0f ? (v >= 1.0f ? VectorInts{} + 255 : truncated) : VectorInts{};
 }
 
-#if BARYON_AVX2_FUNCTIONS
-// The entries of SrgbTables::encode at `index` by one AVX2 gather.
-__attribute__((target("avx2"))) inline void gather_encode_avx2(const VectorInts& index,
-                                                               VectorInts& entry) {
-    const auto* table = reinterpret_cast<const int*>(detail::kSrgbTables.encode.data());
-    entry = VectorInts(_mm256_i32gather_epi32(table, __m256i(index), sizeof(std::uint32_t)));
-}
-#endif
-
-// entry[i] = SrgbTables::encode[index[i]]: gathered where the CPU has AVX2 (three times as fast
-// as eight loads), else lane by lane.
-BARYON_INLINE void gather_encode(const VectorInts& index, VectorInts& entry) {
-#if BARYON_AVX2_FUNCTIONS
-    if (__builtin_cpu_supports("avx2")) return gather_encode_avx2(index, entry);
-#endif
-    for (int i = 0; i < kShadeRun; ++i)
-        entry[i] = std::int32_t(detail::kSrgbTables.encode[index[i]]);
-}
-
 // srgb_byte() per lane, as srgb_byte_from_bits() computes it: one load of the encode table per
 // lane and no branch. Signed comparisons suffice: a float with its sign set is a negative int.
 BARYON_INLINE void srgb_lanes(const Floats& f, VectorInts& out) {
@@ -104,7 +80,8 @@ BARYON_INLINE void srgb_lanes(const Floats& f, VectorInts& out) {
     const VectorInts index =
         in_table ? (bits >> T::kEncodeShift) - std::int32_t(T::kEncodeFirst) : VectorInts{};
     VectorInts entry;
-    gather_encode(index, entry);
+    for (int i = 0; i < kShadeRun; ++i)
+        entry[i] = std::int32_t(detail::kSrgbTables.encode[index[i]]);
     // A true comparison is -1: subtracting it adds the step.
     const VectorInts byte = (entry & 0xff) - ((bits & 0xffff) >= (entry >> 8));
     const VectorInts top = (bits >= kOne) & (bits <= kInfinity);
@@ -202,16 +179,20 @@ template <class Shader>
 BARYON_INLINE void shade_groups(const ShadingInputs& in, const typename Shader::Triangle& tri,
                                 const HomogeneousEdges& edges, const float* ndc_x, float ndc_y,
                                 int count, std::uint8_t* out) {
-    if constexpr (requires { tri.texturing.sampled; }) {
-        if (tri.texturing.binding) {
-            for (int i = 0; i < count; i += kSampledRun)
-                shade_sampled_groups<Shader>(in, tri, edges, ndc_x + i, ndc_y,
-                                             std::min(count - i, kSampledRun), out + 3 * i);
-            return;
-        }
-    }
     for (int i = 0; i < count; i += kShadeRun)
         shade_lanes<Shader>(in, tri, edges, ndc_x + i, ndc_y, out + 3 * i);
+}
+
+// shade_groups() of a textured triangle (tri.texturing.binding set), kSampledRun pixels at a
+// time by shade_sampled_groups().
+template <class Shader>
+BARYON_INLINE void shade_textured_groups(const ShadingInputs& in,
+                                         const typename Shader::Triangle& tri,
+                                         const HomogeneousEdges& edges, const float* ndc_x,
+                                         float ndc_y, int count, std::uint8_t* out) {
+    for (int i = 0; i < count; i += kSampledRun)
+        shade_sampled_groups<Shader>(in, tri, edges, ndc_x + i, ndc_y,
+                                     std::min(count - i, kSampledRun), out + 3 * i);
 }
 
 #endif  // BARYON_SIMD

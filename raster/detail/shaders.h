@@ -10,7 +10,8 @@
 //   kCorners      it lights the triangle's corners before shading (light_corners(), at setup)
 //   kBarycentric  shade() reads b (false: the colour is the triangle's alone)
 //   kRuns         the tile loop shades a run of pixels of one triangle in a row, a multiple of
-//                 eight long, with shade_run()
+//                 eight long, with shade_run(); long_runs(tri) says whether runs longer than
+//                 eight pay for that triangle
 //   Triangle      what it reads of one triangle, made once per mesh as Triangle(in) (what every
 //                 triangle shares, such as whether there are normals) and then filled in place
 //                 by gather(in, t, back_facing, corners, tri) for each triangle it shades
@@ -379,6 +380,12 @@ struct UnlitShader {
                           const HomogeneousEdges& edges, const float* ndc_x, float ndc_y, int count,
                           std::uint8_t* out);
 #endif
+    // Whether the tile loop hands shade_run() a triangle's whole run rather than eight pixels at
+    // a time: where the run shares work (a texture's sampling, one encoded colour). Elsewhere
+    // the longer run's branches cost more than they save.
+    static bool long_runs(const Triangle& tri) {
+        return tri.texturing.binding || !tri.corners.has_colors;
+    }
 };
 
 // The face lit once, at its centroid with the geometric normal.
@@ -435,6 +442,7 @@ struct GouraudShader {
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
                           const HomogeneousEdges& edges, const float* ndc_x, float ndc_y, int count,
                           std::uint8_t* out);
+    static bool long_runs(const Triangle& tri) { return tri.texturing.binding; }
     // A triangle per lane (FragmentQueue).
     // Untextured triangles only: FragmentQueue shades a textured one alone.
     struct TriangleLanes {
@@ -488,6 +496,7 @@ struct PhongShader {
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
                           const HomogeneousEdges& edges, const float* ndc_x, float ndc_y, int count,
                           std::uint8_t* out);
+    static bool long_runs(const Triangle& tri) { return tri.texturing.binding; }
     // A triangle per lane (FragmentQueue); the lanes share one material, which Blinn-Phong
     // reads as a whole.
     // Untextured triangles only: FragmentQueue shades a textured one alone.
