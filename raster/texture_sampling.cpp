@@ -371,12 +371,27 @@ BARYON_TARGET_CLONES void sample8(std::span<const TextureLevel> levels, const Sa
 
 namespace {
 
-// Lane i's texel at offset o: in the one level of every lane, or in lane i's own level.
-BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* base, int, int o) {
-    return base + o;
+// Each lane's texel by its byte offset in a level, found in vector lanes: a texel is 16 bytes
+// and a level holds at most kMaxTextureSize^2 = 2^28 of them, so an offset fits 32 bits
+// unsigned, and a lane taken out of the register (vmovd, vpextrd) is already the 64-bit offset
+// (an int lane would be sign-extended and scaled there).
+using VectorUInts =
+    std::uint32_t __attribute__((vector_size(kSampleLanes * sizeof(std::uint32_t))));
+struct ByteOffsets {  // in a struct, as Ints: one ABI for the AVX2 and the baseline code
+    VectorUInts v;
+};
+BARYON_INLINE ByteOffsets byte_offsets(const Ints& texels) {
+    return {VectorUInts(texels.v) << 4};
 }
-BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* const* bases, int i, int o) {
-    return bases[i] + o;
+static_assert(sizeof(glm::vec4) == 16 && std::uint64_t(kMaxTextureSize) * kMaxTextureSize * 16 <=
+                                             std::uint64_t(UINT32_MAX) + 1);
+
+// Lane i's texel at byte offset `byte`: in the one level of every lane, or in lane i's own level.
+BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* base, int, std::uint32_t byte) {
+    return reinterpret_cast<const glm::vec4*>(reinterpret_cast<const char*>(base) + byte);
+}
+BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* const* bases, int i, std::uint32_t byte) {
+    return texel_at(bases[i], i, byte);
 }
 
 // Where the texels are read with AVX2 intrinsics: GCC on x86-64 (as core/simd.h's clones), in a
@@ -387,23 +402,48 @@ BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* const* bases, int i, in
 
 // texels_lanes() by AVX2: each texel one 16-byte load, lanes i and i + 4 into the halves of one
 // register, then a 4 x 4 transposition within the halves. Moves bits only.
-// Lane i's texel is at[i](o.v[i]) (texel_at() of its base).
-template <class At>
-__attribute__((target("avx2"))) inline void texels_avx2(const At& at, const Ints& o,
-                                                        Vec3<Floats>& out) {
-    __m256 q[4];
-    for (int i = 0; i < 4; ++i)
-        q[i] = _mm256_insertf128_ps(
-            _mm256_castps128_ps256(_mm_loadu_ps(reinterpret_cast<const float*>(at(i, o.v[i])))),
-            _mm_loadu_ps(reinterpret_cast<const float*>(at(i + 4, o.v[i + 4]))), 1);
-    // q[i] = (r_i g_i b_i a_i | r_i+4 g_i+4 b_i+4 a_i+4).
+// Lane i's texel is at(i) (texel_at() of its base and offset).
+// The 4 x 4 transposition within the halves of q[0..3]: the red, green and blue of the four
+// texels (r_k g_k b_k a_k | R_k G_k B_k A_k) as (r_0 .. r_3 | R_0 .. R_3) and so on.
+__attribute__((target("avx2"))) inline void transpose_avx2(const __m256* q, __m256& r, __m256& g,
+                                                           __m256& b) {
     const __m256d rg01 = _mm256_castps_pd(_mm256_unpacklo_ps(q[0], q[1]));  // r0 r1 g0 g1 | ..
     const __m256d ba01 = _mm256_castps_pd(_mm256_unpackhi_ps(q[0], q[1]));  // b0 b1 a0 a1 | ..
     const __m256d rg23 = _mm256_castps_pd(_mm256_unpacklo_ps(q[2], q[3]));
     const __m256d ba23 = _mm256_castps_pd(_mm256_unpackhi_ps(q[2], q[3]));
-    out.x.v = VectorFloats(_mm256_castpd_ps(_mm256_unpacklo_pd(rg01, rg23)));
-    out.y.v = VectorFloats(_mm256_castpd_ps(_mm256_unpackhi_pd(rg01, rg23)));
-    out.z.v = VectorFloats(_mm256_castpd_ps(_mm256_unpacklo_pd(ba01, ba23)));
+    r = _mm256_castpd_ps(_mm256_unpacklo_pd(rg01, rg23));
+    g = _mm256_castpd_ps(_mm256_unpackhi_pd(rg01, rg23));
+    b = _mm256_castpd_ps(_mm256_unpacklo_pd(ba01, ba23));
+}
+BARYON_INLINE const float* floats_of(const glm::vec4* t) {
+    return reinterpret_cast<const float*>(t);
+}
+template <class At>
+__attribute__((target("avx2"))) inline void texels_avx2(const At& at, Vec3<Floats>& out) {
+    __m256 q[4], r, g, b;
+    for (int i = 0; i < 4; ++i)
+        q[i] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(floats_of(at(i)))),
+                                    _mm_loadu_ps(floats_of(at(i + 4))), 1);
+    // q[i] = (r_i g_i b_i a_i | r_i+4 g_i+4 b_i+4 a_i+4).
+    transpose_avx2(q, r, g, b);
+    out.x.v = VectorFloats(r), out.y.v = VectorFloats(g), out.z.v = VectorFloats(b);
+}
+// texel_pairs_lanes() by AVX2: each lane's texel and the next one in memory by one 32-byte load,
+// lanes 0..3 and 4..7 transposed within the halves, then the halves regrouped. Moves bits only.
+template <class At>
+__attribute__((target("avx2"))) inline void texel_pairs_avx2(const At& at, Vec3<Floats>& first,
+                                                             Vec3<Floats>& next) {
+    __m256 q[8], c[2][3];
+    for (int i = 0; i < 8; ++i) q[i] = _mm256_loadu_ps(floats_of(at(i)));
+    // q[i] = (lane i's texel | its next); c[h][channel] = (lanes 4h .. 4h + 3 | their next).
+    transpose_avx2(q, c[0][0], c[0][1], c[0][2]);
+    transpose_avx2(q + 4, c[1][0], c[1][1], c[1][2]);
+    Floats* const firsts[3] = {&first.x, &first.y, &first.z};
+    Floats* const nexts[3] = {&next.x, &next.y, &next.z};
+    for (int k = 0; k < 3; ++k) {
+        firsts[k]->v = VectorFloats(_mm256_permute2f128_ps(c[0][k], c[1][k], 0x20));
+        nexts[k]->v = VectorFloats(_mm256_permute2f128_ps(c[0][k], c[1][k], 0x31));
+    }
 }
 // floor_of() by one instruction (vroundps rounds toward -inf exactly, -0 and all).
 __attribute__((target("avx2"))) inline void floor_avx2(const Floats& a, Floats& out) {
@@ -429,35 +469,62 @@ BARYON_INLINE Floats floor_lanes(const Floats& a) {
 // The red, green and blue of each lane's texel at offset o (lane i: o.v[i]).
 template <bool kAvx2, class Base>
 BARYON_INLINE Vec3<Floats> texels_lanes(const Base& base, const Ints& o) {
-    // Each lane's address from its int offset, lane by lane (a vector of pointers costs more).
-    const auto at = [&](int i, int offset) { return texel_at(base, i, offset); };
+    const ByteOffsets bytes = byte_offsets(o);
+    const auto at = [&](int i) { return texel_at(base, i, bytes.v[i]); };
     Vec3<Floats> out;
 #if BARYON_AVX2_TEXELS
     if constexpr (kAvx2) {
-        texels_avx2(at, o, out);
+        texels_avx2(at, out);
         return out;
     }
 #endif
-    for (int i = 0; i < kSampleLanes; ++i) set_lane(out, i, glm::vec3(*at(i, o.v[i])));
+    for (int i = 0; i < kSampleLanes; ++i) set_lane(out, i, glm::vec3(*at(i)));
     return out;
 }
 
-// read_level() in lanes: the texel at o00, or GL's bilinear blend of four, per channel in
-// glm's order ((t00 w00 + t10 w10) + t01 w01) + t11 w11.
+// Each lane's texel at offset o of `base` (first) and the texel after it (next).
+template <bool kAvx2>
+BARYON_INLINE void texel_pairs_lanes(const glm::vec4* base, const Ints& o, Vec3<Floats>& first,
+                                     Vec3<Floats>& next) {
+    const ByteOffsets bytes = byte_offsets(o);
+    const auto at = [&](int i) { return texel_at(base, i, bytes.v[i]); };
+#if BARYON_AVX2_TEXELS
+    if constexpr (kAvx2) return texel_pairs_avx2(at, first, next);
+#endif
+    for (int i = 0; i < kSampleLanes; ++i) {
+        set_lane(first, i, glm::vec3(at(i)[0]));
+        set_lane(next, i, glm::vec3(at(i)[1]));
+    }
+}
+
+// The bilinear blend of the four texels, t00 .. t11, per channel in glm's order.
+BARYON_INLINE Vec3<Floats> blend_lanes(const PlanOf<Floats>& p, int k, const Vec3<Floats>& t00,
+                                       const Vec3<Floats>& t10, const Vec3<Floats>& t01,
+                                       const Vec3<Floats>& t11) {
+    const auto blend = [&](const Floats& a, const Floats& b, const Floats& c, const Floats& d) {
+        return ((a * p.w00[k] + b * p.w10[k]) + c * p.w01[k]) + d * p.w11[k];
+    };
+    return {blend(t00.x, t10.x, t01.x, t11.x), blend(t00.y, t10.y, t01.y, t11.y),
+            blend(t00.z, t10.z, t01.z, t11.z)};
+}
+
+// GL's bilinear blend of the four texels of level k, per channel in glm's order
+// ((t00 w00 + t10 w10) + t01 w01) + t11 w11.
+template <bool kAvx2, class Base>
+BARYON_INLINE Vec3<Floats> bilinear_lanes(const Base& base, const PlanOf<Floats>& p, int k,
+                                          const Vec3<Floats>& t00) {
+    const Vec3<Floats> t10 = texels_lanes<kAvx2>(base, p.o10[k]),
+                       t01 = texels_lanes<kAvx2>(base, p.o01[k]),
+                       t11 = texels_lanes<kAvx2>(base, p.o11[k]);
+    return blend_lanes(p, k, t00, t10, t01, t11);
+}
+
+// read_level() in lanes: the texel at o00, or the bilinear blend where p.linear.
 template <bool kAvx2, class Base>
 BARYON_INLINE Vec3<Floats> read_level_lanes(const Base& base, const PlanOf<Floats>& p, int k) {
     const Vec3<Floats> t00 = texels_lanes<kAvx2>(base, p.o00[k]);
     if (!any(p.linear)) return t00;
-    const Vec3<Floats> t10 = texels_lanes<kAvx2>(base, p.o10[k]),
-                       t01 = texels_lanes<kAvx2>(base, p.o01[k]),
-                       t11 = texels_lanes<kAvx2>(base, p.o11[k]);
-    const auto blend = [&](const Floats& a, const Floats& b, const Floats& c, const Floats& d) {
-        return ((a * p.w00[k] + b * p.w10[k]) + c * p.w01[k]) + d * p.w11[k];
-    };
-    return select(p.linear,
-                  Vec3<Floats>{blend(t00.x, t10.x, t01.x, t11.x), blend(t00.y, t10.y, t01.y, t11.y),
-                               blend(t00.z, t10.z, t01.z, t11.z)},
-                  t00);
+    return select(p.linear, bilinear_lanes<kAvx2>(base, p, k, t00), t00);
 }
 
 template <bool kAvx2>
@@ -469,25 +536,61 @@ BARYON_INLINE Vec3<Floats> read_level_lanes(const Chain& chain, bool one_level,
     return read_level_lanes<kAvx2>(bases, p, k);
 }
 
-// The plan of the commonest case, a magnified (or unmipmapped) bilinear REPEAT sample of a
-// texture whose sides are powers of two, made with fewer steps: every lane reads level 0
-// linearly, and every texel position |u W|, |v H| is below 2^22, so that floor_of() is exact in
-// its fast range and the wrap is t & (n - 1). The same numbers as plan() (each step is one of
-// axis_taps() with its selects decided); false, and nothing planned, where a lane is outside.
-// Level 0 is `base`, and q the chain's last level (no Chain is made: it costs more than this).
+// The three channels to rgb's planes.
+BARYON_INLINE void store_planes(const Vec3<Floats>& c, float* rgb) {
+    std::memcpy(rgb, &c.x.v, sizeof c.x.v);
+    std::memcpy(rgb + kSampleLanes, &c.y.v, sizeof c.y.v);
+    std::memcpy(rgb + 2 * kSampleLanes, &c.z.v, sizeof c.z.v);
+}
+
+// What sample_rgb_lanes() decides once for all its groups, from the levels and the sampler.
+// The commonest case, a magnified (or unmipmapped) bilinear REPEAT sample of a texture whose
+// sides are powers of two, takes a short plan (short_plan()) where every lane reads level 0
+// linearly and every texel position |u W|, |v H| is below 2^22.
+struct RgbCall {
+    std::span<const TextureLevel> levels;
+    const Sampler& sampler;
+    float q;  // the chain's last level (Chain holds at most 16)
+    // REPEAT on both axes and power-of-two sides: the short plan may apply.
+    bool repeat_pow2;
+    // Every lambda plans level 0 bilinearly (choose_levels() gives linear, d1 = 0 and no
+    // second level in every lane): LINEAR both ways, or a linear mipmap filter on one level
+    // (q = 0), where GL's level is 0 for every lambda.
+    bool any_lambda;
+    const glm::vec4* texels;  // level 0's
+    int width, height;
+    RgbCall(std::span<const TextureLevel> l, const Sampler& s)
+        : levels(l),
+          sampler(s),
+          q(float((l.size() < 16 ? l.size() : 16) - 1)),
+          texels(l[0].texels.data()),
+          width(l[0].width),
+          height(l[0].height) {
+        repeat_pow2 = s.wrap_s == Wrap::repeat && s.wrap_t == Wrap::repeat &&
+                      (width & (width - 1)) == 0 && (height & (height - 1)) == 0;
+        const bool min_linear = s.min == MinFilter::linear ||
+                                (q == 0.0f && (s.min == MinFilter::linear_mipmap_nearest ||
+                                               s.min == MinFilter::linear_mipmap_linear));
+        any_lambda = s.mag == MagFilter::linear && min_linear;
+    }
+};
+
+// The short plan of one group: the same numbers as plan() (each step is one of axis_taps() with
+// its selects decided: floor_of() is exact in its fast range and the wrap is t & (n - 1)), into
+// level 0's offsets and weights of p; false, and nothing planned, where a lane is outside.
+// `inside`: no lane's four texels wrap around an edge, so that t10 follows t00 in memory and
+// t01, t11 are one row (width texels) further on.
 template <bool kAvx2>
-BARYON_INLINE bool plan_bilinear_repeat(const TextureLevel& base, float q, const Sampler& sampler,
-                                        const Floats& u, const Floats& v, const Floats& lambda,
-                                        PlanOf<Floats>& p) {
-    const int width = base.width, height = base.height;
-    if (sampler.wrap_s != Wrap::repeat || sampler.wrap_t != Wrap::repeat ||
-        (width & (width - 1)) != 0 || (height & (height - 1)) != 0)
-        return false;
-    Floats d1, d2, f;
-    FloatMask linear, two;
-    choose_levels(lambda, sampler, q, d1, d2, f, linear, two);
-    if (any(two) || !all(linear) || any(d1 != 0.0f)) return false;
-    const Floats x = u * float(width), y = v * float(height);
+BARYON_INLINE bool short_plan(const RgbCall& call, const float* u, const float* v,
+                              const float* lambda, PlanOf<Floats>& p, bool& inside) {
+    if (!call.any_lambda) {
+        Floats d1, d2, f;
+        FloatMask linear, two;
+        choose_levels(Floats::load(lambda), call.sampler, call.q, d1, d2, f, linear, two);
+        if (any(two) || !all(linear) || any(d1 != 0.0f)) return false;
+    }
+    const int width = call.width, height = call.height;
+    const Floats x = Floats::load(u) * float(width), y = Floats::load(v) * float(height);
     constexpr float kFast = 0x1p22f;
     if (!all((abs_of(x) < kFast) & (abs_of(y) < kFast))) return false;
     const auto taps = [](const Floats& position, int n, Ints& i0, Ints& i1, Floats& a) {
@@ -505,33 +608,28 @@ BARYON_INLINE bool plan_bilinear_repeat(const TextureLevel& base, float q, const
     p.o00[0] = row0 + x0, p.o10[0] = row0 + x1, p.o01[0] = row1 + x0, p.o11[0] = row1 + x1;
     const Floats bx = 1.0f - ax, by = 1.0f - ay;
     p.w00[0] = bx * by, p.w10[0] = ax * by, p.w01[0] = bx * ay, p.w11[0] = ax * ay;
-    p.linear = linear;
+    inside = all(FloatMask{(x1.v != 0) & (y1.v != 0)});
     return true;
 }
 
-// The three channels to rgb's planes.
-BARYON_INLINE void store_planes(const Vec3<Floats>& c, float* rgb) {
-    std::memcpy(rgb, &c.x.v, sizeof c.x.v);
-    std::memcpy(rgb + kSampleLanes, &c.y.v, sizeof c.y.v);
-    std::memcpy(rgb + 2 * kSampleLanes, &c.z.v, sizeof c.z.v);
+// A group by the short plan: where no lane wraps, each row's two texels by one load per lane.
+template <bool kAvx2>
+BARYON_INLINE Vec3<Floats> short_rgb(const RgbCall& call, const PlanOf<Floats>& p, bool inside) {
+    if (!inside)
+        return bilinear_lanes<kAvx2>(call.texels, p, 0, texels_lanes<kAvx2>(call.texels, p.o00[0]));
+    Vec3<Floats> t00, t10, t01, t11;
+    texel_pairs_lanes<kAvx2>(call.texels, p.o00[0], t00, t10);
+    texel_pairs_lanes<kAvx2>(call.texels + call.width, p.o00[0], t01, t11);
+    return blend_lanes(p, 0, t00, t10, t01, t11);
 }
 
-// sample8_rgb() for one target: AVX2 intrinsics for the texels or none.
+// One group by the general plan (a Chain, plan(), one or two levels read in lanes).
 template <bool kAvx2>
-BARYON_INLINE void sample8_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler,
+BARYON_INLINE void general_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler,
                                      const float* u, const float* v, const float* lambda,
                                      float* rgb) {
-    if (levels.empty()) {
-        for (int i = 0; i < 3 * kSampleLanes; ++i) rgb[i] = 0.0f;
-        return;
-    }
-    PlanOf<Floats> p;
-    // A chain holds at most 16 levels (Chain).
-    const float q = float((levels.size() < 16 ? levels.size() : 16) - 1);
-    if (plan_bilinear_repeat<kAvx2>(levels[0], q, sampler, Floats::load(u), Floats::load(v),
-                                    Floats::load(lambda), p))
-        return store_planes(read_level_lanes<kAvx2>(levels[0].texels.data(), p, 0), rgb);
     const Chain chain(levels);
+    PlanOf<Floats> p;
     plan<Floats>(chain.widths, chain.heights, chain.q, sampler, Floats::load(u), Floats::load(v),
                  Floats::load(lambda), p);
     const bool one_level = levels.size() == 1;
@@ -547,26 +645,71 @@ BARYON_INLINE void sample8_rgb_lanes(std::span<const TextureLevel> levels, const
     store_planes(c, rgb);
 }
 
+// The general plan out of line, so that the loop over the groups stays short; for each target.
+__attribute__((noinline)) void general_rgb_baseline(std::span<const TextureLevel> levels,
+                                                    const Sampler& sampler, const float* u,
+                                                    const float* v, const float* lambda,
+                                                    float* rgb) {
+    general_rgb_lanes<false>(levels, sampler, u, v, lambda, rgb);
+}
 #if BARYON_AVX2_TEXELS
 // Flattened: every helper inlined into this AVX2 function (texels_avx2() too, which a caller
 // compiled for the baseline could not inline).
-__attribute__((target("avx2"), flatten)) void sample8_rgb_avx2(std::span<const TextureLevel> levels,
-                                                               const Sampler& sampler,
-                                                               const float* u, const float* v,
-                                                               const float* lambda, float* rgb) {
-    sample8_rgb_lanes<true>(levels, sampler, u, v, lambda, rgb);
+__attribute__((target("avx2"), flatten, noinline)) void general_rgb_avx2(
+    std::span<const TextureLevel> levels, const Sampler& sampler, const float* u, const float* v,
+    const float* lambda, float* rgb) {
+    general_rgb_lanes<true>(levels, sampler, u, v, lambda, rgb);
+}
+#endif
+
+// sample_rgb_lanes() for one target: AVX2 intrinsics for the texels or none.
+template <bool kAvx2>
+BARYON_INLINE void rgb_groups(std::span<const TextureLevel> levels, const Sampler& sampler,
+                              const float* u, const float* v, const float* lambda, int count,
+                              float* rgb) {
+    if (levels.empty()) {
+        for (int i = 0; i < 3 * count; ++i) rgb[i] = 0.0f;
+        return;
+    }
+    const RgbCall call(levels, sampler);
+    for (int g = 0; g < count; g += kSampleLanes) {
+        const float *gu = u + g, *gv = v + g, *glambda = lambda + g;
+        float* out = rgb + 3 * g;
+        PlanOf<Floats> p;
+        bool inside;
+        if (call.repeat_pow2 && short_plan<kAvx2>(call, gu, gv, glambda, p, inside)) {
+            store_planes(short_rgb<kAvx2>(call, p, inside), out);
+            continue;
+        }
+#if BARYON_AVX2_TEXELS
+        if constexpr (kAvx2) {
+            general_rgb_avx2(levels, sampler, gu, gv, glambda, out);
+            continue;
+        }
+#endif
+        general_rgb_baseline(levels, sampler, gu, gv, glambda, out);
+    }
+}
+
+#if BARYON_AVX2_TEXELS
+__attribute__((target("avx2"), flatten)) void rgb_groups_avx2(std::span<const TextureLevel> levels,
+                                                              const Sampler& sampler,
+                                                              const float* u, const float* v,
+                                                              const float* lambda, int count,
+                                                              float* rgb) {
+    rgb_groups<true>(levels, sampler, u, v, lambda, count, rgb);
 }
 #endif
 
 }  // namespace
 
-void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
-                 const float* v, const float* lambda, float* rgb) {
+void sample_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                      const float* v, const float* lambda, int count, float* rgb) {
 #if BARYON_AVX2_TEXELS
     static const bool avx2 = __builtin_cpu_supports("avx2");
-    if (avx2) return sample8_rgb_avx2(levels, sampler, u, v, lambda, rgb);
+    if (avx2) return rgb_groups_avx2(levels, sampler, u, v, lambda, count, rgb);
 #endif
-    sample8_rgb_lanes<false>(levels, sampler, u, v, lambda, rgb);
+    rgb_groups<false>(levels, sampler, u, v, lambda, count, rgb);
 }
 
 #else
@@ -577,14 +720,20 @@ void sample8(std::span<const TextureLevel> levels, const Sampler& sampler, const
         out[i] = sample(levels, sampler, {u[i], v[i]}, lambda[i]);
 }
 
-void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
-                 const float* v, const float* lambda, float* rgb) {
-    for (int i = 0; i < kSampleLanes; ++i) {
+void sample_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                      const float* v, const float* lambda, int count, float* rgb) {
+    for (int i = 0; i < count; ++i) {
         const glm::vec4 c = sample(levels, sampler, {u[i], v[i]}, lambda[i]);
-        for (int k = 0; k < 3; ++k) rgb[k * kSampleLanes + i] = c[k];
+        const int group = i / kSampleLanes, lane = i % kSampleLanes;
+        for (int k = 0; k < 3; ++k) rgb[3 * kSampleLanes * group + k * kSampleLanes + lane] = c[k];
     }
 }
 
 #endif  // BARYON_SIMD
+
+void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                 const float* v, const float* lambda, float* rgb) {
+    sample_rgb_lanes(levels, sampler, u, v, lambda, kSampleLanes, rgb);
+}
 
 }  // namespace baryon::raster

@@ -58,6 +58,13 @@ void sample8(std::span<const TextureLevel> levels, const Sampler& sampler, const
 // shaders' path; alpha is not computed.
 void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
                  const float* v, const float* lambda, float* rgb);
+// sample8_rgb() for count / 8 groups of eight lanes at once (count a multiple of kSampleLanes; a
+// shading run passes up to 64): group g takes u, v, lambda[8 g .. 8 g + 7] and writes its planes
+// to rgb[24 g .. 24 g + 23], rgb[24 g + 8 c + i] channel c of lane i, the same bits as count / 8
+// calls of sample8_rgb(). What depends on the sampler and the levels alone (the target, the wrap
+// modes, the sides, which filters the lambdas can choose) is decided once for all the groups.
+void sample_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                      const float* v, const float* lambda, int count, float* rgb);
 
 // Whether `sampler`'s texels depend on the level of detail at all. Without mipmaps lambda only
 // chooses between the mag and the min filter by its sign (both read level 0), so when the two
