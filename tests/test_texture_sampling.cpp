@@ -389,14 +389,43 @@ TEST_CASE("sample8 gives the scalar sample's bits in every lane, on seeded rando
     CHECK(different == 0);
 }
 
-TEST_CASE("sample8_rgb gives the scalar sample's colour bits in every lane, fast path or not") {
+namespace {
+
+// Whether rgb (count lanes in sample_rgb_lanes()'s layout) holds the colour bits of sample() in
+// every lane; counts the channels compared.
+void check_rgb_planes(std::span<const TextureLevel> levels, const Sampler& s, const float* u,
+                      const float* v, const float* lambda, int count, const float* rgb,
+                      long& compared, long& different) {
+    for (int i = 0; i < count; ++i) {
+        const glm::vec4 one = sample(levels, s, {u[i], v[i]}, lambda[i]);
+        for (int c = 0; c < 3; ++c) {
+            const float got = rgb[24 * (i / 8) + 8 * c + i % 8];
+            ++compared;
+            if (std::memcmp(&one[c], &got, sizeof got) != 0) {
+                ++different;
+                CAPTURE(levels[0].width);
+                CAPTURE(levels[0].height);
+                CAPTURE(u[i]);
+                CAPTURE(v[i]);
+                CAPTURE(lambda[i]);
+                CHECK(got == one[c]);
+            }
+        }
+    }
+}
+
+}  // namespace
+
+TEST_CASE("sample8_rgb and sample_rgb_lanes give the scalar sample's colour bits in every lane") {
     // Sides that are powers of two (where a bilinear REPEAT sample of level 0 takes the short
     // plan) and others; magnified lanes mostly, and positions on both sides of 2^22 texels,
-    // where the short plan gives way to the general one.
+    // where the short plan gives way to the general one. Runs of 8 to 64 lanes, some along a
+    // magnified row (neighbours share texels, few wrap: each row's pair of texels read at once)
+    // and some at random (most groups hold a lane that wraps or leaves the short plan).
     std::mt19937 rng(20261223);
     std::uniform_real_distribution<float> near(-3.0f, 3.0f), lambdas(-4.0f, 6.0f);
     const int sides[] = {1, 2, 4, 16, 64, 256, 3, 5, 12, 40};
-    long compared = 0, different = 0;
+    long compared = 0, different = 0, lanes = 0;
     for (int trial = 0; trial < 40; ++trial) {
         const int w = sides[rng() % std::size(sides)], h = sides[rng() % std::size(sides)];
         const Texture texture("t", random_level(w, h, rng));
@@ -420,36 +449,75 @@ TEST_CASE("sample8_rgb gives the scalar sample's colour bits in every lane, fast
                 for (const MagFilter mag : {MagFilter::nearest, MagFilter::linear})
                     for (const MinFilter min : kMins) {
                         const Sampler s = sampler_of(ws, wt, mag, min);
+                        // A mipmapping sampler on level 0 alone too: then every lambda reads
+                        // level 0, which the short plan knows without looking at lambda.
+                        const bool base_only = !uses_mipmaps(min) || rng() % 4 == 0;
                         const std::span<const TextureLevel> levels =
-                            uses_mipmaps(min) ? std::span<const TextureLevel>(texture.levels())
-                                              : std::span<const TextureLevel>(&texture.base(), 1);
+                            base_only ? std::span<const TextureLevel>(&texture.base(), 1)
+                                      : std::span<const TextureLevel>(texture.levels());
                         for (int round = 0; round < 4; ++round) {
-                            float u[8], v[8], lambda[8], rgb[24];
-                            for (int i = 0; i < 8; ++i) {
-                                u[i] = coordinate(w), v[i] = coordinate(h);
+                            const int count = 8 * (1 + int(rng() % 8));
+                            float u[64], v[64], lambda[64], rgb[3 * 64];
+                            const bool row = round % 2 == 1;
+                            const float u0 = near(rng), v0 = near(rng), du = near(rng) * 0.004f;
+                            for (int i = 0; i < count; ++i) {
+                                u[i] = row ? u0 + float(i) * du : coordinate(w);
+                                v[i] = row ? v0 : coordinate(h);
                                 lambda[i] = round == 0 ? lambdas(rng) : -1.0f;
                             }
-                            sample8_rgb(levels, s, u, v, lambda, rgb);
-                            for (int i = 0; i < 8; ++i) {
-                                const glm::vec4 one = sample(levels, s, {u[i], v[i]}, lambda[i]);
-                                for (int c = 0; c < 3; ++c) {
-                                    ++compared;
-                                    if (std::memcmp(&one[c], &rgb[8 * c + i], sizeof(float)) != 0) {
-                                        ++different;
-                                        CAPTURE(w);
-                                        CAPTURE(h);
-                                        CAPTURE(u[i]);
-                                        CAPTURE(v[i]);
-                                        CAPTURE(lambda[i]);
-                                        CHECK(rgb[8 * c + i] == one[c]);
-                                    }
-                                }
+                            if (round == 3) {
+                                sample8_rgb(levels, s, u, v, lambda, rgb);
+                                check_rgb_planes(levels, s, u, v, lambda, 8, rgb, compared,
+                                                 different);
+                                lanes += 8;
+                                continue;
                             }
+                            sample_rgb_lanes(levels, s, u, v, lambda, count, rgb);
+                            check_rgb_planes(levels, s, u, v, lambda, count, rgb, compared,
+                                             different);
+                            lanes += count;
                         }
                     }
     }
-    CHECK(compared == 40L * 108 * 4 * 8 * 3);
+    CHECK(compared == 3 * lanes);
+    CHECK(lanes > 40L * 108 * 4 * 8);
     CHECK(different == 0);
+}
+
+TEST_CASE("sample_rgb_lanes of a magnified row takes each row's texel pair, wrapping or not") {
+    // A 4 x 2 texture of texels (i, 10 j, 100 (i + j), 1): at v = 1/2, half-way between the rows,
+    // lanes at u = (i + 1/2 + 1/4) / 4 blend columns i and i + 1 (mod 4) by 1/4 in each row; the
+    // last column blends with the first (not the texel after it in memory).
+    TextureLevel level;
+    level.width = 4, level.height = 2;
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 4; ++i)
+            level.texels.push_back({float(i), 10.0f * float(j), 100.0f * float(i + j), 1.0f});
+    const Sampler s = sampler_of(Wrap::repeat, Wrap::repeat, MagFilter::linear, MinFilter::linear);
+    float u[16], v[16], lambda[16], rgb[48];
+    for (int i = 0; i < 16; ++i) {
+        // Group 0: columns 0..2 only (no lane wraps); group 1: column 3 too.
+        const int column = i < 8 ? i % 3 : 3 - i % 2;
+        u[i] = (float(column) + 0.5f + 0.25f) / 4.0f, v[i] = 0.5f, lambda[i] = 0.0f;
+    }
+    sample_rgb_lanes(std::span(&level, 1), s, u, v, lambda, 16, rgb);
+    for (int i = 0; i < 16; ++i) {
+        const int column = i < 8 ? i % 3 : 3 - i % 2, next = (column + 1) % 4;
+        CAPTURE(i);
+        const float* group = rgb + 24 * (i / 8);
+        const float red = 0.75f * float(column) + 0.25f * float(next);  // exact: small dyadics
+        CHECK(group[i % 8] == red);
+        CHECK(group[8 + i % 8] == 5.0f);
+        CHECK(group[16 + i % 8] == 100.0f * red + 50.0f);
+    }
+}
+
+TEST_CASE("sample_rgb_lanes of no levels is 0 in every lane") {
+    float u[16], v[16], lambda[16], rgb[48];
+    for (int i = 0; i < 16; ++i) u[i] = v[i] = 0.5f, lambda[i] = 0.0f, rgb[i] = rgb[16 + i] = 1.0f;
+    for (int i = 32; i < 48; ++i) rgb[i] = 1.0f;
+    sample_rgb_lanes({}, Sampler{}, u, v, lambda, 16, rgb);
+    for (const float c : rgb) CHECK(c == 0.0f);
 }
 
 TEST_CASE("where the level of detail does not matter, every lambda samples the same bits") {
