@@ -449,9 +449,30 @@ __attribute__((target("avx2"))) inline void texel_pairs_avx2(const At& at, Vec3<
 __attribute__((target("avx2"))) inline void floor_avx2(const Floats& a, Floats& out) {
     out.v = VectorFloats(_mm256_floor_ps(__m256(a.v)));
 }
+// The lanes of a mask (each all ones or zero) as eight bits, by one vmovmskps.
+__attribute__((target("avx2"))) inline int mask_bits_avx2(const FloatMask& m) {
+    return _mm256_movemask_ps(_mm256_castsi256_ps(__m256i(m.v)));
+}
 #else
 #define BARYON_AVX2_TEXELS 0
 #endif
+
+// all() and any(), or the same by AVX2 (the generic ones OR the lanes as four 64-bit words, eight
+// instructions where vmovmskps and a compare are two).
+template <bool kAvx2>
+BARYON_INLINE bool all_lanes(const FloatMask& m) {
+#if BARYON_AVX2_TEXELS
+    if constexpr (kAvx2) return mask_bits_avx2(m) == 0xff;
+#endif
+    return all(m);
+}
+template <bool kAvx2>
+BARYON_INLINE bool any_lanes(const FloatMask& m) {
+#if BARYON_AVX2_TEXELS
+    if constexpr (kAvx2) return mask_bits_avx2(m) != 0;
+#endif
+    return any(m);
+}
 
 // floor_of(), or the same by AVX2.
 template <bool kAvx2>
@@ -559,13 +580,16 @@ struct RgbCall {
     bool any_lambda;
     const glm::vec4* texels;  // level 0's
     int width, height;
+    float float_width, float_height;
     RgbCall(std::span<const TextureLevel> l, const Sampler& s)
         : levels(l),
           sampler(s),
           q(float((l.size() < 16 ? l.size() : 16) - 1)),
           texels(l[0].texels.data()),
           width(l[0].width),
-          height(l[0].height) {
+          height(l[0].height),
+          float_width(float(width)),
+          float_height(float(height)) {
         repeat_pow2 = s.wrap_s == Wrap::repeat && s.wrap_t == Wrap::repeat &&
                       (width & (width - 1)) == 0 && (height & (height - 1)) == 0;
         const bool min_linear = s.min == MinFilter::linear ||
@@ -587,12 +611,18 @@ BARYON_INLINE bool short_plan(const RgbCall& call, const float* u, const float* 
         Floats d1, d2, f;
         FloatMask linear, two;
         choose_levels(Floats::load(lambda), call.sampler, call.q, d1, d2, f, linear, two);
-        if (any(two) || !all(linear) || any(d1 != 0.0f)) return false;
+        if (any_lanes<kAvx2>(two) || !all_lanes<kAvx2>(linear) || any_lanes<kAvx2>(d1 != 0.0f))
+            return false;
     }
     const int width = call.width, height = call.height;
-    const Floats x = Floats::load(u) * float(width), y = Floats::load(v) * float(height);
+    const Floats x = Floats::load(u) * call.float_width, y = Floats::load(v) * call.float_height;
+    // |x| by its sign bit cleared: one instruction, and the same comparison as abs_of()'s (a NaN
+    // stays NaN and fails it).
+    const auto magnitude = [](const Floats& a) {
+        return Floats{VectorFloats(VectorInts(a.v) & 0x7fffffff)};
+    };
     constexpr float kFast = 0x1p22f;
-    if (!all((abs_of(x) < kFast) & (abs_of(y) < kFast))) return false;
+    if (!all_lanes<kAvx2>((magnitude(x) < kFast) & (magnitude(y) < kFast))) return false;
     const auto taps = [](const Floats& position, int n, Ints& i0, Ints& i1, Floats& a) {
         const Floats shifted = position - 0.5f;
         const Floats t = floor_lanes<kAvx2>(shifted);
@@ -608,7 +638,7 @@ BARYON_INLINE bool short_plan(const RgbCall& call, const float* u, const float* 
     p.o00[0] = row0 + x0, p.o10[0] = row0 + x1, p.o01[0] = row1 + x0, p.o11[0] = row1 + x1;
     const Floats bx = 1.0f - ax, by = 1.0f - ay;
     p.w00[0] = bx * by, p.w10[0] = ax * by, p.w01[0] = bx * ay, p.w11[0] = ax * ay;
-    inside = all(FloatMask{(x1.v != 0) & (y1.v != 0)});
+    inside = all_lanes<kAvx2>(FloatMask{(x1.v != 0) & (y1.v != 0)});
     return true;
 }
 
@@ -691,12 +721,17 @@ BARYON_INLINE void rgb_groups(std::span<const TextureLevel> levels, const Sample
     }
 }
 
+// Each target's loop out of line, so that sample_rgb_lanes() is only the choice between them.
+__attribute__((noinline)) void rgb_groups_baseline(std::span<const TextureLevel> levels,
+                                                   const Sampler& sampler, const float* u,
+                                                   const float* v, const float* lambda, int count,
+                                                   float* rgb) {
+    rgb_groups<false>(levels, sampler, u, v, lambda, count, rgb);
+}
 #if BARYON_AVX2_TEXELS
-__attribute__((target("avx2"), flatten)) void rgb_groups_avx2(std::span<const TextureLevel> levels,
-                                                              const Sampler& sampler,
-                                                              const float* u, const float* v,
-                                                              const float* lambda, int count,
-                                                              float* rgb) {
+__attribute__((target("avx2"), flatten, noinline)) void rgb_groups_avx2(
+    std::span<const TextureLevel> levels, const Sampler& sampler, const float* u, const float* v,
+    const float* lambda, int count, float* rgb) {
     rgb_groups<true>(levels, sampler, u, v, lambda, count, rgb);
 }
 #endif
@@ -709,7 +744,7 @@ void sample_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampl
     static const bool avx2 = __builtin_cpu_supports("avx2");
     if (avx2) return rgb_groups_avx2(levels, sampler, u, v, lambda, count, rgb);
 #endif
-    rgb_groups<false>(levels, sampler, u, v, lambda, count, rgb);
+    rgb_groups_baseline(levels, sampler, u, v, lambda, count, rgb);
 }
 
 #else
