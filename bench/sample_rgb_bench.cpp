@@ -1,15 +1,18 @@
 // The cost of sample8_rgb() and sample_rgb_lanes() on the textured quad's case: a 256 x 256
 // texture magnified over a 1920 x 1080 screen, bilinear, REPEAT, lambda 0 (the shaders leave it
-// 0 where it does not matter). Best of five passes over the screen, in ns per call of eight.
+// 0 where it does not matter); or (`trilinear`) the textured sphere's, a 1024 x 1024 texture
+// minified about 2.5 times, LINEAR_MIPMAP_LINEAR. Best of the passes over the screen, in ns per
+// call of eight.
 //
 //   g++ -O3 -ffp-contract=off -std=c++20 -DGLM_FORCE_XYZW_ONLY -I. bench/sample_rgb_bench.cpp \
 //       build/libbaryon_raster.a build/libbaryon_core.a $(pkg-config --libs stb libdeflate \
 //       imagequant libwebpmux) -lgif -o /tmp/sample_rgb_bench
-//   /tmp/sample_rgb_bench [passes]
+//   /tmp/sample_rgb_bench [passes] [trilinear]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -20,21 +23,30 @@ using namespace baryon::raster;
 
 int main(int argc, char** argv) {
     const int passes = argc > 1 ? std::atoi(argv[1]) : 5;
+    const bool trilinear = argc > 2 && std::strcmp(argv[2], "trilinear") == 0;
+    const int side = trilinear ? 1024 : 256;
     std::mt19937 rng(1);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
     TextureLevel base;
-    base.width = base.height = 256;
-    base.texels.resize(256 * 256);
+    base.width = base.height = side;
+    base.texels.resize(std::size_t(side) * side);
     for (glm::vec4& t : base.texels) t = {unit(rng), unit(rng), unit(rng), 1.0f};
-    const std::span<const TextureLevel> levels(&base, 1);
+    const Texture texture("bench", base);
     Sampler sampler;
-    sampler.mag = MagFilter::linear, sampler.min = MinFilter::linear;
+    sampler.mag = MagFilter::linear;
+    sampler.min = trilinear ? MinFilter::linear_mipmap_linear : MinFilter::linear;
+    const std::span<const TextureLevel> levels =
+        trilinear ? std::span<const TextureLevel>(texture.levels())
+                  : std::span<const TextureLevel>(&texture.base(), 1);
+    const float repeats = trilinear ? 4.5f : 1.0f;
     constexpr int kW = 1920, kH = 1080;
-    std::vector<float> u(kW * kH), v(kW * kH), lambda(kW * kH, 0.0f), rgb(3 * kW * kH);
+    std::vector<float> u(kW * kH), v(kW * kH), lambda(kW * kH, trilinear ? 1.3f : 0.0f);
+    std::vector<float> rgb(3 * kW * kH);
     // Runs of 8 pixels in rows, as the tiles shade them.
     for (int y = 0; y < kH; ++y)
         for (int x = 0; x < kW; ++x)
-            u[y * kW + x] = (float(x) + 0.5f) / kW, v[y * kW + x] = (float(y) + 0.5f) / kH;
+            u[y * kW + x] = (float(x) + 0.5f) / kW * repeats,
+                       v[y * kW + x] = (float(y) + 0.5f) / kH * repeats;
     const int calls = kW * kH / 8;
     double best8 = 1e30, best64 = 1e30;
     float sum = 0.0f;

@@ -564,34 +564,43 @@ BARYON_INLINE void store_planes(const Vec3<Floats>& c, float* rgb) {
     std::memcpy(rgb + 2 * kSampleLanes, &c.z.v, sizeof c.z.v);
 }
 
+// A level as the short plan (short_group()) reads it.
+struct ShortLevel {
+    const glm::vec4* texels;
+    int width, height;
+    float float_width, float_height;
+    explicit ShortLevel(const TextureLevel& l)
+        : texels(l.texels.data()),
+          width(l.width),
+          height(l.height),
+          float_width(float(l.width)),
+          float_height(float(l.height)) {}
+    // Sides that are powers of two, where the wrap is t & (n - 1).
+    bool powers_of_two() const {
+        return (width & (width - 1)) == 0 && (height & (height - 1)) == 0;
+    }
+};
+
 // What sample_rgb_lanes() decides once for all its groups, from the levels and the sampler.
-// The commonest case, a magnified (or unmipmapped) bilinear REPEAT sample of a texture whose
-// sides are powers of two, takes a short plan (short_plan()) where every lane reads level 0
-// linearly and every texel position |u W|, |v H| is below 2^22.
 struct RgbCall {
     std::span<const TextureLevel> levels;
     const Sampler& sampler;
     float q;  // the chain's last level (Chain holds at most 16)
-    // REPEAT on both axes and power-of-two sides: the short plan may apply.
-    bool repeat_pow2;
+    // REPEAT on both axes: the short plan may apply.
+    bool repeat;
     // Every lambda plans level 0 bilinearly (choose_levels() gives linear, d1 = 0 and no
     // second level in every lane): LINEAR both ways, or a linear mipmap filter on one level
-    // (q = 0), where GL's level is 0 for every lambda.
+    // (q = 0), where GL's level is 0 for every lambda. Then lambda is not looked at.
     bool any_lambda;
-    const glm::vec4* texels;  // level 0's
-    int width, height;
-    float float_width, float_height;
+    ShortLevel base;  // level 0
+    bool base_powers_of_two;
     RgbCall(std::span<const TextureLevel> l, const Sampler& s)
         : levels(l),
           sampler(s),
           q(float((l.size() < 16 ? l.size() : 16) - 1)),
-          texels(l[0].texels.data()),
-          width(l[0].width),
-          height(l[0].height),
-          float_width(float(width)),
-          float_height(float(height)) {
-        repeat_pow2 = s.wrap_s == Wrap::repeat && s.wrap_t == Wrap::repeat &&
-                      (width & (width - 1)) == 0 && (height & (height - 1)) == 0;
+          repeat(s.wrap_s == Wrap::repeat && s.wrap_t == Wrap::repeat),
+          base(l[0]),
+          base_powers_of_two(base.powers_of_two()) {
         const bool min_linear = s.min == MinFilter::linear ||
                                 (q == 0.0f && (s.min == MinFilter::linear_mipmap_nearest ||
                                                s.min == MinFilter::linear_mipmap_linear));
@@ -599,23 +608,16 @@ struct RgbCall {
     }
 };
 
-// The short plan of one group: the same numbers as plan() (each step is one of axis_taps() with
-// its selects decided: floor_of() is exact in its fast range and the wrap is t & (n - 1)), into
-// level 0's offsets and weights of p; false, and nothing planned, where a lane is outside.
-// `inside`: no lane's four texels wrap around an edge, so that t10 follows t00 in memory and
-// t01, t11 are one row (width texels) further on.
+// The short plan's taps in level k of p for one level `l` whose sides are powers of two: the
+// same numbers as plan() (each step is one of axis_taps() with its selects decided: floor_of()
+// is exact in its fast range and the wrap is t & (n - 1)); false, and nothing planned, where a
+// lane's texel position |u W| or |v H| is 2^22 or more (or NaN). `inside`: no lane's four texels
+// wrap around an edge, so that t10 follows t00 in memory and t01, t11 are one row further on.
 template <bool kAvx2>
-BARYON_INLINE bool short_plan(const RgbCall& call, const float* u, const float* v,
-                              const float* lambda, PlanOf<Floats>& p, bool& inside) {
-    if (!call.any_lambda) {
-        Floats d1, d2, f;
-        FloatMask linear, two;
-        choose_levels(Floats::load(lambda), call.sampler, call.q, d1, d2, f, linear, two);
-        if (any_lanes<kAvx2>(two) || !all_lanes<kAvx2>(linear) || any_lanes<kAvx2>(d1 != 0.0f))
-            return false;
-    }
-    const int width = call.width, height = call.height;
-    const Floats x = Floats::load(u) * call.float_width, y = Floats::load(v) * call.float_height;
+BARYON_INLINE bool short_taps(const ShortLevel& l, const Floats& u, const Floats& v,
+                              PlanOf<Floats>& p, int k, bool& inside) {
+    const int width = l.width, height = l.height;
+    const Floats x = u * l.float_width, y = v * l.float_height;
     // |x| by its sign bit cleared: one instruction, and the same comparison as abs_of()'s (a NaN
     // stays NaN and fails it).
     const auto magnitude = [](const Floats& a) {
@@ -635,22 +637,63 @@ BARYON_INLINE bool short_plan(const RgbCall& call, const float* u, const float* 
     taps(x, width, x0, x1, ax);
     taps(y, height, y0, y1, ay);
     const Ints row0{y0.v * width}, row1{y1.v * width};
-    p.o00[0] = row0 + x0, p.o10[0] = row0 + x1, p.o01[0] = row1 + x0, p.o11[0] = row1 + x1;
+    p.o00[k] = row0 + x0, p.o10[k] = row0 + x1, p.o01[k] = row1 + x0, p.o11[k] = row1 + x1;
     const Floats bx = 1.0f - ax, by = 1.0f - ay;
-    p.w00[0] = bx * by, p.w10[0] = ax * by, p.w01[0] = bx * ay, p.w11[0] = ax * ay;
+    p.w00[k] = bx * by, p.w10[k] = ax * by, p.w01[k] = bx * ay, p.w11[k] = ax * ay;
     inside = all_lanes<kAvx2>(FloatMask{(x1.v != 0) & (y1.v != 0)});
     return true;
 }
 
-// A group by the short plan: where no lane wraps, each row's two texels by one load per lane.
+// Level k of a short plan read: where no lane wraps, each row's two texels by one load per lane.
 template <bool kAvx2>
-BARYON_INLINE Vec3<Floats> short_rgb(const RgbCall& call, const PlanOf<Floats>& p, bool inside) {
+BARYON_INLINE Vec3<Floats> short_level_rgb(const ShortLevel& l, const PlanOf<Floats>& p, int k,
+                                           bool inside) {
     if (!inside)
-        return bilinear_lanes<kAvx2>(call.texels, p, 0, texels_lanes<kAvx2>(call.texels, p.o00[0]));
+        return bilinear_lanes<kAvx2>(l.texels, p, k, texels_lanes<kAvx2>(l.texels, p.o00[k]));
     Vec3<Floats> t00, t10, t01, t11;
-    texel_pairs_lanes<kAvx2>(call.texels, p.o00[0], t00, t10);
-    texel_pairs_lanes<kAvx2>(call.texels + call.width, p.o00[0], t01, t11);
-    return blend_lanes(p, 0, t00, t10, t01, t11);
+    texel_pairs_lanes<kAvx2>(l.texels, p.o00[k], t00, t10);
+    texel_pairs_lanes<kAvx2>(l.texels + l.width, p.o00[k], t01, t11);
+    return blend_lanes(p, k, t00, t10, t01, t11);
+}
+
+// One group by the short plan, into `out`, where it applies (else false, nothing written): under
+// REPEAT, every lane filters linearly in one and the same level d, or blends the same two, d and
+// d + 1 (a magnified texture: level 0; a minified one, mostly), whose sides are powers of two.
+// choose_levels() decides, as in plan(), and read()'s blend follows: first g + second f.
+template <bool kAvx2>
+BARYON_INLINE bool short_group(const RgbCall& call, const float* u, const float* v,
+                               const float* lambda, float* out) {
+    const Floats su = Floats::load(u), sv = Floats::load(v);
+    PlanOf<Floats> p;
+    bool inside[2];
+    if (call.any_lambda) {
+        if (!call.base_powers_of_two || !short_taps<kAvx2>(call.base, su, sv, p, 0, inside[0]))
+            return false;
+        store_planes(short_level_rgb<kAvx2>(call.base, p, 0, inside[0]), out);
+        return true;
+    }
+    Floats d1, d2;
+    FloatMask linear, two;
+    choose_levels(Floats::load(lambda), call.sampler, call.q, d1, d2, p.f, linear, two);
+    const float d = d1.v[0];
+    const bool blend = any_lanes<kAvx2>(two);
+    if (!all_lanes<kAvx2>(linear) || (blend && !all_lanes<kAvx2>(two)) || any_lanes<kAvx2>(d1 != d))
+        return false;
+    const ShortLevel first(call.levels[std::size_t(d)]);
+    if (!first.powers_of_two() || !short_taps<kAvx2>(first, su, sv, p, 0, inside[0])) return false;
+    if (!blend) {
+        store_planes(short_level_rgb<kAvx2>(first, p, 0, inside[0]), out);
+        return true;
+    }
+    // Every lane blends d and d + 1 (d2 = d1 + 1 where two levels are blended).
+    const ShortLevel second(call.levels[std::size_t(d) + 1]);
+    if (!second.powers_of_two() || !short_taps<kAvx2>(second, su, sv, p, 1, inside[1]))
+        return false;
+    const Vec3<Floats> c = short_level_rgb<kAvx2>(first, p, 0, inside[0]),
+                       s = short_level_rgb<kAvx2>(second, p, 1, inside[1]);
+    const Floats g = 1.0f - p.f;
+    store_planes({c.x * g + s.x * p.f, c.y * g + s.y * p.f, c.z * g + s.z * p.f}, out);
+    return true;
 }
 
 // One group by the general plan (a Chain, plan(), one or two levels read in lanes).
@@ -705,12 +748,7 @@ BARYON_INLINE void rgb_groups(std::span<const TextureLevel> levels, const Sample
     for (int g = 0; g < count; g += kSampleLanes) {
         const float *gu = u + g, *gv = v + g, *glambda = lambda + g;
         float* out = rgb + 3 * g;
-        PlanOf<Floats> p;
-        bool inside;
-        if (call.repeat_pow2 && short_plan<kAvx2>(call, gu, gv, glambda, p, inside)) {
-            store_planes(short_rgb<kAvx2>(call, p, inside), out);
-            continue;
-        }
+        if (call.repeat && short_group<kAvx2>(call, gu, gv, glambda, out)) continue;
 #if BARYON_AVX2_TEXELS
         if constexpr (kAvx2) {
             general_rgb_avx2(levels, sampler, gu, gv, glambda, out);

@@ -420,8 +420,9 @@ TEST_CASE("sample8_rgb and sample_rgb_lanes give the scalar sample's colour bits
     // Sides that are powers of two (where a bilinear REPEAT sample of level 0 takes the short
     // plan) and others; magnified lanes mostly, and positions on both sides of 2^22 texels,
     // where the short plan gives way to the general one. Runs of 8 to 64 lanes, some along a
-    // magnified row (neighbours share texels, few wrap: each row's pair of texels read at once)
-    // and some at random (most groups hold a lane that wraps or leaves the short plan).
+    // row (neighbours share texels, few wrap: each row's pair of texels read at once) and some
+    // at random (most groups hold a lane that wraps or leaves the short plan); lambdas at random
+    // or along a slow ramp (one level or one pair of levels in most groups: the short plan).
     std::mt19937 rng(20261223);
     std::uniform_real_distribution<float> near(-3.0f, 3.0f), lambdas(-4.0f, 6.0f);
     const int sides[] = {1, 2, 4, 16, 64, 256, 3, 5, 12, 40};
@@ -460,10 +461,16 @@ TEST_CASE("sample8_rgb and sample_rgb_lanes give the scalar sample's colour bits
                             float u[64], v[64], lambda[64], rgb[3 * 64];
                             const bool row = round % 2 == 1;
                             const float u0 = near(rng), v0 = near(rng), du = near(rng) * 0.004f;
+                            // Lambdas of one level (and its blend with the next) across a
+                            // group mostly, from a slow ramp, as a shaded run's: magnified,
+                            // minified past the last level, or near an integer or a half.
+                            const float ramp[] = {-1.0f, lambdas(rng) + 6.0f, float(rng() % 9),
+                                                  float(rng() % 9) + 0.5f};
+                            const float lambda0 = ramp[rng() % 4], dl = near(rng) * 0.002f;
                             for (int i = 0; i < count; ++i) {
                                 u[i] = row ? u0 + float(i) * du : coordinate(w);
                                 v[i] = row ? v0 : coordinate(h);
-                                lambda[i] = round == 0 ? lambdas(rng) : -1.0f;
+                                lambda[i] = round == 0 ? lambdas(rng) : lambda0 + float(i) * dl;
                             }
                             if (round == 3) {
                                 sample8_rgb(levels, s, u, v, lambda, rgb);
