@@ -353,6 +353,15 @@ glm::vec4 sample(const Texture& texture, const Sampler& sampler, glm::vec2 uv, f
     return sample(std::span(&texture.base(), 1), sampler, uv, lambda);
 }
 
+namespace {
+
+// Where sample_rgb_lanes() puts channel c of lane i of a run.
+constexpr int rgb_index(int i, int c) {
+    return 3 * kSampleLanes * (i / kSampleLanes) + kSampleLanes * c + i % kSampleLanes;
+}
+
+}  // namespace
+
 #if BARYON_SIMD
 
 BARYON_TARGET_CLONES void sample8(std::span<const TextureLevel> levels, const Sampler& sampler,
@@ -741,22 +750,30 @@ BARYON_INLINE void rgb_groups(std::span<const TextureLevel> levels, const Sample
                               const float* u, const float* v, const float* lambda, int count,
                               float* rgb) {
     if (levels.empty()) {
-        for (int i = 0; i < 3 * count; ++i) rgb[i] = 0.0f;
+        for (int i = 0; i < count; ++i)
+            for (int c = 0; c < 3; ++c) rgb[rgb_index(i, c)] = 0.0f;
         return;
     }
     const RgbCall call(levels, sampler);
-    for (int g = 0; g < count; g += kSampleLanes) {
-        const float *gu = u + g, *gv = v + g, *glambda = lambda + g;
-        float* out = rgb + 3 * g;
-        if (call.repeat && short_group<kAvx2>(call, gu, gv, glambda, out)) continue;
+    const auto group = [&](const float* gu, const float* gv, const float* glambda, float* out) {
+        if (call.repeat && short_group<kAvx2>(call, gu, gv, glambda, out)) return;
 #if BARYON_AVX2_TEXELS
-        if constexpr (kAvx2) {
-            general_rgb_avx2(levels, sampler, gu, gv, glambda, out);
-            continue;
-        }
+        if constexpr (kAvx2) return general_rgb_avx2(levels, sampler, gu, gv, glambda, out);
 #endif
         general_rgb_baseline(levels, sampler, gu, gv, glambda, out);
+    };
+    const int full = count - count % kSampleLanes;
+    for (int g = 0; g < full; g += kSampleLanes) group(u + g, v + g, lambda + g, rgb + 3 * g);
+    if (full == count) return;
+    // The last lanes of a run that is not a multiple of eight, padded with the last one.
+    float pu[kSampleLanes], pv[kSampleLanes], plambda[kSampleLanes], planes[3 * kSampleLanes];
+    for (int i = 0; i < kSampleLanes; ++i) {
+        const int from = full + i < count ? full + i : count - 1;
+        pu[i] = u[from], pv[i] = v[from], plambda[i] = lambda[from];
     }
+    group(pu, pv, plambda, planes);
+    for (int i = full; i < count; ++i)
+        for (int c = 0; c < 3; ++c) rgb[rgb_index(i, c)] = planes[kSampleLanes * c + i - full];
 }
 
 // Each target's loop out of line, so that sample_rgb_lanes() is only the choice between them.
@@ -797,8 +814,7 @@ void sample_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampl
                       const float* v, const float* lambda, int count, float* rgb) {
     for (int i = 0; i < count; ++i) {
         const glm::vec4 c = sample(levels, sampler, {u[i], v[i]}, lambda[i]);
-        const int group = i / kSampleLanes, lane = i % kSampleLanes;
-        for (int k = 0; k < 3; ++k) rgb[3 * kSampleLanes * group + k * kSampleLanes + lane] = c[k];
+        for (int k = 0; k < 3; ++k) rgb[rgb_index(i, k)] = c[k];
     }
 }
 

@@ -1,7 +1,8 @@
 // Sampling a texture as GL and glTF define it: the level of detail from screen-space
 // derivatives, magnification or minification by its sign, the mipmap level(s) it selects, the wrap
 // modes per axis and nearest or bilinear filtering within a level. sample() is the scalar
-// reference; sample8() takes eight coordinates at once and gives the same bits lane by lane.
+// reference; sample8() takes eight coordinates at once and gives the same bits lane by lane, and
+// sample8_rgb() and sample_rgb_lanes() the colour channels of eight or of a run of them.
 //
 // Coordinates follow glTF (raster/texture.h): texel (i, j) of a W x H level has its centre at
 // ((i + 0.5) / W, (j + 0.5) / H). Any finite coordinate, however large, wraps exactly. A NaN
@@ -58,11 +59,12 @@ void sample8(std::span<const TextureLevel> levels, const Sampler& sampler, const
 // shaders' path; alpha is not computed.
 void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
                  const float* v, const float* lambda, float* rgb);
-// sample8_rgb() for count / 8 groups of eight lanes at once (count a multiple of kSampleLanes; a
-// shading run passes up to 64): group g takes u, v, lambda[8 g .. 8 g + 7] and writes its planes
-// to rgb[24 g .. 24 g + 23], rgb[24 g + 8 c + i] channel c of lane i, the same bits as count / 8
-// calls of sample8_rgb(). What depends on the sampler and the levels alone (the target, the wrap
-// modes, the sides, which filters the lambdas can choose) is decided once for all the groups.
+// sample8_rgb() for a run of `count` lanes, eight at a time (a shading run passes up to 64):
+// group g takes u, v, lambda[8 g .. 8 g + 7] and writes its planes to rgb[24 g .. 24 g + 23],
+// rgb[24 g + 8 c + i] channel c of lane i, the same bits as count / 8 calls of sample8_rgb().
+// Where count is not a multiple of 8, the last group writes the entries of its lanes only. What
+// depends on the sampler and the levels alone (the target, the wrap modes, the sides, which
+// filters the lambdas can choose) is decided once for all the groups.
 void sample_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
                       const float* v, const float* lambda, int count, float* rgb);
 

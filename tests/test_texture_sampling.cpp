@@ -4,6 +4,7 @@
 // reference, bit for bit, on seeded random inputs.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -426,7 +427,7 @@ TEST_CASE("sample8_rgb and sample_rgb_lanes give the scalar sample's colour bits
     std::mt19937 rng(20261223);
     std::uniform_real_distribution<float> near(-3.0f, 3.0f), lambdas(-4.0f, 6.0f);
     const int sides[] = {1, 2, 4, 16, 64, 256, 3, 5, 12, 40};
-    long compared = 0, different = 0, lanes = 0;
+    long compared = 0, different = 0, lanes = 0, untouched = 0, padded = 0;
     for (int trial = 0; trial < 40; ++trial) {
         const int w = sides[rng() % std::size(sides)], h = sides[rng() % std::size(sides)];
         const Texture texture("t", random_level(w, h, rng));
@@ -457,7 +458,9 @@ TEST_CASE("sample8_rgb and sample_rgb_lanes give the scalar sample's colour bits
                             base_only ? std::span<const TextureLevel>(&texture.base(), 1)
                                       : std::span<const TextureLevel>(texture.levels());
                         for (int round = 0; round < 4; ++round) {
-                            const int count = 8 * (1 + int(rng() % 8));
+                            // Multiples of eight mostly, any count from 1 to 64 in round 2.
+                            const int count =
+                                round == 2 ? 1 + int(rng() % 64) : 8 * (1 + int(rng() % 8));
                             float u[64], v[64], lambda[64], rgb[3 * 64];
                             const bool row = round % 2 == 1;
                             const float u0 = near(rng), v0 = near(rng), du = near(rng) * 0.004f;
@@ -479,15 +482,24 @@ TEST_CASE("sample8_rgb and sample_rgb_lanes give the scalar sample's colour bits
                                 lanes += 8;
                                 continue;
                             }
+                            // A last group of fewer than eight lanes leaves the other
+                            // entries as they were.
+                            std::fill(std::begin(rgb), std::end(rgb), -7.0f);
                             sample_rgb_lanes(levels, s, u, v, lambda, count, rgb);
                             check_rgb_planes(levels, s, u, v, lambda, count, rgb, compared,
                                              different);
+                            for (int i = count; i < (count + 7) / 8 * 8; ++i)
+                                for (int c = 0; c < 3; ++c)
+                                    untouched += rgb[24 * (i / 8) + 8 * c + i % 8] == -7.0f;
+                            padded += 3 * ((count + 7) / 8 * 8 - count);
                             lanes += count;
                         }
                     }
     }
     CHECK(compared == 3 * lanes);
     CHECK(lanes > 40L * 108 * 4 * 8);
+    CHECK(padded > 0);
+    CHECK(untouched == padded);
     CHECK(different == 0);
 }
 
@@ -519,12 +531,16 @@ TEST_CASE("sample_rgb_lanes of a magnified row takes each row's texel pair, wrap
     }
 }
 
-TEST_CASE("sample_rgb_lanes of no levels is 0 in every lane") {
+TEST_CASE("sample_rgb_lanes of no levels is 0 in every lane, and only there") {
     float u[16], v[16], lambda[16], rgb[48];
-    for (int i = 0; i < 16; ++i) u[i] = v[i] = 0.5f, lambda[i] = 0.0f, rgb[i] = rgb[16 + i] = 1.0f;
-    for (int i = 32; i < 48; ++i) rgb[i] = 1.0f;
-    sample_rgb_lanes({}, Sampler{}, u, v, lambda, 16, rgb);
-    for (const float c : rgb) CHECK(c == 0.0f);
+    for (int i = 0; i < 16; ++i) u[i] = v[i] = 0.5f, lambda[i] = 0.0f;
+    std::fill(std::begin(rgb), std::end(rgb), 1.0f);
+    sample_rgb_lanes({}, Sampler{}, u, v, lambda, 13, rgb);
+    for (int k = 0; k < 48; ++k) {
+        CAPTURE(k);
+        // Group 1 holds lanes 8 .. 12: entries 24 + 8 c + 0 .. 4.
+        CHECK(rgb[k] == (k < 24 || (k - 24) % 8 < 5 ? 0.0f : 1.0f));
+    }
 }
 
 TEST_CASE("where the level of detail does not matter, every lambda samples the same bits") {
