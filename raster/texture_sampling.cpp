@@ -744,6 +744,15 @@ __attribute__((target("avx2"), flatten, noinline)) void general_rgb_avx2(
 }
 #endif
 
+template <bool kAvx2>
+BARYON_INLINE void general_rgb(std::span<const TextureLevel> levels, const Sampler& sampler,
+                               const float* u, const float* v, const float* lambda, float* rgb) {
+#if BARYON_AVX2_TEXELS
+    if constexpr (kAvx2) return general_rgb_avx2(levels, sampler, u, v, lambda, rgb);
+#endif
+    general_rgb_baseline(levels, sampler, u, v, lambda, rgb);
+}
+
 // sample_rgb_lanes() for one target: AVX2 intrinsics for the texels or none.
 template <bool kAvx2>
 BARYON_INLINE void rgb_groups(std::span<const TextureLevel> levels, const Sampler& sampler,
@@ -755,25 +764,25 @@ BARYON_INLINE void rgb_groups(std::span<const TextureLevel> levels, const Sample
         return;
     }
     const RgbCall call(levels, sampler);
-    const auto group = [&](const float* gu, const float* gv, const float* glambda, float* out) {
-        if (call.repeat && short_group<kAvx2>(call, gu, gv, glambda, out)) return;
-#if BARYON_AVX2_TEXELS
-        if constexpr (kAvx2) return general_rgb_avx2(levels, sampler, gu, gv, glambda, out);
-#endif
-        general_rgb_baseline(levels, sampler, gu, gv, glambda, out);
-    };
-    const int full = count - count % kSampleLanes;
-    for (int g = 0; g < full; g += kSampleLanes) group(u + g, v + g, lambda + g, rgb + 3 * g);
-    if (full == count) return;
     // The last lanes of a run that is not a multiple of eight, padded with the last one.
     float pu[kSampleLanes], pv[kSampleLanes], plambda[kSampleLanes], planes[3 * kSampleLanes];
-    for (int i = 0; i < kSampleLanes; ++i) {
-        const int from = full + i < count ? full + i : count - 1;
-        pu[i] = u[from], pv[i] = v[from], plambda[i] = lambda[from];
+    for (int g = 0; g < count; g += kSampleLanes) {
+        const float *gu = u + g, *gv = v + g, *glambda = lambda + g;
+        float* out = rgb + 3 * g;
+        const bool partial = count - g < kSampleLanes;
+        if (partial) {
+            for (int i = 0; i < kSampleLanes; ++i) {
+                const int from = g + i < count ? g + i : count - 1;
+                pu[i] = u[from], pv[i] = v[from], plambda[i] = lambda[from];
+            }
+            gu = pu, gv = pv, glambda = plambda, out = planes;
+        }
+        if (!call.repeat || !short_group<kAvx2>(call, gu, gv, glambda, out))
+            general_rgb<kAvx2>(levels, sampler, gu, gv, glambda, out);
+        if (partial)
+            for (int i = g; i < count; ++i)
+                for (int c = 0; c < 3; ++c) rgb[rgb_index(i, c)] = planes[kSampleLanes * c + i - g];
     }
-    group(pu, pv, plambda, planes);
-    for (int i = full; i < count; ++i)
-        for (int c = 0; c < 3; ++c) rgb[rgb_index(i, c)] = planes[kSampleLanes * c + i - full];
 }
 
 // Each target's loop out of line, so that sample_rgb_lanes() is only the choice between them.
