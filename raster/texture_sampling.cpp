@@ -759,29 +759,15 @@ BARYON_INLINE void rgb_groups(std::span<const TextureLevel> levels, const Sample
                               const float* u, const float* v, const float* lambda, int count,
                               float* rgb) {
     if (levels.empty()) {
-        for (int i = 0; i < count; ++i)
-            for (int c = 0; c < 3; ++c) rgb[rgb_index(i, c)] = 0.0f;
+        for (int i = 0; i < 3 * count; ++i) rgb[i] = 0.0f;
         return;
     }
     const RgbCall call(levels, sampler);
-    // The last lanes of a run that is not a multiple of eight, padded with the last one.
-    float pu[kSampleLanes], pv[kSampleLanes], plambda[kSampleLanes], planes[3 * kSampleLanes];
     for (int g = 0; g < count; g += kSampleLanes) {
         const float *gu = u + g, *gv = v + g, *glambda = lambda + g;
         float* out = rgb + 3 * g;
-        const bool partial = count - g < kSampleLanes;
-        if (partial) {
-            for (int i = 0; i < kSampleLanes; ++i) {
-                const int from = g + i < count ? g + i : count - 1;
-                pu[i] = u[from], pv[i] = v[from], plambda[i] = lambda[from];
-            }
-            gu = pu, gv = pv, glambda = plambda, out = planes;
-        }
         if (!call.repeat || !short_group<kAvx2>(call, gu, gv, glambda, out))
             general_rgb<kAvx2>(levels, sampler, gu, gv, glambda, out);
-        if (partial)
-            for (int i = g; i < count; ++i)
-                for (int c = 0; c < 3; ++c) rgb[rgb_index(i, c)] = planes[kSampleLanes * c + i - g];
     }
 }
 
@@ -802,13 +788,39 @@ __attribute__((target("avx2"), flatten, noinline)) void rgb_groups_avx2(
 
 }  // namespace
 
-void sample_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
-                      const float* v, const float* lambda, int count, float* rgb) {
+namespace {
+
+// rgb_groups() for the CPU's target; count a multiple of eight.
+void rgb_groups_here(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                     const float* v, const float* lambda, int count, float* rgb) {
 #if BARYON_AVX2_TEXELS
     static const bool avx2 = __builtin_cpu_supports("avx2");
     if (avx2) return rgb_groups_avx2(levels, sampler, u, v, lambda, count, rgb);
 #endif
     rgb_groups_baseline(levels, sampler, u, v, lambda, count, rgb);
+}
+
+}  // namespace
+
+void sample_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                      const float* v, const float* lambda, int count, float* rgb) {
+    const int full = count > 0 ? count - count % kSampleLanes : 0;
+    rgb_groups_here(levels, sampler, u, v, lambda, full, rgb);
+    if (full == count || count < 0) return;
+    // The last lanes of a run that is not a multiple of eight, padded with the last one.
+    float pu[kSampleLanes], pv[kSampleLanes], plambda[kSampleLanes], planes[3 * kSampleLanes];
+    for (int i = 0; i < kSampleLanes; ++i) {
+        const int from = full + i < count ? full + i : count - 1;
+        pu[i] = u[from], pv[i] = v[from], plambda[i] = lambda[from];
+    }
+    rgb_groups_here(levels, sampler, pu, pv, plambda, kSampleLanes, planes);
+    for (int i = full; i < count; ++i)
+        for (int c = 0; c < 3; ++c) rgb[rgb_index(i, c)] = planes[kSampleLanes * c + i - full];
+}
+
+void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                 const float* v, const float* lambda, float* rgb) {
+    rgb_groups_here(levels, sampler, u, v, lambda, kSampleLanes, rgb);
 }
 
 #else
@@ -827,11 +839,11 @@ void sample_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampl
     }
 }
 
-#endif  // BARYON_SIMD
-
 void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
                  const float* v, const float* lambda, float* rgb) {
     sample_rgb_lanes(levels, sampler, u, v, lambda, kSampleLanes, rgb);
 }
+
+#endif  // BARYON_SIMD
 
 }  // namespace baryon::raster
