@@ -56,11 +56,9 @@ int main(int argc, char** argv) {
             sample8_rgb(levels, sampler, &u[8 * c], &v[8 * c], &lambda[8 * c], &rgb[24 * c]);
         const auto t1 = std::chrono::steady_clock::now();
         sum += rgb[12345];
-#ifdef BENCH_LANES
         for (int c = 0; c < calls; c += 8)
             sample_rgb_lanes(levels, sampler, &u[8 * c], &v[8 * c], &lambda[8 * c], 64,
                              &rgb[24 * c]);
-#endif
         const auto t2 = std::chrono::steady_clock::now();
         sum += rgb[12345];
         best8 = std::min(best8, std::chrono::duration<double, std::nano>(t1 - t0).count());
