@@ -353,6 +353,15 @@ glm::vec4 sample(const Texture& texture, const Sampler& sampler, glm::vec2 uv, f
     return sample(std::span(&texture.base(), 1), sampler, uv, lambda);
 }
 
+namespace {
+
+// Where sample_rgb_lanes() puts channel c of lane i of a run.
+constexpr int rgb_index(int i, int c) {
+    return 3 * kSampleLanes * (i / kSampleLanes) + kSampleLanes * c + i % kSampleLanes;
+}
+
+}  // namespace
+
 #if BARYON_SIMD
 
 BARYON_TARGET_CLONES void sample8(std::span<const TextureLevel> levels, const Sampler& sampler,
@@ -371,12 +380,27 @@ BARYON_TARGET_CLONES void sample8(std::span<const TextureLevel> levels, const Sa
 
 namespace {
 
-// Lane i's texel at offset o: in the one level of every lane, or in lane i's own level.
-BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* base, int, int o) {
-    return base + o;
+// Each lane's texel by its byte offset in a level, found in vector lanes: a texel is 16 bytes
+// and a level holds at most kMaxTextureSize^2 = 2^28 of them, so an offset fits 32 bits
+// unsigned, and a lane taken out of the register (vmovd, vpextrd) is already the 64-bit offset
+// (an int lane would be sign-extended and scaled there).
+using VectorUInts =
+    std::uint32_t __attribute__((vector_size(kSampleLanes * sizeof(std::uint32_t))));
+struct ByteOffsets {  // in a struct, as Ints: one ABI for the AVX2 and the baseline code
+    VectorUInts v;
+};
+BARYON_INLINE ByteOffsets byte_offsets(const Ints& texels) {
+    return {VectorUInts(texels.v) << 4};
 }
-BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* const* bases, int i, int o) {
-    return bases[i] + o;
+static_assert(sizeof(glm::vec4) == 16 && std::uint64_t(kMaxTextureSize) * kMaxTextureSize * 16 <=
+                                             std::uint64_t(UINT32_MAX) + 1);
+
+// Lane i's texel at byte offset `byte`: in the one level of every lane, or in lane i's own level.
+BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* base, int, std::uint32_t byte) {
+    return reinterpret_cast<const glm::vec4*>(reinterpret_cast<const char*>(base) + byte);
+}
+BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* const* bases, int i, std::uint32_t byte) {
+    return texel_at(bases[i], i, byte);
 }
 
 // Where the texels are read with AVX2 intrinsics: GCC on x86-64 (as core/simd.h's clones), in a
@@ -387,31 +411,77 @@ BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* const* bases, int i, in
 
 // texels_lanes() by AVX2: each texel one 16-byte load, lanes i and i + 4 into the halves of one
 // register, then a 4 x 4 transposition within the halves. Moves bits only.
-// Lane i's texel is at[i](o.v[i]) (texel_at() of its base).
-template <class At>
-__attribute__((target("avx2"))) inline void texels_avx2(const At& at, const Ints& o,
-                                                        Vec3<Floats>& out) {
-    __m256 q[4];
-    for (int i = 0; i < 4; ++i)
-        q[i] = _mm256_insertf128_ps(
-            _mm256_castps128_ps256(_mm_loadu_ps(reinterpret_cast<const float*>(at(i, o.v[i])))),
-            _mm_loadu_ps(reinterpret_cast<const float*>(at(i + 4, o.v[i + 4]))), 1);
-    // q[i] = (r_i g_i b_i a_i | r_i+4 g_i+4 b_i+4 a_i+4).
+// Lane i's texel is at(i) (texel_at() of its base and offset).
+// The 4 x 4 transposition within the halves of q[0..3]: the red, green and blue of the four
+// texels (r_k g_k b_k a_k | R_k G_k B_k A_k) as (r_0 .. r_3 | R_0 .. R_3) and so on.
+__attribute__((target("avx2"))) inline void transpose_avx2(const __m256* q, __m256& r, __m256& g,
+                                                           __m256& b) {
     const __m256d rg01 = _mm256_castps_pd(_mm256_unpacklo_ps(q[0], q[1]));  // r0 r1 g0 g1 | ..
     const __m256d ba01 = _mm256_castps_pd(_mm256_unpackhi_ps(q[0], q[1]));  // b0 b1 a0 a1 | ..
     const __m256d rg23 = _mm256_castps_pd(_mm256_unpacklo_ps(q[2], q[3]));
     const __m256d ba23 = _mm256_castps_pd(_mm256_unpackhi_ps(q[2], q[3]));
-    out.x.v = VectorFloats(_mm256_castpd_ps(_mm256_unpacklo_pd(rg01, rg23)));
-    out.y.v = VectorFloats(_mm256_castpd_ps(_mm256_unpackhi_pd(rg01, rg23)));
-    out.z.v = VectorFloats(_mm256_castpd_ps(_mm256_unpacklo_pd(ba01, ba23)));
+    r = _mm256_castpd_ps(_mm256_unpacklo_pd(rg01, rg23));
+    g = _mm256_castpd_ps(_mm256_unpackhi_pd(rg01, rg23));
+    b = _mm256_castpd_ps(_mm256_unpacklo_pd(ba01, ba23));
+}
+BARYON_INLINE const float* floats_of(const glm::vec4* t) {
+    return reinterpret_cast<const float*>(t);
+}
+template <class At>
+__attribute__((target("avx2"))) inline void texels_avx2(const At& at, Vec3<Floats>& out) {
+    __m256 q[4], r, g, b;
+    for (int i = 0; i < 4; ++i)
+        q[i] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(floats_of(at(i)))),
+                                    _mm_loadu_ps(floats_of(at(i + 4))), 1);
+    // q[i] = (r_i g_i b_i a_i | r_i+4 g_i+4 b_i+4 a_i+4).
+    transpose_avx2(q, r, g, b);
+    out.x.v = VectorFloats(r), out.y.v = VectorFloats(g), out.z.v = VectorFloats(b);
+}
+// texel_pairs_lanes() by AVX2: each lane's texel and the next one in memory by one 32-byte load,
+// lanes 0..3 and 4..7 transposed within the halves, then the halves regrouped. Moves bits only.
+template <class At>
+__attribute__((target("avx2"))) inline void texel_pairs_avx2(const At& at, Vec3<Floats>& first,
+                                                             Vec3<Floats>& next) {
+    __m256 q[8], c[2][3];
+    for (int i = 0; i < 8; ++i) q[i] = _mm256_loadu_ps(floats_of(at(i)));
+    // q[i] = (lane i's texel | its next); c[h][channel] = (lanes 4h .. 4h + 3 | their next).
+    transpose_avx2(q, c[0][0], c[0][1], c[0][2]);
+    transpose_avx2(q + 4, c[1][0], c[1][1], c[1][2]);
+    Floats* const firsts[3] = {&first.x, &first.y, &first.z};
+    Floats* const nexts[3] = {&next.x, &next.y, &next.z};
+    for (int k = 0; k < 3; ++k) {
+        firsts[k]->v = VectorFloats(_mm256_permute2f128_ps(c[0][k], c[1][k], 0x20));
+        nexts[k]->v = VectorFloats(_mm256_permute2f128_ps(c[0][k], c[1][k], 0x31));
+    }
 }
 // floor_of() by one instruction (vroundps rounds toward -inf exactly, -0 and all).
 __attribute__((target("avx2"))) inline void floor_avx2(const Floats& a, Floats& out) {
     out.v = VectorFloats(_mm256_floor_ps(__m256(a.v)));
 }
+// The lanes of a mask (each all ones or zero) as eight bits, by one vmovmskps.
+__attribute__((target("avx2"))) inline int mask_bits_avx2(const FloatMask& m) {
+    return _mm256_movemask_ps(_mm256_castsi256_ps(__m256i(m.v)));
+}
 #else
 #define BARYON_AVX2_TEXELS 0
 #endif
+
+// all() and any(), or the same by AVX2 (the generic ones OR the lanes as four 64-bit words, eight
+// instructions where vmovmskps and a compare are two).
+template <bool kAvx2>
+BARYON_INLINE bool all_lanes(const FloatMask& m) {
+#if BARYON_AVX2_TEXELS
+    if constexpr (kAvx2) return mask_bits_avx2(m) == 0xff;
+#endif
+    return all(m);
+}
+template <bool kAvx2>
+BARYON_INLINE bool any_lanes(const FloatMask& m) {
+#if BARYON_AVX2_TEXELS
+    if constexpr (kAvx2) return mask_bits_avx2(m) != 0;
+#endif
+    return any(m);
+}
 
 // floor_of(), or the same by AVX2.
 template <bool kAvx2>
@@ -429,35 +499,62 @@ BARYON_INLINE Floats floor_lanes(const Floats& a) {
 // The red, green and blue of each lane's texel at offset o (lane i: o.v[i]).
 template <bool kAvx2, class Base>
 BARYON_INLINE Vec3<Floats> texels_lanes(const Base& base, const Ints& o) {
-    // Each lane's address from its int offset, lane by lane (a vector of pointers costs more).
-    const auto at = [&](int i, int offset) { return texel_at(base, i, offset); };
+    const ByteOffsets bytes = byte_offsets(o);
+    const auto at = [&](int i) { return texel_at(base, i, bytes.v[i]); };
     Vec3<Floats> out;
 #if BARYON_AVX2_TEXELS
     if constexpr (kAvx2) {
-        texels_avx2(at, o, out);
+        texels_avx2(at, out);
         return out;
     }
 #endif
-    for (int i = 0; i < kSampleLanes; ++i) set_lane(out, i, glm::vec3(*at(i, o.v[i])));
+    for (int i = 0; i < kSampleLanes; ++i) set_lane(out, i, glm::vec3(*at(i)));
     return out;
 }
 
-// read_level() in lanes: the texel at o00, or GL's bilinear blend of four, per channel in
-// glm's order ((t00 w00 + t10 w10) + t01 w01) + t11 w11.
+// Each lane's texel at offset o of `base` (first) and the texel after it (next).
+template <bool kAvx2>
+BARYON_INLINE void texel_pairs_lanes(const glm::vec4* base, const Ints& o, Vec3<Floats>& first,
+                                     Vec3<Floats>& next) {
+    const ByteOffsets bytes = byte_offsets(o);
+    const auto at = [&](int i) { return texel_at(base, i, bytes.v[i]); };
+#if BARYON_AVX2_TEXELS
+    if constexpr (kAvx2) return texel_pairs_avx2(at, first, next);
+#endif
+    for (int i = 0; i < kSampleLanes; ++i) {
+        set_lane(first, i, glm::vec3(at(i)[0]));
+        set_lane(next, i, glm::vec3(at(i)[1]));
+    }
+}
+
+// The bilinear blend of the four texels, t00 .. t11, per channel in glm's order.
+BARYON_INLINE Vec3<Floats> blend_lanes(const PlanOf<Floats>& p, int k, const Vec3<Floats>& t00,
+                                       const Vec3<Floats>& t10, const Vec3<Floats>& t01,
+                                       const Vec3<Floats>& t11) {
+    const auto blend = [&](const Floats& a, const Floats& b, const Floats& c, const Floats& d) {
+        return ((a * p.w00[k] + b * p.w10[k]) + c * p.w01[k]) + d * p.w11[k];
+    };
+    return {blend(t00.x, t10.x, t01.x, t11.x), blend(t00.y, t10.y, t01.y, t11.y),
+            blend(t00.z, t10.z, t01.z, t11.z)};
+}
+
+// GL's bilinear blend of the four texels of level k, per channel in glm's order
+// ((t00 w00 + t10 w10) + t01 w01) + t11 w11.
+template <bool kAvx2, class Base>
+BARYON_INLINE Vec3<Floats> bilinear_lanes(const Base& base, const PlanOf<Floats>& p, int k,
+                                          const Vec3<Floats>& t00) {
+    const Vec3<Floats> t10 = texels_lanes<kAvx2>(base, p.o10[k]),
+                       t01 = texels_lanes<kAvx2>(base, p.o01[k]),
+                       t11 = texels_lanes<kAvx2>(base, p.o11[k]);
+    return blend_lanes(p, k, t00, t10, t01, t11);
+}
+
+// read_level() in lanes: the texel at o00, or the bilinear blend where p.linear.
 template <bool kAvx2, class Base>
 BARYON_INLINE Vec3<Floats> read_level_lanes(const Base& base, const PlanOf<Floats>& p, int k) {
     const Vec3<Floats> t00 = texels_lanes<kAvx2>(base, p.o00[k]);
     if (!any(p.linear)) return t00;
-    const Vec3<Floats> t10 = texels_lanes<kAvx2>(base, p.o10[k]),
-                       t01 = texels_lanes<kAvx2>(base, p.o01[k]),
-                       t11 = texels_lanes<kAvx2>(base, p.o11[k]);
-    const auto blend = [&](const Floats& a, const Floats& b, const Floats& c, const Floats& d) {
-        return ((a * p.w00[k] + b * p.w10[k]) + c * p.w01[k]) + d * p.w11[k];
-    };
-    return select(p.linear,
-                  Vec3<Floats>{blend(t00.x, t10.x, t01.x, t11.x), blend(t00.y, t10.y, t01.y, t11.y),
-                               blend(t00.z, t10.z, t01.z, t11.z)},
-                  t00);
+    return select(p.linear, bilinear_lanes<kAvx2>(base, p, k, t00), t00);
 }
 
 template <bool kAvx2>
@@ -469,27 +566,74 @@ BARYON_INLINE Vec3<Floats> read_level_lanes(const Chain& chain, bool one_level,
     return read_level_lanes<kAvx2>(bases, p, k);
 }
 
-// The plan of the commonest case, a magnified (or unmipmapped) bilinear REPEAT sample of a
-// texture whose sides are powers of two, made with fewer steps: every lane reads level 0
-// linearly, and every texel position |u W|, |v H| is below 2^22, so that floor_of() is exact in
-// its fast range and the wrap is t & (n - 1). The same numbers as plan() (each step is one of
-// axis_taps() with its selects decided); false, and nothing planned, where a lane is outside.
-// Level 0 is `base`, and q the chain's last level (no Chain is made: it costs more than this).
+// The three channels to rgb's planes.
+BARYON_INLINE void store_planes(const Vec3<Floats>& c, float* rgb) {
+    std::memcpy(rgb, &c.x.v, sizeof c.x.v);
+    std::memcpy(rgb + kSampleLanes, &c.y.v, sizeof c.y.v);
+    std::memcpy(rgb + 2 * kSampleLanes, &c.z.v, sizeof c.z.v);
+}
+
+// A level as the short plan (short_group()) reads it.
+struct ShortLevel {
+    const glm::vec4* texels;
+    int width, height;
+    float float_width, float_height;
+    explicit ShortLevel(const TextureLevel& l)
+        : texels(l.texels.data()),
+          width(l.width),
+          height(l.height),
+          float_width(float(l.width)),
+          float_height(float(l.height)) {}
+    // Sides that are powers of two, where the wrap is t & (n - 1).
+    bool powers_of_two() const {
+        return (width & (width - 1)) == 0 && (height & (height - 1)) == 0;
+    }
+};
+
+// What sample_rgb_lanes() decides once for all its groups, from the levels and the sampler.
+struct RgbCall {
+    std::span<const TextureLevel> levels;
+    const Sampler& sampler;
+    float q;  // the chain's last level (Chain holds at most 16)
+    // REPEAT on both axes: the short plan may apply.
+    bool repeat;
+    // Every lambda plans level 0 bilinearly (choose_levels() gives linear, d1 = 0 and no
+    // second level in every lane): LINEAR both ways, or a linear mipmap filter on one level
+    // (q = 0), where GL's level is 0 for every lambda. Then lambda is not looked at.
+    bool any_lambda;
+    ShortLevel base;  // level 0
+    bool base_powers_of_two;
+    RgbCall(std::span<const TextureLevel> l, const Sampler& s)
+        : levels(l),
+          sampler(s),
+          q(float((l.size() < 16 ? l.size() : 16) - 1)),
+          repeat(s.wrap_s == Wrap::repeat && s.wrap_t == Wrap::repeat),
+          base(l[0]),
+          base_powers_of_two(base.powers_of_two()) {
+        const bool min_linear = s.min == MinFilter::linear ||
+                                (q == 0.0f && (s.min == MinFilter::linear_mipmap_nearest ||
+                                               s.min == MinFilter::linear_mipmap_linear));
+        any_lambda = s.mag == MagFilter::linear && min_linear;
+    }
+};
+
+// The short plan's taps in level k of p for one level `l` whose sides are powers of two: the
+// same numbers as plan() (each step is one of axis_taps() with its selects decided: floor_of()
+// is exact in its fast range and the wrap is t & (n - 1)); false, and nothing planned, where a
+// lane's texel position |u W| or |v H| is 2^22 or more (or NaN). `inside`: no lane's four texels
+// wrap around an edge, so that t10 follows t00 in memory and t01, t11 are one row further on.
 template <bool kAvx2>
-BARYON_INLINE bool plan_bilinear_repeat(const TextureLevel& base, float q, const Sampler& sampler,
-                                        const Floats& u, const Floats& v, const Floats& lambda,
-                                        PlanOf<Floats>& p) {
-    const int width = base.width, height = base.height;
-    if (sampler.wrap_s != Wrap::repeat || sampler.wrap_t != Wrap::repeat ||
-        (width & (width - 1)) != 0 || (height & (height - 1)) != 0)
-        return false;
-    Floats d1, d2, f;
-    FloatMask linear, two;
-    choose_levels(lambda, sampler, q, d1, d2, f, linear, two);
-    if (any(two) || !all(linear) || any(d1 != 0.0f)) return false;
-    const Floats x = u * float(width), y = v * float(height);
+BARYON_INLINE bool short_taps(const ShortLevel& l, const Floats& u, const Floats& v,
+                              PlanOf<Floats>& p, int k, bool& inside) {
+    const int width = l.width, height = l.height;
+    const Floats x = u * l.float_width, y = v * l.float_height;
+    // |x| by its sign bit cleared: one instruction, and the same comparison as abs_of()'s (a NaN
+    // stays NaN and fails it).
+    const auto magnitude = [](const Floats& a) {
+        return Floats{VectorFloats(VectorInts(a.v) & 0x7fffffff)};
+    };
     constexpr float kFast = 0x1p22f;
-    if (!all((abs_of(x) < kFast) & (abs_of(y) < kFast))) return false;
+    if (!all_lanes<kAvx2>((magnitude(x) < kFast) & (magnitude(y) < kFast))) return false;
     const auto taps = [](const Floats& position, int n, Ints& i0, Ints& i1, Floats& a) {
         const Floats shifted = position - 0.5f;
         const Floats t = floor_lanes<kAvx2>(shifted);
@@ -502,36 +646,72 @@ BARYON_INLINE bool plan_bilinear_repeat(const TextureLevel& base, float q, const
     taps(x, width, x0, x1, ax);
     taps(y, height, y0, y1, ay);
     const Ints row0{y0.v * width}, row1{y1.v * width};
-    p.o00[0] = row0 + x0, p.o10[0] = row0 + x1, p.o01[0] = row1 + x0, p.o11[0] = row1 + x1;
+    p.o00[k] = row0 + x0, p.o10[k] = row0 + x1, p.o01[k] = row1 + x0, p.o11[k] = row1 + x1;
     const Floats bx = 1.0f - ax, by = 1.0f - ay;
-    p.w00[0] = bx * by, p.w10[0] = ax * by, p.w01[0] = bx * ay, p.w11[0] = ax * ay;
-    p.linear = linear;
+    p.w00[k] = bx * by, p.w10[k] = ax * by, p.w01[k] = bx * ay, p.w11[k] = ax * ay;
+    inside = all_lanes<kAvx2>(FloatMask{(x1.v != 0) & (y1.v != 0)});
     return true;
 }
 
-// The three channels to rgb's planes.
-BARYON_INLINE void store_planes(const Vec3<Floats>& c, float* rgb) {
-    std::memcpy(rgb, &c.x.v, sizeof c.x.v);
-    std::memcpy(rgb + kSampleLanes, &c.y.v, sizeof c.y.v);
-    std::memcpy(rgb + 2 * kSampleLanes, &c.z.v, sizeof c.z.v);
+// Level k of a short plan read: where no lane wraps, each row's two texels by one load per lane.
+template <bool kAvx2>
+BARYON_INLINE Vec3<Floats> short_level_rgb(const ShortLevel& l, const PlanOf<Floats>& p, int k,
+                                           bool inside) {
+    if (!inside)
+        return bilinear_lanes<kAvx2>(l.texels, p, k, texels_lanes<kAvx2>(l.texels, p.o00[k]));
+    Vec3<Floats> t00, t10, t01, t11;
+    texel_pairs_lanes<kAvx2>(l.texels, p.o00[k], t00, t10);
+    texel_pairs_lanes<kAvx2>(l.texels + l.width, p.o00[k], t01, t11);
+    return blend_lanes(p, k, t00, t10, t01, t11);
 }
 
-// sample8_rgb() for one target: AVX2 intrinsics for the texels or none.
+// One group by the short plan, into `out`, where it applies (else false, nothing written): under
+// REPEAT, every lane filters linearly in one and the same level d, or blends the same two, d and
+// d + 1 (a magnified texture: level 0; a minified one, mostly), whose sides are powers of two.
+// choose_levels() decides, as in plan(), and read()'s blend follows: first g + second f.
 template <bool kAvx2>
-BARYON_INLINE void sample8_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler,
+BARYON_INLINE bool short_group(const RgbCall& call, const float* u, const float* v,
+                               const float* lambda, float* out) {
+    const Floats su = Floats::load(u), sv = Floats::load(v);
+    PlanOf<Floats> p;
+    bool inside[2];
+    if (call.any_lambda) {
+        if (!call.base_powers_of_two || !short_taps<kAvx2>(call.base, su, sv, p, 0, inside[0]))
+            return false;
+        store_planes(short_level_rgb<kAvx2>(call.base, p, 0, inside[0]), out);
+        return true;
+    }
+    Floats d1, d2;
+    FloatMask linear, two;
+    choose_levels(Floats::load(lambda), call.sampler, call.q, d1, d2, p.f, linear, two);
+    const float d = d1.v[0];
+    const bool blend = any_lanes<kAvx2>(two);
+    if (!all_lanes<kAvx2>(linear) || (blend && !all_lanes<kAvx2>(two)) || any_lanes<kAvx2>(d1 != d))
+        return false;
+    const ShortLevel first(call.levels[std::size_t(d)]);
+    if (!first.powers_of_two() || !short_taps<kAvx2>(first, su, sv, p, 0, inside[0])) return false;
+    if (!blend) {
+        store_planes(short_level_rgb<kAvx2>(first, p, 0, inside[0]), out);
+        return true;
+    }
+    // Every lane blends d and d + 1 (d2 = d1 + 1 where two levels are blended).
+    const ShortLevel second(call.levels[std::size_t(d) + 1]);
+    if (!second.powers_of_two() || !short_taps<kAvx2>(second, su, sv, p, 1, inside[1]))
+        return false;
+    const Vec3<Floats> c = short_level_rgb<kAvx2>(first, p, 0, inside[0]),
+                       s = short_level_rgb<kAvx2>(second, p, 1, inside[1]);
+    const Floats g = 1.0f - p.f;
+    store_planes({c.x * g + s.x * p.f, c.y * g + s.y * p.f, c.z * g + s.z * p.f}, out);
+    return true;
+}
+
+// One group by the general plan (a Chain, plan(), one or two levels read in lanes).
+template <bool kAvx2>
+BARYON_INLINE void general_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler,
                                      const float* u, const float* v, const float* lambda,
                                      float* rgb) {
-    if (levels.empty()) {
-        for (int i = 0; i < 3 * kSampleLanes; ++i) rgb[i] = 0.0f;
-        return;
-    }
-    PlanOf<Floats> p;
-    // A chain holds at most 16 levels (Chain).
-    const float q = float((levels.size() < 16 ? levels.size() : 16) - 1);
-    if (plan_bilinear_repeat<kAvx2>(levels[0], q, sampler, Floats::load(u), Floats::load(v),
-                                    Floats::load(lambda), p))
-        return store_planes(read_level_lanes<kAvx2>(levels[0].texels.data(), p, 0), rgb);
     const Chain chain(levels);
+    PlanOf<Floats> p;
     plan<Floats>(chain.widths, chain.heights, chain.q, sampler, Floats::load(u), Floats::load(v),
                  Floats::load(lambda), p);
     const bool one_level = levels.size() == 1;
@@ -547,26 +727,100 @@ BARYON_INLINE void sample8_rgb_lanes(std::span<const TextureLevel> levels, const
     store_planes(c, rgb);
 }
 
+// The general plan out of line, so that the loop over the groups stays short; for each target.
+__attribute__((noinline)) void general_rgb_baseline(std::span<const TextureLevel> levels,
+                                                    const Sampler& sampler, const float* u,
+                                                    const float* v, const float* lambda,
+                                                    float* rgb) {
+    general_rgb_lanes<false>(levels, sampler, u, v, lambda, rgb);
+}
 #if BARYON_AVX2_TEXELS
 // Flattened: every helper inlined into this AVX2 function (texels_avx2() too, which a caller
 // compiled for the baseline could not inline).
-__attribute__((target("avx2"), flatten)) void sample8_rgb_avx2(std::span<const TextureLevel> levels,
-                                                               const Sampler& sampler,
-                                                               const float* u, const float* v,
-                                                               const float* lambda, float* rgb) {
-    sample8_rgb_lanes<true>(levels, sampler, u, v, lambda, rgb);
+__attribute__((target("avx2"), flatten, noinline)) void general_rgb_avx2(
+    std::span<const TextureLevel> levels, const Sampler& sampler, const float* u, const float* v,
+    const float* lambda, float* rgb) {
+    general_rgb_lanes<true>(levels, sampler, u, v, lambda, rgb);
+}
+#endif
+
+template <bool kAvx2>
+BARYON_INLINE void general_rgb(std::span<const TextureLevel> levels, const Sampler& sampler,
+                               const float* u, const float* v, const float* lambda, float* rgb) {
+#if BARYON_AVX2_TEXELS
+    if constexpr (kAvx2) return general_rgb_avx2(levels, sampler, u, v, lambda, rgb);
+#endif
+    general_rgb_baseline(levels, sampler, u, v, lambda, rgb);
+}
+
+// sample_rgb_lanes() for one target: AVX2 intrinsics for the texels or none.
+template <bool kAvx2>
+BARYON_INLINE void rgb_groups(std::span<const TextureLevel> levels, const Sampler& sampler,
+                              const float* u, const float* v, const float* lambda, int count,
+                              float* rgb) {
+    if (levels.empty()) {
+        for (int i = 0; i < 3 * count; ++i) rgb[i] = 0.0f;
+        return;
+    }
+    const RgbCall call(levels, sampler);
+    for (int g = 0; g < count; g += kSampleLanes) {
+        const float *gu = u + g, *gv = v + g, *glambda = lambda + g;
+        float* out = rgb + 3 * g;
+        if (!call.repeat || !short_group<kAvx2>(call, gu, gv, glambda, out))
+            general_rgb<kAvx2>(levels, sampler, gu, gv, glambda, out);
+    }
+}
+
+// Each target's loop out of line, so that sample_rgb_lanes() is only the choice between them.
+__attribute__((noinline)) void rgb_groups_baseline(std::span<const TextureLevel> levels,
+                                                   const Sampler& sampler, const float* u,
+                                                   const float* v, const float* lambda, int count,
+                                                   float* rgb) {
+    rgb_groups<false>(levels, sampler, u, v, lambda, count, rgb);
+}
+#if BARYON_AVX2_TEXELS
+__attribute__((target("avx2"), flatten, noinline)) void rgb_groups_avx2(
+    std::span<const TextureLevel> levels, const Sampler& sampler, const float* u, const float* v,
+    const float* lambda, int count, float* rgb) {
+    rgb_groups<true>(levels, sampler, u, v, lambda, count, rgb);
 }
 #endif
 
 }  // namespace
 
-void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
-                 const float* v, const float* lambda, float* rgb) {
+namespace {
+
+// rgb_groups() for the CPU's target; count a multiple of eight.
+void rgb_groups_here(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                     const float* v, const float* lambda, int count, float* rgb) {
 #if BARYON_AVX2_TEXELS
     static const bool avx2 = __builtin_cpu_supports("avx2");
-    if (avx2) return sample8_rgb_avx2(levels, sampler, u, v, lambda, rgb);
+    if (avx2) return rgb_groups_avx2(levels, sampler, u, v, lambda, count, rgb);
 #endif
-    sample8_rgb_lanes<false>(levels, sampler, u, v, lambda, rgb);
+    rgb_groups_baseline(levels, sampler, u, v, lambda, count, rgb);
+}
+
+}  // namespace
+
+void sample_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                      const float* v, const float* lambda, int count, float* rgb) {
+    const int full = count > 0 ? count - count % kSampleLanes : 0;
+    rgb_groups_here(levels, sampler, u, v, lambda, full, rgb);
+    if (full == count || count < 0) return;
+    // The last lanes of a run that is not a multiple of eight, padded with the last one.
+    float pu[kSampleLanes], pv[kSampleLanes], plambda[kSampleLanes], planes[3 * kSampleLanes];
+    for (int i = 0; i < kSampleLanes; ++i) {
+        const int from = full + i < count ? full + i : count - 1;
+        pu[i] = u[from], pv[i] = v[from], plambda[i] = lambda[from];
+    }
+    rgb_groups_here(levels, sampler, pu, pv, plambda, kSampleLanes, planes);
+    for (int i = full; i < count; ++i)
+        for (int c = 0; c < 3; ++c) rgb[rgb_index(i, c)] = planes[kSampleLanes * c + i - full];
+}
+
+void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                 const float* v, const float* lambda, float* rgb) {
+    rgb_groups_here(levels, sampler, u, v, lambda, kSampleLanes, rgb);
 }
 
 #else
@@ -577,12 +831,17 @@ void sample8(std::span<const TextureLevel> levels, const Sampler& sampler, const
         out[i] = sample(levels, sampler, {u[i], v[i]}, lambda[i]);
 }
 
+void sample_rgb_lanes(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
+                      const float* v, const float* lambda, int count, float* rgb) {
+    for (int i = 0; i < count; ++i) {
+        const glm::vec4 c = sample(levels, sampler, {u[i], v[i]}, lambda[i]);
+        for (int k = 0; k < 3; ++k) rgb[rgb_index(i, k)] = c[k];
+    }
+}
+
 void sample8_rgb(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
                  const float* v, const float* lambda, float* rgb) {
-    for (int i = 0; i < kSampleLanes; ++i) {
-        const glm::vec4 c = sample(levels, sampler, {u[i], v[i]}, lambda[i]);
-        for (int k = 0; k < 3; ++k) rgb[k * kSampleLanes + i] = c[k];
-    }
+    sample_rgb_lanes(levels, sampler, u, v, lambda, kSampleLanes, rgb);
 }
 
 #endif  // BARYON_SIMD
