@@ -3,6 +3,12 @@ add_executable(baryon_texture_sampling_bench texture_sampling_bench.cpp)
 target_link_libraries(baryon_texture_sampling_bench PRIVATE baryon_raster)
 baryon_target_flags(baryon_texture_sampling_bench)
 
+# baryon_sample_rgb_bench: sample8_rgb() and sample_rgb_lanes() on the textured quad's and the
+# textured sphere's cases, in ns per group of eight.
+add_executable(baryon_sample_rgb_bench sample_rgb_bench.cpp)
+target_link_libraries(baryon_sample_rgb_bench PRIVATE baryon_raster)
+baryon_target_flags(baryon_sample_rgb_bench)
+
 # baryon_osmesa_bench: the same scenes and camera as `baryon bench`, drawn by Mesa's llvmpipe
 # through OSMesa, for a side-by-side comparison (bench/README.md). Optional: built only where
 # OSMesa is installed (Debian: libosmesa6-dev, which brings GL/gl.h and GL/glext.h).

@@ -4,10 +4,7 @@
 // minified about 2.5 times, LINEAR_MIPMAP_LINEAR. Best of the passes over the screen, in ns per
 // call of eight.
 //
-//   g++ -O3 -ffp-contract=off -std=c++20 -DGLM_FORCE_XYZW_ONLY -I. bench/sample_rgb_bench.cpp \
-//       build/libbaryon_raster.a build/libbaryon_core.a $(pkg-config --libs stb libdeflate \
-//       imagequant libwebpmux) -lgif -o /tmp/sample_rgb_bench
-//   /tmp/sample_rgb_bench [passes] [trilinear]
+//   baryon_sample_rgb_bench [passes] [trilinear]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

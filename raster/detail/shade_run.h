@@ -161,8 +161,7 @@ BARYON_INLINE void shade_sampled_groups(const ShadingInputs& in,
                                         lambda + i);
     }
     const std::span<const TextureLevel> levels = shader_parts::sampled_levels(binding);
-    for (int i = 0; i < count; i += kShadeRun)
-        sample8_rgb(levels, binding.sampler, u + i, v + i, lambda + i, rgb + 3 * i);
+    sample_rgb_lanes(levels, binding.sampler, u, v, lambda, count, rgb);
     typename Shader::Triangle sampled = tri;
     for (int i = 0; i < count; i += kShadeRun) {
         sampled.texturing.sampled = rgb + 3 * i;
