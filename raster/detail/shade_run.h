@@ -89,18 +89,22 @@ BARYON_INLINE void srgb_lanes(const Floats& f, VectorInts& out) {
 }
 
 // Eight pixels' bytes r, g, b (each 0..255 in its lane) to 24 bytes RGBRGB...: each pixel as
-// one int r | g << 8 | b << 16, then each half of four pixels shuffled to 12 bytes.
+// one int r | g << 8 | b << 16; the three low bytes of each int packed within each half of the
+// vector (12 bytes a half), then stored as the 16 bytes of dwords 0, 1, 2, 4 and the 8 of 5, 6.
 BARYON_INLINE void store_rgb_lanes(const VectorInts& r, const VectorInts& g, const VectorInts& b,
                                    std::uint8_t* out) {
-    using Bytes16 = std::uint8_t __attribute__((vector_size(16)));
-    const VectorInts pixels = r | (g << 8) | (b << 16);
-    Bytes16 half[2];
-    std::memcpy(half, &pixels, sizeof half);
-    for (int h = 0; h < 2; ++h) {
-        const Bytes16 packed = __builtin_shufflevector(half[h], half[h], 0, 1, 2, 4, 5, 6, 8, 9, 10,
-                                                       12, 13, 14, 3, 7, 11, 15);
-        std::memcpy(out + 12 * h, &packed, 12);
-    }
+    using Bytes32 = std::uint8_t __attribute__((vector_size(32)));
+    const Bytes32 pixels = Bytes32(r | (g << 8) | (b << 16));
+    const Bytes32 halves =
+        __builtin_shufflevector(pixels, pixels, 0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 3, 7, 11,
+                                15, 16, 17, 18, 20, 21, 22, 24, 25, 26, 28, 29, 30, 19, 23, 27, 31);
+    const VectorInts words = VectorInts(halves);
+    using Words4 = std::int32_t __attribute__((vector_size(16)));
+    using Words2 = std::int32_t __attribute__((vector_size(8)));
+    const Words4 head = __builtin_shufflevector(words, words, 0, 1, 2, 4);
+    const Words2 tail = __builtin_shufflevector(words, words, 5, 6);
+    std::memcpy(out, &head, sizeof head);
+    std::memcpy(out + sizeof head, &tail, sizeof tail);
 }
 
 // write_color() of eight pixels, encoded in `space`: the same bytes as the scalar path (sRGB by
