@@ -503,8 +503,9 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     // then reloads a member each pixel where a local stays in a register.
     const ColorSpace encoding = in.encoding;
     const int samples = multisample ? options.samples : 1;
-    std::uint8_t background[3];
+    std::uint8_t background[3], background_group[3 * kShadeRun];
     write_color(background, options.background, encoding);
+    for (int i = 0; i < kShadeRun; ++i) std::memcpy(background_group + 3 * i, background, 3);
     // Neighbouring pixels mostly show the same triangle: what the shader reads of it is kept.
     std::uint32_t current = kNoTriangle;
     bool current_unlit = false;  // the current triangle's material is unlit (lit shaders only)
@@ -609,6 +610,12 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                 if (rows[s][i] != t) return false;
             return true;
         };
+        // Pixels [from, to) (from x0) all show t, every sample of each.
+        const auto shows = [&](int from, int to, std::uint32_t t) {
+            for (int k = from; k < to; ++k)
+                if (row[k] != t || (multisample && !uniform(k, t))) return false;
+            return true;
+        };
         for (int x = x0; x < x1;) {
             std::uint8_t* px = out.at(x, y);
             const std::uint32_t t = row[x - x0];
@@ -621,6 +628,12 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                 continue;
             }
             if (t == kNoTriangle) {
+                // Eight background pixels in a row are one copy.
+                if (x + kShadeRun <= x1 && shows(x - x0 + 1, x - x0 + kShadeRun, t)) {
+                    std::memcpy(px, background_group, sizeof background_group);
+                    x += kShadeRun;
+                    continue;
+                }
                 px[0] = background[0];
                 px[1] = background[1];
                 px[2] = background[2];
@@ -634,16 +647,11 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
                 // shaded together; so are the whole groups of eight that follow them, where the
                 // shader shares work across a longer run.
                 const int i = x - x0;
-                const auto shows = [&](int from, int to) {
-                    for (int k = from; k < to; ++k)
-                        if (row[k] != t || (multisample && !uniform(k, t))) return false;
-                    return true;
-                };
                 if (x + kShadeRun <= x1 && !(any_unlit && current_unlit) &&
-                    shows(i + 1, i + kShadeRun)) {
+                    shows(i + 1, i + kShadeRun, t)) {
                     int run = kShadeRun;
                     if (Shader::long_runs(triangle))
-                        while (x + run + kShadeRun <= x1 && shows(i + run, i + run + kShadeRun))
+                        while (x + run + kShadeRun <= x1 && shows(i + run, i + run + kShadeRun, t))
                             run += kShadeRun;
                     Shader::shade_run(in, triangle, edges, &column_ndc[std::size_t(x)], ndc_y, run,
                                       px);
