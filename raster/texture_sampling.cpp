@@ -786,10 +786,6 @@ __attribute__((target("avx2"), flatten, noinline)) void rgb_groups_avx2(
 }
 #endif
 
-}  // namespace
-
-namespace {
-
 // rgb_groups() for the CPU's target; count a multiple of eight.
 void rgb_groups_here(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
                      const float* v, const float* lambda, int count, float* rgb) {

@@ -2,7 +2,8 @@
 // perspective-correct barycentric coordinates, the shader's shade<Floats>() and the write of the
 // bytes, each the same operations in the same order as perspective_barycentric(),
 // shade<float>() and write_color() on each pixel, so the bytes are identical to the one-pixel
-// path. A shader with kRuns defines its shade_run() in shade_run.cpp as shade_lanes() of itself,
+// path. A shader with kRuns defines its shade_run() in shade_run.cpp from shade_groups() (and
+// shade_textured_groups() for a textured triangle, whose run samples all its texels at once),
 // compiled for AVX2 and for the baseline and picked when the program loads. Nothing here exists
 // when BARYON_SIMD is 0.
 #pragma once

@@ -17,8 +17,9 @@
 //                 by gather(in, t, back_facing, corners, tri) for each triangle it shades
 //   shade<T>()    the colour at b
 // Adding a mode: its value in ShadingMode (render_options.h, named in render_options.cpp), one
-// type here, and that type in Shaders below. With kRuns it also declares shade_run() and defines
-// it in shade_run.cpp as one line, so that the run is compiled for AVX2 as well.
+// type here, and that type in Shaders below. With kRuns it also declares shade_run() and
+// long_runs() and defines shade_run() in shade_run.cpp (shade_run.h says how), so that the run
+// is compiled for AVX2 as well.
 #pragma once
 
 #include <cmath>
@@ -442,7 +443,9 @@ struct GouraudShader {
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
                           const HomogeneousEdges& edges, const float* ndc_x, float ndc_y, int count,
                           std::uint8_t* out);
-    static bool long_runs(const Triangle& tri) { return tri.texturing.binding; }
+    static bool long_runs(const Triangle& tri) {
+        return tri.texturing.binding;
+    }
     // A triangle per lane (FragmentQueue).
     // Untextured triangles only: FragmentQueue shades a textured one alone.
     struct TriangleLanes {
@@ -496,7 +499,9 @@ struct PhongShader {
     static void shade_run(const ShadingInputs& in, const Triangle& tri,
                           const HomogeneousEdges& edges, const float* ndc_x, float ndc_y, int count,
                           std::uint8_t* out);
-    static bool long_runs(const Triangle& tri) { return tri.texturing.binding; }
+    static bool long_runs(const Triangle& tri) {
+        return tri.texturing.binding;
+    }
     // A triangle per lane (FragmentQueue); the lanes share one material, which Blinn-Phong
     // reads as a whole.
     // Untextured triangles only: FragmentQueue shades a textured one alone.
