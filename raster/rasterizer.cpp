@@ -503,9 +503,8 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
     // then reloads a member each pixel where a local stays in a register.
     const ColorSpace encoding = in.encoding;
     const int samples = multisample ? options.samples : 1;
-    std::uint8_t background[3], background_group[3 * kShadeRun];
-    write_color(background, options.background, encoding);
-    for (int i = 0; i < kShadeRun; ++i) std::memcpy(background_group + 3 * i, background, 3);
+    std::uint8_t background[3 * kShadeRun];  // eight pixels of it
+    write_colors(background, kShadeRun, options.background, encoding);
     // Neighbouring pixels mostly show the same triangle: what the shader reads of it is kept.
     std::uint32_t current = kNoTriangle;
     bool current_unlit = false;  // the current triangle's material is unlit (lit shaders only)
@@ -630,7 +629,7 @@ void Renderer::Impl::shade_tile(const ShadingInputs& in, const RenderOptions& op
             if (t == kNoTriangle) {
                 // Eight background pixels in a row are one copy.
                 if (x + kShadeRun <= x1 && shows(x - x0 + 1, x - x0 + kShadeRun, t)) {
-                    std::memcpy(px, background_group, sizeof background_group);
+                    std::memcpy(px, background, sizeof background);
                     x += kShadeRun;
                     continue;
                 }
@@ -795,8 +794,7 @@ void Renderer::Impl::tile_stage(ShadingInputs& in, const RenderOptions& options,
     tile_clocks.assign(std::size_t(pool.size()), TileClock{});
     // A tile no triangle touches is only background: one row of it is made once, then copied.
     std::uint8_t background_row[kTileSize * 3];
-    write_color(background_row, options.background, frame.encoding);
-    for (int i = 1; i < kTileSize; ++i) std::copy_n(background_row, 3, background_row + i * 3);
+    write_colors(background_row, kTileSize, options.background, frame.encoding);
     const auto fill_background = [&](const glm::ivec4& rect) {
         for (int y = rect.y; y < rect.w; ++y)
             std::copy_n(background_row, std::size_t(rect.z - rect.x) * 3, out.at(rect.x, y));

@@ -407,7 +407,6 @@ BARYON_INLINE const glm::vec4* texel_at(const glm::vec4* const* bases, int i, st
 // function of its own picked when the CPU has AVX2. The compiler, left to itself, splits the
 // transposition below into loads of single channels, three times as many loads.
 #if BARYON_AVX2_FUNCTIONS
-#define BARYON_AVX2_TEXELS 1
 
 // texels_lanes() by AVX2: each texel one 16-byte load, lanes i and i + 4 into the halves of one
 // register, then a 4 x 4 transposition within the halves. Moves bits only.
@@ -462,22 +461,20 @@ __attribute__((target("avx2"))) inline void floor_avx2(const Floats& a, Floats& 
 __attribute__((target("avx2"))) inline int mask_bits_avx2(const FloatMask& m) {
     return _mm256_movemask_ps(_mm256_castsi256_ps(__m256i(m.v)));
 }
-#else
-#define BARYON_AVX2_TEXELS 0
 #endif
 
 // all() and any(), or the same by AVX2 (the generic ones OR the lanes as four 64-bit words, eight
 // instructions where vmovmskps and a compare are two).
 template <bool kAvx2>
 BARYON_INLINE bool all_lanes(const FloatMask& m) {
-#if BARYON_AVX2_TEXELS
+#if BARYON_AVX2_FUNCTIONS
     if constexpr (kAvx2) return mask_bits_avx2(m) == 0xff;
 #endif
     return all(m);
 }
 template <bool kAvx2>
 BARYON_INLINE bool any_lanes(const FloatMask& m) {
-#if BARYON_AVX2_TEXELS
+#if BARYON_AVX2_FUNCTIONS
     if constexpr (kAvx2) return mask_bits_avx2(m) != 0;
 #endif
     return any(m);
@@ -486,7 +483,7 @@ BARYON_INLINE bool any_lanes(const FloatMask& m) {
 // floor_of(), or the same by AVX2.
 template <bool kAvx2>
 BARYON_INLINE Floats floor_lanes(const Floats& a) {
-#if BARYON_AVX2_TEXELS
+#if BARYON_AVX2_FUNCTIONS
     if constexpr (kAvx2) {
         Floats out;
         floor_avx2(a, out);
@@ -502,7 +499,7 @@ BARYON_INLINE Vec3<Floats> texels_lanes(const Base& base, const Ints& o) {
     const ByteOffsets bytes = byte_offsets(o);
     const auto at = [&](int i) { return texel_at(base, i, bytes.v[i]); };
     Vec3<Floats> out;
-#if BARYON_AVX2_TEXELS
+#if BARYON_AVX2_FUNCTIONS
     if constexpr (kAvx2) {
         texels_avx2(at, out);
         return out;
@@ -518,7 +515,7 @@ BARYON_INLINE void texel_pairs_lanes(const glm::vec4* base, const Ints& o, Vec3<
                                      Vec3<Floats>& next) {
     const ByteOffsets bytes = byte_offsets(o);
     const auto at = [&](int i) { return texel_at(base, i, bytes.v[i]); };
-#if BARYON_AVX2_TEXELS
+#if BARYON_AVX2_FUNCTIONS
     if constexpr (kAvx2) return texel_pairs_avx2(at, first, next);
 #endif
     for (int i = 0; i < kSampleLanes; ++i) {
@@ -734,7 +731,7 @@ __attribute__((noinline)) void general_rgb_baseline(std::span<const TextureLevel
                                                     float* rgb) {
     general_rgb_lanes<false>(levels, sampler, u, v, lambda, rgb);
 }
-#if BARYON_AVX2_TEXELS
+#if BARYON_AVX2_FUNCTIONS
 // Flattened: every helper inlined into this AVX2 function (texels_avx2() too, which a caller
 // compiled for the baseline could not inline).
 __attribute__((target("avx2"), flatten, noinline)) void general_rgb_avx2(
@@ -747,7 +744,7 @@ __attribute__((target("avx2"), flatten, noinline)) void general_rgb_avx2(
 template <bool kAvx2>
 BARYON_INLINE void general_rgb(std::span<const TextureLevel> levels, const Sampler& sampler,
                                const float* u, const float* v, const float* lambda, float* rgb) {
-#if BARYON_AVX2_TEXELS
+#if BARYON_AVX2_FUNCTIONS
     if constexpr (kAvx2) return general_rgb_avx2(levels, sampler, u, v, lambda, rgb);
 #endif
     general_rgb_baseline(levels, sampler, u, v, lambda, rgb);
@@ -778,7 +775,7 @@ __attribute__((noinline)) void rgb_groups_baseline(std::span<const TextureLevel>
                                                    float* rgb) {
     rgb_groups<false>(levels, sampler, u, v, lambda, count, rgb);
 }
-#if BARYON_AVX2_TEXELS
+#if BARYON_AVX2_FUNCTIONS
 __attribute__((target("avx2"), flatten, noinline)) void rgb_groups_avx2(
     std::span<const TextureLevel> levels, const Sampler& sampler, const float* u, const float* v,
     const float* lambda, int count, float* rgb) {
@@ -789,7 +786,7 @@ __attribute__((target("avx2"), flatten, noinline)) void rgb_groups_avx2(
 // rgb_groups() for the CPU's target; count a multiple of eight.
 void rgb_groups_here(std::span<const TextureLevel> levels, const Sampler& sampler, const float* u,
                      const float* v, const float* lambda, int count, float* rgb) {
-#if BARYON_AVX2_TEXELS
+#if BARYON_AVX2_FUNCTIONS
     static const bool avx2 = __builtin_cpu_supports("avx2");
     if (avx2) return rgb_groups_avx2(levels, sampler, u, v, lambda, count, rgb);
 #endif

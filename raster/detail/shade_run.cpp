@@ -41,15 +41,10 @@ BARYON_TARGET_CLONES void GouraudShader::shade_run(const ShadingInputs& in, cons
 BARYON_TARGET_CLONES void UnlitShader::shade_run(const ShadingInputs& in, const Triangle& tri,
                                                  const HomogeneousEdges& edges, const float* ndc_x,
                                                  float ndc_y, int count, std::uint8_t* out) {
+    if (tri.texturing.binding) return unlit_textured_run(in, tri, edges, ndc_x, ndc_y, count, out);
     // Without vertex colours or a texture, shade() is the material's colour whatever b: its
     // bytes are encoded once and the barycentric coordinates are not computed.
-    if (!tri.corners.has_colors && !tri.texturing.binding) {
-        std::uint8_t pixel[3];
-        write_color(pixel, tri.base_color, in.encoding);
-        for (int i = 0; i < count; ++i) std::memcpy(out + 3 * i, pixel, sizeof pixel);
-        return;
-    }
-    if (tri.texturing.binding) return unlit_textured_run(in, tri, edges, ndc_x, ndc_y, count, out);
+    if (!tri.corners.has_colors) return write_colors(out, count, tri.base_color, in.encoding);
     shade_groups<UnlitShader>(in, tri, edges, ndc_x, ndc_y, count, out);
 }
 

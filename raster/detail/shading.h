@@ -149,5 +149,12 @@ inline void write_color(std::uint8_t* out, const glm::vec3& c, ColorSpace space)
     out[1] = srgb_byte(c.y);
     out[2] = srgb_byte(c.z);
 }
+// The same colour to `pixels` pixels from `out`: encoded once, then copied (from a local, which
+// the compiler keeps in a register; copying from `out` itself would reload it every pixel).
+inline void write_colors(std::uint8_t* out, int pixels, const glm::vec3& c, ColorSpace space) {
+    std::uint8_t pixel[3];
+    write_color(pixel, c, space);
+    for (int i = 0; i < pixels; ++i) std::copy_n(pixel, 3, out + 3 * i);
+}
 
 }  // namespace baryon::raster
